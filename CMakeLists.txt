@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(ftalloc VERSION 0.1.0 DESCRIPTION "Fault-tolerant control allocation" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FTALLOC_BUILD_TESTS "Build the tests and property suites" ON)
+option(FTALLOC_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(FTALLOC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(FTALLOC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Every dependency is a Debian package (scripts/setup.sh); nothing is downloaded at build time.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
+if(FTALLOC_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  find_package(rapidcheck REQUIRED)
+  enable_testing()
+endif()
+if(FTALLOC_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+set(FTALLOC_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+add_subdirectory(algorithms)   # the allocators; Eigen only
+add_subdirectory(reference)    # vehicles, JSON formats; depends on algorithms
+add_subdirectory(cli)          # the ftalloc command
+if(FTALLOC_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(FTALLOC_BUILD_TESTS)
+  add_subdirectory(proptests)
+endif()
+
+include(cmake/install.cmake)

@@ -1,0 +1,54 @@
+// The one interface every allocator implements.
+#pragma once
+
+#include <string_view>
+
+#include "ftalloc/effective_problem_builder.h"
+#include "ftalloc/problem.h"
+#include "ftalloc/status.h"
+
+namespace ftalloc {
+
+// What an allocator solves exactly (DESIGN.md, "The mathematics"). The property suites check
+// optimality conditions only where they hold, feasibility everywhere.
+enum class ProblemClass {
+  kMinNorm,    // min ½(u−u_p)ᵀW_u(u−u_p) s.t. Bu = τ, u̲ ≤ u ≤ ū
+  kWls,        // min ‖W_u(u−u_p)‖² + γ‖W_v(Bu−τ)‖² s.t. u̲ ≤ u ≤ ū
+  kSls,        // min ‖W_v(Bu−τ)‖ over the box, then min ‖W_u(u−u_p)‖ among the minimisers
+  kHeuristic,  // no optimality claim: feasibility and documented behaviour only
+};
+std::string_view ToString(ProblemClass problem_class) noexcept;  // "min-norm", "wls", ...
+
+struct AllocatorTraits {
+  ProblemClass solves = ProblemClass::kHeuristic;
+  bool warm_start = false;       // keeps state between calls (reset() forgets it)
+  bool allocation_free = false;  // no heap allocation after the first call with given sizes
+};
+
+class Allocator {
+ public:
+  virtual ~Allocator() = default;
+
+  virtual std::string_view name() const noexcept = 0;
+  virtual std::string_view summary() const noexcept = 0;  // one line for `ftalloc list`
+  virtual AllocatorTraits traits() const noexcept = 0;
+
+  // Validates `problem`, applies its faults, runs the allocator and fills `solution`:
+  // u within bounds, τ_achieved, status, iterations, message. Never throws. A rejected
+  // problem returns kInvalidInput, leaves solution->u and any warm-start state as they were.
+  Status allocate(const Problem& problem, Solution* solution) noexcept;
+
+  // Forgets warm-start state.
+  virtual void reset() noexcept {}
+
+ protected:
+  // Writes solution->u (size n, already sized) for the faulted problem: within
+  // [problem.lower, problem.upper]; entries of removed actuators are overwritten afterwards.
+  // May set iterations, rank and the message. Returns the status.
+  virtual Status DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept = 0;
+
+ private:
+  EffectiveProblemBuilder builder_;
+};
+
+}  // namespace ftalloc

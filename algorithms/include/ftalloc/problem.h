@@ -1,0 +1,61 @@
+// One allocation cycle: the demand, the effectiveness matrix, the bounds, weights and faults.
+#pragma once
+
+#include <Eigen/Core>
+#include <string_view>
+#include <vector>
+
+#include "ftalloc/health.h"
+
+namespace ftalloc {
+
+// Notation of DESIGN.md: B ∈ ℝ^{m×n} (m generalized-force axes, n actuators), τ ∈ ℝ^m,
+// u ∈ ℝ^n, bounds u̲ ≤ u ≤ ū, preferred command u_p, W_u = diag(actuator_weight),
+// W_v = diag(demand_weight), priority γ.
+struct Problem {
+  Eigen::MatrixXd B;                // m×n, generalized force per unit command
+  Eigen::VectorXd tau;              // m, demanded generalized force τ
+  Eigen::VectorXd lower;            // n, u̲
+  Eigen::VectorXd upper;            // n, ū
+  Eigen::VectorXd preferred;        // n, u_p; empty means 0
+  Eigen::VectorXd actuator_weight;  // n, diag(W_u) > 0; empty means 1
+  Eigen::VectorXd demand_weight;    // m, diag(W_v) > 0; empty means 1
+  // WLS priority of meeting the demand over minimising effort:
+  // min ‖W_u(u−u_p)‖² + γ‖W_v(Bu−τ)‖². Ignored by allocators that do not solve WLS.
+  double gamma = 1e6;
+  std::vector<ActuatorHealth> health;  // n, or empty for all healthy
+  FaultModel fault_model = FaultModel::kEffectivenessAware;
+
+  int axes() const { return static_cast<int>(B.rows()); }        // m
+  int actuators() const { return static_cast<int>(B.cols()); }   // n
+};
+
+// The problem an allocator's DoAllocate() sees, after validation, with every default filled
+// in and the faults applied (eqs. 31–33). Removed actuators — failed (f = 0) or stuck — have a
+// zero column in B, bounds [0, 0], preferred 0 and inverse weight 0; Allocator::allocate()
+// writes their final command afterwards.
+struct EffectiveProblem {
+  Eigen::MatrixXd B;                 // m×n: B (weight-only) or B·diag(f); removed columns 0
+  Eigen::VectorXd tau;               // m: τ − Σ_stuck column_i · stuck_i
+  Eigen::VectorXd lower, upper;      // n: range · bounds; [0, 0] for removed actuators
+  Eigen::VectorXd preferred;         // n: u_p (0 for removed actuators)
+  Eigen::VectorXd actuator_weight;   // n: the caller's diag(W_u)
+  // n: diag(W⁻¹) of the weighted pseudo-inverse (eq. 37) with W = W_u · diag(exp(1/f − 1)),
+  // kept in inverse form, ω_i / w_i, so that it never overflows; 0 for removed actuators.
+  Eigen::VectorXd inverse_weight;
+  Eigen::VectorXd demand_weight;     // m: diag(W_v)
+  Eigen::Matrix<bool, Eigen::Dynamic, 1> free;  // n: may the allocator move it
+  double gamma = 1e6;
+  int free_count = 0;
+  // Bit i set: axis i has no free actuator acting on it (its row of B is zero), so any demand
+  // on it is unattainable. Axes beyond 64 are not tracked.
+  std::uint64_t unreachable_axes = 0;
+  // A magnitude for scale-aware tolerances on generalized force: ‖τ‖∞ + Σ_j ‖B_j‖∞·max|bound_j|
+  // (the largest |Bu| any feasible u can produce, plus the demand), in the units of τ.
+  double force_scale = 0.0;
+
+  int axes() const { return static_cast<int>(B.rows()); }
+  int actuators() const { return static_cast<int>(B.cols()); }
+};
+
+}  // namespace ftalloc

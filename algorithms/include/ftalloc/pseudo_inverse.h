@@ -1,0 +1,106 @@
+// The pseudo-inverse family (paper eqs. 37–38, and redistribution). Heuristics: they meet the
+// demand exactly when no bound is active, and always return commands within the bounds.
+#pragma once
+
+#include "ftalloc/allocator.h"
+#include "ftalloc/weighted_pseudo_inverse.h"
+
+namespace ftalloc {
+
+struct PseudoInverseOptions {
+  // Eigenvalues λ of B W⁻¹ Bᵀ with λ ≤ rank_tolerance · λ_max are dropped (rank loss); see
+  // WeightedPseudoInverse.
+  double rank_tolerance = 1e-10;
+  // The demand counts as met (status exact) when
+  // max_i |(W_v(B u − τ))_i| ≤ demand_tolerance · force_scale (EffectiveProblem::force_scale).
+  double demand_tolerance = 1e-9;
+};
+
+// u = u_p + B⁺(τ − B u_p) with the plain Moore–Penrose B⁺ = Bᵀ(BBᵀ)⁺: no actuator weights,
+// no fault priorities (failed and stuck actuators are still removed). When u leaves the box,
+// the step from u_p (clamped into the box) is shortened uniformly until it fits, which keeps
+// the direction of the achieved τ. B⁺ is recomputed only when B changes.
+class PseudoInverseAllocator final : public Allocator {
+ public:
+  explicit PseudoInverseAllocator(PseudoInverseOptions options = {});
+  std::string_view name() const noexcept override { return "pseudo-inverse"; }
+  std::string_view summary() const noexcept override;
+  AllocatorTraits traits() const noexcept override;
+
+ protected:
+  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept override;
+
+ private:
+  PseudoInverseOptions options_;
+  WeightedPseudoInverse pseudo_inverse_;
+  Eigen::VectorXd unit_inverse_weight_;  // n: 1 for free actuators, 0 for removed
+  Eigen::VectorXd residual_;             // m
+};
+
+// The fault-weighted pseudo-inverse of eq. 37, W = W_u · diag(exp(1/f − 1)) (eq. 32), with the
+// same uniform shortening into the box as PseudoInverseAllocator.
+class WeightedPseudoInverseAllocator final : public Allocator {
+ public:
+  explicit WeightedPseudoInverseAllocator(PseudoInverseOptions options = {});
+  std::string_view name() const noexcept override { return "weighted-pseudo-inverse"; }
+  std::string_view summary() const noexcept override;
+  AllocatorTraits traits() const noexcept override;
+
+ protected:
+  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept override;
+
+ private:
+  PseudoInverseOptions options_;
+  WeightedPseudoInverse pseudo_inverse_;
+  Eigen::VectorXd residual_;  // m
+};
+
+// The paper's clipped pseudo-inverse (eq. 38): u = sat(u_p + B⁺(τ − B u_p)) with the
+// fault-weighted B⁺ of eq. 37, each actuator clipped to its own bounds.
+class ClippedPseudoInverseAllocator final : public Allocator {
+ public:
+  explicit ClippedPseudoInverseAllocator(PseudoInverseOptions options = {});
+  std::string_view name() const noexcept override { return "clipped-pseudo-inverse"; }
+  std::string_view summary() const noexcept override;
+  AllocatorTraits traits() const noexcept override;
+
+ protected:
+  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept override;
+
+ private:
+  PseudoInverseOptions options_;
+  WeightedPseudoInverse pseudo_inverse_;
+  Eigen::VectorXd residual_;  // m
+};
+
+struct RedistributedPseudoInverseOptions {
+  PseudoInverseOptions pseudo_inverse;
+  // Passes of "allocate, fix the saturated actuators at their bounds". Each pass fixes at least
+  // one actuator, so n passes always suffice; 0 means n.
+  int max_passes = 0;
+};
+
+// Redistributed pseudo-inverse: allocate with the fault-weighted B⁺, fix every actuator that
+// leaves its bounds at the bound it crossed, re-allocate the remaining demand
+// τ − B u_fixed over the actuators still free, and repeat until none saturates or none is
+// free. iterations = passes. Reallocating with a fixed actuator is the same as giving it a
+// zero inverse weight, so each pass is one WeightedPseudoInverse update.
+class RedistributedPseudoInverseAllocator final : public Allocator {
+ public:
+  explicit RedistributedPseudoInverseAllocator(RedistributedPseudoInverseOptions options = {});
+  std::string_view name() const noexcept override { return "redistributed-pseudo-inverse"; }
+  std::string_view summary() const noexcept override;
+  AllocatorTraits traits() const noexcept override;
+
+ protected:
+  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept override;
+
+ private:
+  RedistributedPseudoInverseOptions options_;
+  WeightedPseudoInverse first_pass_;   // cached across cycles: the unreduced B⁺
+  WeightedPseudoInverse later_pass_;   // recomputed for each reduced actuator set
+  Eigen::VectorXd pass_inverse_weight_;  // n: 0 for fixed actuators
+  Eigen::VectorXd residual_;             // m
+};
+
+}  // namespace ftalloc

@@ -1,0 +1,50 @@
+// Outcome of one allocation, and the solution it produced.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+namespace ftalloc {
+
+enum class Status {
+  kNotRun,            // allocate() has not written this solution yet
+  kExact,             // the allocator's problem was solved; B·u = τ within tolerance
+  kBestEffort,        // τ is unattainable (or the heuristic could not meet it); u is feasible
+  kMaxIterations,     // iteration cap reached; u is the best feasible iterate
+  kInvalidInput,      // the problem was rejected; message names the field; u unchanged
+  kNumericalFailure,  // an internal computation failed (non-finite result, out of memory)
+};
+
+// "exact", "best-effort", "max-iterations", "invalid-input", "numerical-failure", "not-run".
+std::string_view ToString(Status status) noexcept;
+std::optional<Status> ParseStatus(std::string_view text) noexcept;
+
+// A solution owns its storage; reusing one Solution across cycles is what makes allocate()
+// allocation-free after the first call.
+struct Solution {
+  Eigen::VectorXd u;             // n commands, within the (fault-adjusted) bounds
+  Eigen::VectorXd tau_achieved;  // m, the generalized force u produces under the fault model
+  Status status = Status::kNotRun;
+  int iterations = 0;            // allocator-specific: active-set changes, redistribution passes
+  int rank = -1;                 // rank of the effectiveness the allocator used; -1 if not computed
+  std::uint64_t unreachable_axes = 0;  // bit i: no free actuator acts on axis i
+
+  // True when u may be sent to the actuators.
+  bool IsUsable() const noexcept {
+    return status == Status::kExact || status == Status::kBestEffort ||
+           status == Status::kMaxIterations;
+  }
+  std::string_view message() const noexcept { return message_.data(); }
+  // printf-style; truncates to the buffer. Never allocates.
+  void SetMessage(const char* format, ...) noexcept __attribute__((format(printf, 2, 3)));
+  // Appends to the current message.
+  void AppendMessage(const char* format, ...) noexcept __attribute__((format(printf, 2, 3)));
+
+ private:
+  std::array<char, 192> message_{};
+};
+
+}  // namespace ftalloc

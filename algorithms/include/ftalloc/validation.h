@@ -1,0 +1,17 @@
+// Checks a Problem before any allocator sees it. Never allocates, never throws.
+#pragma once
+
+#include "ftalloc/problem.h"
+#include "ftalloc/status.h"
+
+namespace ftalloc {
+
+// Returns true when `problem` is well formed. Otherwise returns false and writes into
+// `solution`'s message which field is wrong and why, e.g. "lower[2] = 3 > upper[2] = 1".
+// Rejected: empty B; NaN or Inf in any number; sizes that disagree with B (tau: m; lower,
+// upper: n; preferred, actuator_weights: n or absent; demand_weights: m or absent;
+// health: n or absent); lower > upper; weights ≤ 0; γ ≤ 0; effectiveness outside [0, 1];
+// range outside (0, 1]; a stuck value outside [lower, upper]; every actuator failed.
+bool ValidateProblem(const Problem& problem, Solution* solution) noexcept;
+
+}  // namespace ftalloc

@@ -1,0 +1,48 @@
+// The weighted pseudo-inverse B⁺ = W⁻¹Bᵀ(BW⁻¹Bᵀ)⁻¹ (eq. 37), cached, and bounded under rank loss.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+
+namespace ftalloc {
+
+// Computes B⁺ = W⁻¹Bᵀ G⁺ with G = B W⁻¹ Bᵀ (m×m) from the eigen-decomposition G = VΛVᵀ:
+// G⁺ = V Λ⁺ Vᵀ, where eigenvalues λ_i ≤ rank_tolerance · λ_max count as zero. With full rank
+// this is eq. 37 exactly; after failures that cost B its rank (an axis no actuator reaches,
+// or two axes only reachable together) it is the weighted Moore–Penrose inverse of the
+// remaining directions: finite, with ‖B⁺‖ ≤ ‖W^{-1/2}‖ / sqrt(rank_tolerance · λ_max).
+//
+// W⁻¹ is given as inverse weights (≥ 0, overflow-free); a zero inverse weight gives the
+// actuator a zero row in B⁺, i.e. removes it.
+class WeightedPseudoInverse {
+ public:
+  // rank_tolerance = 1e-10 on the eigenvalues of G is 1e-5 on the singular values of BW^{-1/2}.
+  explicit WeightedPseudoInverse(double rank_tolerance = 1e-10) : rank_tolerance_(rank_tolerance) {}
+
+  // Recomputes B⁺ only when B or inverse_weight differ from those of the last computation;
+  // returns true when it did. Allocates only when the sizes change.
+  bool Update(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight);
+
+  const Eigen::MatrixXd& matrix() const { return pseudo_inverse_; }  // n×m
+  int rank() const { return rank_; }
+  long computations() const { return computations_; }  // how often B⁺ was recomputed
+
+ private:
+  void Compute();
+
+  double rank_tolerance_;
+  Eigen::MatrixXd B_;                    // m×n, the B of the cached B⁺
+  Eigen::VectorXd inverse_weight_;       // n, the W⁻¹ of the cached B⁺
+  Eigen::MatrixXd weighted_B_;           // m×n, B W⁻¹
+  Eigen::MatrixXd gram_;                 // m×m, G = B W⁻¹ Bᵀ
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen_;
+  Eigen::VectorXd inverse_eigenvalue_;   // m, Λ⁺
+  Eigen::MatrixXd scaled_vectors_;       // m×m, V Λ⁺
+  Eigen::MatrixXd gram_inverse_;         // m×m, G⁺
+  Eigen::MatrixXd pseudo_inverse_;       // n×m, B⁺
+  int rank_ = 0;
+  long computations_ = 0;
+  bool valid_ = false;
+};
+
+}  // namespace ftalloc

@@ -1,0 +1,55 @@
+#include "ftalloc/allocator.h"
+
+#include <new>
+
+#include "ftalloc/validation.h"
+
+namespace ftalloc {
+
+std::string_view ToString(ProblemClass problem_class) noexcept {
+  switch (problem_class) {
+    case ProblemClass::kMinNorm: return "min-norm";
+    case ProblemClass::kWls: return "wls";
+    case ProblemClass::kSls: return "sls";
+    case ProblemClass::kHeuristic: return "heuristic";
+  }
+  return "unknown";
+}
+
+Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept {
+  if (solution == nullptr) return Status::kInvalidInput;
+  solution->iterations = 0;
+  solution->rank = -1;
+  if (!ValidateProblem(problem, solution)) {  // writes the message; state stays untouched
+    solution->status = Status::kInvalidInput;
+    return solution->status;
+  }
+  try {
+    builder_.Build(problem);
+    solution->u.resize(problem.actuators());
+    solution->tau_achieved.resize(problem.axes());
+  } catch (const std::bad_alloc&) {
+    solution->SetMessage("out of memory while sizing a %d×%d problem", problem.axes(),
+                         problem.actuators());
+    solution->status = Status::kNumericalFailure;
+    return solution->status;
+  }
+  const EffectiveProblem& effective = builder_.effective();
+  solution->SetMessage("%s", "");
+  solution->unreachable_axes = effective.unreachable_axes;
+
+  Status status = DoAllocate(effective, solution);
+
+  for (Eigen::Index j = 0; j < effective.free.size(); ++j) {
+    if (!effective.free[j]) solution->u[j] = builder_.removed_command()[j];
+  }
+  if (!solution->u.allFinite()) {
+    solution->SetMessage("%s produced a non-finite command", name().data());
+    status = Status::kNumericalFailure;
+  }
+  solution->tau_achieved.noalias() = builder_.model_B() * solution->u;
+  solution->status = status;
+  return status;
+}
+
+}  // namespace ftalloc

@@ -1,0 +1,20 @@
+// One line per allocator of ftalloc::algorithms; every suite, benchmark and command picks
+// them up from here.
+#include "ftalloc/pseudo_inverse.h"
+#include "ftalloc/registry.h"
+
+namespace ftalloc {
+
+template <typename T>
+static std::unique_ptr<Allocator> Make() {
+  return std::make_unique<T>();
+}
+
+void RegisterBuiltinAllocators(Registry& registry) {
+  registry.Add(Make<PseudoInverseAllocator>);
+  registry.Add(Make<WeightedPseudoInverseAllocator>);
+  registry.Add(Make<ClippedPseudoInverseAllocator>);
+  registry.Add(Make<RedistributedPseudoInverseAllocator>);
+}
+
+}  // namespace ftalloc

@@ -1,0 +1,30 @@
+#include "ftalloc/pseudo_inverse.h"
+#include "pseudo_inverse_steps.h"
+
+namespace ftalloc {
+
+ClippedPseudoInverseAllocator::ClippedPseudoInverseAllocator(PseudoInverseOptions options)
+    : options_(options), pseudo_inverse_(options.rank_tolerance) {}
+
+std::string_view ClippedPseudoInverseAllocator::summary() const noexcept {
+  return "fault-weighted pseudo-inverse, each actuator clipped to its bounds (eq. 38)";
+}
+
+AllocatorTraits ClippedPseudoInverseAllocator::traits() const noexcept {
+  return {ProblemClass::kHeuristic, /*warm_start=*/false, /*allocation_free=*/true};
+}
+
+Status ClippedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& problem,
+                                                 Solution* solution) noexcept {
+  residual_.resize(problem.axes());
+  pseudo_inverse_.Update(problem.B, problem.inverse_weight);  // eq. 37, cached
+  internal::PseudoInverseStep(problem, pseudo_inverse_.matrix(), problem.preferred, residual_,
+                              solution->u);
+  const int clipped = internal::ClampIntoBox(problem, solution->u);  // eq. 38
+  if (clipped > 0) solution->SetMessage("%d actuator(s) clipped", clipped);
+  solution->iterations = 1;
+  return internal::PseudoInverseStatus(problem, solution->u, options_.demand_tolerance,
+                                       pseudo_inverse_.rank(), solution);
+}
+
+}  // namespace ftalloc

@@ -1,0 +1,76 @@
+#include "ftalloc/effective_problem_builder.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ftalloc {
+
+void EffectiveProblemBuilder::Build(const Problem& p) {
+  const Eigen::Index m = p.B.rows();
+  const Eigen::Index n = p.B.cols();
+  EffectiveProblem& e = effective_;
+  // resize() to the current size is a no-op, so this allocates only when m or n change.
+  e.B.resize(m, n);
+  model_B_.resize(m, n);
+  e.tau.resize(m);
+  e.demand_weight.resize(m);
+  for (Eigen::VectorXd* v : {&e.lower, &e.upper, &e.preferred, &e.actuator_weight,
+                             &e.inverse_weight, &removed_command_}) {
+    v->resize(n);
+  }
+  e.free.resize(n);
+
+  e.tau = p.tau;
+  e.gamma = p.gamma;
+  if (p.demand_weight.size() == m) {
+    e.demand_weight = p.demand_weight;
+  } else {
+    e.demand_weight.setOnes();
+  }
+  const ActuatorHealth healthy;
+  const bool effectiveness_aware = p.fault_model == FaultModel::kEffectivenessAware;
+  e.free_count = 0;
+  double force_scale = p.tau.lpNorm<Eigen::Infinity>();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const ActuatorHealth& h = p.health.empty() ? healthy : p.health[static_cast<std::size_t>(j)];
+    const bool failed = h.effectiveness == 0.0;  // f = 0 removes the actuator (no column)
+    const bool stuck = !failed && h.stuck.has_value();
+    // The actuator's real effect under the fault model: B_j·f (effectiveness-aware) or B_j.
+    const double column_scale = failed ? 0.0 : (effectiveness_aware ? h.effectiveness : 1.0);
+    model_B_.col(j) = p.B.col(j) * column_scale;
+    const double lower = h.range * p.lower[j];  // eq. 33: range shrinks to (1 − s)
+    const double upper = h.range * p.upper[j];
+    const double user_weight = p.actuator_weight.size() == n ? p.actuator_weight[j] : 1.0;
+    e.actuator_weight[j] = user_weight;
+    if (failed || stuck) {
+      removed_command_[j] = stuck ? *h.stuck : std::clamp(0.0, lower, upper);
+      if (stuck) e.tau -= model_B_.col(j) * *h.stuck;  // its contribution moves into τ
+      e.B.col(j).setZero();
+      e.lower[j] = e.upper[j] = e.preferred[j] = e.inverse_weight[j] = 0.0;
+      e.free[j] = false;
+      force_scale += model_B_.col(j).lpNorm<Eigen::Infinity>() * std::abs(removed_command_[j]);
+      continue;
+    }
+    e.B.col(j) = model_B_.col(j);
+    e.lower[j] = lower;
+    e.upper[j] = upper;
+    e.preferred[j] = p.preferred.size() == n ? p.preferred[j] : 0.0;
+    // W⁻¹ of eq. 37 with W = W_u·diag(w), w = exp(1/f − 1) (eq. 32): ω/w_u, never overflowing.
+    e.inverse_weight[j] = InverseFaultWeight(h.effectiveness) / user_weight;
+    e.free[j] = true;
+    ++e.free_count;
+    force_scale +=
+        model_B_.col(j).lpNorm<Eigen::Infinity>() * std::max(std::abs(lower), std::abs(upper));
+  }
+  e.force_scale = force_scale;
+
+  e.unreachable_axes = 0;
+  const double largest = e.B.cwiseAbs().maxCoeff();
+  for (Eigen::Index i = 0; i < std::min<Eigen::Index>(m, 64); ++i) {
+    if (e.B.row(i).cwiseAbs().maxCoeff() <= 1e-12 * largest) {
+      e.unreachable_axes |= std::uint64_t{1} << i;
+    }
+  }
+}
+
+}  // namespace ftalloc

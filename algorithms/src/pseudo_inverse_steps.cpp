@@ -1,0 +1,71 @@
+#include "pseudo_inverse_steps.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ftalloc::internal {
+
+void PseudoInverseStep(const EffectiveProblem& problem, const Eigen::MatrixXd& pseudo_inverse,
+                       const Eigen::VectorXd& start, Eigen::VectorXd& residual,
+                       Eigen::VectorXd& u) {
+  residual = problem.tau;
+  residual.noalias() -= problem.B * start;  // τ − B·start
+  u = start;
+  u.noalias() += pseudo_inverse * residual;
+}
+
+int ClampIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u) {
+  int clamped = 0;
+  for (Eigen::Index j = 0; j < u.size(); ++j) {
+    const double inside = std::clamp(u[j], problem.lower[j], problem.upper[j]);
+    clamped += inside != u[j] ? 1 : 0;
+    u[j] = inside;
+  }
+  return clamped;
+}
+
+double ShortenIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u) {
+  double alpha = 1.0;
+  for (Eigen::Index j = 0; j < u.size(); ++j) {
+    const double start = std::clamp(problem.preferred[j], problem.lower[j], problem.upper[j]);
+    const double step = u[j] - start;
+    if (u[j] > problem.upper[j]) alpha = std::min(alpha, (problem.upper[j] - start) / step);
+    if (u[j] < problem.lower[j]) alpha = std::min(alpha, (problem.lower[j] - start) / step);
+  }
+  alpha = std::max(alpha, 0.0);
+  for (Eigen::Index j = 0; j < u.size(); ++j) {
+    const double start = std::clamp(problem.preferred[j], problem.lower[j], problem.upper[j]);
+    // Rounding in start + α·step may land a hair outside the bound it was shortened to.
+    u[j] = std::clamp(start + alpha * (u[j] - start), problem.lower[j], problem.upper[j]);
+  }
+  return alpha;
+}
+
+bool DemandMet(const EffectiveProblem& problem, const Eigen::VectorXd& u, double tolerance) {
+  const double largest_weight = problem.demand_weight.maxCoeff();
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < problem.B.rows(); ++i) {
+    const double miss = problem.B.row(i).dot(u) - problem.tau[i];
+    worst = std::max(worst, problem.demand_weight[i] * std::abs(miss));
+  }
+  return worst <= tolerance * problem.force_scale * largest_weight;
+}
+
+Status PseudoInverseStatus(const EffectiveProblem& problem, const Eigen::VectorXd& u,
+                           double tolerance, int rank, Solution* solution) {
+  solution->rank = rank;
+  if (rank < problem.axes()) {
+    solution->AppendMessage("%srank %d < %d axes after faults", solution->message().empty() ? "" : "; ",
+                            rank, problem.axes());
+    if (problem.unreachable_axes != 0) {
+      solution->AppendMessage(" (unreachable axes:");
+      for (int i = 0; i < std::min(problem.axes(), 64); ++i) {
+        if ((problem.unreachable_axes >> i) & 1u) solution->AppendMessage(" %d", i);
+      }
+      solution->AppendMessage(")");
+    }
+  }
+  return DemandMet(problem, u, tolerance) ? Status::kExact : Status::kBestEffort;
+}
+
+}  // namespace ftalloc::internal

@@ -1,0 +1,32 @@
+// Steps the pseudo-inverse allocators share. Internal to ftalloc::algorithms.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "ftalloc/problem.h"
+#include "ftalloc/status.h"
+
+namespace ftalloc::internal {
+
+// u = start + P(τ − B·start): the minimum-W-norm step from `start` that meets the demand
+// (P = B⁺). `residual` is m-sized scratch.
+void PseudoInverseStep(const EffectiveProblem& problem, const Eigen::MatrixXd& pseudo_inverse,
+                       const Eigen::VectorXd& start, Eigen::VectorXd& residual,
+                       Eigen::VectorXd& u);
+
+// Clamps u into [lower, upper]; returns how many entries moved.
+int ClampIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u);
+
+// Moves u back along the segment from clamp(preferred) towards u until it fits in the box:
+// u ← s + α(u − s) with the largest α ∈ [0, 1]. Returns α.
+double ShortenIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u);
+
+// max_i w_v,i·|(B u − τ)_i| ≤ tolerance · force_scale · max_i w_v,i (scale-aware).
+bool DemandMet(const EffectiveProblem& problem, const Eigen::VectorXd& u, double tolerance);
+
+// kExact when the demand is met, kBestEffort otherwise; appends the rank loss (if any) to the
+// message and records the rank.
+Status PseudoInverseStatus(const EffectiveProblem& problem, const Eigen::VectorXd& u,
+                           double tolerance, int rank, Solution* solution);
+
+}  // namespace ftalloc::internal

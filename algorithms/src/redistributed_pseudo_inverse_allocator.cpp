@@ -1,0 +1,67 @@
+#include "ftalloc/pseudo_inverse.h"
+#include "pseudo_inverse_steps.h"
+
+namespace ftalloc {
+
+RedistributedPseudoInverseAllocator::RedistributedPseudoInverseAllocator(
+    RedistributedPseudoInverseOptions options)
+    : options_(options),
+      first_pass_(options.pseudo_inverse.rank_tolerance),
+      later_pass_(options.pseudo_inverse.rank_tolerance) {}
+
+std::string_view RedistributedPseudoInverseAllocator::summary() const noexcept {
+  return "fault-weighted pseudo-inverse; saturated actuators fixed at their bounds, rest re-allocated";
+}
+
+AllocatorTraits RedistributedPseudoInverseAllocator::traits() const noexcept {
+  return {ProblemClass::kHeuristic, /*warm_start=*/false, /*allocation_free=*/true};
+}
+
+Status RedistributedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& problem,
+                                                       Solution* solution) noexcept {
+  const Eigen::Index n = problem.actuators();
+  residual_.resize(problem.axes());
+  pass_inverse_weight_ = problem.inverse_weight;
+  Eigen::VectorXd& u = solution->u;
+  const int max_passes = options_.max_passes > 0 ? options_.max_passes : static_cast<int>(n);
+
+  first_pass_.Update(problem.B, problem.inverse_weight);  // eq. 37, cached across cycles
+  const WeightedPseudoInverse* pass = &first_pass_;
+  // Fixed actuators keep their bound in u; free ones restart from u_p each pass. Actuators
+  // with zero inverse weight have zero rows in B⁺, so the step leaves them where they are.
+  u = problem.preferred;
+  int passes = 0;
+  int fixed = 0;
+  while (true) {
+    ++passes;
+    residual_ = problem.tau;
+    residual_.noalias() -= problem.B * u;         // τ − B·u_fixed − B·u_p,free
+    u.noalias() += pass->matrix() * residual_;
+    int newly_fixed = 0;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (pass_inverse_weight_[j] == 0.0) continue;
+      if (u[j] > problem.upper[j] || u[j] < problem.lower[j]) {
+        u[j] = u[j] > problem.upper[j] ? problem.upper[j] : problem.lower[j];
+        pass_inverse_weight_[j] = 0.0;  // fixed at the bound it crossed
+        ++newly_fixed;
+      }
+    }
+    fixed += newly_fixed;
+    if (newly_fixed == 0 || passes >= max_passes || (pass_inverse_weight_.array() == 0.0).all()) {
+      break;
+    }
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (pass_inverse_weight_[j] != 0.0) u[j] = problem.preferred[j];
+    }
+    later_pass_.Update(problem.B, pass_inverse_weight_);
+    pass = &later_pass_;
+  }
+  // Actuators that never moved (zero weight) keep u_p, which may lie outside the box.
+  internal::ClampIntoBox(problem, u);
+  if (fixed > 0) solution->SetMessage("%d actuator(s) fixed at a bound in %d pass(es)", fixed, passes);
+  solution->iterations = passes;
+  return internal::PseudoInverseStatus(problem, u, options_.pseudo_inverse.demand_tolerance,
+                                       first_pass_.rank(), solution);
+}
+
+}  // namespace ftalloc

@@ -1,0 +1,126 @@
+#include "ftalloc/validation.h"
+
+#include <cmath>
+
+namespace ftalloc {
+namespace {
+
+// Each check writes the reason into the solution's message and returns false.
+bool CheckFinite(const Eigen::VectorXd& v, const char* field, Solution* s) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) {
+      s->SetMessage("%s[%ld] = %g: not a finite number", field, static_cast<long>(i), v[i]);
+      return false;
+    }
+  }
+  return true;
+}
+
+bool CheckSize(const Eigen::VectorXd& v, Eigen::Index expected, bool optional, const char* field,
+               const char* expected_what, Solution* s) {
+  if (v.size() == expected || (optional && v.size() == 0)) return true;
+  s->SetMessage("%s: has %ld entries, expected %ld (%s)%s", field, static_cast<long>(v.size()),
+                static_cast<long>(expected), expected_what, optional ? " or none" : "");
+  return false;
+}
+
+bool CheckPositive(const Eigen::VectorXd& v, const char* field, Solution* s) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (!(v[i] > 0.0)) {
+      s->SetMessage("%s[%ld] = %g: must be > 0", field, static_cast<long>(i), v[i]);
+      return false;
+    }
+  }
+  return true;
+}
+
+bool CheckHealth(const Problem& p, Solution* s) {
+  const Eigen::Index n = p.B.cols();
+  if (p.health.empty()) return true;
+  if (static_cast<Eigen::Index>(p.health.size()) != n) {
+    s->SetMessage("health: has %zu entries, expected %ld (columns of B) or none", p.health.size(),
+                  static_cast<long>(n));
+    return false;
+  }
+  int failed = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const ActuatorHealth& h = p.health[static_cast<std::size_t>(i)];
+    const long li = static_cast<long>(i);
+    if (!std::isfinite(h.effectiveness) || h.effectiveness < 0.0 || h.effectiveness > 1.0) {
+      s->SetMessage("health[%ld].effectiveness = %g: outside [0, 1]", li, h.effectiveness);
+      return false;
+    }
+    if (!std::isfinite(h.range) || h.range <= 0.0 || h.range > 1.0) {
+      s->SetMessage("health[%ld].range = %g: outside (0, 1]", li, h.range);
+      return false;
+    }
+    if (h.stuck) {
+      if (!std::isfinite(*h.stuck)) {
+        s->SetMessage("health[%ld].stuck = %g: not a finite number", li, *h.stuck);
+        return false;
+      }
+      if (*h.stuck < p.lower[i] || *h.stuck > p.upper[i]) {
+        s->SetMessage("health[%ld].stuck = %g: outside [lower, upper] = [%g, %g]", li, *h.stuck,
+                      p.lower[i], p.upper[i]);
+        return false;
+      }
+    }
+    if (h.effectiveness == 0.0) ++failed;
+  }
+  if (failed == n) {
+    s->SetMessage("health: all %ld actuators failed (effectiveness 0)", static_cast<long>(n));
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ValidateProblem(const Problem& p, Solution* s) noexcept {
+  const Eigen::Index m = p.B.rows();
+  const Eigen::Index n = p.B.cols();
+  if (m == 0 || n == 0) {
+    s->SetMessage("B: empty (%ld×%ld); need at least one axis and one actuator",
+                  static_cast<long>(m), static_cast<long>(n));
+    return false;
+  }
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = 0; i < m; ++i) {
+      if (!std::isfinite(p.B(i, j))) {
+        s->SetMessage("B[%ld][%ld] = %g: not a finite number", static_cast<long>(i),
+                      static_cast<long>(j), p.B(i, j));
+        return false;
+      }
+    }
+  }
+  if (!CheckSize(p.tau, m, false, "tau", "rows of B", s) || !CheckFinite(p.tau, "tau", s)) return false;
+  if (!CheckSize(p.lower, n, false, "lower", "columns of B", s) || !CheckFinite(p.lower, "lower", s))
+    return false;
+  if (!CheckSize(p.upper, n, false, "upper", "columns of B", s) || !CheckFinite(p.upper, "upper", s))
+    return false;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (p.lower[i] > p.upper[i]) {
+      s->SetMessage("lower[%ld] = %g > upper[%ld] = %g", static_cast<long>(i), p.lower[i],
+                    static_cast<long>(i), p.upper[i]);
+      return false;
+    }
+  }
+  if (!CheckSize(p.preferred, n, true, "preferred", "columns of B", s) ||
+      !CheckFinite(p.preferred, "preferred", s))
+    return false;
+  if (!CheckSize(p.actuator_weight, n, true, "actuator_weights", "columns of B", s) ||
+      !CheckFinite(p.actuator_weight, "actuator_weights", s) ||
+      !CheckPositive(p.actuator_weight, "actuator_weights", s))
+    return false;
+  if (!CheckSize(p.demand_weight, m, true, "demand_weights", "rows of B", s) ||
+      !CheckFinite(p.demand_weight, "demand_weights", s) ||
+      !CheckPositive(p.demand_weight, "demand_weights", s))
+    return false;
+  if (!std::isfinite(p.gamma) || !(p.gamma > 0.0)) {
+    s->SetMessage("gamma = %g: must be a finite number > 0", p.gamma);
+    return false;
+  }
+  return CheckHealth(p, s);
+}
+
+}  // namespace ftalloc

@@ -1,0 +1,46 @@
+#include "ftalloc/weighted_pseudo_inverse.h"
+
+namespace ftalloc {
+
+bool WeightedPseudoInverse::Update(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight) {
+  const bool same_size = B_.rows() == B.rows() && B_.cols() == B.cols();
+  if (valid_ && same_size && (B_.array() == B.array()).all() &&
+      (inverse_weight_.array() == inverse_weight.array()).all()) {
+    return false;
+  }
+  if (!same_size) {
+    const Eigen::Index m = B.rows(), n = B.cols();
+    weighted_B_.resize(m, n);
+    gram_.resize(m, m);
+    eigen_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m);  // preallocates its workspace
+    inverse_eigenvalue_.resize(m);
+    scaled_vectors_.resize(m, m);
+    gram_inverse_.resize(m, m);
+    pseudo_inverse_.resize(n, m);
+  }
+  B_ = B;
+  inverse_weight_ = inverse_weight;
+  Compute();
+  return true;
+}
+
+void WeightedPseudoInverse::Compute() {
+  ++computations_;
+  valid_ = true;
+  weighted_B_.noalias() = B_ * inverse_weight_.asDiagonal();      // B W⁻¹
+  gram_.noalias() = weighted_B_ * B_.transpose();                  // G = B W⁻¹ Bᵀ
+  eigen_.compute(gram_);                                           // G = V Λ Vᵀ
+  const Eigen::VectorXd& eigenvalue = eigen_.eigenvalues();         // ascending
+  const double largest = eigenvalue.size() > 0 ? eigenvalue[eigenvalue.size() - 1] : 0.0;
+  rank_ = 0;
+  for (Eigen::Index i = 0; i < eigenvalue.size(); ++i) {
+    const bool kept = largest > 0.0 && eigenvalue[i] > rank_tolerance_ * largest;
+    inverse_eigenvalue_[i] = kept ? 1.0 / eigenvalue[i] : 0.0;     // Λ⁺
+    rank_ += kept ? 1 : 0;
+  }
+  scaled_vectors_.noalias() = eigen_.eigenvectors() * inverse_eigenvalue_.asDiagonal();
+  gram_inverse_.noalias() = scaled_vectors_ * eigen_.eigenvectors().transpose();  // G⁺
+  pseudo_inverse_.noalias() = weighted_B_.transpose() * gram_inverse_;   // W⁻¹ Bᵀ G⁺ (eq. 37)
+}
+
+}  // namespace ftalloc

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs every Debian package ftalloc needs to build, test, benchmark and report.
+# Idempotent: apt-get skips what is already installed. Run as root on Debian 12.
+set -euo pipefail
+packages=(
+  build-essential cmake ninja-build git
+  libeigen3-dev            # algorithms/ (the only dependency of ftalloc::algorithms)
+  libceres-dev             # Ceres-based bounded least squares (own target)
+  libgtest-dev libgmock-dev librapidcheck-dev   # tests and properties
+  libbenchmark-dev libbenchmark-tools           # bench/ and compare.py
+  nlohmann-json3-dev libcli11-dev               # data files and the command line
+  python3-matplotlib       # report figures (system interpreter /usr/bin/python3)
+  valgrind                 # deterministic instruction counts for the regression gate
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update
+apt-get install -y --no-install-recommends "${missing[@]}"
