@@ -1,0 +1,29 @@
+// The problem and solution JSON formats of DESIGN.md ("Data and the command line").
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "ftalloc/problem.h"
+#include "ftalloc/status.h"
+
+namespace ftalloc::reference {
+
+// {"B": [[…] per axis], "tau", "lower", "upper", optional "preferred", "actuator_weights",
+//  "demand_weights", "gamma" (default 1e6), "health": [{"effectiveness", "range", "stuck"}],
+//  "fault_model": "weight-only" | "effectiveness-aware" (default)}.
+// Only the JSON shape is checked here; ValidateProblem checks the values.
+bool ParseProblem(const nlohmann::json& value, const std::string& path, Problem* out,
+                  std::string* error);
+// One problem (an object) or an array of them; `was_array` tells which.
+bool ParseProblems(const nlohmann::json& value, std::vector<Problem>* out, bool* was_array,
+                   std::string* error);
+
+nlohmann::json ProblemToJson(const Problem& problem);
+
+// {"allocator", "status", "u", "tau_achieved", "iterations", "message", "rank",
+//  "unreachable_axes"}. u and tau_achieved are null when status is invalid-input.
+nlohmann::json SolutionToJson(std::string_view allocator, const Solution& solution);
+
+}  // namespace ftalloc::reference

@@ -1,0 +1,65 @@
+// A vehicle as geometry plus limits; its effectiveness matrix B is computed, never typed in.
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ftalloc/health.h"
+
+namespace ftalloc::reference {
+
+// Rows of the body-frame generalized force [X Y Z K M N]: forces in N along x, y, z and
+// moments in N·m about x (roll), y (pitch), z (yaw), all about the vehicle's reference point.
+enum class Axis { kX = 0, kY, kZ, kK, kM, kN };
+const char* AxisName(Axis axis);  // "X", "Y", ...
+std::optional<Axis> ParseAxis(const std::string& name);
+
+enum class ActuatorType {
+  kThruster,  // command u = thrust in N along `direction`
+  kFin,       // command u = deflection in rad; force = lift_coefficient · speed² · u along `direction`
+};
+
+struct Actuator {
+  std::string name;
+  ActuatorType type = ActuatorType::kThruster;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();   // m, body frame, from the reference point
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX(); // unit: force direction per positive u
+  // Fins only: N/((m/s)²·rad). For a fin pair sharing one coefficient in Prestero's tables
+  // (e.g. Y_uuδr), each fin carries half of it.
+  double lift_coefficient = 1.0;
+  double lower = 0.0, upper = 0.0;  // command bounds (N or rad)
+  std::string unit;                 // "N" or "rad"
+};
+
+struct FaultCase {
+  std::string name;
+  std::vector<ActuatorHealth> health;  // one per actuator
+};
+
+struct Vehicle {
+  std::string name;
+  std::string description;
+  std::vector<std::string> sources;
+  std::vector<Axis> axes;            // the rows of the wrench allocated, in order
+  std::vector<Actuator> actuators;   // the columns of B, in order
+  double nominal_speed = 0.0;        // m/s, the forward speed at which fin columns are evaluated
+  std::vector<FaultCase> fault_cases;
+  // A matrix published for the vehicle (rows = axes), kept to check the geometry against.
+  std::optional<Eigen::MatrixXd> published_effectiveness;
+
+  int axis_count() const { return static_cast<int>(axes.size()); }
+  int actuator_count() const { return static_cast<int>(actuators.size()); }
+  // m×n: column j = selected rows of [f; r × f], f = direction (thruster) or
+  // lift_coefficient · speed² · direction (fin). Fin effectiveness grows with speed².
+  Eigen::MatrixXd Effectiveness(double speed) const;
+  Eigen::MatrixXd Effectiveness() const { return Effectiveness(nominal_speed); }
+  Eigen::VectorXd Lower() const;
+  Eigen::VectorXd Upper() const;
+  // Index of the actuator with that name, or -1.
+  int ActuatorIndex(const std::string& actuator_name) const;
+};
+
+}  // namespace ftalloc::reference
