@@ -1,1 +1,13 @@
-# filled below
+# The ftalloc command: thin; the work is done in ftalloc::reference and ftalloc::algorithms.
+add_executable(ftalloc
+  compare_command.cpp
+  list_command.cpp
+  main.cpp
+  register_allocators.cpp
+  solve_command.cpp
+)
+target_link_libraries(ftalloc PRIVATE ftalloc::reference CLI11::CLI11)
+
+if(FTALLOC_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

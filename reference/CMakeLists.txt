@@ -1,6 +1,8 @@
 # ftalloc::reference — vehicles from geometry, the JSON formats, demand sets. Depends on
 # ftalloc::algorithms and nlohmann-json.
 add_library(ftalloc_reference
+  src/build_info.cpp
+  src/comparison.cpp
   src/demand_sets.cpp
   src/json_reader.cpp
   src/problem_json.cpp
@@ -10,6 +12,14 @@ add_library(ftalloc_reference
 add_library(ftalloc::reference ALIAS ftalloc_reference)
 target_include_directories(ftalloc_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ftalloc_reference PUBLIC ftalloc::algorithms nlohmann_json::nlohmann_json)
+set(FTALLOC_BUILD_INFO_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(ftalloc_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUTPUT=${FTALLOC_BUILD_INFO_DIR}/build_info_values.h -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${FTALLOC_BUILD_INFO_DIR}/build_info_values.h
+  COMMENT "Recording the git commit")
+add_dependencies(ftalloc_reference ftalloc_build_info)
+target_include_directories(ftalloc_reference PRIVATE ${FTALLOC_BUILD_INFO_DIR})
 target_compile_definitions(ftalloc_reference PUBLIC FTALLOC_DATA_DIR="${FTALLOC_DATA_DIR}")
 
 if(FTALLOC_BUILD_TESTS)

@@ -1,0 +1,21 @@
+// The subcommands of `ftalloc`. Each adds itself to the app and runs through a callback that
+// stores its exit code; the logic lives in the libraries below the CLI.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace ftalloc::cli {
+
+// Exit codes of every subcommand.
+constexpr int kExitOk = 0;
+constexpr int kExitInternalFailure = 1;
+constexpr int kExitInvalidInput = 2;
+
+void AddListCommand(CLI::App& app, int* exit_code);
+void AddSolveCommand(CLI::App& app, int* exit_code);
+void AddCompareCommand(CLI::App& app, int* exit_code);
+
+// Registers every allocator this binary links (ftalloc::algorithms' and the optional targets').
+void RegisterAllAllocators();
+
+}  // namespace ftalloc::cli

@@ -1,0 +1,79 @@
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "ftalloc/reference/json_reader.h"
+#include "ftalloc/reference/problem_json.h"
+#include "ftalloc/registry.h"
+
+namespace ftalloc::cli {
+namespace {
+
+struct SolveOptions {
+  std::string allocator;
+  std::string file;
+  bool compact = false;
+};
+
+int RunSolve(const SolveOptions& options) {
+  std::unique_ptr<Allocator> allocator = Registry::Global().Create(options.allocator);
+  if (allocator == nullptr) {
+    std::cerr << "ftalloc solve: --allocator: unknown allocator '" << options.allocator
+              << "'; `ftalloc list` shows the registered ones\n";
+    return kExitInvalidInput;
+  }
+  nlohmann::json input;
+  std::string error;
+  std::vector<Problem> problems;
+  bool was_array = false;
+  if (!reference::LoadJsonFile(options.file, &input, &error) ||
+      !reference::ParseProblems(input, &problems, &was_array, &error)) {
+    std::cerr << "ftalloc solve: " << error << '\n';
+    return kExitInvalidInput;
+  }
+  int exit_code = kExitOk;
+  nlohmann::json results = nlohmann::json::array();
+  Solution solution;  // reused: a warm-starting allocator keeps its state across the array
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    const Status status = allocator->allocate(problems[i], &solution);
+    results.push_back(reference::SolutionToJson(allocator->name(), solution));
+    const std::string where = was_array ? "problems[" + std::to_string(i) + "]" : "problem";
+    if (status == Status::kInvalidInput) {
+      std::cerr << "ftalloc solve: " << where << ": invalid input: " << solution.message() << '\n';
+      if (exit_code == kExitOk) exit_code = kExitInvalidInput;
+    } else if (status == Status::kNumericalFailure) {
+      std::cerr << "ftalloc solve: " << where << ": numerical failure: " << solution.message() << '\n';
+      exit_code = kExitInternalFailure;
+    }
+  }
+  const nlohmann::json& out = was_array ? results : results[0];
+  std::cout << (options.compact ? out.dump() : out.dump(2)) << '\n';
+  return exit_code;
+}
+
+}  // namespace
+
+void AddSolveCommand(CLI::App& app, int* exit_code) {
+  auto options = std::make_shared<SolveOptions>();
+  CLI::App* solve = app.add_subcommand(
+      "solve",
+      "Allocate one problem or an array of problems from a JSON file.\n"
+      "Input fields: B (array of m rows of n numbers), tau (m), lower (n), upper (n); optional\n"
+      "preferred (n, default 0), actuator_weights (n, default 1), demand_weights (m, default 1),\n"
+      "gamma (WLS priority, default 1e6), health (n objects {\"effectiveness\": f in [0,1],\n"
+      "\"range\": usable fraction in (0,1], \"stuck\": value}), fault_model (\"effectiveness-aware\",\n"
+      "default, or \"weight-only\").\n"
+      "Output per problem: {\"allocator\", \"status\": exact|best-effort|max-iterations|invalid-input|\n"
+      "numerical-failure, \"u\", \"tau_achieved\", \"iterations\", \"message\", \"rank\",\n"
+      "\"unreachable_axes\"}, an array when the input is an array. A warm-starting allocator keeps\n"
+      "its state across the problems of one array, in order.\n"
+      "Exit status: 0 when every problem was processed (best-effort counts as processed), 2 on\n"
+      "invalid input (reason on standard error), 1 on an internal numerical failure.");
+  solve->add_option("--allocator,-a", options->allocator, "Allocator name (see `ftalloc list`)")->required();
+  solve->add_option("file", options->file, "Problem file (JSON); - reads standard input")->required();
+  solve->add_flag("--compact", options->compact, "Print the result on one line");
+  solve->callback([options, exit_code] { *exit_code = RunSolve(*options); });
+}
+
+}  // namespace ftalloc::cli
