@@ -48,3 +48,11 @@ if(FTALLOC_BUILD_TESTS)
 endif()
 
 include(cmake/install.cmake)
+
+if(FTALLOC_BUILD_TESTS AND NOT FTALLOC_SANITIZE)
+  # The installed package works for a consumer that only has find_package(ftalloc).
+  add_test(NAME install.consumer_finds_installed_package
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK_DIR=${CMAKE_BINARY_DIR}/install_test
+            -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/cmake/install_test/consumer
+            "-DGENERATOR=${CMAKE_GENERATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/install_test/run.cmake)
+endif()

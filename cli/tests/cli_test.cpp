@@ -1,0 +1,173 @@
+// The ftalloc command as a user runs it: outputs, exit codes, and errors that name the field.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct Run {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string TempPath(const std::string& name) {
+  return (std::string(::testing::TempDir()) + "/ftalloc_cli_" + name);
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream file(path);
+  return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+}
+
+// Runs `ftalloc <arguments>` through the shell, capturing standard output and error.
+Run Ftalloc(const std::string& arguments, const std::string& standard_input = "") {
+  const std::string in = TempPath("stdin"), out = TempPath("stdout"), err = TempPath("stderr");
+  std::ofstream(in) << standard_input;
+  const std::string command =
+      std::string(FTALLOC_BINARY) + " " + arguments + " <" + in + " >" + out + " 2>" + err;
+  const int status = std::system(command.c_str());
+  Run run;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = ReadAll(out);
+  run.err = ReadAll(err);
+  return run;
+}
+
+std::string WriteProblem(const std::string& name, const std::string& json) {
+  const std::string path = TempPath(name + ".json");
+  std::ofstream(path) << json;
+  return path;
+}
+
+const char* kProblem = R"({"B": [[1, 1, 0], [0, 1, 1]], "tau": [0.5, 0.5], "lower": [-1, -1, -1],
+                           "upper": [1, 1, 1]})";
+
+TEST(CliList, JsonListsEveryAllocatorWithWhatItSolves) {
+  const Run run = Ftalloc("list --json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json list = nlohmann::json::parse(run.out);
+  ASSERT_TRUE(list.is_array());
+  ASSERT_GE(list.size(), 4u);
+  for (const auto& entry : list) {
+    EXPECT_TRUE(entry["name"].is_string());
+    const std::string solves = entry["solves"];
+    EXPECT_TRUE(solves == "min-norm" || solves == "wls" || solves == "sls" || solves == "heuristic") << solves;
+    EXPECT_TRUE(entry["warm_start"].is_boolean());
+    EXPECT_TRUE(entry["allocation_free"].is_boolean());
+  }
+}
+
+TEST(CliSolve, SolvesOneProblemIntoOneObject) {
+  const Run run = Ftalloc("solve --allocator weighted-pseudo-inverse " + WriteProblem("one", kProblem));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json result = nlohmann::json::parse(run.out);
+  ASSERT_TRUE(result.is_object());
+  EXPECT_EQ(result["allocator"], "weighted-pseudo-inverse");
+  EXPECT_EQ(result["status"], "exact");
+  ASSERT_EQ(result["u"].size(), 3u);
+  ASSERT_EQ(result["tau_achieved"].size(), 2u);
+  EXPECT_NEAR(result["tau_achieved"][0].get<double>(), 0.5, 1e-12);
+  EXPECT_TRUE(result["iterations"].is_number_integer());
+  EXPECT_TRUE(result["message"].is_string());
+}
+
+TEST(CliSolve, ReadsAnArrayFromStandardInputAndAnswersWithAnArray) {
+  const std::string input = std::string("[") + kProblem + "," + kProblem + "]";
+  const Run run = Ftalloc("solve --allocator clipped-pseudo-inverse -", input);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json results = nlohmann::json::parse(run.out);
+  ASSERT_TRUE(results.is_array());
+  EXPECT_EQ(results.size(), 2u);
+}
+
+TEST(CliSolve, UnattainableDemandIsBestEffortAndExitsZero) {
+  const Run run = Ftalloc("solve -a redistributed-pseudo-inverse -",
+                          R"({"B": [[1, 1]], "tau": [5], "lower": [-1, -1], "upper": [1, 1]})");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(nlohmann::json::parse(run.out)["status"], "best-effort");
+}
+
+TEST(CliSolve, InvalidProblemExitsTwoNamingTheFieldAndStillAnswersTheOthers) {
+  const std::string bad = R"({"B": [[1, 1, 0], [0, 1, 1]], "tau": [0.5, 0.5], "lower": [-1, 2, -1],
+                              "upper": [1, 1, 1]})";
+  const Run run = Ftalloc("solve -a pseudo-inverse -", std::string("[") + kProblem + "," + bad + "]");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("problems[1]"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("lower[1] = 2 > upper[1] = 1"), std::string::npos) << run.err;
+  const nlohmann::json results = nlohmann::json::parse(run.out);
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_EQ(results[0]["status"], "exact");
+  EXPECT_EQ(results[1]["status"], "invalid-input");
+  EXPECT_TRUE(results[1]["u"].is_null());
+}
+
+TEST(CliSolve, MalformedJsonExitsTwoAndSaysSo) {
+  const Run run = Ftalloc("solve -a pseudo-inverse -", "{\"B\": [[1, 2]");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("malformed JSON"), std::string::npos) << run.err;
+  EXPECT_TRUE(run.out.empty());
+}
+
+TEST(CliSolve, WrongTypeNamesTheField) {
+  const Run run = Ftalloc("solve -a pseudo-inverse -",
+                          R"({"B": [[1, 1]], "tau": ["x"], "lower": [-1, -1], "upper": [1, 1]})");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("problem.tau[0]"), std::string::npos) << run.err;
+}
+
+TEST(CliSolve, AllActuatorsFailedIsInvalidInput) {
+  const Run run = Ftalloc("solve -a weighted-pseudo-inverse -",
+                          R"({"B": [[1, 1]], "tau": [1], "lower": [-1, -1], "upper": [1, 1],
+                              "health": [{"effectiveness": 0}, {"effectiveness": 0}]})");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("health: all 2 actuators failed"), std::string::npos) << run.err;
+}
+
+TEST(CliSolve, UnknownAllocatorAndMissingFileExitTwo) {
+  Run run = Ftalloc("solve -a no-such-allocator " + WriteProblem("two", kProblem));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("no-such-allocator"), std::string::npos) << run.err;
+  run = Ftalloc("solve -a pseudo-inverse /nonexistent/problem.json");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("cannot open"), std::string::npos) << run.err;
+}
+
+TEST(CliSolve, HelpDocumentsTheFormatAndExitCodes) {
+  const Run run = Ftalloc("solve --help");
+  EXPECT_EQ(run.exit_code, 0);
+  for (const char* word : {"tau", "lower", "actuator_weights", "demand_weights", "gamma", "health", "best-effort",
+                           "Exit status"}) {
+    EXPECT_NE(run.out.find(word), std::string::npos) << word;
+  }
+}
+
+TEST(CliCommand, NoSubcommandOrUnknownOptionExitsTwo) {
+  EXPECT_EQ(Ftalloc("").exit_code, 2);
+  EXPECT_EQ(Ftalloc("solve --no-such-option").exit_code, 2);
+}
+
+TEST(CliCompare, WritesRowsWithProvenanceAndNoBoundViolations) {
+  const std::string json = TempPath("compare.json"), csv = TempPath("compare.csv");
+  const Run run = Ftalloc("compare --demands 3 --json " + json + " --csv " + csv);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("redistributed-pseudo-inverse"), std::string::npos);
+  const nlohmann::json result = nlohmann::json::parse(ReadAll(json));
+  EXPECT_TRUE(result["provenance"]["git_commit"].is_string());
+  EXPECT_TRUE(result["provenance"]["machine"].is_string());
+  ASSERT_FALSE(result["rows"].empty());
+  for (const auto& row : result["rows"]) EXPECT_EQ(row["bound_violations"], 0) << row.dump();
+  EXPECT_NE(ReadAll(csv).find("vehicle,fault_case"), std::string::npos);
+}
+
+TEST(CliCompare, UnknownAllocatorExitsTwo) {
+  const Run run = Ftalloc("compare --demands 2 --allocators pseudo-inverse,bogus");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("bogus"), std::string::npos) << run.err;
+}
+
+}  // namespace
