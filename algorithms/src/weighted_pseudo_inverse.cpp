@@ -10,6 +10,8 @@ bool WeightedPseudoInverse::Update(const Eigen::MatrixXd& B, const Eigen::Vector
   }
   if (!same_size) {
     const Eigen::Index m = B.rows(), n = B.cols();
+    scaled_B_.resize(m, n);
+    normalized_weight_.resize(n);
     weighted_B_.resize(m, n);
     gram_.resize(m, m);
     eigen_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m);  // preallocates its workspace
@@ -27,20 +29,33 @@ bool WeightedPseudoInverse::Update(const Eigen::MatrixXd& B, const Eigen::Vector
 void WeightedPseudoInverse::Compute() {
   ++computations_;
   valid_ = true;
-  weighted_B_.noalias() = B_ * inverse_weight_.asDiagonal();      // B W⁻¹
-  gram_.noalias() = weighted_B_ * B_.transpose();                  // G = B W⁻¹ Bᵀ
-  eigen_.compute(gram_);                                           // G = V Λ Vᵀ
-  const Eigen::VectorXd& eigenvalue = eigen_.eigenvalues();         // ascending
-  const double largest = eigenvalue.size() > 0 ? eigenvalue[eigenvalue.size() - 1] : 0.0;
+  // B⁺ is unchanged by W⁻¹ → W⁻¹/c, and B⁺(B/s) = s·B⁺(B): normalising both keeps G away from
+  // overflow (|B| > 1e154) and from subnormals (ω = exp(1 − 1/f) ≈ 1e-310 at f = 0.0014), where
+  // 1/λ would be infinite.
+  const double largest_weight = inverse_weight_.maxCoeff();
+  const double largest_entry = B_.cwiseAbs().maxCoeff();
+  if (!(largest_weight > 0.0) || !(largest_entry > 0.0)) {
+    pseudo_inverse_.setZero();  // no actuator acts: every direction is lost
+    rank_ = 0;
+    return;
+  }
+  normalized_weight_ = inverse_weight_ / largest_weight;
+  scaled_B_ = B_ / largest_entry;
+  weighted_B_.noalias() = scaled_B_ * normalized_weight_.asDiagonal();  // B W⁻¹ (normalised)
+  gram_.noalias() = weighted_B_ * scaled_B_.transpose();               // G = B W⁻¹ Bᵀ
+  eigen_.compute(gram_);                                               // G = V Λ Vᵀ
+  const Eigen::VectorXd& eigenvalue = eigen_.eigenvalues();             // ascending
+  const double largest = eigenvalue[eigenvalue.size() - 1];
   rank_ = 0;
   for (Eigen::Index i = 0; i < eigenvalue.size(); ++i) {
     const bool kept = largest > 0.0 && eigenvalue[i] > rank_tolerance_ * largest;
-    inverse_eigenvalue_[i] = kept ? 1.0 / eigenvalue[i] : 0.0;     // Λ⁺
+    inverse_eigenvalue_[i] = kept ? 1.0 / eigenvalue[i] : 0.0;         // Λ⁺
     rank_ += kept ? 1 : 0;
   }
   scaled_vectors_.noalias() = eigen_.eigenvectors() * inverse_eigenvalue_.asDiagonal();
   gram_inverse_.noalias() = scaled_vectors_ * eigen_.eigenvectors().transpose();  // G⁺
-  pseudo_inverse_.noalias() = weighted_B_.transpose() * gram_inverse_;   // W⁻¹ Bᵀ G⁺ (eq. 37)
+  pseudo_inverse_.noalias() = weighted_B_.transpose() * gram_inverse_;  // W⁻¹ Bᵀ G⁺ (eq. 37)
+  pseudo_inverse_ /= largest_entry;                                     // undo B/s
 }
 
 }  // namespace ftalloc

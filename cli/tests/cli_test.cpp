@@ -10,7 +10,7 @@
 
 namespace {
 
-struct Run {
+struct CommandRun {
   int exit_code = -1;
   std::string out, err;
 };
@@ -25,13 +25,13 @@ std::string ReadAll(const std::string& path) {
 }
 
 // Runs `ftalloc <arguments>` through the shell, capturing standard output and error.
-Run Ftalloc(const std::string& arguments, const std::string& standard_input = "") {
+CommandRun Ftalloc(const std::string& arguments, const std::string& standard_input = "") {
   const std::string in = TempPath("stdin"), out = TempPath("stdout"), err = TempPath("stderr");
   std::ofstream(in) << standard_input;
   const std::string command =
       std::string(FTALLOC_BINARY) + " " + arguments + " <" + in + " >" + out + " 2>" + err;
   const int status = std::system(command.c_str());
-  Run run;
+  CommandRun run;
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   run.out = ReadAll(out);
   run.err = ReadAll(err);
@@ -48,7 +48,7 @@ const char* kProblem = R"({"B": [[1, 1, 0], [0, 1, 1]], "tau": [0.5, 0.5], "lowe
                            "upper": [1, 1, 1]})";
 
 TEST(CliList, JsonListsEveryAllocatorWithWhatItSolves) {
-  const Run run = Ftalloc("list --json");
+  const CommandRun run = Ftalloc("list --json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json list = nlohmann::json::parse(run.out);
   ASSERT_TRUE(list.is_array());
@@ -63,7 +63,7 @@ TEST(CliList, JsonListsEveryAllocatorWithWhatItSolves) {
 }
 
 TEST(CliSolve, SolvesOneProblemIntoOneObject) {
-  const Run run = Ftalloc("solve --allocator weighted-pseudo-inverse " + WriteProblem("one", kProblem));
+  const CommandRun run = Ftalloc("solve --allocator weighted-pseudo-inverse " + WriteProblem("one", kProblem));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json result = nlohmann::json::parse(run.out);
   ASSERT_TRUE(result.is_object());
@@ -78,7 +78,7 @@ TEST(CliSolve, SolvesOneProblemIntoOneObject) {
 
 TEST(CliSolve, ReadsAnArrayFromStandardInputAndAnswersWithAnArray) {
   const std::string input = std::string("[") + kProblem + "," + kProblem + "]";
-  const Run run = Ftalloc("solve --allocator clipped-pseudo-inverse -", input);
+  const CommandRun run = Ftalloc("solve --allocator clipped-pseudo-inverse -", input);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json results = nlohmann::json::parse(run.out);
   ASSERT_TRUE(results.is_array());
@@ -86,7 +86,7 @@ TEST(CliSolve, ReadsAnArrayFromStandardInputAndAnswersWithAnArray) {
 }
 
 TEST(CliSolve, UnattainableDemandIsBestEffortAndExitsZero) {
-  const Run run = Ftalloc("solve -a redistributed-pseudo-inverse -",
+  const CommandRun run = Ftalloc("solve -a redistributed-pseudo-inverse -",
                           R"({"B": [[1, 1]], "tau": [5], "lower": [-1, -1], "upper": [1, 1]})");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(nlohmann::json::parse(run.out)["status"], "best-effort");
@@ -95,7 +95,7 @@ TEST(CliSolve, UnattainableDemandIsBestEffortAndExitsZero) {
 TEST(CliSolve, InvalidProblemExitsTwoNamingTheFieldAndStillAnswersTheOthers) {
   const std::string bad = R"({"B": [[1, 1, 0], [0, 1, 1]], "tau": [0.5, 0.5], "lower": [-1, 2, -1],
                               "upper": [1, 1, 1]})";
-  const Run run = Ftalloc("solve -a pseudo-inverse -", std::string("[") + kProblem + "," + bad + "]");
+  const CommandRun run = Ftalloc("solve -a pseudo-inverse -", std::string("[") + kProblem + "," + bad + "]");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("problems[1]"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("lower[1] = 2 > upper[1] = 1"), std::string::npos) << run.err;
@@ -107,21 +107,21 @@ TEST(CliSolve, InvalidProblemExitsTwoNamingTheFieldAndStillAnswersTheOthers) {
 }
 
 TEST(CliSolve, MalformedJsonExitsTwoAndSaysSo) {
-  const Run run = Ftalloc("solve -a pseudo-inverse -", "{\"B\": [[1, 2]");
+  const CommandRun run = Ftalloc("solve -a pseudo-inverse -", "{\"B\": [[1, 2]");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("malformed JSON"), std::string::npos) << run.err;
   EXPECT_TRUE(run.out.empty());
 }
 
 TEST(CliSolve, WrongTypeNamesTheField) {
-  const Run run = Ftalloc("solve -a pseudo-inverse -",
+  const CommandRun run = Ftalloc("solve -a pseudo-inverse -",
                           R"({"B": [[1, 1]], "tau": ["x"], "lower": [-1, -1], "upper": [1, 1]})");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("problem.tau[0]"), std::string::npos) << run.err;
 }
 
 TEST(CliSolve, AllActuatorsFailedIsInvalidInput) {
-  const Run run = Ftalloc("solve -a weighted-pseudo-inverse -",
+  const CommandRun run = Ftalloc("solve -a weighted-pseudo-inverse -",
                           R"({"B": [[1, 1]], "tau": [1], "lower": [-1, -1], "upper": [1, 1],
                               "health": [{"effectiveness": 0}, {"effectiveness": 0}]})");
   EXPECT_EQ(run.exit_code, 2);
@@ -129,7 +129,7 @@ TEST(CliSolve, AllActuatorsFailedIsInvalidInput) {
 }
 
 TEST(CliSolve, UnknownAllocatorAndMissingFileExitTwo) {
-  Run run = Ftalloc("solve -a no-such-allocator " + WriteProblem("two", kProblem));
+  CommandRun run = Ftalloc("solve -a no-such-allocator " + WriteProblem("two", kProblem));
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("no-such-allocator"), std::string::npos) << run.err;
   run = Ftalloc("solve -a pseudo-inverse /nonexistent/problem.json");
@@ -138,7 +138,7 @@ TEST(CliSolve, UnknownAllocatorAndMissingFileExitTwo) {
 }
 
 TEST(CliSolve, HelpDocumentsTheFormatAndExitCodes) {
-  const Run run = Ftalloc("solve --help");
+  const CommandRun run = Ftalloc("solve --help");
   EXPECT_EQ(run.exit_code, 0);
   for (const char* word : {"tau", "lower", "actuator_weights", "demand_weights", "gamma", "health", "best-effort",
                            "Exit status"}) {
@@ -153,7 +153,7 @@ TEST(CliCommand, NoSubcommandOrUnknownOptionExitsTwo) {
 
 TEST(CliCompare, WritesRowsWithProvenanceAndNoBoundViolations) {
   const std::string json = TempPath("compare.json"), csv = TempPath("compare.csv");
-  const Run run = Ftalloc("compare --demands 3 --json " + json + " --csv " + csv);
+  const CommandRun run = Ftalloc("compare --demands 3 --json " + json + " --csv " + csv);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("redistributed-pseudo-inverse"), std::string::npos);
   const nlohmann::json result = nlohmann::json::parse(ReadAll(json));
@@ -165,7 +165,7 @@ TEST(CliCompare, WritesRowsWithProvenanceAndNoBoundViolations) {
 }
 
 TEST(CliCompare, UnknownAllocatorExitsTwo) {
-  const Run run = Ftalloc("compare --demands 2 --allocators pseudo-inverse,bogus");
+  const CommandRun run = Ftalloc("compare --demands 2 --allocators pseudo-inverse,bogus");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("bogus"), std::string::npos) << run.err;
 }

@@ -13,7 +13,9 @@ namespace ftalloc {
 // remaining directions: finite, with ‖B⁺‖ ≤ ‖W^{-1/2}‖ / sqrt(rank_tolerance · λ_max).
 //
 // W⁻¹ is given as inverse weights (≥ 0, overflow-free); a zero inverse weight gives the
-// actuator a zero row in B⁺, i.e. removes it.
+// actuator a zero row in B⁺, i.e. removes it. An actuator whose inverse weight is below
+// rank_tolerance of the largest adds less than the threshold to G: a direction only it can
+// produce counts as lost, which is what its fault weight asks for.
 class WeightedPseudoInverse {
  public:
   // rank_tolerance = 1e-10 on the eigenvalues of G is 1e-5 on the singular values of BW^{-1/2}.
@@ -33,7 +35,9 @@ class WeightedPseudoInverse {
   double rank_tolerance_;
   Eigen::MatrixXd B_;                    // m×n, the B of the cached B⁺
   Eigen::VectorXd inverse_weight_;       // n, the W⁻¹ of the cached B⁺
-  Eigen::MatrixXd weighted_B_;           // m×n, B W⁻¹
+  Eigen::MatrixXd scaled_B_;             // m×n, B / max|B|
+  Eigen::VectorXd normalized_weight_;    // n, W⁻¹ / max W⁻¹
+  Eigen::MatrixXd weighted_B_;           // m×n, B W⁻¹ (normalised)
   Eigen::MatrixXd gram_;                 // m×m, G = B W⁻¹ Bᵀ
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen_;
   Eigen::VectorXd inverse_eigenvalue_;   // m, Λ⁺
