@@ -1,15 +1,20 @@
 # ftalloc::algorithms — every allocator behind the one interface. Depends on Eigen only, so a
 # deployment links nothing else.
 add_library(ftalloc_algorithms
+  src/active_set_sls_allocator.cpp
+  src/active_set_wls_allocator.cpp
   src/allocator.cpp
+  src/box_active_set.cpp
   src/builtin_allocators.cpp
   src/clipped_pseudo_inverse_allocator.cpp
   src/effective_problem_builder.cpp
   src/health.cpp
+  src/pseudo_inverse_qp_allocator.cpp
   src/pseudo_inverse_allocator.cpp
   src/pseudo_inverse_steps.cpp
   src/redistributed_pseudo_inverse_allocator.cpp
   src/registry.cpp
+  src/sls_solver.cpp
   src/status.cpp
   src/validation.cpp
   src/weighted_pseudo_inverse.cpp

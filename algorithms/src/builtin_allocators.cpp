@@ -1,5 +1,6 @@
 // One line per allocator of ftalloc::algorithms; every suite, benchmark and command picks
 // them up from here.
+#include "ftalloc/active_set.h"
 #include "ftalloc/pseudo_inverse.h"
 #include "ftalloc/registry.h"
 
@@ -15,6 +16,12 @@ void RegisterBuiltinAllocators(Registry& registry) {
   registry.Add(Make<WeightedPseudoInverseAllocator>);
   registry.Add(Make<ClippedPseudoInverseAllocator>);
   registry.Add(Make<RedistributedPseudoInverseAllocator>);
+  registry.Add([] { return std::make_unique<PseudoInverseQpAllocator>(); });
+  registry.Add([] { return std::make_unique<ActiveSetWlsAllocator>(WarmStart::kCold); });
+  registry.Add([] { return std::make_unique<ActiveSetWlsAllocator>(WarmStart::kWarm); });
+  registry.Add([] { return std::make_unique<ActiveSetSlsAllocator>(ProblemClass::kMinNorm, WarmStart::kCold); });
+  registry.Add([] { return std::make_unique<ActiveSetSlsAllocator>(ProblemClass::kMinNorm, WarmStart::kWarm); });
+  registry.Add([] { return std::make_unique<ActiveSetSlsAllocator>(ProblemClass::kSls, WarmStart::kCold); });
 }
 
 }  // namespace ftalloc

@@ -23,6 +23,9 @@ struct AllocatorTraits {
   ProblemClass solves = ProblemClass::kHeuristic;
   bool warm_start = false;       // keeps state between calls (reset() forgets it)
   bool allocation_free = false;  // no heap allocation after the first call with given sizes
+  // Status kExact means max_i w_v,i·|(Bu − τ)_i| ≤ demand_tolerance · force_scale · max w_v
+  // (EffectiveProblem::force_scale). WLS, with a finite γ, cannot do better than about 1/γ.
+  double demand_tolerance = 1e-9;
 };
 
 class Allocator {

@@ -1,0 +1,96 @@
+// The primal active-set method shared by the exact allocators (paper eqs. 43–49, with box
+// constraints only, solved through an m×m Schur complement).
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <cstdint>
+
+#include "ftalloc/status.h"
+
+namespace ftalloc {
+
+// Where an actuator is in the working set.
+enum class BoundState : std::uint8_t {
+  kFree,      // inside its bounds, moved by the subproblem
+  kAtLower,   // held at u̲ (in the working set)
+  kAtUpper,   // held at ū (in the working set)
+  kPinned,    // u̲ = ū or removed by a fault: never free
+};
+
+struct BoxActiveSetOptions {
+  // Working-set changes before giving up with kMaxIterations (the best feasible iterate is
+  // returned). Each change adds or drops one bound, so 2n + 10 covers every non-cycling path
+  // in practice; 0 means 4n + 20.
+  int max_iterations = 0;
+  // A bound multiplier counts as negative (drop that bound) below −multiplier_tolerance·scale,
+  // scale = max |D_j(u_j − u_p,j)| + max |b_jᵀλ| (the size of the gradient's terms).
+  double multiplier_tolerance = 1e-10;
+  // Eigenvalues of the Schur complement below this fraction of the largest count as zero when
+  // the equality Bu = τ is enforced (MIN-NORM); see WeightedPseudoInverse.
+  double rank_tolerance = 1e-10;
+};
+
+// Solves  min ½(u − u_p)ᵀ D (u − u_p) + ½(Bu − τ)ᵀ Γ (Bu − τ)  s.t. u̲ ≤ u ≤ ū,
+// with D = diag(1/d) and Γ⁻¹ = diag(c) given in inverse form (d ≥ 0, c ≥ 0):
+//  - WLS (Härkegård): d = 1/w_u², c = 1/(γ w_v²) — the WLS objective divided by 2;
+//  - MIN-NORM: d = 1/w_u, c = 0, which turns the second term into the constraint Bu = τ.
+// For a working set with free actuators F and held ones X, the subproblem's minimiser is
+// (stationarity in F, λ = Γ(τ − Bu) the demand multiplier):
+//   S λ = r,  S = Γ⁻¹ + B_F D_F⁻¹ B_Fᵀ (m×m),  r = τ − B_X u_X − B_F u_p,F,
+//   u_F = u_p,F + D_F⁻¹ B_Fᵀ λ,
+// so each iteration costs O(m²|F| + m³), not O(n³): the structure of allocation (m ≤ 6 axes,
+// diagonal weights, box constraints) is what makes it fast. Held actuator j has bound
+// multiplier g_j = D_j(u_j − u_p,j) − b_jᵀλ: ≥ 0 at u̲ and ≤ 0 at ū at the optimum.
+// d_j = 0 (an infinitely expensive actuator) keeps u_j at u_p,j, or at the nearest bound.
+class BoxActiveSet {
+ public:
+  explicit BoxActiveSet(BoxActiveSetOptions options = {}) : options_(options) {}
+
+  // Sizes the workspace; Solve() allocates nothing afterwards.
+  void Resize(int axes, int actuators);
+
+  // Runs the method from `u` (clamped into the box first) and the working set `state` (entries
+  // kAtLower/kAtUpper are held at their bound, kPinned ones at u). On return u, state, the
+  // demand multiplier λ and the bound multipliers hold the last iterate. Returns kExact at a KKT
+  // point, kMaxIterations at the cap. *iterations = working-set changes.
+  Status Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,
+               const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred,
+               const Eigen::VectorXd& inverse_actuator_weight, const Eigen::VectorXd& inverse_demand_weight,
+               Eigen::VectorXd& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations);
+
+  const Eigen::VectorXd& demand_multiplier() const { return lambda_; }   // λ, m
+  const Eigen::VectorXd& bound_multiplier() const { return gradient_; }  // g, n (0 where free)
+  int subproblem_rank() const { return rank_; }
+  long factorizations() const { return factorizations_; }  // times S was built and factored
+  void ForgetFactor() { factor_valid_ = false; }
+  void set_max_iterations(int max_iterations) { options_.max_iterations = max_iterations; }
+
+ private:
+  // Fills candidate_ (u with the subproblem's minimiser on F) and lambda_. False if S failed.
+  bool SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& preferred,
+                       const Eigen::VectorXd& d, const Eigen::VectorXd& c, const Eigen::VectorXd& u,
+                       const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
+
+  BoxActiveSetOptions options_;
+  Eigen::MatrixXd schur_;                 // m×m, S
+  Eigen::LLT<Eigen::MatrixXd> llt_;       // S when Γ⁻¹ > 0 (positive definite)
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen_;  // S when Γ⁻¹ = 0 (semidefinite)
+  Eigen::VectorXd inverse_eigenvalue_;    // m
+  Eigen::VectorXd residual_;              // m, r
+  Eigen::VectorXd projected_;             // m, Vᵀr
+  Eigen::VectorXd lambda_;                // m, λ
+  Eigen::VectorXd column_scaled_;         // m, d_j b_j
+  Eigen::VectorXd candidate_;             // n
+  Eigen::VectorXd gradient_;              // n
+  // What the current factor of S was built from.
+  Eigen::MatrixXd factor_B_;
+  Eigen::VectorXd factor_d_, factor_c_;
+  Eigen::Matrix<bool, Eigen::Dynamic, 1> factor_free_;
+  bool factor_valid_ = false;
+  int rank_ = 0;
+  long factorizations_ = 0;
+};
+
+}  // namespace ftalloc

@@ -1,0 +1,59 @@
+// Sequential least squares (SLS) and MIN-NORM on top of BoxActiveSet.
+#pragma once
+
+#include "ftalloc/box_active_set.h"
+
+namespace ftalloc {
+
+// Solves the lexicographic problem of DESIGN.md:
+//   1. τ* = B u₁ with u₁ ∈ argmin ‖W_v(Bu − τ)‖ over the box, and
+//   2. min ½(u − u_p)ᵀ D (u − u_p) s.t. Bu = τ*, u̲ ≤ u ≤ ū  (MIN-NORM with τ*),
+// which is MIN-NORM itself whenever τ is attainable (then τ* = τ).
+// Stage 1 runs BoxActiveSet on ½(u−u_p)ᵀD(u−u_p) + ½(Bu−τ)ᵀ(W_v²/ε)(Bu−τ) with
+// ε = stage_one_regularization · max_i (B D⁻¹ Bᵀ)_ii: strictly convex, so the primal active set
+// cannot cycle, and its minimiser is the SLS answer to within O(ε) (the penalty form of the
+// lexicographic problem). When τ is (nearly) met, stage 2 solves MIN-NORM with the equality
+// Bu = τ exactly, from stage 1's point and working set (usually 0–1 iterations); if that stage
+// stalls on a degenerate face, stage 1's answer is returned.
+struct SlsOptions {
+  BoxActiveSetOptions active_set;
+  // ε of stage 1, relative to the largest diagonal entry of B D⁻¹ Bᵀ. It shifts τ* by about
+  // this fraction; 1e-12 keeps S's condition number below 1e12.
+  double stage_one_regularization = 1e-12;
+  // If stage 1 misses τ by at most this (relative, as demand_tolerance), stage 2 aims at τ
+  // itself rather than at B u₁, so that an attainable τ is met exactly.
+  double attainable_tolerance = 1e-6;
+  // Working-set changes allowed to stage 2 before stage 1's answer is kept; 0 means n + 4.
+  int stage_two_max_iterations = 0;
+};
+
+class SlsSolver {
+ public:
+  explicit SlsSolver(SlsOptions options = {});
+  void Resize(int axes, int actuators);
+
+  // `u`, `state`: start and working set (kept between calls by warm-starting users).
+  // Returns kExact when stage 2 converged (whether or not τ was attainable; the caller
+  // compares Bu with τ), kMaxIterations or kNumericalFailure.
+  Status Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,
+               const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred,
+               const Eigen::VectorXd& inverse_actuator_weight, const Eigen::VectorXd& demand_weight,
+               double force_scale, Eigen::VectorXd& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state,
+               int* iterations);
+
+  // The stage whose multipliers describe the answer of the last Solve().
+  const BoxActiveSet& final_stage() const { return stage_two_used_ ? stage_two_ : stage_one_; }
+
+ private:
+  SlsOptions options_;
+  BoxActiveSet stage_one_;
+  BoxActiveSet stage_two_;
+  Eigen::VectorXd stage_one_inverse_demand_weight_;  // m, ε / w_v²
+  Eigen::VectorXd equality_;                          // m, zeros: Γ⁻¹ = 0
+  Eigen::VectorXd target_;                            // m, B u₁
+  Eigen::VectorXd stage_one_u_;                       // n, kept if stage 2 fails
+  Eigen::Matrix<BoundState, Eigen::Dynamic, 1> stage_one_state_;
+  bool stage_two_used_ = false;
+};
+
+}  // namespace ftalloc

@@ -1,0 +1,57 @@
+#include "ftalloc/active_set.h"
+#include "pseudo_inverse_steps.h"
+
+namespace ftalloc {
+
+ActiveSetSlsAllocator::ActiveSetSlsAllocator(ProblemClass declared, WarmStart warm_start,
+                                             ActiveSetSlsOptions options)
+    : declared_(declared), warm_start_(warm_start), options_(options), solver_(options.sls) {}
+
+std::string_view ActiveSetSlsAllocator::name() const noexcept {
+  if (declared_ == ProblemClass::kSls) return warm_start_ == WarmStart::kWarm ? "warm-active-set-sls" : "active-set-sls";
+  return warm_start_ == WarmStart::kWarm ? "warm-active-set-min-norm" : "active-set-min-norm";
+}
+
+std::string_view ActiveSetSlsAllocator::summary() const noexcept {
+  if (declared_ == ProblemClass::kSls) {
+    return "SLS: closest attainable tau over the box, then least weighted norm (two active-set stages)";
+  }
+  return warm_start_ == WarmStart::kWarm
+             ? "MIN-NORM by primal active set, warm-started; SLS answer when tau is unattainable"
+             : "MIN-NORM by primal active set (eqs. 43-49); SLS answer when tau is unattainable";
+}
+
+AllocatorTraits ActiveSetSlsAllocator::traits() const noexcept {
+  return {declared_, warm_start_ == WarmStart::kWarm, /*allocation_free=*/true, options_.demand_tolerance};
+}
+
+Status ActiveSetSlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept {
+  const int m = problem.axes(), n = problem.actuators();
+  solver_.Resize(m, n);
+  const bool resume = warm_start_ == WarmStart::kWarm && has_start_ && u_.size() == n;
+  if (!resume) {
+    u_ = problem.preferred;
+    state_.setConstant(n, BoundState::kFree);
+  }
+  // MIN-NORM's D = W_u with eq. 32's fault weights: d = ω / w_u, the inverse weight of eq. 37.
+  Status status = solver_.Solve(problem.B, problem.tau, problem.lower, problem.upper, problem.preferred,
+                                problem.inverse_weight, problem.demand_weight, problem.force_scale, u_, state_,
+                                &solution->iterations);
+  solution->u = u_;
+  if (status == Status::kNumericalFailure) {
+    has_start_ = false;
+    solution->SetMessage("the Schur complement could not be decomposed");
+    return status;
+  }
+  has_start_ = true;
+  internal::CopyMultipliers(solver_.final_stage(), problem.inverse_weight, problem, solution);
+  if (status == Status::kMaxIterations) {
+    solution->SetMessage("stopped after %d working-set changes", solution->iterations);
+    return status;
+  }
+  if (internal::DemandMet(problem, solution->u, options_.demand_tolerance)) return Status::kExact;
+  solution->SetMessage("tau unattainable: closest attainable tau, least weighted norm (SLS)");
+  return Status::kBestEffort;
+}
+
+}  // namespace ftalloc

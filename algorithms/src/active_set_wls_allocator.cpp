@@ -1,0 +1,58 @@
+#include "ftalloc/active_set.h"
+#include "pseudo_inverse_steps.h"
+
+namespace ftalloc {
+
+ActiveSetWlsAllocator::ActiveSetWlsAllocator(WarmStart warm_start, ActiveSetWlsOptions options)
+    : warm_start_(warm_start), options_(options), solver_(options.active_set) {}
+
+std::string_view ActiveSetWlsAllocator::name() const noexcept {
+  return warm_start_ == WarmStart::kWarm ? "warm-active-set-wls" : "active-set-wls";
+}
+
+std::string_view ActiveSetWlsAllocator::summary() const noexcept {
+  return warm_start_ == WarmStart::kWarm
+             ? "WLS by primal active set, warm-started from the previous cycle's working set and factor"
+             : "WLS (Haerkegaard) by primal active set on the m x m Schur complement, cold start";
+}
+
+AllocatorTraits ActiveSetWlsAllocator::traits() const noexcept {
+  return {ProblemClass::kWls, warm_start_ == WarmStart::kWarm, /*allocation_free=*/true,
+          options_.demand_tolerance};
+}
+
+Status ActiveSetWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept {
+  const int m = problem.axes(), n = problem.actuators();
+  solver_.Resize(m, n);
+  inverse_actuator_weight_.resize(n);
+  inverse_demand_weight_.resize(m);
+  // WLS/2 = ½(u−u_p)ᵀW_u²(u−u_p) + ½(Bu−τ)ᵀγW_v²(Bu−τ): d = 1/W_u² (with eq. 32's fault
+  // weights, in the overflow-free inverse form), c = 1/(γ W_v²).
+  inverse_actuator_weight_ = problem.inverse_weight.cwiseAbs2();
+  inverse_demand_weight_ = (problem.gamma * problem.demand_weight.cwiseAbs2()).cwiseInverse();
+  const bool resume = warm_start_ == WarmStart::kWarm && has_start_ && u_.size() == n;
+  if (!resume) {
+    u_ = problem.preferred;
+    state_.setConstant(n, BoundState::kFree);
+  }
+  Status status = solver_.Solve(problem.B, problem.tau, problem.lower, problem.upper, problem.preferred,
+                                inverse_actuator_weight_, inverse_demand_weight_, u_, state_, &solution->iterations);
+  if (status == Status::kNumericalFailure) {
+    has_start_ = false;  // do not resume from a broken iterate
+    solver_.ForgetFactor();
+    solution->SetMessage("the Schur complement could not be factored");
+    solution->u = u_;
+    return status;
+  }
+  has_start_ = true;
+  solution->u = u_;
+  internal::CopyMultipliers(solver_, inverse_actuator_weight_, problem, solution);
+  if (status == Status::kMaxIterations) {
+    solution->SetMessage("stopped after %d working-set changes", solution->iterations);
+    return status;
+  }
+  return internal::DemandMet(problem, solution->u, options_.demand_tolerance) ? Status::kExact
+                                                                              : Status::kBestEffort;
+}
+
+}  // namespace ftalloc

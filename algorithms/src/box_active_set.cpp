@@ -1,0 +1,176 @@
+#include "ftalloc/box_active_set.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ftalloc {
+
+void BoxActiveSet::Resize(int axes, int actuators) {
+  if (schur_.rows() == axes && candidate_.size() == actuators) return;
+  schur_.resize(axes, axes);
+  llt_ = Eigen::LLT<Eigen::MatrixXd>(axes);
+  eigen_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(axes);
+  for (Eigen::VectorXd* v : {&inverse_eigenvalue_, &residual_, &projected_, &lambda_, &column_scaled_}) {
+    v->resize(axes);
+  }
+  candidate_.resize(actuators);
+  gradient_.resize(actuators);
+  factor_B_.resize(axes, actuators);
+  factor_d_.resize(actuators);
+  factor_c_.resize(axes);
+  factor_free_.resize(actuators);
+  factor_valid_ = false;
+}
+
+bool BoxActiveSet::SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau,
+                                   const Eigen::VectorXd& preferred, const Eigen::VectorXd& d,
+                                   const Eigen::VectorXd& c, const Eigen::VectorXd& u,
+                                   const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
+  const Eigen::Index n = B.cols();
+  const bool equality = c.maxCoeff() == 0.0;  // MIN-NORM: S may be singular
+  // S depends only on B, d, c and the free set: refactor only when one of them changed
+  // (a warm start on a fixed B re-solves with the factor it has).
+  bool same_factor = factor_valid_ && (factor_B_.array() == B.array()).all() &&
+                     (factor_d_.array() == d.array()).all() && (factor_c_.array() == c.array()).all();
+  for (Eigen::Index j = 0; j < n && same_factor; ++j) {
+    same_factor = factor_free_[j] == (state[j] == BoundState::kFree);
+  }
+  if (!same_factor) {
+    // S = Γ⁻¹ + Σ_{j∈F} d_j b_j b_jᵀ (lower triangle).
+    schur_.setZero();
+    schur_.diagonal() = c;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      factor_free_[j] = state[j] == BoundState::kFree;
+      if (factor_free_[j] && d[j] > 0.0) schur_.selfadjointView<Eigen::Lower>().rankUpdate(B.col(j), d[j]);
+    }
+    factor_B_ = B;
+    factor_d_ = d;
+    factor_c_ = c;
+    factor_valid_ = false;
+    ++factorizations_;
+    if (!equality) {
+      llt_.compute(schur_);
+      if (llt_.info() != Eigen::Success) return false;
+      rank_ = static_cast<int>(schur_.rows());
+    } else {
+      // S = VΛVᵀ; λ = VΛ⁺Vᵀr is the minimum-norm λ when B_F has lost rank (r consistent).
+      eigen_.compute(schur_);
+      if (eigen_.info() != Eigen::Success) return false;
+      const Eigen::VectorXd& eigenvalue = eigen_.eigenvalues();
+      const double largest = eigenvalue[eigenvalue.size() - 1];
+      rank_ = 0;
+      for (Eigen::Index i = 0; i < eigenvalue.size(); ++i) {
+        const bool kept = largest > 0.0 && eigenvalue[i] > options_.rank_tolerance * largest;
+        inverse_eigenvalue_[i] = kept ? 1.0 / eigenvalue[i] : 0.0;
+        rank_ += kept ? 1 : 0;
+      }
+    }
+    factor_valid_ = true;
+  }
+  // r = τ − B_X u_X − B_F u_p,F
+  residual_ = tau;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    residual_.noalias() -= B.col(j) * (state[j] == BoundState::kFree ? preferred[j] : u[j]);
+  }
+  if (!equality) {
+    lambda_ = residual_;
+    llt_.solveInPlace(lambda_);
+  } else {
+    projected_.noalias() = eigen_.eigenvectors().transpose() * residual_;
+    projected_.array() *= inverse_eigenvalue_.array();
+    lambda_.noalias() = eigen_.eigenvectors() * projected_;
+  }
+  candidate_ = u;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (state[j] == BoundState::kFree) candidate_[j] = preferred[j] + d[j] * B.col(j).dot(lambda_);
+  }
+  return candidate_.allFinite() && lambda_.allFinite();
+}
+
+Status BoxActiveSet::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,
+                           const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred,
+                           const Eigen::VectorXd& d, const Eigen::VectorXd& c, Eigen::VectorXd& u,
+                           Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations) {
+  const Eigen::Index n = B.cols();
+  // Project the start onto the (possibly new) bounds: a stale warm start stays usable.
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (lower[j] == upper[j]) {
+      state[j] = BoundState::kPinned;
+      u[j] = lower[j];
+      continue;
+    }
+    if (state[j] == BoundState::kPinned) state[j] = BoundState::kFree;
+    if (state[j] == BoundState::kAtLower) u[j] = lower[j];
+    if (state[j] == BoundState::kAtUpper) u[j] = upper[j];
+    u[j] = std::clamp(u[j], lower[j], upper[j]);
+  }
+  const int max_iterations = options_.max_iterations > 0 ? options_.max_iterations : static_cast<int>(4 * n + 20);
+  *iterations = 0;
+  while (true) {
+    if (!SolveSubproblem(B, tau, preferred, d, c, u, state)) return Status::kNumericalFailure;
+    // The largest step towards the subproblem's minimiser that stays in the box (eq. 47).
+    double step = 1.0;
+    Eigen::Index blocking = -1;
+    bool blocking_at_upper = false;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (state[j] != BoundState::kFree) continue;
+      const double target = candidate_[j];
+      if (target > upper[j] && (upper[j] - u[j]) < step * (target - u[j])) {
+        step = (upper[j] - u[j]) / (target - u[j]);
+        blocking = j;
+        blocking_at_upper = true;
+      } else if (target < lower[j] && (lower[j] - u[j]) > step * (target - u[j])) {
+        step = (lower[j] - u[j]) / (target - u[j]);
+        blocking = j;
+        blocking_at_upper = false;
+      }
+    }
+    if (blocking >= 0) {
+      if (*iterations >= max_iterations) return Status::kMaxIterations;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (state[j] == BoundState::kFree) u[j] = std::clamp(u[j] + step * (candidate_[j] - u[j]), lower[j], upper[j]);
+      }
+      u[blocking] = blocking_at_upper ? upper[blocking] : lower[blocking];
+      state[blocking] = blocking_at_upper ? BoundState::kAtUpper : BoundState::kAtLower;
+      ++*iterations;
+      continue;
+    }
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (state[j] == BoundState::kFree) u[j] = candidate_[j];
+    }
+    // Bound multipliers g_j = D_j(u_j − u_p,j) − b_jᵀλ of the held actuators (eq. 48); drop the
+    // most negative one, if any.
+    double scale = 0.0;
+    double most_negative = 0.0;
+    Eigen::Index release = -1;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (state[j] == BoundState::kFree) {
+        gradient_[j] = 0.0;
+        continue;
+      }
+      const double pull = B.col(j).dot(lambda_);  // b_jᵀλ
+      const double offset = u[j] - preferred[j];
+      double g;
+      if (d[j] > 0.0) {
+        g = offset / d[j] - pull;
+        if (std::isfinite(offset / d[j])) scale = std::max(scale, std::abs(offset / d[j]));
+      } else {
+        g = offset == 0.0 ? -pull : std::copysign(std::numeric_limits<double>::infinity(), offset);
+      }
+      scale = std::max(scale, std::abs(pull));
+      gradient_[j] = g;
+      const double multiplier = state[j] == BoundState::kAtLower ? g : state[j] == BoundState::kAtUpper ? -g : 0.0;
+      if (multiplier < most_negative) {
+        most_negative = multiplier;
+        release = j;
+      }
+    }
+    if (release < 0 || most_negative >= -options_.multiplier_tolerance * scale) return Status::kExact;
+    if (*iterations >= max_iterations) return Status::kMaxIterations;
+    state[release] = BoundState::kFree;
+    ++*iterations;
+  }
+}
+
+}  // namespace ftalloc

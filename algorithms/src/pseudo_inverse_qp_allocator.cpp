@@ -1,0 +1,55 @@
+#include "ftalloc/active_set.h"
+#include "pseudo_inverse_steps.h"
+
+namespace ftalloc {
+
+PseudoInverseQpAllocator::PseudoInverseQpAllocator(ActiveSetSlsOptions options)
+    : options_(options), pseudo_inverse_(options.sls.active_set.rank_tolerance), correction_solver_(options.sls) {}
+
+std::string_view PseudoInverseQpAllocator::summary() const noexcept {
+  return "the paper's method: fault-weighted pseudo-inverse, clip, then a QP correction M (eqs. 39-42)";
+}
+
+AllocatorTraits PseudoInverseQpAllocator::traits() const noexcept {
+  return {ProblemClass::kHeuristic, /*warm_start=*/false, /*allocation_free=*/true, options_.demand_tolerance};
+}
+
+Status PseudoInverseQpAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept {
+  const int m = problem.axes(), n = problem.actuators();
+  residual_.resize(m);
+  correction_solver_.Resize(m, n);
+  pseudo_inverse_.Update(problem.B, problem.inverse_weight);  // eq. 37, cached
+  internal::PseudoInverseStep(problem, pseudo_inverse_.matrix(), problem.preferred, residual_, saturated_);  // T
+  const int clipped = internal::ClampIntoBox(problem, saturated_);  // T_sat, eq. 38
+  solution->iterations = 0;
+  if (clipped == 0 && internal::DemandMet(problem, saturated_, options_.demand_tolerance)) {
+    solution->u = saturated_;  // T meets τ inside the box: no correction needed
+    return Status::kExact;
+  }
+  // Correction problem (eqs. 39–42) in M: bounds shifted by T_sat, preferred M = 0.
+  correction_tau_ = problem.tau;
+  correction_tau_.noalias() -= problem.B * saturated_;
+  correction_lower_ = problem.lower - saturated_;
+  correction_upper_ = problem.upper - saturated_;
+  correction_preferred_.setZero(n);
+  correction_command_.setZero(n);
+  state_.setConstant(n, BoundState::kFree);
+  const Status status =
+      correction_solver_.Solve(problem.B, correction_tau_, correction_lower_, correction_upper_, correction_preferred_,
+                        problem.inverse_weight, problem.demand_weight, problem.force_scale, correction_command_, state_,
+                        &solution->iterations);
+  solution->u = saturated_ + correction_command_;
+  internal::ClampIntoBox(problem, solution->u);  // T_sat + M can round a hair past a bound
+  if (status == Status::kNumericalFailure) {
+    solution->SetMessage("correction QP: the Schur complement could not be decomposed");
+    solution->u = saturated_;
+    return status;
+  }
+  solution->SetMessage("%d actuator(s) clipped, corrected by the QP", clipped);
+  if (status == Status::kMaxIterations) return status;
+  if (internal::DemandMet(problem, solution->u, options_.demand_tolerance)) return Status::kExact;
+  solution->AppendMessage("; correction infeasible: its SLS answer");
+  return Status::kBestEffort;
+}
+
+}  // namespace ftalloc
