@@ -103,7 +103,7 @@ RC_GTEST_PROP(Conformance, EveryAllocatorIsFiniteWithinBoundsAndHonestAboutItsSt
       RC_ASSERT(status == Status::kInvalidInput);
       continue;
     }
-    RC_ASSERT(s.IsUsable());
+    RC_ASSERT(s.status == Status::kExact || s.status == Status::kBestEffort);
     RC_ASSERT(s.u.allFinite());
     RC_ASSERT(s.tau_achieved.allFinite());
     for (int j = 0; j < p.actuators(); ++j) {
@@ -115,10 +115,10 @@ RC_GTEST_PROP(Conformance, EveryAllocatorIsFiniteWithinBoundsAndHonestAboutItsSt
       }
     }
     // The status agrees with the achieved τ, recomputed here from the model B:
-    // exact ⇒ ‖Bu − τ‖∞ within 2× the allocator's tolerance (1e-9 · force_scale);
-    // best-effort ⇒ outside half of it.
+    // exact ⇒ ‖Bu − τ‖∞ within 2× the allocator's declared tolerance (demand_tolerance ·
+    // force_scale); best-effort ⇒ outside half of it.
     const double miss = (builder.model_B() * s.u - p.tau).lpNorm<Eigen::Infinity>();
-    const double tolerance = 1e-9 * e.force_scale;
+    const double tolerance = entry.traits.demand_tolerance * e.force_scale;
     if (status == Status::kExact) RC_ASSERT(miss <= 2.0 * tolerance);
     if (status == Status::kBestEffort) RC_ASSERT(miss > 0.5 * tolerance);
     best_effort = best_effort || status == Status::kBestEffort;

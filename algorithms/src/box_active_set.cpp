@@ -9,9 +9,9 @@ namespace ftalloc {
 void BoxActiveSet::Resize(int axes, int actuators) {
   if (schur_.rows() == axes && candidate_.size() == actuators) return;
   schur_.resize(axes, axes);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(axes);
-  eigen_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(axes);
-  for (Eigen::VectorXd* v : {&inverse_eigenvalue_, &residual_, &projected_, &lambda_, &column_scaled_}) {
+  llt_ = Eigen::LLT<AxisMatrix>(axes);
+  eigen_ = Eigen::SelfAdjointEigenSolver<AxisMatrix>(axes);
+  for (AxisVector* v : {&inverse_eigenvalue_, &residual_, &projected_, &lambda_}) {
     v->resize(axes);
   }
   candidate_.resize(actuators);
@@ -57,7 +57,7 @@ bool BoxActiveSet::SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::Vector
       // S = VΛVᵀ; λ = VΛ⁺Vᵀr is the minimum-norm λ when B_F has lost rank (r consistent).
       eigen_.compute(schur_);
       if (eigen_.info() != Eigen::Success) return false;
-      const Eigen::VectorXd& eigenvalue = eigen_.eigenvalues();
+      const AxisVector& eigenvalue = eigen_.eigenvalues();
       const double largest = eigenvalue[eigenvalue.size() - 1];
       rank_ = 0;
       for (Eigen::Index i = 0; i < eigenvalue.size(); ++i) {

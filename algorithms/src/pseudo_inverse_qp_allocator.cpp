@@ -18,6 +18,12 @@ Status PseudoInverseQpAllocator::DoAllocate(const EffectiveProblem& problem, Sol
   const int m = problem.axes(), n = problem.actuators();
   residual_.resize(m);
   correction_solver_.Resize(m, n);
+  for (Eigen::VectorXd* v : {&saturated_, &correction_lower_, &correction_upper_, &correction_preferred_,
+                             &correction_command_}) {
+    v->resize(n);  // sized on every path, so a first correction later does not allocate
+  }
+  correction_tau_.resize(m);
+  state_.resize(n);
   pseudo_inverse_.Update(problem.B, problem.inverse_weight);  // eq. 37, cached
   internal::PseudoInverseStep(problem, pseudo_inverse_.matrix(), problem.preferred, residual_, saturated_);  // T
   const int clipped = internal::ClampIntoBox(problem, saturated_);  // T_sat, eq. 38

@@ -21,6 +21,7 @@ Status RedistributedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& p
                                                        Solution* solution) noexcept {
   const Eigen::Index n = problem.actuators();
   residual_.resize(problem.axes());
+  later_pass_.Reserve(problem.axes(), n);  // sized now, so that a later first redistribution does not allocate
   pass_inverse_weight_ = problem.inverse_weight;
   Eigen::VectorXd& u = solution->u;
   const int max_passes = options_.max_passes > 0 ? options_.max_passes : static_cast<int>(n);

@@ -15,14 +15,24 @@ void SlsSolver::Resize(int axes, int actuators) {
   equality_.setZero(axes);
   target_.resize(axes);
   stage_one_u_.resize(actuators);
+  normalized_d_.resize(actuators);
   stage_one_state_.resize(actuators);
 }
 
 Status SlsSolver::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,
-                        const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred, const Eigen::VectorXd& d,
+                        const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred, const Eigen::VectorXd& d_in,
                         const Eigen::VectorXd& demand_weight, double force_scale, Eigen::VectorXd& u,
                         Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations) {
   const Eigen::Index m = B.rows();
+  // MIN-NORM's minimiser is unchanged by D → D·s; normalising d keeps S clear of subnormals
+  // (d = exp(1 − 1/f) ≈ 1e-310 at f = 0.0014).
+  const double largest_d = d_in.maxCoeff();
+  if (largest_d > 0.0) {
+    normalized_d_ = d_in / largest_d;
+  } else {
+    normalized_d_ = d_in;
+  }
+  const Eigen::VectorXd& d = normalized_d_;
   double largest_diagonal = 0.0;  // max_i (B D⁻¹ Bᵀ)_ii
   for (Eigen::Index i = 0; i < m; ++i) {
     largest_diagonal = std::max(largest_diagonal, B.row(i).cwiseAbs2().dot(d));

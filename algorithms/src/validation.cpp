@@ -84,6 +84,11 @@ bool ValidateProblem(const Problem& p, Solution* s) noexcept {
                   static_cast<long>(m), static_cast<long>(n));
     return false;
   }
+  if (m > kMaxAxes) {
+    s->SetMessage("B: has %ld rows; a generalized force has at most %d axes (X Y Z K M N)",
+                  static_cast<long>(m), kMaxAxes);
+    return false;
+  }
   for (Eigen::Index j = 0; j < n; ++j) {
     for (Eigen::Index i = 0; i < m; ++i) {
       if (!std::isfinite(p.B(i, j))) {

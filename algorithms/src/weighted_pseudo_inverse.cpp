@@ -2,6 +2,22 @@
 
 namespace ftalloc {
 
+void WeightedPseudoInverse::Reserve(Eigen::Index m, Eigen::Index n) {
+  if (B_.rows() == m && B_.cols() == n) return;
+  B_.resize(m, n);
+  inverse_weight_.resize(n);
+  scaled_B_.resize(m, n);
+  normalized_weight_.resize(n);
+  weighted_B_.resize(m, n);
+  gram_.resize(m, m);
+  eigen_ = Eigen::SelfAdjointEigenSolver<AxisMatrix>(m);
+  inverse_eigenvalue_.resize(m);
+  scaled_vectors_.resize(m, m);
+  gram_inverse_.resize(m, m);
+  pseudo_inverse_.resize(n, m);
+  valid_ = false;
+}
+
 bool WeightedPseudoInverse::Update(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight) {
   const bool same_size = B_.rows() == B.rows() && B_.cols() == B.cols();
   if (valid_ && same_size && (B_.array() == B.array()).all() &&
@@ -9,16 +25,8 @@ bool WeightedPseudoInverse::Update(const Eigen::MatrixXd& B, const Eigen::Vector
     return false;
   }
   if (!same_size) {
-    const Eigen::Index m = B.rows(), n = B.cols();
-    scaled_B_.resize(m, n);
-    normalized_weight_.resize(n);
-    weighted_B_.resize(m, n);
-    gram_.resize(m, m);
-    eigen_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m);  // preallocates its workspace
-    inverse_eigenvalue_.resize(m);
-    scaled_vectors_.resize(m, m);
-    gram_inverse_.resize(m, m);
-    pseudo_inverse_.resize(n, m);
+    Reserve(B.rows(), B.cols());
+    valid_ = false;
   }
   B_ = B;
   inverse_weight_ = inverse_weight;
@@ -44,7 +52,7 @@ void WeightedPseudoInverse::Compute() {
   weighted_B_.noalias() = scaled_B_ * normalized_weight_.asDiagonal();  // B W⁻¹ (normalised)
   gram_.noalias() = weighted_B_ * scaled_B_.transpose();               // G = B W⁻¹ Bᵀ
   eigen_.compute(gram_);                                               // G = V Λ Vᵀ
-  const Eigen::VectorXd& eigenvalue = eigen_.eigenvalues();             // ascending
+  const AxisVector& eigenvalue = eigen_.eigenvalues();             // ascending
   const double largest = eigenvalue[eigenvalue.size() - 1];
   rank_ = 0;
   for (Eigen::Index i = 0; i < eigenvalue.size(); ++i) {

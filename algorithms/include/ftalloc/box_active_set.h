@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <cstdint>
 
+#include "ftalloc/problem.h"
 #include "ftalloc/status.h"
 
 namespace ftalloc {
@@ -60,7 +61,7 @@ class BoxActiveSet {
                const Eigen::VectorXd& inverse_actuator_weight, const Eigen::VectorXd& inverse_demand_weight,
                Eigen::VectorXd& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations);
 
-  const Eigen::VectorXd& demand_multiplier() const { return lambda_; }   // λ, m
+  const AxisVector& demand_multiplier() const { return lambda_; }        // λ, m
   const Eigen::VectorXd& bound_multiplier() const { return gradient_; }  // g, n (0 where free)
   int subproblem_rank() const { return rank_; }
   long factorizations() const { return factorizations_; }  // times S was built and factored
@@ -74,19 +75,19 @@ class BoxActiveSet {
                        const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
 
   BoxActiveSetOptions options_;
-  Eigen::MatrixXd schur_;                 // m×m, S
-  Eigen::LLT<Eigen::MatrixXd> llt_;       // S when Γ⁻¹ > 0 (positive definite)
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen_;  // S when Γ⁻¹ = 0 (semidefinite)
-  Eigen::VectorXd inverse_eigenvalue_;    // m
-  Eigen::VectorXd residual_;              // m, r
-  Eigen::VectorXd projected_;             // m, Vᵀr
-  Eigen::VectorXd lambda_;                // m, λ
-  Eigen::VectorXd column_scaled_;         // m, d_j b_j
+  AxisMatrix schur_;                      // m×m, S
+  Eigen::LLT<AxisMatrix> llt_;            // S when Γ⁻¹ > 0 (positive definite)
+  Eigen::SelfAdjointEigenSolver<AxisMatrix> eigen_;  // S when Γ⁻¹ = 0 (semidefinite)
+  AxisVector inverse_eigenvalue_;         // m
+  AxisVector residual_;                   // m, r
+  AxisVector projected_;                  // m, Vᵀr
+  AxisVector lambda_;                     // m, λ
   Eigen::VectorXd candidate_;             // n
   Eigen::VectorXd gradient_;              // n
   // What the current factor of S was built from.
   Eigen::MatrixXd factor_B_;
-  Eigen::VectorXd factor_d_, factor_c_;
+  Eigen::VectorXd factor_d_;
+  AxisVector factor_c_;
   Eigen::Matrix<bool, Eigen::Dynamic, 1> factor_free_;
   bool factor_valid_ = false;
   int rank_ = 0;

@@ -9,6 +9,13 @@
 
 namespace ftalloc {
 
+// A generalized force has at most six axes (X Y Z K M N). Bounding m lets every m×m matrix of
+// the allocators live in fixed-capacity storage: no heap allocation, even in Eigen's
+// decompositions, which make temporaries of size m.
+constexpr int kMaxAxes = 6;
+using AxisVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxAxes, 1>;
+using AxisMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxAxes, kMaxAxes>;
+
 // Notation of DESIGN.md: B ∈ ℝ^{m×n} (m generalized-force axes, n actuators), τ ∈ ℝ^m,
 // u ∈ ℝ^n, bounds u̲ ≤ u ≤ ū, preferred command u_p, W_u = diag(actuator_weight),
 // W_v = diag(demand_weight), priority γ.

@@ -51,6 +51,7 @@ class SlsSolver {
   Eigen::VectorXd stage_one_inverse_demand_weight_;  // m, ε / w_v²
   Eigen::VectorXd equality_;                          // m, zeros: Γ⁻¹ = 0
   Eigen::VectorXd target_;                            // m, B u₁
+  Eigen::VectorXd normalized_d_;                      // n, d / max d
   Eigen::VectorXd stage_one_u_;                       // n, kept if stage 2 fails
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> stage_one_state_;
   bool stage_two_used_ = false;

@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 
+#include "ftalloc/problem.h"
+
 namespace ftalloc {
 
 // Computes B⁺ = W⁻¹Bᵀ G⁺ with G = B W⁻¹ Bᵀ (m×m) from the eigen-decomposition G = VΛVᵀ:
@@ -25,6 +27,9 @@ class WeightedPseudoInverse {
   // returns true when it did. Allocates only when the sizes change.
   bool Update(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight);
 
+  // Sizes every buffer for m×n, so that the first Update() of that size allocates nothing.
+  void Reserve(Eigen::Index axes, Eigen::Index actuators);
+
   const Eigen::MatrixXd& matrix() const { return pseudo_inverse_; }  // n×m
   int rank() const { return rank_; }
   long computations() const { return computations_; }  // how often B⁺ was recomputed
@@ -38,11 +43,11 @@ class WeightedPseudoInverse {
   Eigen::MatrixXd scaled_B_;             // m×n, B / max|B|
   Eigen::VectorXd normalized_weight_;    // n, W⁻¹ / max W⁻¹
   Eigen::MatrixXd weighted_B_;           // m×n, B W⁻¹ (normalised)
-  Eigen::MatrixXd gram_;                 // m×m, G = B W⁻¹ Bᵀ
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen_;
-  Eigen::VectorXd inverse_eigenvalue_;   // m, Λ⁺
-  Eigen::MatrixXd scaled_vectors_;       // m×m, V Λ⁺
-  Eigen::MatrixXd gram_inverse_;         // m×m, G⁺
+  AxisMatrix gram_;                      // m×m, G = B W⁻¹ Bᵀ
+  Eigen::SelfAdjointEigenSolver<AxisMatrix> eigen_;
+  AxisVector inverse_eigenvalue_;        // m, Λ⁺
+  AxisMatrix scaled_vectors_;            // m×m, V Λ⁺
+  AxisMatrix gram_inverse_;              // m×m, G⁺
   Eigen::MatrixXd pseudo_inverse_;       // n×m, B⁺
   int rank_ = 0;
   long computations_ = 0;
