@@ -29,6 +29,8 @@ target_include_directories(ftalloc_algorithms PUBLIC
 target_link_libraries(ftalloc_algorithms PUBLIC Eigen3::Eigen)
 target_compile_features(ftalloc_algorithms PUBLIC cxx_std_20)
 
+add_subdirectory(ceres)
+
 if(FTALLOC_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

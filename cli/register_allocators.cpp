@@ -1,12 +1,12 @@
 #include "commands.h"
-#include "ftalloc/registry.h"
+#include "ftalloc/reference/all_allocators.h"
 
 namespace ftalloc::cli {
 
 void RegisterAllAllocators() {
-  // ftalloc::algorithms registers its own on first use of Registry::Global(); targets with
-  // other dependencies (the Ceres-based allocator) add theirs here.
-  Registry::Global();
+  // ftalloc::algorithms registers its own on first use of Registry::Global(); the Ceres-based
+  // allocator comes from its own target.
+  reference::AllAllocators();
 }
 
 }  // namespace ftalloc::cli

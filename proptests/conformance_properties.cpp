@@ -8,7 +8,7 @@
 #include <cstdlib>
 
 #include "ftalloc/effective_problem_builder.h"
-#include "ftalloc/registry.h"
+#include "ftalloc/reference/all_allocators.h"
 
 namespace ftalloc {
 namespace {
@@ -95,7 +95,7 @@ RC_GTEST_PROP(Conformance, EveryAllocatorIsFiniteWithinBoundsAndHonestAboutItsSt
   const EffectiveProblem& e = builder.effective();
   RC_CLASSIFY(e.unreachable_axes != 0, "axis unreachable");
   bool best_effort = false;
-  for (const RegisteredAllocator& entry : Registry::Global().entries()) {
+  for (const RegisteredAllocator& entry : reference::AllAllocators().entries()) {
     auto allocator = entry.create();
     Solution s;
     const Status status = allocator->allocate(p, &s);
@@ -138,7 +138,7 @@ RC_GTEST_PROP(Conformance, ARejectedCallLeavesTheSolutionAndStateAsTheyWere, ())
   if (which == 3) broken.gamma = -1.0;
   // Two instances with the same history, except that `rejecting` also sees the broken
   // problem in between: their answers must agree bit for bit.
-  for (const RegisteredAllocator& entry : Registry::Global().entries()) {
+  for (const RegisteredAllocator& entry : reference::AllAllocators().entries()) {
     auto rejecting = entry.create();
     auto undisturbed = entry.create();
     Solution first, rejected, after, reference_first, reference_after;

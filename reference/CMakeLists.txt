@@ -1,6 +1,7 @@
 # ftalloc::reference — vehicles from geometry, the JSON formats, demand sets. Depends on
 # ftalloc::algorithms and nlohmann-json.
 add_library(ftalloc_reference
+  src/all_allocators.cpp
   src/build_info.cpp
   src/comparison.cpp
   src/demand_sets.cpp
@@ -11,7 +12,7 @@ add_library(ftalloc_reference
 )
 add_library(ftalloc::reference ALIAS ftalloc_reference)
 target_include_directories(ftalloc_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ftalloc_reference PUBLIC ftalloc::algorithms nlohmann_json::nlohmann_json)
+target_link_libraries(ftalloc_reference PUBLIC ftalloc::algorithms ftalloc::ceres nlohmann_json::nlohmann_json)
 set(FTALLOC_BUILD_INFO_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_custom_target(ftalloc_build_info
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}

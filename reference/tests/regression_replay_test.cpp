@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "ftalloc/effective_problem_builder.h"
-#include "ftalloc/registry.h"
+#include "ftalloc/reference/all_allocators.h"
 #include "ftalloc/reference/json_reader.h"
 #include "ftalloc/reference/problem_json.h"
 
@@ -30,7 +30,7 @@ TEST(RegressionReplay, EveryKeptCaseIsUsableFiniteAndWithinBoundsForEveryAllocat
     std::string error;
     ASSERT_TRUE(LoadJsonFile(file, &value, &error) && ParseProblems(value, &problems, &was_array, &error))
         << error;
-    for (const RegisteredAllocator& entry : Registry::Global().entries()) {
+    for (const RegisteredAllocator& entry : AllAllocators().entries()) {
       auto allocator = entry.create();
       for (const Problem& p : problems) {
         EffectiveProblemBuilder faulted;
