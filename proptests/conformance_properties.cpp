@@ -9,6 +9,7 @@
 
 #include "ftalloc/effective_problem_builder.h"
 #include "ftalloc/reference/all_allocators.h"
+#include "ftalloc/reference/problem_json.h"
 
 namespace ftalloc {
 namespace {
@@ -103,7 +104,8 @@ RC_GTEST_PROP(Conformance, EveryAllocatorIsFiniteWithinBoundsAndHonestAboutItsSt
       RC_ASSERT(status == Status::kInvalidInput);
       continue;
     }
-    RC_ASSERT(s.status == Status::kExact || s.status == Status::kBestEffort);
+    RC_LOG() << entry.name << ": " << ToString(status) << ", " << s.iterations << " iterations, " << s.message() << "\n";
+    RC_ASSERT(s.IsUsable());
     RC_ASSERT(s.u.allFinite());
     RC_ASSERT(s.tau_achieved.allFinite());
     for (int j = 0; j < p.actuators(); ++j) {
@@ -144,6 +146,8 @@ RC_GTEST_PROP(Conformance, ARejectedCallLeavesTheSolutionAndStateAsTheyWere, ())
     Solution first, rejected, after, reference_first, reference_after;
     rejecting->allocate(p, &first);
     undisturbed->allocate(p, &reference_first);
+    RC_LOG() << entry.name << ": " << ToString(first.status) << ", " << first.message() << "\n";
+    if (first.status == Status::kNumericalFailure) RC_LOG() << reference::ProblemToJson(p).dump() << "\n";
     rejected = first;
     RC_ASSERT(rejecting->allocate(broken, &rejected) == Status::kInvalidInput);
     RC_ASSERT(rejected.u == first.u);

@@ -36,8 +36,10 @@ Status ActiveSetSlsAllocator::DoAllocate(const EffectiveProblem& problem, Soluti
   // MIN-NORM's D = W_u with eq. 32's fault weights: d = ω / w_u, the inverse weight of eq. 37.
   Status status = solver_.Solve(problem.B, problem.tau, problem.lower, problem.upper, problem.preferred,
                                 problem.inverse_weight, problem.demand_weight, problem.force_scale, u_, state_,
-                                &solution->iterations);
+                                &solution->iterations, resume);
   solution->u = u_;
+  u_ = solver_.stage_one_u();  // the next warm start resumes stage 1 where it ended
+  state_ = solver_.stage_one_state();
   if (status == Status::kNumericalFailure) {
     has_start_ = false;
     solution->SetMessage("the Schur complement could not be decomposed");

@@ -1,5 +1,6 @@
 #include "ftalloc/allocator.h"
 
+#include <algorithm>
 #include <new>
 
 #include "ftalloc/validation.h"
@@ -44,7 +45,12 @@ Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept 
     if (!effective.free[j]) solution->u[j] = builder_.removed_command()[j];
   }
   if (!solution->u.allFinite()) {
-    solution->SetMessage("%s produced a non-finite command", name().data());
+    // Never hand out NaN: fall back to u_p clamped into the faulted box, and say so.
+    for (Eigen::Index j = 0; j < effective.free.size(); ++j) {
+      solution->u[j] = effective.free[j] ? std::clamp(effective.preferred[j], effective.lower[j], effective.upper[j])
+                                         : builder_.removed_command()[j];
+    }
+    solution->SetMessage("%s produced a non-finite command; u is u_p clamped into the bounds", name().data());
     status = Status::kNumericalFailure;
   }
   solution->tau_achieved.noalias() = builder_.model_B() * solution->u;

@@ -10,6 +10,9 @@ void BoxActiveSet::Resize(int axes, int actuators) {
   if (schur_.rows() == axes && candidate_.size() == actuators) return;
   schur_.resize(axes, axes);
   llt_ = Eigen::LLT<AxisMatrix>(axes);
+  primal_llt_ = Eigen::LLT<AxisMatrix>(axes);
+  primal_.resize(axes, axes);
+  primal_rhs_.resize(axes);
   eigen_ = Eigen::SelfAdjointEigenSolver<AxisMatrix>(axes);
   for (AxisVector* v : {&inverse_eigenvalue_, &residual_, &projected_, &lambda_}) {
     v->resize(axes);
@@ -36,37 +39,81 @@ bool BoxActiveSet::SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::Vector
   for (Eigen::Index j = 0; j < n && same_factor; ++j) {
     same_factor = factor_free_[j] == (state[j] == BoundState::kFree);
   }
+  // Few free actuators (|F| ≤ m): the primal |F|×|F| system (D_F + B_FᵀΓB_F) u_F = D_F u_p,F +
+  // B_FᵀΓ(τ − B_X u_X) is the smaller one, and better conditioned when τ is far out of reach
+  // (λ = Γ(τ − Bu) is then huge, and u_p + D⁻¹Bᵀλ cancels it to a small u). Otherwise the m×m S.
+  Eigen::Index free_count = 0;
+  bool all_mobile = true;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (state[j] != BoundState::kFree) continue;
+    if (free_count < kMaxAxes) free_index_[free_count] = static_cast<int>(j);
+    ++free_count;
+    all_mobile = all_mobile && d[j] > 0.0;
+  }
+  const bool primal = !equality && all_mobile && free_count <= B.rows();
   if (!same_factor) {
-    // S = Γ⁻¹ + Σ_{j∈F} d_j b_j b_jᵀ (lower triangle).
-    schur_.setZero();
-    schur_.diagonal() = c;
-    for (Eigen::Index j = 0; j < n; ++j) {
-      factor_free_[j] = state[j] == BoundState::kFree;
-      if (factor_free_[j] && d[j] > 0.0) schur_.selfadjointView<Eigen::Lower>().rankUpdate(B.col(j), d[j]);
-    }
+    for (Eigen::Index j = 0; j < n; ++j) factor_free_[j] = state[j] == BoundState::kFree;
     factor_B_ = B;
     factor_d_ = d;
     factor_c_ = c;
     factor_valid_ = false;
     ++factorizations_;
-    if (!equality) {
-      llt_.compute(schur_);
-      if (llt_.info() != Eigen::Success) return false;
-      rank_ = static_cast<int>(schur_.rows());
+    if (primal) {
+      primal_.resize(free_count, free_count);
+      for (Eigen::Index a = 0; a < free_count; ++a) {
+        for (Eigen::Index b = 0; b <= a; ++b) {
+          primal_(a, b) = (B.col(free_index_[a]).array() * B.col(free_index_[b]).array() / c.array()).sum();
+        }
+        primal_(a, a) += 1.0 / d[free_index_[a]];
+      }
+      primal_llt_.compute(primal_);
+      if (primal_llt_.info() != Eigen::Success) return false;
+      rank_ = static_cast<int>(free_count);
     } else {
-      // S = VΛVᵀ; λ = VΛ⁺Vᵀr is the minimum-norm λ when B_F has lost rank (r consistent).
-      eigen_.compute(schur_);
-      if (eigen_.info() != Eigen::Success) return false;
-      const AxisVector& eigenvalue = eigen_.eigenvalues();
-      const double largest = eigenvalue[eigenvalue.size() - 1];
-      rank_ = 0;
-      for (Eigen::Index i = 0; i < eigenvalue.size(); ++i) {
-        const bool kept = largest > 0.0 && eigenvalue[i] > options_.rank_tolerance * largest;
-        inverse_eigenvalue_[i] = kept ? 1.0 / eigenvalue[i] : 0.0;
-        rank_ += kept ? 1 : 0;
+      // S = Γ⁻¹ + Σ_{j∈F} d_j b_j b_jᵀ (lower triangle).
+      schur_.setZero();
+      schur_.diagonal() = c;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (factor_free_[j] && d[j] > 0.0) schur_.selfadjointView<Eigen::Lower>().rankUpdate(B.col(j), d[j]);
+      }
+      if (!equality) {
+        llt_.compute(schur_);
+        if (llt_.info() != Eigen::Success) return false;
+        rank_ = static_cast<int>(schur_.rows());
+      } else {
+        // S = VΛVᵀ; λ = VΛ⁺Vᵀr is the minimum-norm λ when B_F has lost rank (r consistent).
+        eigen_.compute(schur_);
+        if (eigen_.info() != Eigen::Success) return false;
+        const AxisVector& eigenvalue = eigen_.eigenvalues();
+        const double largest = eigenvalue[eigenvalue.size() - 1];
+        rank_ = 0;
+        for (Eigen::Index i = 0; i < eigenvalue.size(); ++i) {
+          const bool kept = largest > 0.0 && eigenvalue[i] > options_.rank_tolerance * largest;
+          inverse_eigenvalue_[i] = kept ? 1.0 / eigenvalue[i] : 0.0;
+          rank_ += kept ? 1 : 0;
+        }
       }
     }
     factor_valid_ = true;
+  }
+  candidate_ = u;
+  if (primal) {
+    // r_X = τ − B_X u_X; u_F = H_FF⁻¹ (D_F u_p,F + B_FᵀΓ r_X); λ = Γ(τ − B u).
+    residual_ = tau;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (state[j] != BoundState::kFree) residual_.noalias() -= B.col(j) * u[j];
+    }
+    projected_ = residual_.cwiseQuotient(c);  // Γ r_X
+    primal_rhs_.resize(free_count);
+    for (Eigen::Index a = 0; a < free_count; ++a) {
+      primal_rhs_[a] = preferred[free_index_[a]] / d[free_index_[a]] + B.col(free_index_[a]).dot(projected_);
+    }
+    primal_llt_.solveInPlace(primal_rhs_);
+    for (Eigen::Index a = 0; a < free_count; ++a) candidate_[free_index_[a]] = primal_rhs_[a];
+    residual_ = tau;
+    residual_.noalias() -= B * candidate_;
+    lambda_ = residual_.cwiseQuotient(c);
+    return candidate_.allFinite() && lambda_.allFinite();
   }
   // r = τ − B_X u_X − B_F u_p,F
   residual_ = tau;
@@ -81,11 +128,32 @@ bool BoxActiveSet::SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::Vector
     projected_.array() *= inverse_eigenvalue_.array();
     lambda_.noalias() = eigen_.eigenvectors() * projected_;
   }
-  candidate_ = u;
   for (Eigen::Index j = 0; j < n; ++j) {
     if (state[j] == BoundState::kFree) candidate_[j] = preferred[j] + d[j] * B.col(j).dot(lambda_);
   }
   return candidate_.allFinite() && lambda_.allFinite();
+}
+
+void BoxActiveSet::RecoverMultipliers(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau,
+                                      const Eigen::VectorXd& preferred, const Eigen::VectorXd& d,
+                                      const Eigen::VectorXd& c, const Eigen::VectorXd& u,
+                                      const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
+  // λ = Γ(τ − Bu) from the final u: exact for that u, whereas S⁻¹r carries S's conditioning
+  // (up to γ|B|²) into λ; then g = D(u − u_p) − Bᵀλ.
+  residual_ = tau;
+  residual_.noalias() -= B * u;
+  lambda_ = residual_.cwiseQuotient(c);
+  for (Eigen::Index j = 0; j < B.cols(); ++j) {
+    const double pull = B.col(j).dot(lambda_);
+    const double offset = u[j] - preferred[j];
+    if (state[j] == BoundState::kFree) {
+      gradient_[j] = 0.0;
+    } else if (d[j] > 0.0) {
+      gradient_[j] = offset / d[j] - pull;
+    } else {
+      gradient_[j] = offset == 0.0 ? -pull : std::copysign(std::numeric_limits<double>::infinity(), offset);
+    }
+  }
 }
 
 Status BoxActiveSet::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,
@@ -105,6 +173,7 @@ Status BoxActiveSet::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau,
     if (state[j] == BoundState::kAtUpper) u[j] = upper[j];
     u[j] = std::clamp(u[j], lower[j], upper[j]);
   }
+  const bool equality = c.maxCoeff() == 0.0;
   const int max_iterations = options_.max_iterations > 0 ? options_.max_iterations : static_cast<int>(4 * n + 20);
   *iterations = 0;
   while (true) {
@@ -166,7 +235,10 @@ Status BoxActiveSet::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau,
         release = j;
       }
     }
-    if (release < 0 || most_negative >= -options_.multiplier_tolerance * scale) return Status::kExact;
+    if (release < 0 || most_negative >= -options_.multiplier_tolerance * scale) {
+      if (!equality) RecoverMultipliers(B, tau, preferred, d, c, u, state);
+      return Status::kExact;
+    }
     if (*iterations >= max_iterations) return Status::kMaxIterations;
     state[release] = BoundState::kFree;
     ++*iterations;

@@ -14,7 +14,12 @@ void SlsSolver::Resize(int axes, int actuators) {
   stage_one_inverse_demand_weight_.resize(axes);
   equality_.setZero(axes);
   target_.resize(axes);
+  stage_two_target_.resize(axes);
   stage_one_u_.resize(actuators);
+  previous_two_u_.resize(actuators);
+  stalled_from_.resize(actuators);
+  stalled_target_.resize(axes);
+  previous_two_state_.resize(actuators);
   normalized_d_.resize(actuators);
   stage_one_state_.resize(actuators);
 }
@@ -22,7 +27,7 @@ void SlsSolver::Resize(int axes, int actuators) {
 Status SlsSolver::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,
                         const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred, const Eigen::VectorXd& d_in,
                         const Eigen::VectorXd& demand_weight, double force_scale, Eigen::VectorXd& u,
-                        Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations) {
+                        Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations, bool resume) {
   const Eigen::Index m = B.rows();
   // MIN-NORM's minimiser is unchanged by D → D·s; normalising d keeps S clear of subnormals
   // (d = exp(1 − 1/f) ≈ 1e-310 at f = 0.0014).
@@ -56,21 +61,57 @@ Status SlsSolver::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, co
   target_.noalias() = B * u;
   const double largest_weight = demand_weight.maxCoeff();
   const double miss = (demand_weight.array() * (target_ - tau).array().abs()).maxCoeff();
-  if (miss > options_.attainable_tolerance * force_scale * largest_weight) return status;  // SLS: stage 1
+  // τ* = τ when stage 1 (nearly) met it, else the closest attainable B u₁: stage 2 then picks
+  // the least D-norm command among those that produce τ* (SLS's second stage).
+  if (miss <= options_.attainable_tolerance * force_scale * largest_weight) target_ = tau;
   stage_one_u_ = u;
   stage_one_state_ = state;
   // From stage 1's optimum a well-posed stage 2 needs a few changes; more means a stall.
   stage_two_.set_max_iterations(options_.stage_two_max_iterations > 0 ? options_.stage_two_max_iterations
                                                                       : static_cast<int>(B.cols()) + 4);
-  status = stage_two_.Solve(B, tau, lower, upper, preferred, d, equality_, u, state, &stage_two_iterations);
+  // Resuming from the very point where stage 2 stalled last time: it would stall again.
+  if (resume && stalled_ && (stalled_from_.array() == u.array()).all() &&
+      (stalled_target_.array() == target_.array()).all()) {
+    return Status::kExact;
+  }
+  stage_two_target_ = target_;
+  // Resuming: the previous stage-2 answer, if it still produces τ* inside the box, is a
+  // feasible start much closer to the answer than u₁ (0 changes when nothing changed).
+  if (resume && has_previous_two_ && previous_two_u_.size() == u.size()) {
+    bool inside = true;
+    for (Eigen::Index j = 0; j < u.size() && inside; ++j) {
+      inside = previous_two_u_[j] >= lower[j] && previous_two_u_[j] <= upper[j];
+    }
+    target_.noalias() = B * previous_two_u_;
+    const double previous_miss =
+        (demand_weight.array() * (target_ - stage_two_target_).array().abs()).maxCoeff();
+    if (inside && previous_miss <= options_.equality_tolerance * force_scale * largest_weight) {
+      u = previous_two_u_;
+      state = previous_two_state_;
+    }
+  }
+  status = stage_two_.Solve(B, stage_two_target_, lower, upper, preferred, d, equality_, u, state, &stage_two_iterations);
   *iterations += stage_two_iterations;
-  if (status != Status::kExact) {
+  // Stage 2 counts only if it met τ: on an inconsistent system (τ a hair outside the attainable
+  // set) its subproblems return least-squares multipliers and a point that is neither MIN-NORM
+  // nor SLS.
+  target_.noalias() = B * u;
+  const double stage_two_miss = (demand_weight.array() * (target_ - stage_two_target_).array().abs()).maxCoeff();
+  if (status != Status::kExact || stage_two_miss > options_.equality_tolerance * force_scale * largest_weight) {
     u = stage_one_u_;
     state = stage_one_state_;
     stage_two_used_ = false;
+    has_previous_two_ = false;
+    stalled_ = true;
+    stalled_from_ = u;
+    stalled_target_ = stage_two_target_;
     return Status::kExact;
   }
   stage_two_used_ = true;
+  stalled_ = false;
+  previous_two_u_ = u;
+  previous_two_state_ = state;
+  has_previous_two_ = true;
   return status;
 }
 

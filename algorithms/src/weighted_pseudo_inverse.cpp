@@ -1,5 +1,8 @@
 #include "ftalloc/weighted_pseudo_inverse.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace ftalloc {
 
 void WeightedPseudoInverse::Reserve(Eigen::Index m, Eigen::Index n) {
@@ -40,14 +43,21 @@ void WeightedPseudoInverse::Compute() {
   // B⁺ is unchanged by W⁻¹ → W⁻¹/c, and B⁺(B/s) = s·B⁺(B): normalising both keeps G away from
   // overflow (|B| > 1e154) and from subnormals (ω = exp(1 − 1/f) ≈ 1e-310 at f = 0.0014), where
   // 1/λ would be infinite.
-  const double largest_weight = inverse_weight_.maxCoeff();
   const double largest_entry = B_.cwiseAbs().maxCoeff();
+  // Normalise by the largest weight of an actuator that acts (a zero column adds nothing to G).
+  double largest_weight = 0.0;
+  for (Eigen::Index j = 0; j < B_.cols(); ++j) {
+    if (B_.col(j).cwiseAbs().maxCoeff() > 0.0) largest_weight = std::max(largest_weight, inverse_weight_[j]);
+  }
   if (!(largest_weight > 0.0) || !(largest_entry > 0.0)) {
     pseudo_inverse_.setZero();  // no actuator acts: every direction is lost
     rank_ = 0;
     return;
   }
-  normalized_weight_ = inverse_weight_ / largest_weight;
+  for (Eigen::Index j = 0; j < B_.cols(); ++j) {
+    // An actuator with a zero column gets a zero row in B⁺ either way; 0 keeps ω/max finite.
+    normalized_weight_[j] = B_.col(j).cwiseAbs().maxCoeff() > 0.0 ? inverse_weight_[j] / largest_weight : 0.0;
+  }
   scaled_B_ = B_ / largest_entry;
   weighted_B_.noalias() = scaled_B_ * normalized_weight_.asDiagonal();  // B W⁻¹ (normalised)
   gram_.noalias() = weighted_B_ * scaled_B_.transpose();               // G = B W⁻¹ Bᵀ
@@ -56,7 +66,7 @@ void WeightedPseudoInverse::Compute() {
   const double largest = eigenvalue[eigenvalue.size() - 1];
   rank_ = 0;
   for (Eigen::Index i = 0; i < eigenvalue.size(); ++i) {
-    const bool kept = largest > 0.0 && eigenvalue[i] > rank_tolerance_ * largest;
+    const bool kept = largest > 0.0 && eigenvalue[i] > rank_tolerance_ * largest && std::isfinite(1.0 / eigenvalue[i]);
     inverse_eigenvalue_[i] = kept ? 1.0 / eigenvalue[i] : 0.0;         // Λ⁺
     rank_ += kept ? 1 : 0;
   }

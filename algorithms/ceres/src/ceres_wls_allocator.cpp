@@ -88,17 +88,17 @@ Status CeresWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* 
     ceres::Solver::Summary summary;
     ceres::Solve(options, &ceres_problem, &summary);
     solution->iterations = static_cast<int>(summary.iterations.size());
-    if (!summary.IsSolutionUsable()) {
+    solution->u = Eigen::Map<const Eigen::VectorXd>(u.data(), n);
+    if (!solution->u.allFinite()) {
       solution->SetMessage("ceres: %s", summary.message.c_str());
-      solution->u = Eigen::Map<const Eigen::VectorXd>(u.data(), n);
       return Status::kNumericalFailure;
     }
-    solution->u = Eigen::Map<const Eigen::VectorXd>(u.data(), n);
     for (int j = 0; j < n; ++j) {
       solution->u[j] = std::clamp(solution->u[j], problem.lower[j], problem.upper[j]);
     }
     solution->SetMessage("ceres: %s", ceres::TerminationTypeToString(summary.termination_type));
-    if (summary.termination_type == ceres::NO_CONVERGENCE) return Status::kMaxIterations;
+    // A stalled or capped run still leaves its last accepted, feasible iterate.
+    if (summary.termination_type != ceres::CONVERGENCE) return Status::kMaxIterations;
     const double largest_weight = problem.demand_weight.maxCoeff();
     const double miss =
         (problem.demand_weight.array() * (problem.B * solution->u - problem.tau).array().abs()).maxCoeff();

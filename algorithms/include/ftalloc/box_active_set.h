@@ -42,7 +42,9 @@ struct BoxActiveSetOptions {
 //   S λ = r,  S = Γ⁻¹ + B_F D_F⁻¹ B_Fᵀ (m×m),  r = τ − B_X u_X − B_F u_p,F,
 //   u_F = u_p,F + D_F⁻¹ B_Fᵀ λ,
 // so each iteration costs O(m²|F| + m³), not O(n³): the structure of allocation (m ≤ 6 axes,
-// diagonal weights, box constraints) is what makes it fast. Held actuator j has bound
+// diagonal weights, box constraints) is what makes it fast. When |F| ≤ m (WLS), the primal
+// |F|×|F| system (D_F + B_FᵀΓB_F) u_F = D_F u_p,F + B_FᵀΓ(τ − B_X u_X) is solved instead:
+// smaller, and free of the cancellation in u_p + D⁻¹Bᵀλ when λ is huge (τ far out of reach). Held actuator j has bound
 // multiplier g_j = D_j(u_j − u_p,j) − b_jᵀλ: ≥ 0 at u̲ and ≤ 0 at ū at the optimum.
 // d_j = 0 (an infinitely expensive actuator) keeps u_j at u_p,j, or at the nearest bound.
 class BoxActiveSet {
@@ -74,6 +76,11 @@ class BoxActiveSet {
                        const Eigen::VectorXd& d, const Eigen::VectorXd& c, const Eigen::VectorXd& u,
                        const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
 
+  // WLS only: λ and g recomputed from the final u.
+  void RecoverMultipliers(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& preferred,
+                          const Eigen::VectorXd& d, const Eigen::VectorXd& c, const Eigen::VectorXd& u,
+                          const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
+
   BoxActiveSetOptions options_;
   AxisMatrix schur_;                      // m×m, S
   Eigen::LLT<AxisMatrix> llt_;            // S when Γ⁻¹ > 0 (positive definite)
@@ -82,6 +89,10 @@ class BoxActiveSet {
   AxisVector residual_;                   // m, r
   AxisVector projected_;                  // m, Vᵀr
   AxisVector lambda_;                     // m, λ
+  AxisMatrix primal_;                     // |F|×|F|, H_FF = D_F + B_FᵀΓB_F when |F| ≤ m
+  Eigen::LLT<AxisMatrix> primal_llt_;
+  AxisVector primal_rhs_;                 // |F|
+  Eigen::Matrix<int, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxAxes, 1> free_index_{kMaxAxes};
   Eigen::VectorXd candidate_;             // n
   Eigen::VectorXd gradient_;              // n
   // What the current factor of S was built from.

@@ -12,9 +12,10 @@ namespace ftalloc {
 // Stage 1 runs BoxActiveSet on ½(u−u_p)ᵀD(u−u_p) + ½(Bu−τ)ᵀ(W_v²/ε)(Bu−τ) with
 // ε = stage_one_regularization · max_i (B D⁻¹ Bᵀ)_ii: strictly convex, so the primal active set
 // cannot cycle, and its minimiser is the SLS answer to within O(ε) (the penalty form of the
-// lexicographic problem). When τ is (nearly) met, stage 2 solves MIN-NORM with the equality
-// Bu = τ exactly, from stage 1's point and working set (usually 0–1 iterations); if that stage
-// stalls on a degenerate face, stage 1's answer is returned.
+// lexicographic problem). Stage 2 then solves MIN-NORM with the equality Bu = τ* exactly
+// (τ* = τ when stage 1 nearly met it, else B u₁), from stage 1's point and working set
+// (usually 0–1 iterations); if it stalls on a degenerate face, or misses τ*, stage 1's answer
+// is returned.
 struct SlsOptions {
   BoxActiveSetOptions active_set;
   // ε of stage 1, relative to the largest diagonal entry of B D⁻¹ Bᵀ. It shifts τ* by about
@@ -23,6 +24,8 @@ struct SlsOptions {
   // If stage 1 misses τ by at most this (relative, as demand_tolerance), stage 2 aims at τ
   // itself rather than at B u₁, so that an attainable τ is met exactly.
   double attainable_tolerance = 1e-6;
+  // Stage 2's answer is kept only if it meets τ to this (relative, as demand_tolerance).
+  double equality_tolerance = 1e-9;
   // Working-set changes allowed to stage 2 before stage 1's answer is kept; 0 means n + 4.
   int stage_two_max_iterations = 0;
 };
@@ -32,14 +35,19 @@ class SlsSolver {
   explicit SlsSolver(SlsOptions options = {});
   void Resize(int axes, int actuators);
 
-  // `u`, `state`: start and working set (kept between calls by warm-starting users).
+  // `u`, `state`: stage 1's start and working set in, the answer out. `resume`: a warm start;
+  // stage 2 may then start from its own previous answer.
   // Returns kExact when stage 2 converged (whether or not τ was attainable; the caller
   // compares Bu with τ), kMaxIterations or kNumericalFailure.
   Status Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,
                const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred,
                const Eigen::VectorXd& inverse_actuator_weight, const Eigen::VectorXd& demand_weight,
                double force_scale, Eigen::VectorXd& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state,
-               int* iterations);
+               int* iterations, bool resume = false);
+
+  // Stage 1's answer and working set of the last Solve(): where a warm start resumes stage 1.
+  const Eigen::VectorXd& stage_one_u() const { return stage_one_u_; }
+  const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& stage_one_state() const { return stage_one_state_; }
 
   // The stage whose multipliers describe the answer of the last Solve().
   const BoxActiveSet& final_stage() const { return stage_two_used_ ? stage_two_ : stage_one_; }
@@ -50,11 +58,17 @@ class SlsSolver {
   BoxActiveSet stage_two_;
   Eigen::VectorXd stage_one_inverse_demand_weight_;  // m, ε / w_v²
   Eigen::VectorXd equality_;                          // m, zeros: Γ⁻¹ = 0
-  Eigen::VectorXd target_;                            // m, B u₁
+  Eigen::VectorXd target_;                            // m, B u (scratch)
+  Eigen::VectorXd stage_two_target_;                  // m, τ*
   Eigen::VectorXd normalized_d_;                      // n, d / max d
   Eigen::VectorXd stage_one_u_;                       // n, kept if stage 2 fails
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> stage_one_state_;
   bool stage_two_used_ = false;
+  Eigen::VectorXd previous_two_u_;                    // n, stage 2's last answer
+  Eigen::Matrix<BoundState, Eigen::Dynamic, 1> previous_two_state_;
+  bool has_previous_two_ = false;
+  bool stalled_ = false;                              // stage 2 stalled from stalled_from_
+  Eigen::VectorXd stalled_from_, stalled_target_;
 };
 
 }  // namespace ftalloc

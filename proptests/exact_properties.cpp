@@ -1,0 +1,199 @@
+// Properties of the exact allocators against an independent oracle (oracle.h), their KKT
+// conditions, warm starts against cold starts, and the paper's B(T + M) = τ.
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "ftalloc/reference/all_allocators.h"
+#include "oracle.h"
+
+namespace ftalloc {
+namespace {
+
+double Number(double low, double high) { return low + (high - low) * *rc::gen::inRange(0, 1001) / 1000.0; }
+
+// A healthy problem small enough for the oracle (n ≤ 6: 729 working sets), dimensions first.
+oracle::OracleProblem GenerateSmallProblem() {
+  oracle::OracleProblem p;
+  const int m = *rc::gen::inRange(1, 5);
+  const int n = *rc::gen::inRange(m, 7);
+  p.B.resize(m, n);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < m; ++i) p.B(i, j) = Number(-1.0, 1.0);
+  }
+  p.lower.resize(n);
+  p.upper.resize(n);
+  p.preferred = Eigen::VectorXd::Zero(n);
+  p.actuator_weight = Eigen::VectorXd::Ones(n);
+  p.demand_weight = Eigen::VectorXd::Ones(m);
+  for (int j = 0; j < n; ++j) {
+    p.lower[j] = -Number(0.0, 1.0);
+    p.upper[j] = Number(0.1, 1.5);
+    if (*rc::gen::inRange(0, 4) == 0) p.lower[j] = Number(0.0, 0.5) * p.upper[j];  // push only
+  }
+  if (*rc::gen::arbitrary<bool>()) {
+    for (int j = 0; j < n; ++j) p.actuator_weight[j] = Number(0.2, 5.0);
+    for (int i = 0; i < m; ++i) p.demand_weight[i] = Number(0.5, 2.0);
+  }
+  if (*rc::gen::arbitrary<bool>()) {
+    for (int j = 0; j < n; ++j) p.preferred[j] = Number(-0.5, 0.5);
+  }
+  p.gamma = *rc::gen::element(1e2, 1e4, 1e6);
+  return p;
+}
+
+void SetDemand(oracle::OracleProblem& p, bool attainable) {
+  Eigen::VectorXd u(p.B.cols());
+  for (int j = 0; j < u.size(); ++j) u[j] = Number(p.lower[j], p.upper[j]);
+  p.tau = p.B * u;
+  if (!attainable) {
+    for (int i = 0; i < p.tau.size(); ++i) p.tau[i] = Number(-6.0, 6.0);
+  }
+}
+
+Problem ToProblem(const oracle::OracleProblem& p) {
+  Problem q;
+  q.B = p.B;
+  q.tau = p.tau;
+  q.lower = p.lower;
+  q.upper = p.upper;
+  q.preferred = p.preferred;
+  q.actuator_weight = p.actuator_weight;
+  q.demand_weight = p.demand_weight;
+  q.gamma = p.gamma;
+  return q;
+}
+
+double WlsObjective(const oracle::OracleProblem& p, const Eigen::VectorXd& u) {
+  return p.actuator_weight.cwiseProduct(u - p.preferred).squaredNorm() +
+         p.gamma * p.demand_weight.cwiseProduct(p.B * u - p.tau).squaredNorm();
+}
+
+// The magnitude the objectives are compared against: the cost of the largest command plus
+// the cost of ignoring the demand.
+double WlsScale(const oracle::OracleProblem& p) {
+  const Eigen::VectorXd reach = p.lower.cwiseAbs().cwiseMax(p.upper.cwiseAbs()) + p.preferred.cwiseAbs();
+  return p.actuator_weight.cwiseProduct(reach).squaredNorm() +
+         p.gamma * p.demand_weight.cwiseProduct(p.tau).squaredNorm() + 1e-300;
+}
+
+RC_GTEST_PROP(ExactAllocators, WlsSolversMatchTheOracle, ()) {
+  oracle::OracleProblem p = GenerateSmallProblem();
+  const bool attainable = *rc::gen::arbitrary<bool>();
+  SetDemand(p, attainable);
+  RC_CLASSIFY(!attainable, "random demand");
+  const oracle::OracleAnswer best = oracle::SolveWls(p);
+  RC_ASSERT(std::isfinite(static_cast<double>(best.objective)));
+  const Problem problem = ToProblem(p);
+  for (const char* name : {"active-set-wls", "warm-active-set-wls"}) {
+    auto allocator = reference::AllAllocators().Create(name);
+    Solution s;
+    const Status status = allocator->allocate(problem, &s);
+    RC_ASSERT(status == Status::kExact || status == Status::kBestEffort);
+    // Objective within 1e-10 of the problem's scale of the long-double optimum.
+    RC_ASSERT(std::abs(WlsObjective(p, s.u) - static_cast<double>(best.objective)) <= 1e-10 * WlsScale(p));
+    RC_CLASSIFY(s.iterations > 1, "several working-set changes");
+  }
+}
+
+RC_GTEST_PROP(ExactAllocators, WlsReportsMultipliersThatSatisfyKkt, ()) {
+  oracle::OracleProblem p = GenerateSmallProblem();
+  SetDemand(p, *rc::gen::arbitrary<bool>());
+  auto allocator = reference::AllAllocators().Create("active-set-wls");
+  Solution s;
+  allocator->allocate(ToProblem(p), &s);
+  // g = W_u²(u − u_p) + γBᵀW_v²(Bu − τ) (half the WLS gradient), computed here from u alone.
+  const Eigen::VectorXd g = p.actuator_weight.cwiseAbs2().cwiseProduct(s.u - p.preferred) +
+                            p.gamma * p.B.transpose() * p.demand_weight.cwiseAbs2().cwiseProduct(p.B * s.u - p.tau);
+  // Scale-aware, per actuator: g_j / H_jj (H_jj = w_u,j² + γ Σ_i w_v,i² b_ij², the curvature
+  // along u_j) is the Newton correction to u_j, so |g_j| ≤ 1e-9 · H_jj · (ū_j − u̲_j) says u_j is
+  // optimal to 1e-9 of its range. (The multipliers themselves are of size γ·|residual| and carry
+  // the Schur complement's conditioning, up to γ|B|²; u does not.)
+  const Eigen::VectorXd curvature = p.actuator_weight.cwiseAbs2() +
+                                    p.gamma * p.B.cwiseAbs2().transpose() * p.demand_weight.cwiseAbs2();
+  bool saturated = false;
+  for (int j = 0; j < s.u.size(); ++j) {
+    const double tolerance = 1e-9 * curvature[j] * (p.upper[j] - p.lower[j]);
+    const bool at_lower = s.u[j] == p.lower[j], at_upper = s.u[j] == p.upper[j];
+    saturated = saturated || at_lower || at_upper;
+    if (!at_lower && !at_upper) RC_ASSERT(std::abs(g[j]) <= tolerance);  // stationary inside
+    if (at_lower && !at_upper) RC_ASSERT(g[j] >= -tolerance);             // μ̲ ≥ 0
+    if (at_upper && !at_lower) RC_ASSERT(g[j] <= tolerance);              // μ̄ ≥ 0
+    RC_ASSERT(std::abs(s.bound_multiplier[j] - g[j]) <= tolerance);      // reported g agrees
+  }
+  RC_CLASSIFY(saturated, "saturated");
+}
+
+RC_GTEST_PROP(ExactAllocators, MinNormSolversMatchTheOracleWhenAttainable, ()) {
+  oracle::OracleProblem p = GenerateSmallProblem();
+  SetDemand(p, true);
+  const auto best = oracle::SolveMinNorm(p);
+  RC_PRE(best.has_value());  // the oracle's consistency test can reject a nearly singular τ
+  const Problem problem = ToProblem(p);
+  const Eigen::VectorXd reach = p.lower.cwiseAbs().cwiseMax(p.upper.cwiseAbs()) + p.preferred.cwiseAbs();
+  const double scale = 0.5 * p.actuator_weight.cwiseProduct(reach.cwiseAbs2()).sum() + 1e-300;
+  for (const char* name : {"active-set-min-norm", "warm-active-set-min-norm", "active-set-sls"}) {
+    auto allocator = reference::AllAllocators().Create(name);
+    Solution s;
+    RC_ASSERT(allocator->allocate(problem, &s) == Status::kExact);
+    const double objective = 0.5 * p.actuator_weight.cwiseProduct((s.u - p.preferred).cwiseAbs2()).sum();
+    RC_ASSERT(std::abs(objective - static_cast<double>(best->objective)) <= 1e-8 * scale);
+  }
+}
+
+RC_GTEST_PROP(ExactAllocators, PaperTwoStageMeetsEveryAttainableDemand, ()) {
+  oracle::OracleProblem p = GenerateSmallProblem();
+  SetDemand(p, true);  // attainable ⇔ the correction problem of eqs. 39–42 is feasible
+  auto allocator = reference::AllAllocators().Create("pseudo-inverse-qp");
+  Solution s;
+  RC_ASSERT(allocator->allocate(ToProblem(p), &s) == Status::kExact);
+  // The allocators' force scale: ‖τ‖∞ + Σ_j ‖b_j‖∞ max(|u̲_j|, |ū_j|), what the box can reach.
+  double scale = p.tau.lpNorm<Eigen::Infinity>();
+  for (int j = 0; j < s.u.size(); ++j) {
+    scale += p.B.col(j).lpNorm<Eigen::Infinity>() * std::max(std::abs(p.lower[j]), std::abs(p.upper[j]));
+  }
+  RC_ASSERT((p.B * s.u - p.tau).lpNorm<Eigen::Infinity>() <= 1e-9 * scale);  // B(T + M) = τ
+  for (int j = 0; j < s.u.size(); ++j) RC_ASSERT(s.u[j] >= p.lower[j] && s.u[j] <= p.upper[j]);
+  RC_CLASSIFY(s.iterations > 0, "correction needed");
+}
+
+// DESIGN.md's warm-start family: fixed B, u*_j(k) = 1.3 sin(0.01k + φ_j), τ(k) = B u*(k).
+RC_GTEST_PROP(ExactAllocators, WarmStartEqualsColdStartAlongATrajectory, ()) {
+  oracle::OracleProblem p = GenerateSmallProblem();
+  const int n = static_cast<int>(p.B.cols());
+  Eigen::VectorXd phase(n);
+  for (int j = 0; j < n; ++j) phase[j] = Number(0.0, 6.283);
+  const double step = *rc::gen::element(0.01, 0.1);
+  for (const auto& [warm_name, cold_name] : {std::pair{"warm-active-set-wls", "active-set-wls"},
+                                             std::pair{"warm-active-set-min-norm", "active-set-min-norm"}}) {
+    auto warm = reference::AllAllocators().Create(warm_name);
+    auto cold = reference::AllAllocators().Create(cold_name);
+    Solution w, c;
+    int warm_iterations = 0;
+    const int steps = 60;
+    for (int k = 0; k < steps; ++k) {
+      Eigen::VectorXd u_star(n);
+      for (int j = 0; j < n; ++j) u_star[j] = 1.3 * std::sin(step * k + phase[j]);
+      p.tau = p.B * u_star;  // often outside the box: saturation comes and goes
+      Problem problem = ToProblem(p);
+      const Status warm_status = warm->allocate(problem, &w);
+      const Status cold_status = cold->allocate(problem, &c);
+      RC_LOG() << warm_name << " step " << k << ": warm " << ToString(warm_status) << " (" << w.iterations
+               << " it, " << w.message() << "), cold " << ToString(cold_status) << " (" << c.iterations << " it)\n";
+      RC_ASSERT(warm_status == cold_status);
+      const double width = (p.upper - p.lower).maxCoeff();
+      RC_ASSERT((w.u - c.u).lpNorm<Eigen::Infinity>() <= 1e-7 * width);
+      if (k > 0) warm_iterations += w.iterations;
+    }
+    // Re-solving the last problem from its own solution changes nothing.
+    warm->allocate(ToProblem(p), &w);
+    RC_ASSERT(w.iterations == 0);
+    RC_CLASSIFY(warm_iterations <= steps, std::string(warm_name) + ": ≤ 1 iteration per cycle on average");
+  }
+}
+
+}  // namespace
+}  // namespace ftalloc

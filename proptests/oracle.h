@@ -1,0 +1,137 @@
+// An independent oracle for the exact allocators, written for the tests and sharing no code
+// with them: enumerate every working set (each actuator free, at its lower or at its upper
+// bound), solve that subproblem in long double, keep the feasible candidate of least objective.
+// The optimum's own working set is among those enumerated, and every feasible candidate's
+// objective is ≥ the optimum's, so the least one is the optimum. 3ⁿ subproblems: n ≤ 7.
+#pragma once
+
+#include <Eigen/Dense>
+#include <limits>
+#include <optional>
+
+namespace ftalloc::oracle {
+
+using LongMatrix = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+using LongVector = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+
+struct OracleProblem {
+  Eigen::MatrixXd B;
+  Eigen::VectorXd tau, lower, upper, preferred, actuator_weight, demand_weight;
+  double gamma = 1e6;
+};
+
+struct OracleAnswer {
+  Eigen::VectorXd u;
+  long double objective = std::numeric_limits<long double>::infinity();
+};
+
+// Calls visit(state) for every state ∈ {0 free, 1 lower, 2 upper}ⁿ.
+template <typename Visit>
+void ForEachWorkingSet(int n, Visit visit) {
+  std::vector<int> state(static_cast<std::size_t>(n), 0);
+  while (true) {
+    visit(state);
+    int j = 0;
+    while (j < n && state[j] == 2) state[j++] = 0;
+    if (j == n) return;
+    ++state[j];
+  }
+}
+
+// WLS: min ‖W_u(u − u_p)‖² + γ‖W_v(Bu − τ)‖² over the box.
+inline OracleAnswer SolveWls(const OracleProblem& p) {
+  const int m = static_cast<int>(p.B.rows()), n = static_cast<int>(p.B.cols());
+  const LongMatrix B = p.B.cast<long double>();
+  const LongVector tau = p.tau.cast<long double>(), up = p.preferred.cast<long double>();
+  const LongVector wu2 = p.actuator_weight.cast<long double>().cwiseAbs2();
+  const LongVector gv2 = (static_cast<long double>(p.gamma) * p.demand_weight.cast<long double>().cwiseAbs2());
+  OracleAnswer best;
+  ForEachWorkingSet(n, [&](const std::vector<int>& state) {
+    LongVector u(n);
+    std::vector<int> free;
+    for (int j = 0; j < n; ++j) {
+      if (state[j] == 0) free.push_back(j);
+      u[j] = state[j] == 1 ? p.lower[j] : state[j] == 2 ? p.upper[j] : 0.0L;
+    }
+    const int k = static_cast<int>(free.size());
+    if (k > 0) {
+      // (W_F² + B_Fᵀ Γ B_F) u_F = W_F² u_p,F + B_Fᵀ Γ (τ − B_X u_X)
+      LongVector rest = tau - B * u;
+      LongMatrix H(k, k);
+      LongVector rhs(k);
+      for (int a = 0; a < k; ++a) {
+        for (int b = 0; b < k; ++b) H(a, b) = (B.col(free[a]).array() * gv2.array() * B.col(free[b]).array()).sum();
+        H(a, a) += wu2[free[a]];
+        rhs[a] = wu2[free[a]] * up[free[a]] + (B.col(free[a]).array() * gv2.array() * rest.array()).sum();
+      }
+      const LongVector x = H.ldlt().solve(rhs);
+      for (int a = 0; a < k; ++a) {
+        const int j = free[a];
+        const long double slack = 1e-12L * (1.0L + std::abs(static_cast<long double>(p.upper[j] - p.lower[j])));
+        if (x[a] < p.lower[j] - slack || x[a] > p.upper[j] + slack) return;  // infeasible
+        u[j] = std::min<long double>(std::max<long double>(x[a], p.lower[j]), p.upper[j]);
+      }
+    }
+    const long double objective = (wu2.array() * (u - up).array().square()).sum() +
+                                  (gv2.array() * (B * u - tau).array().square()).sum();
+    if (objective < best.objective) {
+      best.objective = objective;
+      best.u = u.cast<double>();
+    }
+    (void)m;
+  });
+  return best;
+}
+
+// MIN-NORM: min ½(u − u_p)ᵀW_u(u − u_p) s.t. Bu = τ and the box; nullopt when no working set
+// gives a feasible point (τ unattainable).
+inline std::optional<OracleAnswer> SolveMinNorm(const OracleProblem& p) {
+  const int m = static_cast<int>(p.B.rows()), n = static_cast<int>(p.B.cols());
+  const LongMatrix B = p.B.cast<long double>();
+  const LongVector tau = p.tau.cast<long double>(), up = p.preferred.cast<long double>();
+  const LongVector wu = p.actuator_weight.cast<long double>();
+  const long double scale = p.tau.lpNorm<Eigen::Infinity>() + p.B.cwiseAbs().maxCoeff() *
+                            std::max(p.lower.cwiseAbs().maxCoeff(), p.upper.cwiseAbs().maxCoeff()) * n;
+  OracleAnswer best;
+  ForEachWorkingSet(n, [&](const std::vector<int>& state) {
+    LongVector u(n);
+    std::vector<int> free;
+    for (int j = 0; j < n; ++j) {
+      if (state[j] == 0) free.push_back(j);
+      u[j] = state[j] == 1 ? p.lower[j] : state[j] == 2 ? p.upper[j] : 0.0L;
+    }
+    const int k = static_cast<int>(free.size());
+    const LongVector rest = tau - B * u;
+    if (k > 0) {
+      // KKT of the equality-constrained subproblem: [W_F  B_Fᵀ; B_F  0] [u_F; −λ] = [W_F u_p,F; rest]
+      LongMatrix K = LongMatrix::Zero(k + m, k + m);
+      LongVector rhs(k + m);
+      for (int a = 0; a < k; ++a) {
+        K(a, a) = wu[free[a]];
+        K.block(k, a, m, 1) = B.col(free[a]);
+        K.block(a, k, 1, m) = B.col(free[a]).transpose();
+        rhs[a] = wu[free[a]] * up[free[a]];
+      }
+      rhs.tail(m) = rest;
+      const Eigen::FullPivLU<LongMatrix> lu(K);
+      const LongVector x = lu.solve(rhs);
+      if (!((K * x - rhs).norm() <= 1e-12L * (1.0L + rhs.norm()))) return;  // inconsistent
+      for (int a = 0; a < k; ++a) {
+        const int j = free[a];
+        const long double slack = 1e-12L * (1.0L + std::abs(static_cast<long double>(p.upper[j] - p.lower[j])));
+        if (x[a] < p.lower[j] - slack || x[a] > p.upper[j] + slack) return;
+        u[j] = std::min<long double>(std::max<long double>(x[a], p.lower[j]), p.upper[j]);
+      }
+    }
+    if ((B * u - tau).lpNorm<Eigen::Infinity>() > 1e-10L * scale) return;  // misses τ
+    const long double objective = 0.5L * (wu.array() * (u - up).array().square()).sum();
+    if (objective < best.objective) {
+      best.objective = objective;
+      best.u = u.cast<double>();
+    }
+  });
+  if (!std::isfinite(static_cast<double>(best.objective))) return std::nullopt;
+  return best;
+}
+
+}  // namespace ftalloc::oracle
