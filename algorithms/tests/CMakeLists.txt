@@ -1,1 +1,34 @@
-# filled below
+# Unit tests of ftalloc::algorithms, and the test support the benchmarks reuse.
+include(GoogleTest)
+
+# Counts every heap allocation of the process (see support/allocation_counter.h). STATIC, and
+# pulled into every program that links it (-u), so the interposed malloc family is always in.
+add_library(ftalloc_allocation_counter STATIC support/allocation_counter.cpp)
+add_library(ftalloc::allocation_counter ALIAS ftalloc_allocation_counter)
+target_include_directories(ftalloc_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_features(ftalloc_allocation_counter PUBLIC cxx_std_20)
+target_link_options(ftalloc_allocation_counter INTERFACE
+  "LINKER:--undefined=ftalloc_allocation_counter_anchor")
+
+# Seeded random problems and independent reference computations (header only).
+add_library(ftalloc_algorithms_test_support INTERFACE)
+target_include_directories(ftalloc_algorithms_test_support INTERFACE
+  ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(ftalloc_algorithms_test_support INTERFACE ftalloc::algorithms)
+
+# One executable per concept: algorithms_<concept>_test from <concept>_test.cpp.
+function(ftalloc_algorithms_test concept)
+  set(target algorithms_${concept}_test)
+  add_executable(${target} ${concept}_test.cpp)
+  target_link_libraries(${target} PRIVATE ftalloc_algorithms_test_support ${ARGN}
+    GTest::gmock GTest::gtest_main)
+  gtest_discover_tests(${target} TEST_PREFIX "algorithms." DISCOVERY_TIMEOUT 60)
+endfunction()
+
+ftalloc_algorithms_test(validation)
+ftalloc_algorithms_test(fault_model)
+ftalloc_algorithms_test(pseudo_inverse)
+ftalloc_algorithms_test(weighted_pseudo_inverse)
+ftalloc_algorithms_test(rank_loss)
+ftalloc_algorithms_test(registry)
+ftalloc_algorithms_test(allocation_free ftalloc_allocation_counter)

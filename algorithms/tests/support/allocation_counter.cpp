@@ -28,7 +28,9 @@ inline void CountDeallocation() noexcept { deallocations.fetch_add(1, std::memor
 
 // Referenced through the linker flag -u of the CMake target, so the archive member holding the
 // interposed functions is linked even into a program that calls nothing of this file.
-extern "C" int ftalloc_allocation_counter_anchor = 0;
+extern "C" {
+int ftalloc_allocation_counter_anchor = 0;
+}
 
 namespace ftalloc::testing {
 

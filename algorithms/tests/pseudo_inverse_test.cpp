@@ -1,0 +1,248 @@
+// The pseudo-inverse family (eqs. 37–38 and redistribution) against independent Eigen
+// computations: exact on attainable demands, feasible and best-effort on unattainable ones.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <memory>
+#include <string>
+
+#include "ftalloc/allocator.h"
+#include "ftalloc/registry.h"
+#include "random_problems.h"
+
+namespace ftalloc::test {
+namespace {
+
+// Forward error of a pseudo-inverse solve: G = B W⁻¹ Bᵀ is factored, so rounding is amplified
+// by κ(G) = κ(B W^{−1/2})²; 16·m·ε per unit of that, relative to `scale`.
+double SolveTolerance(const Problem& problem, double scale) {
+  const double condition = WeightedCondition(problem);
+  return 16.0 * problem.axes() * kEpsilon * condition * condition * scale;
+}
+
+// Seeded problems with m = 3..6 axes and n = m..12 actuators; odd seeds carry faults.
+Problem InteriorProblem(unsigned seed) {
+  Rng rng(seed);
+  const int m = UniformInt(rng, 3, 6);
+  const int n = UniformInt(rng, m, 12);
+  return RandomInteriorProblem(rng, m, n, /*with_faults=*/seed % 2 == 1);
+}
+
+// u = W⁻¹ Bᵀ (B W⁻¹ Bᵀ)⁻¹ τ (eq. 37) over the free actuators, by Cholesky of G.
+Eigen::VectorXd WeightedMinimumNormSolution(const Problem& problem) {
+  const Eigen::VectorXd inverse_weight = PaperInverseWeights(problem);
+  const Eigen::MatrixXd B = FreeB(problem);
+  const Eigen::MatrixXd gram = B * inverse_weight.asDiagonal() * B.transpose();
+  return inverse_weight.asDiagonal() * B.transpose() * gram.llt().solve(FreeDemand(problem));
+}
+
+class PseudoInverseFamily : public ::testing::TestWithParam<std::string> {
+ protected:
+  std::unique_ptr<Allocator> allocator_ = Registry::Global().Create(GetParam());
+};
+
+TEST_P(PseudoInverseFamily, MeetsAttainableDemandExactly) {
+  ASSERT_NE(allocator_, nullptr);
+  for (unsigned seed = 0; seed < 60; ++seed) {
+    const Problem problem = InteriorProblem(seed);
+    Solution solution;
+    EXPECT_EQ(allocator_->allocate(problem, &solution), Status::kExact)
+        << "seed " << seed << ": " << solution.message();
+    const Eigen::MatrixXd model_b = ModelB(problem);
+    const double miss = (model_b * solution.u - problem.tau).norm();
+    EXPECT_LE(miss, SolveTolerance(problem, ForceScale(model_b, solution.u, problem.tau)))
+        << "seed " << seed;
+    EXPECT_EQ(solution.rank, problem.axes()) << "seed " << seed;
+  }
+}
+
+TEST(PseudoInverse, EqualsMoorePenroseSolutionIgnoringWeights) {
+  std::unique_ptr<Allocator> allocator = Registry::Global().Create("pseudo-inverse");
+  for (unsigned seed = 0; seed < 60; ++seed) {
+    const Problem problem = InteriorProblem(seed);  // odd seeds: weights it must ignore
+    const Eigen::MatrixXd B = FreeB(problem);
+    const Eigen::VectorXd expected =
+        Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(B).pseudoInverse() *
+        FreeDemand(problem);
+    Solution solution;
+    allocator->allocate(problem, &solution);
+    const double condition = ConditionNumber(B);
+    EXPECT_LE((solution.u - expected).norm(),
+              16.0 * problem.axes() * kEpsilon * condition * condition * expected.norm())
+        << "seed " << seed;
+  }
+}
+
+// The weighted, clipped and redistributed allocators coincide with eq. 37 when nothing saturates.
+class FaultWeightedFamily : public PseudoInverseFamily {};
+
+TEST_P(FaultWeightedFamily, EqualsFaultWeightedMinimumNormSolutionInsideTheBox) {
+  for (unsigned seed = 0; seed < 60; ++seed) {
+    const Problem problem = InteriorProblem(seed);
+    const Eigen::VectorXd expected = WeightedMinimumNormSolution(problem);
+    Solution solution;
+    allocator_->allocate(problem, &solution);
+    EXPECT_LE((solution.u - expected).norm(), SolveTolerance(problem, expected.norm()))
+        << "seed " << seed;
+  }
+}
+
+// Faulted (degraded, failed, stuck, shrunk) problems with |τ_i| beyond what the box can produce.
+Problem UnattainableProblem(unsigned seed) {
+  Rng rng(seed);
+  const int m = UniformInt(rng, 3, 6);
+  const int n = UniformInt(rng, m, 12);
+  Problem problem = RandomProblem(rng, m, n);
+  problem.health = RandomDegradation(rng, n, 0.05, 0.5);
+  problem.actuator_weight = RandomVector(rng, n, 0.5, 2.0);
+  if (seed % 3 == 0) problem.health[0].effectiveness = 0.0;
+  if (seed % 3 == 1) problem.health[0].stuck = Uniform(rng, -1.0, 1.0);
+  if (seed % 2 == 0) problem.fault_model = FaultModel::kWeightOnly;
+  SetUnattainableDemand(rng, &problem);
+  return problem;
+}
+
+TEST_P(PseudoInverseFamily, StaysInBoundsAndReportsBestEffortForUnattainableDemand) {
+  for (unsigned seed = 0; seed < 60; ++seed) {
+    const Problem problem = UnattainableProblem(seed);
+    Solution solution;
+    EXPECT_EQ(allocator_->allocate(problem, &solution), Status::kBestEffort) << "seed " << seed;
+    EXPECT_FALSE(solution.message().empty()) << "seed " << seed;
+    Eigen::VectorXd lower, upper;
+    AdjustedBounds(problem, &lower, &upper);
+    EXPECT_TRUE(solution.u.allFinite()) << "seed " << seed;
+    EXPECT_TRUE(WithinBounds(solution.u, lower, upper))
+        << "seed " << seed << ": u = " << solution.u.transpose();
+  }
+}
+
+// The shortened step keeps the direction of τ: τ_achieved = α τ with α ∈ (0, 1) (full rank,
+// u_p = 0 inside the box, no stuck actuator).
+TEST(ShortenedPseudoInverse, KeepsTheDirectionOfAnUnattainableDemand) {
+  for (const char* name : {"pseudo-inverse", "weighted-pseudo-inverse"}) {
+    std::unique_ptr<Allocator> allocator = Registry::Global().Create(name);
+    for (unsigned seed = 0; seed < 30; ++seed) {
+      Rng rng(seed);
+      Problem problem = InteriorProblem(seed);  // full rank, nothing stuck
+      SetUnattainableDemand(rng, &problem);
+      Solution solution;
+      EXPECT_EQ(allocator->allocate(problem, &solution), Status::kBestEffort) << name;
+      const double alpha = solution.tau_achieved.dot(problem.tau) / problem.tau.squaredNorm();
+      EXPECT_GT(alpha, 0.0) << name << ", seed " << seed;
+      EXPECT_LT(alpha, 1.0) << name << ", seed " << seed;
+      EXPECT_LE((solution.tau_achieved - alpha * problem.tau).norm(),
+                SolveTolerance(problem, ForceScale(ModelB(problem), solution.u, problem.tau)))
+          << name << ", seed " << seed;
+    }
+  }
+}
+
+TEST(ClippedPseudoInverse, ClipsEachActuatorOfTheWeightedSolution) {
+  std::unique_ptr<Allocator> allocator = Registry::Global().Create("clipped-pseudo-inverse");
+  for (unsigned seed = 0; seed < 30; ++seed) {
+    Problem problem = InteriorProblem(seed);
+    problem.tau *= 4.0;  // some actuators leave the box
+    Eigen::VectorXd lower, upper;
+    AdjustedBounds(problem, &lower, &upper);
+    const Eigen::VectorXd expected =
+        WeightedMinimumNormSolution(problem).cwiseMax(lower).cwiseMin(upper);  // eq. 38
+    Solution solution;
+    allocator->allocate(problem, &solution);
+    EXPECT_LE((solution.u - expected).norm(), SolveTolerance(problem, expected.norm()))
+        << "seed " << seed;
+  }
+}
+
+// B = [1 1 1], box [−1, 1]³, actuator 0 four times cheaper: eq. 37 gives u = τ·[4, 1, 1]/6, so
+// τ = 2.4 puts actuator 0 at 1.6. Clipping loses 0.6 of the demand; redistribution fixes
+// actuator 0 at 1 and spreads the remaining 1.4 over the others: u = [1, 0.7, 0.7].
+Problem OneSaturatingActuator() {
+  Problem problem;
+  problem.B = Eigen::RowVector3d(1.0, 1.0, 1.0);
+  problem.tau = Eigen::VectorXd::Constant(1, 2.4);
+  problem.lower = Eigen::Vector3d::Constant(-1.0);
+  problem.upper = Eigen::Vector3d::Constant(1.0);
+  problem.actuator_weight = Eigen::Vector3d(0.25, 1.0, 1.0);
+  return problem;
+}
+
+TEST(RedistributedPseudoInverse, MeetsAttainableDemandThatClippingMisses) {
+  const Problem problem = OneSaturatingActuator();
+  const double tolerance = 16 * kEpsilon * problem.tau.norm();
+  Solution clipped, redistributed;
+  Registry::Global().Create("clipped-pseudo-inverse")->allocate(problem, &clipped);
+  Registry::Global().Create("redistributed-pseudo-inverse")->allocate(problem, &redistributed);
+
+  EXPECT_EQ(clipped.status, Status::kBestEffort);
+  EXPECT_LE((clipped.u - Eigen::Vector3d(1.0, 0.4, 0.4)).norm(), tolerance);
+  EXPECT_EQ(redistributed.status, Status::kExact) << redistributed.message();
+  EXPECT_LE((redistributed.u - Eigen::Vector3d(1.0, 0.7, 0.7)).norm(), tolerance);
+  EXPECT_LE(std::abs(redistributed.tau_achieved[0] - 2.4), tolerance);
+  EXPECT_GE(redistributed.iterations, 2);
+}
+
+TEST(RedistributedPseudoInverse, TakesMoreThanOnePassWhenTheWeightedSolutionSaturates) {
+  std::unique_ptr<Allocator> allocator = Registry::Global().Create("redistributed-pseudo-inverse");
+  int saturated_cases = 0;
+  for (unsigned seed = 0; seed < 60; ++seed) {
+    Problem problem = InteriorProblem(seed);
+    problem.tau *= 1.0 + seed % 5;  // ×1 (inside) up to ×5 (beyond the box)
+    Eigen::VectorXd lower, upper;
+    AdjustedBounds(problem, &lower, &upper);
+    const Eigen::VectorXd weighted = WeightedMinimumNormSolution(problem);
+    const bool saturates = !WithinBounds(weighted, lower, upper);
+    Solution solution;
+    allocator->allocate(problem, &solution);
+    if (saturates) {
+      ++saturated_cases;
+      EXPECT_GE(solution.iterations, 2) << "seed " << seed;
+    } else {
+      EXPECT_EQ(solution.iterations, 1) << "seed " << seed;
+    }
+    EXPECT_LE(solution.iterations, problem.actuators()) << "seed " << seed;
+    EXPECT_TRUE(WithinBounds(solution.u, lower, upper)) << "seed " << seed;
+  }
+  EXPECT_GE(saturated_cases, 10);  // the premise: saturation was exercised
+}
+
+// Non-zero preferred command: u = u_p + B⁺(τ − B u_p), in a box too wide to bite.
+TEST_P(PseudoInverseFamily, StepsFromThePreferredCommand) {
+  for (unsigned seed = 0; seed < 30; ++seed) {
+    Problem problem = InteriorProblem(seed);
+    Rng rng(seed + 1000);
+    const int n = problem.actuators();
+    problem.preferred = RandomVector(rng, n, -0.5, 0.5);
+    problem.lower = Eigen::VectorXd::Constant(n, -1e3);
+    problem.upper = Eigen::VectorXd::Constant(n, 1e3);
+    const Eigen::MatrixXd B = FreeB(problem);
+    Eigen::VectorXd preferred = problem.preferred;
+    for (int j = 0; j < n; ++j)
+      if (IsRemoved(problem, j)) preferred[j] = 0.0;
+    Eigen::VectorXd inverse_weight = PaperInverseWeights(problem);
+    if (GetParam() == "pseudo-inverse") {
+      for (int j = 0; j < n; ++j) inverse_weight[j] = IsRemoved(problem, j) ? 0.0 : 1.0;
+    }
+    const Eigen::MatrixXd gram = B * inverse_weight.asDiagonal() * B.transpose();
+    const Eigen::VectorXd expected =
+        preferred + inverse_weight.asDiagonal() * B.transpose() *
+                        gram.ldlt().solve(FreeDemand(problem) - B * preferred);
+    Solution solution;
+    EXPECT_EQ(allocator_->allocate(problem, &solution), Status::kExact) << "seed " << seed;
+    const double condition = ConditionNumber(B * inverse_weight.cwiseSqrt().asDiagonal());
+    EXPECT_LE((solution.u - expected).norm(),
+              16.0 * problem.axes() * kEpsilon * condition * condition * expected.norm())
+        << "seed " << seed;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, PseudoInverseFamily, ::testing::ValuesIn(kPseudoInverseFamily),
+                         [](const auto& info) { return ParamName(info.param); });
+INSTANTIATE_TEST_SUITE_P(Registered, FaultWeightedFamily,
+                         ::testing::Values("weighted-pseudo-inverse", "clipped-pseudo-inverse",
+                                           "redistributed-pseudo-inverse"),
+                         [](const auto& info) { return ParamName(info.param); });
+
+}  // namespace
+}  // namespace ftalloc::test

@@ -1,0 +1,102 @@
+// WeightedPseudoInverse (eq. 37) on its own: the formula, its cache, its bound under rank loss.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "ftalloc/weighted_pseudo_inverse.h"
+#include "random_problems.h"
+
+namespace ftalloc::test {
+namespace {
+
+double SpectralNorm(const Eigen::MatrixXd& matrix) {
+  return Eigen::JacobiSVD<Eigen::MatrixXd>(matrix).singularValues()[0];
+}
+
+// --- WeightedPseudoInverse ----------------------------------------------------------------
+TEST(WeightedPseudoInverse, EqualsEquation37ForFullRank) {
+  for (unsigned seed = 0; seed < 40; ++seed) {
+    Rng rng(seed);
+    const int m = UniformInt(rng, 3, 6);
+    const int n = UniformInt(rng, m, 12);
+    const Eigen::MatrixXd B = RandomMatrix(rng, m, n);
+    const Eigen::VectorXd inverse_weight = RandomVector(rng, n, 0.05, 2.0);
+    const Eigen::MatrixXd gram = B * inverse_weight.asDiagonal() * B.transpose();
+    const Eigen::MatrixXd expected = inverse_weight.asDiagonal() * B.transpose() *
+                                     gram.ldlt().solve(Eigen::MatrixXd::Identity(m, m));
+    WeightedPseudoInverse pseudo_inverse;
+    pseudo_inverse.Update(B, inverse_weight);
+    const double condition = ConditionNumber(B * inverse_weight.cwiseSqrt().asDiagonal());
+    EXPECT_EQ(pseudo_inverse.rank(), m);
+    EXPECT_LE((pseudo_inverse.matrix() - expected).norm(),
+              16.0 * m * kEpsilon * condition * condition * expected.norm())
+        << "seed " << seed << ", κ = " << condition;
+    // B B⁺ = I: B⁺ is a right inverse.
+    EXPECT_LE((B * pseudo_inverse.matrix() - Eigen::MatrixXd::Identity(m, m)).norm(),
+              16.0 * m * kEpsilon * condition * condition)
+        << "seed " << seed;
+  }
+}
+
+TEST(WeightedPseudoInverse, ZeroInverseWeightGivesTheActuatorAZeroRow) {
+  Rng rng(3);
+  const Eigen::MatrixXd B = RandomMatrix(rng, 3, 6);
+  Eigen::VectorXd inverse_weight = RandomVector(rng, 6, 0.5, 1.0);
+  inverse_weight[2] = 0.0;
+  WeightedPseudoInverse pseudo_inverse;
+  pseudo_inverse.Update(B, inverse_weight);
+  EXPECT_TRUE(pseudo_inverse.matrix().row(2).isZero(0.0));
+  EXPECT_EQ(pseudo_inverse.rank(), 3);
+}
+
+TEST(WeightedPseudoInverse, RecomputesOnlyWhenBOrWeightsChange) {
+  Rng rng(5);
+  Eigen::MatrixXd B = RandomMatrix(rng, 4, 7);
+  Eigen::VectorXd inverse_weight = RandomVector(rng, 7, 0.5, 1.0);
+  WeightedPseudoInverse pseudo_inverse;
+  EXPECT_TRUE(pseudo_inverse.Update(B, inverse_weight));
+  EXPECT_EQ(pseudo_inverse.computations(), 1);
+  const Eigen::MatrixXd B_copy = B;                 // equal values, other storage
+  const Eigen::VectorXd weight_copy = inverse_weight;
+  EXPECT_FALSE(pseudo_inverse.Update(B_copy, weight_copy));
+  EXPECT_FALSE(pseudo_inverse.Update(B, inverse_weight));
+  EXPECT_EQ(pseudo_inverse.computations(), 1);
+
+  B(2, 3) += 0.25;
+  EXPECT_TRUE(pseudo_inverse.Update(B, inverse_weight));
+  EXPECT_EQ(pseudo_inverse.computations(), 2);
+  inverse_weight[6] *= 0.5;
+  EXPECT_TRUE(pseudo_inverse.Update(B, inverse_weight));
+  EXPECT_EQ(pseudo_inverse.computations(), 3);
+  EXPECT_FALSE(pseudo_inverse.Update(B, inverse_weight));
+  EXPECT_EQ(pseudo_inverse.computations(), 3);
+
+  const Eigen::MatrixXd wider = RandomMatrix(rng, 4, 8);  // other dimensions
+  EXPECT_TRUE(pseudo_inverse.Update(wider, Eigen::VectorXd::Ones(8)));
+  EXPECT_EQ(pseudo_inverse.computations(), 4);
+  EXPECT_EQ(pseudo_inverse.matrix().rows(), 8);
+}
+
+// ‖B⁺‖ ≤ ‖W^{−1/2}‖ / sqrt(rank_tolerance · λ_max(G)), the bound the header promises.
+TEST(WeightedPseudoInverse, StaysBoundedWhenBIsNearlySingular) {
+  for (unsigned seed = 0; seed < 20; ++seed) {
+    Rng rng(seed);
+    const Eigen::MatrixXd B = NearlyParallelRows(rng, 4, 8);
+    ASSERT_GT(ConditionNumber(B), 1e10) << "premise: B is nearly singular";
+    const Eigen::VectorXd inverse_weight = RandomVector(rng, 8, 0.1, 1.0);
+    const double rank_tolerance = 1e-10;
+    WeightedPseudoInverse pseudo_inverse(rank_tolerance);
+    pseudo_inverse.Update(B, inverse_weight);
+    const Eigen::MatrixXd gram = B * inverse_weight.asDiagonal() * B.transpose();
+    const double largest = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(gram).eigenvalues()[3];
+    const double bound =
+        std::sqrt(inverse_weight.maxCoeff()) / std::sqrt(rank_tolerance * largest);
+    EXPECT_TRUE(pseudo_inverse.matrix().allFinite()) << "seed " << seed;
+    EXPECT_LE(SpectralNorm(pseudo_inverse.matrix()), bound * (1 + 1e-6)) << "seed " << seed;
+    EXPECT_EQ(pseudo_inverse.rank(), 3) << "seed " << seed;
+  }
+}
+
+}  // namespace
+}  // namespace ftalloc::test
