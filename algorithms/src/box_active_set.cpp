@@ -9,11 +9,8 @@ namespace ftalloc {
 void BoxActiveSet::Resize(int axes, int actuators) {
   if (schur_.rows() == axes && candidate_.size() == actuators) return;
   schur_.resize(axes, axes);
-  llt_ = Eigen::LLT<AxisMatrix>(axes);
-  primal_llt_ = Eigen::LLT<AxisMatrix>(axes);
   primal_.resize(axes, axes);
   primal_rhs_.resize(axes);
-  eigen_ = Eigen::SelfAdjointEigenSolver<AxisMatrix>(axes);
   for (AxisVector* v : {&inverse_eigenvalue_, &residual_, &projected_, &lambda_}) {
     v->resize(axes);
   }

@@ -13,7 +13,6 @@ void WeightedPseudoInverse::Reserve(Eigen::Index m, Eigen::Index n) {
   normalized_weight_.resize(n);
   weighted_B_.resize(m, n);
   gram_.resize(m, m);
-  eigen_ = Eigen::SelfAdjointEigenSolver<AxisMatrix>(m);
   inverse_eigenvalue_.resize(m);
   scaled_vectors_.resize(m, m);
   gram_inverse_.resize(m, m);
