@@ -144,6 +144,37 @@ RC_GTEST_PROP(ExactAllocators, MinNormSolversMatchTheOracleWhenAttainable, ()) {
   }
 }
 
+RC_GTEST_PROP(ExactAllocators, MinNormReportsMultipliersThatSatisfyKkt, ()) {
+  oracle::OracleProblem p = GenerateSmallProblem();
+  SetDemand(p, true);
+  auto allocator = reference::AllAllocators().Create("active-set-min-norm");
+  Solution s;
+  RC_ASSERT(allocator->allocate(ToProblem(p), &s) == Status::kExact);
+  // λ is unique only when the free actuators' columns span all m axes (LICQ); on a degenerate
+  // face the reported λ is the SLS penalty stage's (see SlsSolver) and only approximate.
+  std::vector<int> free;
+  for (int j = 0; j < s.u.size(); ++j) {
+    if (s.u[j] != p.lower[j] && s.u[j] != p.upper[j]) free.push_back(j);
+  }
+  Eigen::MatrixXd free_columns(p.B.rows(), static_cast<Eigen::Index>(free.size()));
+  for (std::size_t a = 0; a < free.size(); ++a) free_columns.col(static_cast<Eigen::Index>(a)) = p.B.col(free[a]);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(free_columns);
+  RC_PRE(!free.empty() && svd.singularValues().minCoeff() > 1e-6 * svd.singularValues().maxCoeff() &&
+         svd.singularValues().size() == p.B.rows());
+  // KKT of MIN-NORM (DESIGN.md): W_u(u − u_p) − Bᵀλ = μ̲ − μ̄ with the reported λ.
+  const Eigen::VectorXd g = p.actuator_weight.cwiseProduct(s.u - p.preferred) - p.B.transpose() * s.demand_multiplier;
+  const double size = p.actuator_weight.cwiseProduct(s.u - p.preferred).cwiseAbs().maxCoeff() +
+                      (p.B.transpose() * s.demand_multiplier).cwiseAbs().maxCoeff() + 1e-300;
+  const double tolerance = 1e-8 * size;
+  for (int j = 0; j < s.u.size(); ++j) {
+    const bool at_lower = s.u[j] == p.lower[j], at_upper = s.u[j] == p.upper[j];
+    if (!at_lower && !at_upper) RC_ASSERT(std::abs(g[j]) <= tolerance);
+    if (at_lower && !at_upper) RC_ASSERT(g[j] >= -tolerance);
+    if (at_upper && !at_lower) RC_ASSERT(g[j] <= tolerance);
+    RC_ASSERT(std::abs(s.bound_multiplier[j] - (at_lower || at_upper ? g[j] : 0.0)) <= tolerance);
+  }
+}
+
 RC_GTEST_PROP(ExactAllocators, PaperTwoStageMeetsEveryAttainableDemand, ()) {
   oracle::OracleProblem p = GenerateSmallProblem();
   SetDemand(p, true);  // attainable ⇔ the correction problem of eqs. 39–42 is feasible

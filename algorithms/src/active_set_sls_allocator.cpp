@@ -25,7 +25,7 @@ AllocatorTraits ActiveSetSlsAllocator::traits() const noexcept {
   return {declared_, warm_start_ == WarmStart::kWarm, /*allocation_free=*/true, options_.demand_tolerance};
 }
 
-Status ActiveSetSlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept {
+Status ActiveSetSlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
   const int m = problem.axes(), n = problem.actuators();
   solver_.Resize(m, n);
   const bool resume = warm_start_ == WarmStart::kWarm && has_start_ && u_.size() == n;
@@ -47,6 +47,8 @@ Status ActiveSetSlsAllocator::DoAllocate(const EffectiveProblem& problem, Soluti
   }
   has_start_ = true;
   internal::CopyMultipliers(solver_.final_stage(), problem.inverse_weight, problem, solution);
+  solution->demand_multiplier /= solver_.multiplier_scale();  // undo SlsSolver's D normalisation
+  solution->bound_multiplier /= solver_.multiplier_scale();
   if (status == Status::kMaxIterations) {
     solution->SetMessage("stopped after %d working-set changes", solution->iterations);
     return status;

@@ -21,7 +21,7 @@ AllocatorTraits ActiveSetWlsAllocator::traits() const noexcept {
           options_.demand_tolerance};
 }
 
-Status ActiveSetWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept {
+Status ActiveSetWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
   const int m = problem.axes(), n = problem.actuators();
   solver_.Resize(m, n);
   inverse_actuator_weight_.resize(n);

@@ -1,6 +1,7 @@
 #include "ftalloc/allocator.h"
 
 #include <algorithm>
+#include <limits>
 #include <new>
 
 #include "ftalloc/validation.h"
@@ -39,7 +40,18 @@ Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept 
   solution->SetMessage("%s", "");
   solution->unreachable_axes = effective.unreachable_axes;
 
-  Status status = DoAllocate(effective, solution);
+  Status status;
+  try {
+    status = DoAllocate(effective, solution);  // may size its workspace on a first call
+  } catch (const std::bad_alloc&) {
+    solution->SetMessage("out of memory while sizing %s's workspace", name().data());
+    status = Status::kNumericalFailure;
+    solution->u.setConstant(std::numeric_limits<double>::quiet_NaN());  // replaced below
+  } catch (...) {
+    solution->SetMessage("%s failed with an exception", name().data());
+    status = Status::kNumericalFailure;
+    solution->u.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
 
   for (Eigen::Index j = 0; j < effective.free.size(); ++j) {
     if (!effective.free[j]) solution->u[j] = builder_.removed_command()[j];

@@ -5,6 +5,13 @@
 #include <limits>
 
 namespace ftalloc {
+namespace {
+
+// An inverse weight below the smallest normal double counts as 0 (the actuator stays at u_p):
+// 1/d would overflow to ∞ and p_u/d give ∞/∞.
+bool Mobile(double inverse_weight) { return inverse_weight >= std::numeric_limits<double>::min(); }
+
+}  // namespace
 
 void BoxActiveSet::Resize(int axes, int actuators) {
   if (schur_.rows() == axes && candidate_.size() == actuators) return;
@@ -15,7 +22,7 @@ void BoxActiveSet::Resize(int axes, int actuators) {
     v->resize(axes);
   }
   candidate_.resize(actuators);
-  gradient_.resize(actuators);
+  gradient_.setZero(actuators);
   factor_B_.resize(axes, actuators);
   factor_d_.resize(actuators);
   factor_c_.resize(axes);
@@ -45,7 +52,7 @@ bool BoxActiveSet::SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::Vector
     if (state[j] != BoundState::kFree) continue;
     if (free_count < kMaxAxes) free_index_[free_count] = static_cast<int>(j);
     ++free_count;
-    all_mobile = all_mobile && d[j] > 0.0;
+    all_mobile = all_mobile && Mobile(d[j]);
   }
   const bool primal = !equality && all_mobile && free_count <= B.rows();
   if (!same_factor) {
@@ -71,7 +78,7 @@ bool BoxActiveSet::SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::Vector
       schur_.setZero();
       schur_.diagonal() = c;
       for (Eigen::Index j = 0; j < n; ++j) {
-        if (factor_free_[j] && d[j] > 0.0) schur_.selfadjointView<Eigen::Lower>().rankUpdate(B.col(j), d[j]);
+        if (factor_free_[j] && Mobile(d[j])) schur_.selfadjointView<Eigen::Lower>().rankUpdate(B.col(j), d[j]);
       }
       if (!equality) {
         llt_.compute(schur_);
@@ -126,7 +133,7 @@ bool BoxActiveSet::SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::Vector
     lambda_.noalias() = eigen_.eigenvectors() * projected_;
   }
   for (Eigen::Index j = 0; j < n; ++j) {
-    if (state[j] == BoundState::kFree) candidate_[j] = preferred[j] + d[j] * B.col(j).dot(lambda_);
+    if (state[j] == BoundState::kFree) candidate_[j] = preferred[j] + (Mobile(d[j]) ? d[j] * B.col(j).dot(lambda_) : 0.0);
   }
   return candidate_.allFinite() && lambda_.allFinite();
 }
@@ -145,7 +152,7 @@ void BoxActiveSet::RecoverMultipliers(const Eigen::MatrixXd& B, const Eigen::Vec
     const double offset = u[j] - preferred[j];
     if (state[j] == BoundState::kFree) {
       gradient_[j] = 0.0;
-    } else if (d[j] > 0.0) {
+    } else if (Mobile(d[j])) {
       gradient_[j] = offset / d[j] - pull;
     } else {
       gradient_[j] = offset == 0.0 ? -pull : std::copysign(std::numeric_limits<double>::infinity(), offset);
@@ -193,7 +200,10 @@ Status BoxActiveSet::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau,
       }
     }
     if (blocking >= 0) {
-      if (*iterations >= max_iterations) return Status::kMaxIterations;
+      if (*iterations >= max_iterations) {
+        gradient_.setZero();  // not computed for this iterate
+        return Status::kMaxIterations;
+      }
       for (Eigen::Index j = 0; j < n; ++j) {
         if (state[j] == BoundState::kFree) u[j] = std::clamp(u[j] + step * (candidate_[j] - u[j]), lower[j], upper[j]);
       }
@@ -218,7 +228,7 @@ Status BoxActiveSet::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau,
       const double pull = B.col(j).dot(lambda_);  // b_jᵀλ
       const double offset = u[j] - preferred[j];
       double g;
-      if (d[j] > 0.0) {
+      if (Mobile(d[j])) {
         g = offset / d[j] - pull;
         if (std::isfinite(offset / d[j])) scale = std::max(scale, std::abs(offset / d[j]));
       } else {
@@ -236,7 +246,10 @@ Status BoxActiveSet::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau,
       if (!equality) RecoverMultipliers(B, tau, preferred, d, c, u, state);
       return Status::kExact;
     }
-    if (*iterations >= max_iterations) return Status::kMaxIterations;
+    if (*iterations >= max_iterations) {
+      gradient_.setZero();  // this working set is not optimal: no multipliers to report
+      return Status::kMaxIterations;
+    }
     state[release] = BoundState::kFree;
     ++*iterations;
   }

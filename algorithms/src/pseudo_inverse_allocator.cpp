@@ -15,7 +15,7 @@ AllocatorTraits PseudoInverseAllocator::traits() const noexcept {
 }
 
 Status PseudoInverseAllocator::DoAllocate(const EffectiveProblem& problem,
-                                          Solution* solution) noexcept {
+                                          Solution* solution) {
   unit_inverse_weight_.resize(problem.actuators());
   residual_.resize(problem.axes());
   for (Eigen::Index j = 0; j < problem.free.size(); ++j) {

@@ -14,7 +14,7 @@ AllocatorTraits PseudoInverseQpAllocator::traits() const noexcept {
   return {ProblemClass::kHeuristic, /*warm_start=*/false, /*allocation_free=*/true, options_.demand_tolerance};
 }
 
-Status PseudoInverseQpAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept {
+Status PseudoInverseQpAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
   const int m = problem.axes(), n = problem.actuators();
   residual_.resize(m);
   correction_solver_.Resize(m, n);

@@ -18,7 +18,7 @@ AllocatorTraits RedistributedPseudoInverseAllocator::traits() const noexcept {
 }
 
 Status RedistributedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& problem,
-                                                       Solution* solution) noexcept {
+                                                       Solution* solution) {
   const Eigen::Index n = problem.actuators();
   residual_.resize(problem.axes());
   later_pass_.Reserve(problem.axes(), n);  // sized now, so that a later first redistribution does not allocate

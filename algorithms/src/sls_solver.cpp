@@ -18,6 +18,11 @@ void SlsSolver::Resize(int axes, int actuators) {
   stage_one_u_.resize(actuators);
   previous_two_u_.resize(actuators);
   stalled_from_.resize(actuators);
+  stalled_lower_.resize(actuators);
+  stalled_upper_.resize(actuators);
+  stalled_preferred_.resize(actuators);
+  stage_one_u_.setZero();
+  stage_one_state_.setConstant(BoundState::kFree);
   stalled_target_.resize(axes);
   previous_two_state_.resize(actuators);
   normalized_d_.resize(actuators);
@@ -29,14 +34,12 @@ Status SlsSolver::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, co
                         const Eigen::VectorXd& demand_weight, double force_scale, Eigen::VectorXd& u,
                         Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations, bool resume) {
   const Eigen::Index m = B.rows();
-  // MIN-NORM's minimiser is unchanged by D → D·s; normalising d keeps S clear of subnormals
-  // (d = exp(1 − 1/f) ≈ 1e-310 at f = 0.0014).
+  // MIN-NORM's minimiser is unchanged by D → D·s; normalising d by its largest entry keeps S
+  // clear of a subnormal scale when every d is tiny (d = exp(1 − 1/f) ≈ 1e-310 at f = 0.0014);
+  // the multipliers of the normalised problem are s times those of the stated one.
   const double largest_d = d_in.maxCoeff();
-  if (largest_d > 0.0) {
-    normalized_d_ = d_in / largest_d;
-  } else {
-    normalized_d_ = d_in;
-  }
+  multiplier_scale_ = largest_d > 0.0 ? largest_d : 1.0;
+  normalized_d_ = d_in / multiplier_scale_;
   const Eigen::VectorXd& d = normalized_d_;
   double largest_diagonal = 0.0;  // max_i (B D⁻¹ Bᵀ)_ii
   for (Eigen::Index i = 0; i < m; ++i) {
@@ -52,6 +55,8 @@ Status SlsSolver::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, co
   Status status = stage_one_.Solve(B, tau, lower, upper, preferred, d, stage_one_inverse_demand_weight_, u, state,
                                    &stage_one_iterations);
   *iterations = stage_one_iterations;
+  stage_one_u_ = u;  // where a warm start resumes, whatever stage 1's status
+  stage_one_state_ = state;
   if (status != Status::kExact) return status;
 
   // Stage 2, when τ looks attainable: the exact MIN-NORM with Bu = τ from stage 1's point and
@@ -64,14 +69,13 @@ Status SlsSolver::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, co
   // τ* = τ when stage 1 (nearly) met it, else the closest attainable B u₁: stage 2 then picks
   // the least D-norm command among those that produce τ* (SLS's second stage).
   if (miss <= options_.attainable_tolerance * force_scale * largest_weight) target_ = tau;
-  stage_one_u_ = u;
-  stage_one_state_ = state;
   // From stage 1's optimum a well-posed stage 2 needs a few changes; more means a stall.
   stage_two_.set_max_iterations(options_.stage_two_max_iterations > 0 ? options_.stage_two_max_iterations
                                                                       : static_cast<int>(B.cols()) + 4);
   // Resuming from the very point where stage 2 stalled last time: it would stall again.
   if (resume && stalled_ && (stalled_from_.array() == u.array()).all() &&
-      (stalled_target_.array() == target_.array()).all()) {
+      (stalled_target_.array() == target_.array()).all() && (stalled_lower_.array() == lower.array()).all() &&
+      (stalled_upper_.array() == upper.array()).all() && (stalled_preferred_.array() == preferred.array()).all()) {
     return Status::kExact;
   }
   stage_two_target_ = target_;
@@ -105,6 +109,9 @@ Status SlsSolver::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, co
     stalled_ = true;
     stalled_from_ = u;
     stalled_target_ = stage_two_target_;
+    stalled_lower_ = lower;
+    stalled_upper_ = upper;
+    stalled_preferred_ = preferred;
     return Status::kExact;
   }
   stage_two_used_ = true;

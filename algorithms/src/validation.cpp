@@ -24,10 +24,19 @@ bool CheckSize(const Eigen::VectorXd& v, Eigen::Index expected, bool optional, c
   return false;
 }
 
+// Weights are squared and inverted by the exact allocators (W_u², 1/(γW_v²)); outside
+// [kSmallestWeight, kLargestWeight] that would overflow or underflow a double.
+constexpr double kSmallestWeight = 1e-50, kLargestWeight = 1e50;
+
 bool CheckPositive(const Eigen::VectorXd& v, const char* field, Solution* s) {
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     if (!(v[i] > 0.0)) {
       s->SetMessage("%s[%ld] = %g: must be > 0", field, static_cast<long>(i), v[i]);
+      return false;
+    }
+    if (v[i] < kSmallestWeight || v[i] > kLargestWeight) {
+      s->SetMessage("%s[%ld] = %g: outside [%g, %g]", field, static_cast<long>(i), v[i], kSmallestWeight,
+                    kLargestWeight);
       return false;
     }
   }
@@ -121,8 +130,8 @@ bool ValidateProblem(const Problem& p, Solution* s) noexcept {
       !CheckFinite(p.demand_weight, "demand_weights", s) ||
       !CheckPositive(p.demand_weight, "demand_weights", s))
     return false;
-  if (!std::isfinite(p.gamma) || !(p.gamma > 0.0)) {
-    s->SetMessage("gamma = %g: must be a finite number > 0", p.gamma);
+  if (!std::isfinite(p.gamma) || !(p.gamma > 0.0) || p.gamma > 1e100) {
+    s->SetMessage("gamma = %g: must be a number in (0, 1e100]", p.gamma);
     return false;
   }
   return CheckHealth(p, s);

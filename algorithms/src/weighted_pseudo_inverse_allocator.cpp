@@ -15,7 +15,7 @@ AllocatorTraits WeightedPseudoInverseAllocator::traits() const noexcept {
 }
 
 Status WeightedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& problem,
-                                                  Solution* solution) noexcept {
+                                                  Solution* solution) {
   residual_.resize(problem.axes());
   pseudo_inverse_.Update(problem.B, problem.inverse_weight);  // eq. 37, cached
   internal::PseudoInverseStep(problem, pseudo_inverse_.matrix(), problem.preferred, residual_,

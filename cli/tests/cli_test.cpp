@@ -1,6 +1,7 @@
 // The ftalloc command as a user runs it: outputs, exit codes, and errors that name the field.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -15,8 +16,9 @@ struct CommandRun {
   std::string out, err;
 };
 
+// Per process: ctest runs the tests of this file in parallel, each in its own process.
 std::string TempPath(const std::string& name) {
-  return (std::string(::testing::TempDir()) + "/ftalloc_cli_" + name);
+  return std::string(::testing::TempDir()) + "/ftalloc_cli_" + std::to_string(getpid()) + "_" + name;
 }
 
 std::string ReadAll(const std::string& path) {

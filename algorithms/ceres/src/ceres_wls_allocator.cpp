@@ -49,7 +49,7 @@ AllocatorTraits CeresWlsAllocator::traits() const noexcept {
   return {ProblemClass::kWls, /*warm_start=*/false, /*allocation_free=*/false, options_.demand_tolerance};
 }
 
-Status CeresWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept {
+Status CeresWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
   try {
     const int n = problem.actuators();
     Eigen::VectorXd actuator_weight(n);

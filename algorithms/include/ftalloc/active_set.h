@@ -33,7 +33,7 @@ class ActiveSetWlsAllocator final : public Allocator {
   void reset() noexcept override { has_start_ = false; }
 
  protected:
-  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept override;
+  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) override;
 
  private:
   WarmStart warm_start_;
@@ -53,8 +53,9 @@ struct ActiveSetSlsOptions {
 
 // MIN-NORM, min ½(u − u_p)ᵀW_u(u − u_p) s.t. Bu = τ and the box (W_u with the fault weights of
 // eq. 32), through SlsSolver: when τ is unattainable it returns the SLS answer (closest
-// attainable τ, then least weighted norm) with status best-effort. Registered twice, as
-// "active-set-min-norm" (what it solves when τ is attainable) and "active-set-sls".
+// attainable τ, then least weighted norm) with status best-effort. Registered three times:
+// "active-set-min-norm" and "warm-active-set-min-norm" (what it solves when τ is attainable)
+// and "active-set-sls".
 class ActiveSetSlsAllocator final : public Allocator {
  public:
   ActiveSetSlsAllocator(ProblemClass declared, WarmStart warm_start, ActiveSetSlsOptions options = {});
@@ -64,7 +65,7 @@ class ActiveSetSlsAllocator final : public Allocator {
   void reset() noexcept override { has_start_ = false; }
 
  protected:
-  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept override;
+  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) override;
 
  private:
   ProblemClass declared_;
@@ -91,7 +92,7 @@ class PseudoInverseQpAllocator final : public Allocator {
   AllocatorTraits traits() const noexcept override;
 
  protected:
-  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept override;
+  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) override;
 
  private:
   ActiveSetSlsOptions options_;

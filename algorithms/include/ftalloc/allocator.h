@@ -47,8 +47,10 @@ class Allocator {
  protected:
   // Writes solution->u (size n, already sized) for the faulted problem: within
   // [problem.lower, problem.upper]; entries of removed actuators are overwritten afterwards.
-  // May set iterations, rank and the message. Returns the status.
-  virtual Status DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept = 0;
+  // May set iterations, rank and the message. Returns the status. It may throw std::bad_alloc
+  // only while sizing its workspace on a first call; allocate() turns that into
+  // kNumericalFailure.
+  virtual Status DoAllocate(const EffectiveProblem& problem, Solution* solution) = 0;
 
  private:
   EffectiveProblemBuilder builder_;

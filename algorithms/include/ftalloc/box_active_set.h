@@ -55,7 +55,8 @@ class BoxActiveSet {
   void Resize(int axes, int actuators);
 
   // Runs the method from `u` (clamped into the box first) and the working set `state` (entries
-  // kAtLower/kAtUpper are held at their bound, kPinned ones at u). On return u, state, the
+  // kAtLower/kAtUpper are held at their bound; kPinned is recomputed: exactly the actuators
+  // with u̲ = ū, held there). On return u, state, the
   // demand multiplier λ and the bound multipliers hold the last iterate. Returns kExact at a KKT
   // point, kMaxIterations at the cap. *iterations = working-set changes.
   Status Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,

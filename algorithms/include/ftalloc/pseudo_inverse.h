@@ -12,7 +12,8 @@ struct PseudoInverseOptions {
   // WeightedPseudoInverse.
   double rank_tolerance = 1e-10;
   // The demand counts as met (status exact) when
-  // max_i |(W_v(B u − τ))_i| ≤ demand_tolerance · force_scale (EffectiveProblem::force_scale).
+  // max_i |(W_v(B u − τ))_i| ≤ demand_tolerance · force_scale · max_i w_v,i
+  // (EffectiveProblem::force_scale).
   double demand_tolerance = 1e-9;
 };
 
@@ -28,7 +29,7 @@ class PseudoInverseAllocator final : public Allocator {
   AllocatorTraits traits() const noexcept override;
 
  protected:
-  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept override;
+  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) override;
 
  private:
   PseudoInverseOptions options_;
@@ -47,7 +48,7 @@ class WeightedPseudoInverseAllocator final : public Allocator {
   AllocatorTraits traits() const noexcept override;
 
  protected:
-  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept override;
+  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) override;
 
  private:
   PseudoInverseOptions options_;
@@ -65,7 +66,7 @@ class ClippedPseudoInverseAllocator final : public Allocator {
   AllocatorTraits traits() const noexcept override;
 
  protected:
-  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept override;
+  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) override;
 
  private:
   PseudoInverseOptions options_;
@@ -93,7 +94,7 @@ class RedistributedPseudoInverseAllocator final : public Allocator {
   AllocatorTraits traits() const noexcept override;
 
  protected:
-  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept override;
+  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) override;
 
  private:
   RedistributedPseudoInverseOptions options_;

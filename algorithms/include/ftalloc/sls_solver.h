@@ -49,6 +49,8 @@ class SlsSolver {
   const Eigen::VectorXd& stage_one_u() const { return stage_one_u_; }
   const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& stage_one_state() const { return stage_one_state_; }
 
+  // final_stage()'s multipliers are those of the problem with D scaled by this: divide by it.
+  double multiplier_scale() const { return multiplier_scale_; }
   // The stage whose multipliers describe the answer of the last Solve().
   const BoxActiveSet& final_stage() const { return stage_two_used_ ? stage_two_ : stage_one_; }
 
@@ -68,7 +70,8 @@ class SlsSolver {
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> previous_two_state_;
   bool has_previous_two_ = false;
   bool stalled_ = false;                              // stage 2 stalled from stalled_from_
-  Eigen::VectorXd stalled_from_, stalled_target_;
+  Eigen::VectorXd stalled_from_, stalled_target_, stalled_lower_, stalled_upper_, stalled_preferred_;
+  double multiplier_scale_ = 1.0;
 };
 
 }  // namespace ftalloc

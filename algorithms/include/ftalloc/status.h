@@ -25,14 +25,15 @@ std::optional<Status> ParseStatus(std::string_view text) noexcept;
 // A solution owns its storage; reusing one Solution across cycles is what makes allocate()
 // allocation-free after the first call.
 struct Solution {
-  Eigen::VectorXd u;             // n commands, within the (fault-adjusted) bounds
+  Eigen::VectorXd u;             // n commands, within the (fault-adjusted) bounds; a stuck
+                                 // actuator's is its stuck value, a failed one's 0 clamped
   Eigen::VectorXd tau_achieved;  // m, the generalized force u produces under the fault model
   Status status = Status::kNotRun;
   // Exact solvers only (empty otherwise), in the ½-scaled objective of BoxActiveSet:
   // demand_multiplier λ (m): MIN-NORM's multiplier of Bu = τ; for WLS λ = γW_v²(τ − Bu).
   // bound_multiplier g (n) = W(u − u_p) − Bᵀλ with W = W_u (MIN-NORM) or W_u² (WLS), i.e. half
   // the WLS gradient: 0 where u is strictly inside, ≥ 0 at u̲, ≤ 0 at ū; 0 for actuators that
-  // cannot move (removed, u̲ = ū, or an inverse weight of 0).
+  // cannot move (removed, u̲ = ū, or an inverse weight of 0), and all 0 on max-iterations.
   Eigen::VectorXd demand_multiplier;
   Eigen::VectorXd bound_multiplier;
   int iterations = 0;            // allocator-specific: active-set changes, redistribution passes

@@ -10,7 +10,7 @@ namespace ftalloc {
 // `solution`'s message which field is wrong and why, e.g. "lower[2] = 3 > upper[2] = 1".
 // Rejected: empty B; more than kMaxAxes (6) rows; NaN or Inf in any number; sizes that disagree with B (tau: m; lower,
 // upper: n; preferred, actuator_weights: n or absent; demand_weights: m or absent;
-// health: n or absent); lower > upper; weights ≤ 0; γ ≤ 0; effectiveness outside [0, 1];
+// health: n or absent); lower > upper; weights ≤ 0 or outside [1e-50, 1e50]; γ ≤ 0 or > 1e100; effectiveness outside [0, 1];
 // range outside (0, 1]; a stuck value outside [lower, upper]; every actuator failed.
 bool ValidateProblem(const Problem& problem, Solution* solution) noexcept;
 

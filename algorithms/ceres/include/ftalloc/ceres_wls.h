@@ -32,7 +32,7 @@ class CeresWlsAllocator final : public Allocator {
   AllocatorTraits traits() const noexcept override;
 
  protected:
-  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) noexcept override;
+  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) override;
 
  private:
   CeresWlsOptions options_;
