@@ -156,17 +156,19 @@ RC_GTEST_PROP(ExactAllocators, MinNormReportsMultipliersThatSatisfyKkt, ()) {
   for (int j = 0; j < s.u.size(); ++j) {
     if (s.u[j] != p.lower[j] && s.u[j] != p.upper[j]) free.push_back(j);
   }
+  RC_PRE(free.size() >= static_cast<std::size_t>(p.B.rows()));
   Eigen::MatrixXd free_columns(p.B.rows(), static_cast<Eigen::Index>(free.size()));
   for (std::size_t a = 0; a < free.size(); ++a) free_columns.col(static_cast<Eigen::Index>(a)) = p.B.col(free[a]);
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(free_columns);
-  RC_PRE(!free.empty() && svd.singularValues().minCoeff() > 1e-6 * svd.singularValues().maxCoeff() &&
-         svd.singularValues().size() == p.B.rows());
+  RC_PRE(svd.singularValues().minCoeff() > 1e-6 * svd.singularValues().maxCoeff());
+  RC_PRE(s.message().find("penalty-stage") == std::string_view::npos);
   // KKT of MIN-NORM (DESIGN.md): W_u(u − u_p) − Bᵀλ = μ̲ − μ̄ with the reported λ.
   const Eigen::VectorXd g = p.actuator_weight.cwiseProduct(s.u - p.preferred) - p.B.transpose() * s.demand_multiplier;
-  const double size = p.actuator_weight.cwiseProduct(s.u - p.preferred).cwiseAbs().maxCoeff() +
-                      (p.B.transpose() * s.demand_multiplier).cwiseAbs().maxCoeff() + 1e-300;
-  const double tolerance = 1e-8 * size;
+  // Per actuator, as for WLS: g_j / w_u,j is the first-order correction to u_j: optimal to 1e-9
+  // of its range. Answers of SLS's penalty stage (the exact stage stalled; said in the message)
+  // are excluded: their multipliers are approximate (SlsSolver).
   for (int j = 0; j < s.u.size(); ++j) {
+    const double tolerance = 1e-9 * p.actuator_weight[j] * (p.upper[j] - p.lower[j]);
     const bool at_lower = s.u[j] == p.lower[j], at_upper = s.u[j] == p.upper[j];
     if (!at_lower && !at_upper) RC_ASSERT(std::abs(g[j]) <= tolerance);
     if (at_lower && !at_upper) RC_ASSERT(g[j] >= -tolerance);

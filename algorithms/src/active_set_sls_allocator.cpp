@@ -53,8 +53,12 @@ Status ActiveSetSlsAllocator::DoAllocate(const EffectiveProblem& problem, Soluti
     solution->SetMessage("stopped after %d working-set changes", solution->iterations);
     return status;
   }
+  if (!solver_.used_exact_stage()) {
+    solution->SetMessage("penalty-stage answer (the exact stage stalled on a degenerate face)");
+  }
   if (internal::DemandMet(problem, solution->u, options_.demand_tolerance)) return Status::kExact;
-  solution->SetMessage("tau unattainable: closest attainable tau, least weighted norm (SLS)");
+  solution->AppendMessage("%stau unattainable: closest attainable tau, least weighted norm (SLS)",
+                          solver_.used_exact_stage() ? "" : "; ");
   return Status::kBestEffort;
 }
 

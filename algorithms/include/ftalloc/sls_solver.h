@@ -15,7 +15,8 @@ namespace ftalloc {
 // lexicographic problem). Stage 2 then solves MIN-NORM with the equality Bu = τ* exactly
 // (τ* = τ when stage 1 nearly met it, else B u₁), from stage 1's point and working set
 // (usually 0–1 iterations); if it stalls on a degenerate face, or misses τ*, stage 1's answer
-// is returned.
+// is returned: optimal to about 1e-8 of each actuator's range, with the penalty stage's
+// (approximate) multipliers.
 struct SlsOptions {
   BoxActiveSetOptions active_set;
   // ε of stage 1, relative to the largest diagonal entry of B D⁻¹ Bᵀ. It shifts τ* by about
@@ -49,6 +50,8 @@ class SlsSolver {
   const Eigen::VectorXd& stage_one_u() const { return stage_one_u_; }
   const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& stage_one_state() const { return stage_one_state_; }
 
+  // Whether the last answer came from the exact (equality) stage.
+  bool used_exact_stage() const { return stage_two_used_; }
   // final_stage()'s multipliers are those of the problem with D scaled by this: divide by it.
   double multiplier_scale() const { return multiplier_scale_; }
   // The stage whose multipliers describe the answer of the last Solve().
