@@ -64,6 +64,7 @@ Problem GenerateProblem() {
 
 // τ = B_model u* with u* in the faulted box (attainable), or a random large τ.
 void GenerateDemand(Problem& p, bool attainable) {
+  p.tau = Eigen::VectorXd::Zero(p.axes());  // Build() takes a valid problem: τ sized first
   EffectiveProblemBuilder builder;
   builder.Build(p);
   const EffectiveProblem& e = builder.effective();
