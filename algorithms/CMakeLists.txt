@@ -6,6 +6,7 @@ add_library(ftalloc_algorithms
   src/allocator.cpp
   src/box_active_set.cpp
   src/builtin_allocators.cpp
+  src/demand_met.cpp
   src/clipped_pseudo_inverse_allocator.cpp
   src/effective_problem_builder.cpp
   src/health.cpp

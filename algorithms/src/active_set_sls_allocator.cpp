@@ -56,7 +56,7 @@ Status ActiveSetSlsAllocator::DoAllocate(const EffectiveProblem& problem, Soluti
   if (!solver_.used_exact_stage()) {
     solution->SetMessage("penalty-stage answer (the exact stage stalled on a degenerate face)");
   }
-  if (internal::DemandMet(problem, solution->u, options_.demand_tolerance)) return Status::kExact;
+  if (DemandMet(problem, solution->u, options_.demand_tolerance)) return Status::kExact;
   solution->AppendMessage("%stau unattainable: closest attainable tau, least weighted norm (SLS)",
                           solver_.used_exact_stage() ? "" : "; ");
   return Status::kBestEffort;

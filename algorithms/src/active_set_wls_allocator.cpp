@@ -51,7 +51,7 @@ Status ActiveSetWlsAllocator::DoAllocate(const EffectiveProblem& problem, Soluti
     solution->SetMessage("stopped after %d working-set changes", solution->iterations);
     return status;
   }
-  return internal::DemandMet(problem, solution->u, options_.demand_tolerance) ? Status::kExact
+  return DemandMet(problem, solution->u, options_.demand_tolerance) ? Status::kExact
                                                                               : Status::kBestEffort;
 }
 

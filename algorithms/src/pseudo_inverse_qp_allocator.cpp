@@ -28,7 +28,7 @@ Status PseudoInverseQpAllocator::DoAllocate(const EffectiveProblem& problem, Sol
   internal::PseudoInverseStep(problem, pseudo_inverse_.matrix(), problem.preferred, residual_, saturated_);  // T
   const int clipped = internal::ClampIntoBox(problem, saturated_);  // T_sat, eq. 38
   solution->iterations = 0;
-  if (clipped == 0 && internal::DemandMet(problem, saturated_, options_.demand_tolerance)) {
+  if (clipped == 0 && DemandMet(problem, saturated_, options_.demand_tolerance)) {
     solution->u = saturated_;  // T meets τ inside the box: no correction needed
     return Status::kExact;
   }
@@ -53,7 +53,7 @@ Status PseudoInverseQpAllocator::DoAllocate(const EffectiveProblem& problem, Sol
   }
   solution->SetMessage("%d actuator(s) clipped, corrected by the QP", clipped);
   if (status == Status::kMaxIterations) return status;
-  if (internal::DemandMet(problem, solution->u, options_.demand_tolerance)) return Status::kExact;
+  if (DemandMet(problem, solution->u, options_.demand_tolerance)) return Status::kExact;
   solution->AppendMessage("; correction infeasible: its SLS answer");
   return Status::kBestEffort;
 }

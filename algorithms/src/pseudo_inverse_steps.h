@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 
+#include "ftalloc/demand_met.h"
 #include "ftalloc/problem.h"
 #include "ftalloc/status.h"
 
@@ -21,8 +22,6 @@ int ClampIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u);
 // u ← s + α(u − s) with the largest α ∈ [0, 1]. Returns α.
 double ShortenIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u);
 
-// max_i w_v,i·|(B u − τ)_i| ≤ tolerance · force_scale · max_i w_v,i (scale-aware).
-bool DemandMet(const EffectiveProblem& problem, const Eigen::VectorXd& u, double tolerance);
 
 // kExact when the demand is met, kBestEffort otherwise; appends the rank loss (if any) to the
 // message and records the rank.

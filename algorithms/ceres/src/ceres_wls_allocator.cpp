@@ -1,4 +1,5 @@
 #include "ftalloc/ceres_wls.h"
+#include "ftalloc/demand_met.h"
 
 #include <ceres/ceres.h>
 
@@ -99,11 +100,7 @@ Status CeresWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* 
     solution->SetMessage("ceres: %s", ceres::TerminationTypeToString(summary.termination_type));
     // A stalled or capped run still leaves its last accepted, feasible iterate.
     if (summary.termination_type != ceres::CONVERGENCE) return Status::kMaxIterations;
-    const double largest_weight = problem.demand_weight.maxCoeff();
-    const double miss =
-        (problem.demand_weight.array() * (problem.B * solution->u - problem.tau).array().abs()).maxCoeff();
-    return miss <= options_.demand_tolerance * problem.force_scale * largest_weight ? Status::kExact
-                                                                                   : Status::kBestEffort;
+    return DemandMet(problem, solution->u, options_.demand_tolerance) ? Status::kExact : Status::kBestEffort;
   } catch (const std::bad_alloc&) {
     solution->SetMessage("ceres: out of memory");
     return Status::kNumericalFailure;

@@ -1,0 +1,14 @@
+// Whether a command meets the demand: the one definition behind every allocator's kExact.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "ftalloc/problem.h"
+
+namespace ftalloc {
+
+// max_i w_v,i·|(B u − τ)_i| ≤ tolerance · force_scale · max_i w_v,i, with force_scale the
+// magnitude of what the faulted box can reach (EffectiveProblem::force_scale): scale-aware.
+bool DemandMet(const EffectiveProblem& problem, const Eigen::VectorXd& u, double tolerance);
+
+}  // namespace ftalloc
