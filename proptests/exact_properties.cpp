@@ -139,6 +139,7 @@ RC_GTEST_PROP(ExactAllocators, MinNormSolversMatchTheOracleWhenAttainable, ()) {
     auto allocator = reference::AllAllocators().Create(name);
     Solution s;
     RC_ASSERT(allocator->allocate(problem, &s) == Status::kExact);
+    RC_LOG() << name << ": " << s.iterations << " iterations, " << s.message() << "\n";
     const double objective = 0.5 * p.actuator_weight.cwiseProduct((s.u - p.preferred).cwiseAbs2()).sum();
     RC_ASSERT(std::abs(objective - static_cast<double>(best->objective)) <= 1e-8 * scale);
   }
