@@ -38,6 +38,14 @@ void ForEachWorkingSet(int n, Visit visit) {
   }
 }
 
+// u at the bounds the working set holds (0 where free, for now); free = the free actuators.
+inline void HoldAtBounds(const OracleProblem& p, const std::vector<int>& state, LongVector& u, std::vector<int>& free) {
+  for (int j = 0; j < static_cast<int>(state.size()); ++j) {
+    if (state[j] == 0) free.push_back(j);
+    u[j] = state[j] == 1 ? p.lower[j] : state[j] == 2 ? p.upper[j] : 0.0L;
+  }
+}
+
 // WLS: min ‖W_u(u − u_p)‖² + γ‖W_v(Bu − τ)‖² over the box.
 inline OracleAnswer SolveWls(const OracleProblem& p) {
   const int m = static_cast<int>(p.B.rows()), n = static_cast<int>(p.B.cols());
@@ -49,10 +57,7 @@ inline OracleAnswer SolveWls(const OracleProblem& p) {
   ForEachWorkingSet(n, [&](const std::vector<int>& state) {
     LongVector u(n);
     std::vector<int> free;
-    for (int j = 0; j < n; ++j) {
-      if (state[j] == 0) free.push_back(j);
-      u[j] = state[j] == 1 ? p.lower[j] : state[j] == 2 ? p.upper[j] : 0.0L;
-    }
+    HoldAtBounds(p, state, u, free);
     const int k = static_cast<int>(free.size());
     if (k > 0) {
       // (W_F² + B_Fᵀ Γ B_F) u_F = W_F² u_p,F + B_Fᵀ Γ (τ − B_X u_X)
@@ -96,10 +101,7 @@ inline std::optional<OracleAnswer> SolveMinNorm(const OracleProblem& p) {
   ForEachWorkingSet(n, [&](const std::vector<int>& state) {
     LongVector u(n);
     std::vector<int> free;
-    for (int j = 0; j < n; ++j) {
-      if (state[j] == 0) free.push_back(j);
-      u[j] = state[j] == 1 ? p.lower[j] : state[j] == 2 ? p.upper[j] : 0.0L;
-    }
+    HoldAtBounds(p, state, u, free);
     const int k = static_cast<int>(free.size());
     const LongVector rest = tau - B * u;
     if (k > 0) {

@@ -6,6 +6,7 @@
 #include "ftalloc/registry.h"
 #include "ftalloc/reference/demand_sets.h"
 #include "ftalloc/reference/vehicle_json.h"
+#include "shipped_vehicles.h"
 
 namespace ftalloc::reference {
 namespace {
@@ -13,13 +14,7 @@ namespace {
 const char* const kPseudoInverses[] = {"pseudo-inverse", "weighted-pseudo-inverse",
                                        "clipped-pseudo-inverse", "redistributed-pseudo-inverse"};
 
-Vehicle Load(const std::string& name) {
-  Vehicle v;
-  std::string error;
-  EXPECT_TRUE(LoadVehicle(std::string(FTALLOC_DATA_DIR) + "/vehicles/" + name + ".json", &v, &error))
-      << error;
-  return v;
-}
+Vehicle Load(const std::string& name) { return LoadShippedVehicle(name); }
 
 const FaultCase* Fault(const Vehicle& v, const std::string& prefix) {
   for (const FaultCase& f : v.fault_cases) {

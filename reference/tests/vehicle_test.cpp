@@ -3,17 +3,12 @@
 
 #include "ftalloc/reference/json_reader.h"
 #include "ftalloc/reference/vehicle_json.h"
+#include "shipped_vehicles.h"
 
 namespace ftalloc::reference {
 namespace {
 
-Vehicle Load(const std::string& name) {
-  Vehicle v;
-  std::string error;
-  EXPECT_TRUE(LoadVehicle(std::string(FTALLOC_DATA_DIR) + "/vehicles/" + name + ".json", &v, &error))
-      << error;
-  return v;
-}
+Vehicle Load(const std::string& name) { return LoadShippedVehicle(name); }
 
 TEST(Vehicle, BlueRov2HeavyGeometryReproducesThePublishedMatrix) {
   const Vehicle v = Load("bluerov2_heavy");
