@@ -114,6 +114,7 @@ int RunReport(ReportArguments& a) {
                               {{"compare_demands", a.inputs.compare_demands},
                                {"margin_demands", a.inputs.margin_demands},
                                {"recommend_demands", a.inputs.recommend_demands},
+                               {"accuracy_cases", a.inputs.accuracy_cases},
                                {"seed", a.inputs.seed},
                                {"latency_budget_us", a.inputs.latency_budget_us},
                                {"figure_scenarios", a.inputs.figure_scenarios},
@@ -122,7 +123,8 @@ int RunReport(ReportArguments& a) {
                              {"files", nlohmann::json::object()}};
   const Registry& registry = Registry::Global();
   // Scenarios first: a bad scenario file or figure scenario fails before minutes of other work.
-  for (auto produce : {ProduceSimulations, ProduceComparison, ProduceMargins, ProduceRecommendations}) {
+  for (auto produce :
+       {ProduceSimulations, ProduceComparison, ProduceMargins, ProduceRecommendations, ProduceAccuracy}) {
     const ProducerResult result = produce(a.inputs, registry, a.out, &manifest);
     if (!result.ok) {
       std::cerr << "ftalloc report: " << result.error << '\n';
@@ -164,8 +166,9 @@ void AddReportCommand(CLI::App& app, int* exit_code, int argc, char** argv) {
   for (int i = 0; i < argc; ++i) a->command_line.emplace_back(argv[i]);
   CLI::App* report = app.add_subcommand(
       "report",
-      "Run compare, margins, recommend (per vehicle) and the closed-loop scenarios on the shipped data, write\n"
-      "their result files (JSON with provenance, CSV time series of the figure runs) into --out, then draw\n"
+      "Run compare, margins, recommend (per vehicle), the pseudo-inverse accuracy study and the closed-loop\n"
+      "scenarios on the shipped data, write their result files (JSON with provenance, CSV time series of the\n"
+      "figure runs) into --out, then draw\n"
       "report.html, report.md and the figures from those files (scripts/report/make_report.py, matplotlib).\n"
       "Progress on standard error. Exit 2 on bad arguments or inputs, 1 when a result cannot be written or\n"
       "the generator fails; no page is left behind on failure.");
@@ -191,6 +194,10 @@ void AddReportCommand(CLI::App& app, int* exit_code, int argc, char** argv) {
   report->add_option("--recommend-demands", a->inputs.recommend_demands, "recommend: demands per fault case and kind")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
+  report->add_option("--accuracy-cases", a->inputs.accuracy_cases,
+                     "accuracy: seeds per conditioned family and demands per vehicle case")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   report->add_option("--seed", a->inputs.seed, "Seed of every demand set")->capture_default_str();
   report->add_option("--latency-budget-us", a->inputs.latency_budget_us, "recommend: p99 latency budget, µs")
       ->capture_default_str()

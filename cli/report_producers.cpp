@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include "commands.h"
+#include "ftalloc/reference/accuracy_study.h"
 #include "ftalloc/reference/build_info.h"
 #include "ftalloc/reference/comparison.h"
 #include "ftalloc/reference/fault_margins.h"
@@ -119,6 +121,29 @@ ProducerResult ProduceRecommendations(const ReportInputs& inputs, const Registry
     std::fprintf(stderr, "ftalloc report: recommend: %s in %.1f s -> %s\n", vehicle.name.c_str(), SecondsSince(start),
                  name.c_str());
   }
+  return {};
+}
+
+ProducerResult ProduceAccuracy(const ReportInputs& inputs, const Registry& registry, const std::string& out,
+                               nlohmann::json* manifest) {
+  const auto start = std::chrono::steady_clock::now();
+  reference::AccuracyOptions options;
+  options.cases_per_family = inputs.accuracy_cases;
+  std::vector<reference::AccuracyRow> rows;
+  std::string error;
+  if (!reference::RunAccuracyStudy(inputs.vehicles, options, registry, &rows, &error)) {
+    return Fail(kExitInvalidInput, "accuracy: " + error);
+  }
+  ProducerResult written = WriteResult(out, "accuracy.json", reference::AccuracyToJson(rows, options).dump(1) + "\n");
+  if (!written.ok) return written;
+  std::ostringstream csv;
+  reference::WriteAccuracyCsv(rows, csv);
+  written = WriteResult(out, "accuracy.csv", csv.str());
+  if (!written.ok) return written;
+  (*manifest)["files"]["accuracy"] = "accuracy.json";
+  (*manifest)["files"]["accuracy_csv"] = "accuracy.csv";
+  std::fprintf(stderr, "ftalloc report: accuracy: %zu rows in %.1f s -> accuracy.json\n", rows.size(),
+               SecondsSince(start));
   return {};
 }
 

@@ -22,6 +22,7 @@ struct ReportInputs {
   bool figure_scenarios_given = false;
   std::vector<std::string> figure_runs;       // run names plotted (must exist in each figure scenario)
   int compare_demands = 50, margin_demands = 200, recommend_demands = 50;
+  int accuracy_cases = 40;  // accuracy: seeds per conditioned family, demands per vehicle case
   std::uint64_t seed = 1;
   double latency_budget_us = 1000.0;
 };
@@ -42,6 +43,11 @@ ProducerResult ProduceMargins(const ReportInputs& inputs, const Registry& regist
                               nlohmann::json* manifest);
 ProducerResult ProduceRecommendations(const ReportInputs& inputs, const Registry& registry, const std::string& out,
                                       nlohmann::json* manifest);
+// The deployment-numerics study (reference/accuracy_study.h) of the pseudo-inverse
+// implementations, double and float32, on the conditioned families and the vehicles' fault cases:
+// accuracy.json (rows with provenance) and accuracy.csv.
+ProducerResult ProduceAccuracy(const ReportInputs& inputs, const Registry& registry, const std::string& out,
+                               nlohmann::json* manifest);
 // Every run of every scenario (metrics JSON per scenario), CSVs of the figure runs of the figure
 // scenarios, and the paper-claims table (claims.md, claims.json).
 ProducerResult ProduceSimulations(const ReportInputs& inputs, const Registry& registry, const std::string& out,

@@ -11,7 +11,7 @@ endforeach()
 set(FTALLOC_REPORT_SMALL_DIR ${CMAKE_CURRENT_BINARY_DIR}/report_small)
 add_test(NAME report_small_run
          COMMAND ftalloc report --out ${FTALLOC_REPORT_SMALL_DIR} --compare-demands 5 --margin-demands 20
-                 --recommend-demands 5 --latency-budget-us 1e9
+                 --recommend-demands 5 --accuracy-cases 4 --latency-budget-us 1e9
                  --scenarios ${CMAKE_CURRENT_SOURCE_DIR}/data/report_thruster_abrupt.json)
 # ~8 s in release, ~40 s under ASan (run-tests.sh runs both); the timeouts leave room for a loaded machine.
 set_tests_properties(report_small_run PROPERTIES FIXTURES_SETUP report_small TIMEOUT 300)

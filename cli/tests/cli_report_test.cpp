@@ -56,18 +56,18 @@ TEST(CliReport, SmallRunWritesThePageTheSummaryAndEveryFigureTheyReference) {
   const std::string md = ReadAll(kReport + "/report.md");
   const auto images = Matches(html, R"(<img src="figures/([^"]+)\")");
   const auto md_images = Matches(md, R"(\]\(figures/([^)]+)\))");
-  // 3 page-wide figures + 3 per figure scenario (one here).
-  EXPECT_EQ(images.size(), 6u) << html.substr(0, 2000);
+  // 4 page-wide figures + 3 per figure scenario (one here).
+  EXPECT_EQ(images.size(), 7u) << html.substr(0, 2000);
   EXPECT_EQ(std::set<std::string>(images.begin(), images.end()),
             std::set<std::string>(md_images.begin(), md_images.end()));
-  for (const std::string name : {"latency_cdf_compare.png", "allocation_error.png", "margins.png",
+  for (const std::string name : {"latency_cdf_compare.png", "allocation_error.png", "margins.png", "accuracy.png",
                                   "thruster_abrupt_tau.png", "thruster_abrupt_commands.png",
                                   "thruster_abrupt_tracking.png"}) {
     EXPECT_NE(std::find(images.begin(), images.end(), name), images.end()) << name;
   }
   for (const std::string& name : images) EXPECT_TRUE(IsPng(kReport + "/figures/" + name)) << name;
   for (const std::string id : {"selection-bluerov2-heavy", "selection-paper-auv", "allocation-error",
-                                "margins-paper-auv", "paper-claims", "scenario-thruster_abrupt", "sources"}) {
+                                "margins-paper-auv", "paper-claims", "scenario-thruster_abrupt", "accuracy", "sources"}) {
     EXPECT_NE(html.find("<table id=\"" + id + "\""), std::string::npos) << id;
   }
   EXPECT_NE(html.find("Latency source: the compare run"), std::string::npos);
@@ -78,7 +78,7 @@ TEST(CliReport, EveryNumberComesFromResultFilesWithProvenance) {
   const std::string html = ReadAll(kReport + "/report.html");
   EXPECT_NE(html.find(manifest["provenance"]["git_commit"].get<std::string>()), std::string::npos);
   std::vector<std::string> files = {manifest["files"]["compare"], manifest["files"]["margins"],
-                                    manifest["files"]["claims"]};
+                                    manifest["files"]["claims"], manifest["files"]["accuracy"]};
   for (const auto& f : manifest["files"]["recommend"]) files.push_back(f);
   for (const auto& s : manifest["files"]["scenarios"]) files.push_back(s["metrics"]);
   for (const std::string& f : files) {
@@ -191,6 +191,15 @@ TEST(CliReport, GeneratorNamesAMissingFileOrFieldOrBadTimeSeries) {
   run = Generator(copy);
   EXPECT_EQ(run.exit_code, 2) << run.err;
   EXPECT_NE(run.err.find("claims.json: claims[0].verdict: missing"), std::string::npos) << run.err;
+
+  copy = CopyOfReport("accuracy");
+  nlohmann::json accuracy = nlohmann::json::parse(ReadAll(copy + "/accuracy.json"));
+  accuracy["rows"][1]["error_max"] = "large";
+  WriteAll(copy + "/accuracy.json", accuracy.dump());
+  run = Generator(copy);
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("accuracy.json: rows[1].error_max: expected a number"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(copy + "/report.html"));
 
   copy = CopyOfReport("series");
   const std::string csv = copy + "/simulation/thruster_abrupt.pi-qp.csv";

@@ -166,6 +166,46 @@ def margins(inputs, out_dir):
     return _save(fig, out_dir, "margins.png"), caption
 
 
+def draw_accuracy(rows, rank_threshold):
+    """The accuracy study (rows of reference/accuracy_study.h, numbers as floats): error against the
+    long-double reference versus κ of the conditioned families (left; solid double, dashed
+    float32) and ns per allocate() (right). Returns the figure."""
+    allocators = list(dict.fromkeys(r["allocator"] for r in rows))
+    fig, (error_axes, latency_axes) = plt.subplots(1, 2, figsize=(13, 6.2))
+    colours = plt.cm.tab20.colors
+    for index, name in enumerate(allocators):
+        family = [r for r in rows if r["allocator"] == name and r["family"].startswith("kappa=")]
+        kappa = [float(r["family"].split("=")[1].split()[0]) for r in family]
+        error = [max(r["error_max"], 1e-20) for r in family]
+        style = "--" if name.endswith("-f32") else "-"
+        error_axes.loglog(kappa, error, style, marker="o", label=name, color=colours[index % len(colours)])
+    error_axes.set_xlabel("condition number κ of B W^-1/2 (σ_i = κ^(-i/5), 6 axes)")
+    error_axes.set_ylabel("max ‖u − u_ref‖ / ‖u_ref‖")
+    error_axes.set_title(f"error against the long-double reference (σ ≤ {rank_threshold:g} σ_max dropped)")
+    error_axes.grid(True, which="both", alpha=0.3)
+    error_axes.legend(fontsize=7, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.13))
+    varying = [np.median([r["varying_ns"] for r in rows if r["allocator"] == a]) for a in allocators]
+    constant = [np.median([r["constant_ns"] for r in rows if r["allocator"] == a]) for a in allocators]
+    positions = np.arange(len(allocators))
+    latency_axes.barh(positions + 0.2, varying, height=0.4, label="B changes every call")
+    latency_axes.barh(positions - 0.2, constant, height=0.4, label="constant B")
+    latency_axes.set_yticks(positions)
+    latency_axes.set_yticklabels(allocators, fontsize=8)
+    latency_axes.set_xlabel("ns per allocate() (median over cases; unpinned, indicative)")
+    latency_axes.legend(fontsize=8, loc="lower right")
+    latency_axes.grid(True, axis="x", alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def accuracy(inputs, out_dir):
+    document = inputs.accuracy
+    fig = draw_accuracy(document["rows"], document["options"]["rank_threshold"])
+    caption = ("Deployment numerics of the pseudo-inverse implementations: accuracy.json rows[].error_max over the "
+               "conditioned families (family kappa=…), and the median of rows[].varying_ns, constant_ns per allocator.")
+    return _save(fig, out_dir, "accuracy.png"), caption
+
+
 def _fault_time(scenario):
     times = [r["metrics"]["fault_time_s"] for r in scenario["runs"].values() if r["metrics"]["fault_time_s"] is not None]
     return min(times) if times else None

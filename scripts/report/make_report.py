@@ -4,7 +4,7 @@
   /usr/bin/python3 scripts/report/make_report.py reports/out
 
 reads DIR/report_inputs.json and every file it names (compare, margins, recommend per vehicle,
-simulation metrics and time series, paper claims, optionally a benchmark run), checks them, and
+simulation metrics and time series, paper claims, the accuracy study, optionally a benchmark run), checks them, and
 writes DIR/figures/*.png, DIR/report.html and DIR/report.md. Nothing is computed that is not in
 those files; every table and figure names its source. Exit 0 on success; 2 with the file named
 when an input is missing or malformed (no page is written then); 1 on a failure to write.
@@ -88,6 +88,11 @@ def build_sections(inputs, figure_dir):
                      scenario_items))
     sections.append(("claims", "The paper's claims", "Each claim of the paper against what the simulation measured.",
                      [("table", tables.claims_table(inputs))]))
+    sections.append(("accuracy", "Deployment numerics: which pseudo-inverse, in which precision",
+                     "ftalloc accuracy: each implementation of eq. 37 (eigen-decomposition, SVD, COD, Cholesky, "
+                     "precomputed; double and float32) from well-conditioned B to near singular, and on the vehicles' "
+                     "fault cases, some of which remove an axis.",
+                     [("figure", figures.accuracy(inputs, figure_dir)), ("table", tables.accuracy_table(inputs))]))
     if inputs.bench is not None:
         sections.append(("bench", "Benchmark tables", "", [("table", t) for t in tables.bench_tables(inputs)]))
     sections.append(("sources", "Sources", "Every number above is in one of these files, beside this page; each "

@@ -8,6 +8,11 @@ import math
 import os
 
 
+# The fields of an accuracy row (reference/accuracy_study.h, AccuracyRow): two names, then numbers.
+ACCURACY_FIELDS = ["family", "allocator", "cases", "reference_condition", "reference_rank", "error_median", "error_max",
+                   "rank_mismatches", "varying_ns", "constant_ns"]
+
+
 class InputError(Exception):
     """A missing, unreadable or malformed result file; the message names the file."""
 
@@ -56,7 +61,7 @@ class Inputs:
         if self.manifest["format"] != "ftalloc-report-inputs/1":
             raise InputError(f"{path}: format: expected ftalloc-report-inputs/1, got {self.manifest['format']!r}")
         files = self.manifest["files"]
-        require(files, ["compare", "margins", "recommend", "scenarios", "claims"], path, "files")
+        require(files, ["compare", "margins", "recommend", "scenarios", "claims", "accuracy"], path, "files")
         self.files = [("report inputs", self.manifest_name)]
         self.compare = self._compare(files["compare"])
         self.margins = self._margins(files["margins"])
@@ -64,6 +69,10 @@ class Inputs:
         self.recommend = [self._recommend(name) for name in self.recommend_files]
         self.claims = self._claims(files["claims"])
         self.scenarios = [self._scenario(entry, path) for entry in files["scenarios"]]
+        self.accuracy_file = files["accuracy"]
+        self.accuracy = self._accuracy(files["accuracy"])
+        if files.get("accuracy_csv"):
+            self.files.append(("accuracy rows (CSV)", files["accuracy_csv"]))
         self.bench = self._bench(files["bench"]) if files.get("bench") else None
         if files.get("compare_csv"):
             self.files.append(("compare rows (CSV)", files["compare_csv"]))
@@ -162,6 +171,22 @@ class Inputs:
                 scenario["series"][run_name] = load_series(self.directory, relative)
                 self.files.append((f"scenario {entry['name']}, run {run_name} (time series)", relative))
         return scenario
+
+    def _accuracy(self, name):
+        document = load_json(self.directory, name)
+        path = self.path(name)
+        check_provenance(document, path)
+        require(document, ["options", "rows"], path)
+        require(document["options"], ["rank_threshold", "actuators", "cases_per_family"], path, "options")
+        if not document["rows"]:
+            raise InputError(f"{path}: rows: empty")
+        for i, row in enumerate(document["rows"]):
+            where = f"rows[{i}]"
+            require(row, ACCURACY_FIELDS, path, where)
+            for key in ACCURACY_FIELDS[2:]:
+                require_number(row[key], path, f"{where}.{key}")
+        self.files.append(("accuracy study (ftalloc accuracy)", name))
+        return document
 
     def _bench(self, name):
         document = load_json(self.directory, name)

@@ -165,6 +165,43 @@ def bench_tables(inputs):
     return tables
 
 
+def accuracy_table(inputs):
+    document = inputs.accuracy
+    rows_in = document["rows"]
+    families = list(dict.fromkeys(r["family"] for r in rows_in if r["family"].startswith("kappa=")))
+    allocators = list(dict.fromkeys(r["allocator"] for r in rows_in))
+    rows = []
+    for allocator in allocators:
+        mine = [r for r in rows_in if r["allocator"] == allocator]
+        by_family = {r["family"]: r for r in mine}
+        vehicles = [r for r in mine if not r["family"].startswith("kappa=")]
+        row = [allocator]
+        for family in families:
+            r = by_family.get(family)
+            row.append("—" if r is None else number(r["error_max"], 2) +
+                       (f" [{r['rank_mismatches']}/{r['cases']}]" if r["rank_mismatches"] else ""))
+        worst = max(vehicles, key=lambda r: r["error_max"]) if vehicles else None
+        row.append("—" if worst is None else f"{number(worst['error_max'], 2)} ({worst['family']})")
+        row.append(str(sum(r["rank_mismatches"] for r in mine)))
+        varying = sorted(r["varying_ns"] for r in mine)
+        constant = sorted(r["constant_ns"] for r in mine)
+        row.append(f"{varying[len(varying) // 2]:.0f} / {constant[len(constant) // 2]:.0f}")
+        rows.append(row)
+    options = document["options"]
+    return Table(
+        "accuracy", "Deployment numerics: pseudo-inverse implementations and scalar types",
+        f"{inputs.accuracy_file}: rows[].error_max, rank_mismatches, cases, varying_ns, constant_ns",
+        ["allocator"] + [f.split(" ")[0] for f in families] + ["vehicles, worst (case)", "rank mismatches",
+                                                               "ns varying / constant B"], rows,
+        f"Max ‖u − u_ref‖/‖u_ref‖ over {options['cases_per_family']} cases per family against a long-double "
+        f"truncated SVD that drops σ ≤ {options['rank_threshold']:g} σ_max; [k/n]: cases where the implementation "
+        f"kept another rank than the reference. Families: 6×{options['actuators']} B with σ_i = κ^(−i/5); vehicles: "
+        "every shipped vehicle nominal and per fault case. Where an implementation keeps the reference's rank but "
+        "differs by far more than rounding (κ beyond the threshold), it truncated another subspace (a pivoted QR or "
+        "Cholesky drops pivots, not singular directions). ns: median per allocate(), unpinned (bench/ for pinned "
+        "latency).")
+
+
 def sources_table(inputs):
     rows = [[label, name] for label, name in inputs.files]
     return Table("sources", "Result files behind this page", "report_inputs.json: files", ["what", "file"], rows)
