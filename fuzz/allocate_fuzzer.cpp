@@ -3,7 +3,7 @@
 // ftalloc::algorithms (Registry::Global()) solves it twice (cold, then warm with a second τ).
 // Each call must return without crashing; a rejected problem must be exactly one that
 // ValidateProblem rejects; an accepted one must give a usable status, finite commands within the
-// fault-adjusted bounds, and — when the data are of moderate magnitude — a finite achieved τ.
+// fault-adjusted bounds (rate limits included: the second call starts from the first's command), and — when the data are of moderate magnitude — a finite achieved τ.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -103,6 +103,20 @@ void Decode(ByteDecoder& bytes, Problem* p, Eigen::VectorXd* second_tau) {
     }
   }
   p->fault_model = (flags & 64) ? ftalloc::FaultModel::kWeightOnly : ftalloc::FaultModel::kEffectivenessAware;
+  if (flags & 128) {  // rate limits (Problem::rate_limit): the cycle's box is position ∩ u(k−1) ± ρΔt
+    const std::uint8_t rate_flags = bytes.Byte();
+    p->rate_limit.resize(n);
+    p->previous_command.resize(n);
+    for (int j = 0; j < n; ++j) {
+      const std::uint8_t kind = bytes.Byte();
+      // Mostly a grid rate, sometimes unlimited, rarely raw (NaN, negative: validation's).
+      p->rate_limit[j] = kind < 40 ? std::numeric_limits<double>::infinity()
+                                   : (kind < 230 ? std::fabs(bytes.Number()) : bytes.Number());
+      p->previous_command[j] = bytes.Number();
+    }
+    p->cycle_time = (rate_flags & 1) ? bytes.Number() : 0.01;  // raw: 0, negative, NaN are validation's
+    if (rate_flags & 2) p->previous_command.resize(0);        // rate_limit without previous_command
+  }
 }
 
 // Every nonzero number of the problem within [1e-40, 1e40] and γ ≤ 1e12: the largest product
@@ -116,14 +130,18 @@ bool Moderate(const Problem& p) {
     return true;
   };
   const Eigen::VectorXd b = Eigen::Map<const Eigen::VectorXd>(p.B.data(), p.B.size());
+  Eigen::VectorXd finite_rates = p.rate_limit;  // +∞ means unlimited: moderate
+  for (double& rate : finite_rates) rate = std::isinf(rate) ? 1.0 : rate;
   return ok(b) && ok(p.tau) && ok(p.lower) && ok(p.upper) && ok(p.preferred) && ok(p.actuator_weight) &&
-         ok(p.demand_weight) && p.gamma <= 1e12;
+         ok(p.demand_weight) && p.gamma <= 1e12 && ok(finite_rates) && ok(p.previous_command) &&
+         (p.cycle_time == 0.0 || (p.cycle_time >= 1e-40 && p.cycle_time <= 1e40));
 }
 
 // The problem of the failing call, printed as a problem file (data/regressions/ format), and
 // the first demand the allocator saw before it (a warm start's history).
 const Problem* g_current = nullptr;
 const Eigen::VectorXd* g_first_tau = nullptr;
+const Eigen::VectorXd* g_first_previous_command = nullptr;
 
 void Fail(const std::string& allocator, const char* what, const ftalloc::Solution& s) {
   std::fprintf(stderr, "allocate_fuzzer: %s: %s (status %s, message \"%s\")\n", allocator.c_str(), what,
@@ -132,6 +150,7 @@ void Fail(const std::string& allocator, const char* what, const ftalloc::Solutio
     std::fprintf(stderr, "problem: %s\n", ftalloc::reference::ProblemToJson(*g_current).dump().c_str());
     Problem first = *g_current;
     first.tau = *g_first_tau;
+    first.previous_command = *g_first_previous_command;
     std::fprintf(stderr, "first call's problem: %s\n", ftalloc::reference::ProblemToJson(first).dump().c_str());
   }
   std::abort();
@@ -145,8 +164,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Eigen::VectorXd second_tau;
   Decode(bytes, &problem, &second_tau);
   const Eigen::VectorXd first_tau = problem.tau;
+  const Eigen::VectorXd first_previous_command = problem.previous_command;
   g_current = &problem;
   g_first_tau = &first_tau;
+  g_first_previous_command = &first_previous_command;
   ftalloc::Solution check;
   const bool valid = ftalloc::ValidateProblem(problem, &check);
   ftalloc::EffectiveProblemBuilder builder;
@@ -157,6 +178,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ftalloc::Solution s;
     for (int call = 0; call < 2; ++call) {
       problem.tau = call == 0 ? first_tau : second_tau;  // every allocator sees both demands
+      if (call == 0) problem.previous_command = first_previous_command;
+      // With rate limits the second cycle starts from the first's command, as in a control loop.
+      if (call == 1 && problem.has_rate_limits() && problem.previous_command.size() == problem.actuators()) {
+        problem.previous_command = s.u;
+      }
       if (call == 1 && valid) {
         if (!ftalloc::ValidateProblem(problem, &check)) continue;  // the second τ may be NaN
         builder.Build(problem);

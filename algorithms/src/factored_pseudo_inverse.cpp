@@ -99,6 +99,7 @@ void FactoredPseudoInverse<Scalar>::Factor(const Eigen::MatrixXd& B, const Eigen
   }
   ++factorizations_;
   rank_ = 0;
+  error_growth_ = 1.0;
   dropped_axes_ = 0;
   Load(B, inverse_weight);
   const Eigen::Index m = B.rows();
@@ -137,6 +138,7 @@ void FactoredPseudoInverse<Scalar>::FactorSvd() {
       if (axis < 64) dropped_axes_ |= std::uint64_t{1} << axis;
     }
   }
+  if (rank_ > 0) error_growth_ = static_cast<double>(sigma[0]) / static_cast<double>(sigma[rank_ - 1]);
 }
 
 template <typename Scalar>
@@ -148,6 +150,7 @@ void FactoredPseudoInverse<Scalar>::FactorCod() {
   Eigen::Index k = 0;
   while (k < m && largest > 0.0 && std::abs(static_cast<double>(qr_(k, k))) > threshold_ * largest) ++k;
   rank_ = static_cast<int>(k);
+  if (k > 0) error_growth_ = largest / std::abs(static_cast<double>(qr_(k - 1, k - 1)));
   for (Eigen::Index a = k; a < m; ++a) dropped_axes_ |= std::uint64_t{1} << permutation_[static_cast<std::size_t>(a)];
   // L = [R11 R12]ᵀ (m×k), then L = Z [T; 0].
   small_.resize(m, k);
@@ -194,6 +197,7 @@ void FactoredPseudoInverse<Scalar>::FactorEigen() {
       dropped_axes_ |= std::uint64_t{1} << axis;
     }
   }
+  if (rank_ > 0) error_growth_ = largest / static_cast<double>(eigenvalue[m - rank_]);  // κ(A)²
 }
 
 template <typename Scalar>
@@ -220,6 +224,10 @@ void FactoredPseudoInverse<Scalar>::FactorCholesky() {
       for (Eigen::Index i = j; i < m; ++i) small_(i, j) = small_(j, i) = small_(i, j) - small_(i, k) * small_(j, k);
   }
   rank_ = static_cast<int>(k);
+  if (k > 0) {  // L's pivots are σ-like: their squared ratio estimates κ(A)² = κ(G)
+    const double ratio = static_cast<double>(small_(0, 0)) / static_cast<double>(small_(k - 1, k - 1));
+    error_growth_ = ratio * ratio;
+  }
   for (Eigen::Index a = k; a < m; ++a) dropped_axes_ |= std::uint64_t{1} << permutation_[static_cast<std::size_t>(a)];
   if (k == m || k == 0) return;
   // Rank k < m: Π G Πᵀ ≈ L Lᵀ with L (m×k) the first k columns, whose pseudo-inverse is

@@ -54,6 +54,8 @@ AllocatorTraits FactoredPseudoInverseAllocator<Scalar>::traits() const noexcept 
   AllocatorTraits traits{ProblemClass::kHeuristic, /*warm_start=*/false, /*allocation_free=*/true,
                          ScalarDemandTolerance<Scalar>(options_.demand_tolerance)};
   traits.epsilon = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
+  const bool normal_equations = method_ == PseudoInverseMethod::kCholesky || method_ == PseudoInverseMethod::kEigen;
+  traits.condition_power = normal_equations ? 2 : 1;
   return traits;
 }
 
@@ -66,9 +68,13 @@ Status FactoredPseudoInverseAllocator<Scalar>::DoAllocate(const EffectiveProblem
   residual_.noalias() -= problem.B * problem.preferred;  // τ − B u_p, in double
   pseudo_inverse_.Apply(residual_, step_);                // B⁺(τ − B u_p), in Scalar
   solution->u = problem.preferred + step_;
-  // B⁺τ rounds at ε of Scalar: a vertex demand lands up to a few ε (relative) outside.
-  const double alpha = internal::ShortenIntoBox(
-      problem, solution->u, std::max(1e-12, 64.0 * static_cast<double>(std::numeric_limits<Scalar>::epsilon())));
+  // B⁺τ is accurate to about ε·error_growth() of Scalar (κ or κ² of the kept part): a vertex
+  // demand lands up to that far outside, in one actuator order and not the other. Within 64×
+  // that an overshoot is rounding, clamped; beyond 1 % of the range it never is (a real
+  // overshoot — τ beyond the box — is shortened along τ, eq. 38's alternative).
+  const double epsilon = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
+  const double rounding = std::min(1e-2, std::max(1e-12, 64.0 * epsilon * pseudo_inverse_.error_growth()));
+  const double alpha = internal::ShortenIntoBox(problem, solution->u, rounding);
   if (alpha < 1.0) solution->SetMessage("step shortened to %.4g of the pseudo-inverse's", alpha);
   solution->iterations = 1;
   const int rank = pseudo_inverse_.rank();

@@ -25,13 +25,19 @@ int ClampIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u) {
 }
 
 double ShortenIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u, double rounding) {
+  // Rounding of B⁺τ is normwise (‖δu‖ ≲ ε·κ‖u − s‖): an actuator whose own step is small — a
+  // degenerate box u̲ = ū, or a column B⁺ amplifies (|B⁺||r| ≫ |B⁺r|) — still carries the
+  // rounding of the largest step, so each entry's slack is `rounding` of its range, |start| and
+  // ‖u − s‖∞.
+  double largest_step = 0.0;
+  for (Eigen::Index j = 0; j < u.size(); ++j) {
+    largest_step = std::max(largest_step, std::abs(u[j] - std::clamp(problem.preferred[j], problem.lower[j], problem.upper[j])));
+  }
   double alpha = 1.0;
   for (Eigen::Index j = 0; j < u.size(); ++j) {
     const double start = std::clamp(problem.preferred[j], problem.lower[j], problem.upper[j]);
     const double step = u[j] - start;
-    // Rounding of B⁺τ scales with the numbers involved, not only with the range (which is 0
-    // for a degenerate box u̲ = ū that B⁺τ leaves by an ulp).
-    const double slack = rounding * (problem.upper[j] - problem.lower[j] + std::abs(start) + std::abs(step));
+    const double slack = rounding * (problem.upper[j] - problem.lower[j] + std::abs(start) + largest_step);
     if (u[j] > problem.upper[j] + slack) alpha = std::min(alpha, (problem.upper[j] - start) / step);
     if (u[j] < problem.lower[j] - slack) alpha = std::min(alpha, (problem.lower[j] - start) / step);
   }

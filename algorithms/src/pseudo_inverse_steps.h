@@ -20,7 +20,7 @@ int ClampIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u);
 
 // Moves u back along the segment from clamp(preferred) towards u until it fits in the box:
 // u ← s + α(u − s) with the largest α ∈ [0, 1]. Returns α. An entry beyond its bound by no more
-// than `rounding` of its range plus |start| + |step| is rounding of B⁺τ (a vertex demand lands a few ulps outside), not
+// than `rounding` of its range plus |start| + ‖u − s‖∞ is rounding of B⁺τ (a vertex demand lands a few ulps outside), not
 // a reason to shorten: it is clamped. Without this, an actuator starting on that bound (a
 // push-only thruster at u_p = 0) gave α = 0/ulp = 0 and no command at all.
 double ShortenIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u, double rounding = 1e-12);

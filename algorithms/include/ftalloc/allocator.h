@@ -29,6 +29,12 @@ struct AllocatorTraits {
   // Machine epsilon of the scalar type the allocator computes in (float for the "-f32"
   // variants): tests scale their rounding tolerances by it.
   double epsilon = 2.220446049250313e-16;  // std::numeric_limits<double>::epsilon()
+  // How the allocator's rounding grows with the condition number κ of B W^-1/2: about
+  // ε·κ^condition_power relative. 2 where some stage solves normal equations — B W⁻¹ Bᵀ (the
+  // eigen- and Cholesky-based pseudo-inverses) or the active sets' Schur complement
+  // Γ⁻¹ + B_F D⁻¹ B_Fᵀ — which square κ; 1 for the orthogonal factorizations alone (SVD, COD,
+  // precomputed). Tests compare answers only where that bound is within their tolerance.
+  int condition_power = 2;
 };
 
 class Allocator {

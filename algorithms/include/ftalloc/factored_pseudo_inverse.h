@@ -67,6 +67,11 @@ class FactoredPseudoInverse {
   // the axis with the largest component of each dropped left singular vector / eigenvector).
   std::uint64_t dropped_axes() const { return dropped_axes_; }
   double threshold() const { return threshold_; }  // δ in use
+  // How much the factorization magnifies rounding in the step, from its own numbers: κ of the
+  // kept part of A for the orthogonal methods (σ_max/σ_min kept; COD: |R₁₁| diagonal ratio), κ²
+  // for the normal equations (kCholesky: squared pivot ratio of L, kEigen: λ_max/λ_min kept).
+  // B⁺r is accurate to about ε·error_growth() relative; 1 when nothing acts.
+  double error_growth() const { return error_growth_; }
   long factorizations() const { return factorizations_; }
 
  private:
@@ -101,6 +106,7 @@ class FactoredPseudoInverse {
   bool cached_ = false;
   Vector x_;                      // n, scratch
   int rank_ = 0;
+  double error_growth_ = 1.0;
   std::uint64_t dropped_axes_ = 0;
   long factorizations_ = 0;
 };
