@@ -39,6 +39,20 @@ ProducerResult WriteResult(const std::string& out, const std::string& name, cons
   return {};
 }
 
+// A producer's rows as <name>.json and <name>.csv, recorded in the manifest as files.<name> and
+// files.<name>_csv, and one progress line.
+ProducerResult WriteRows(const std::string& out, const std::string& name, const nlohmann::json& document,
+                         const std::string& csv, std::size_t rows, double seconds, nlohmann::json* manifest) {
+  ProducerResult written = WriteResult(out, name + ".json", document.dump(1) + "\n");
+  if (!written.ok) return written;
+  written = WriteResult(out, name + ".csv", csv);
+  if (!written.ok) return written;
+  (*manifest)["files"][name] = name + ".json";
+  (*manifest)["files"][name + "_csv"] = name + ".csv";
+  std::fprintf(stderr, "ftalloc report: %s: %zu rows in %.1f s -> %s.json\n", name.c_str(), rows, seconds, name.c_str());
+  return {};
+}
+
 std::string FileSafe(std::string text) {
   for (char& c : text) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) c = '_';
@@ -64,16 +78,8 @@ ProducerResult ProduceComparison(const ReportInputs& inputs, const Registry& reg
   if (!reference::RunComparison(inputs.vehicles, options, registry, &rows, &error)) {
     return Fail(kExitInvalidInput, "compare: " + error);
   }
-  ProducerResult written = WriteResult(out, "compare.json",
-                                       reference::ComparisonToJson(rows, options, inputs.vehicles).dump(1) + "\n");
-  if (!written.ok) return written;
-  written = WriteResult(out, "compare.csv", reference::ComparisonToCsv(rows));
-  if (!written.ok) return written;
-  (*manifest)["files"]["compare"] = "compare.json";
-  (*manifest)["files"]["compare_csv"] = "compare.csv";
-  std::fprintf(stderr, "ftalloc report: compare: %zu rows in %.1f s -> compare.json\n", rows.size(),
-               SecondsSince(start));
-  return {};
+  return WriteRows(out, "compare", reference::ComparisonToJson(rows, options, inputs.vehicles),
+                   reference::ComparisonToCsv(rows), rows.size(), SecondsSince(start), manifest);
 }
 
 ProducerResult ProduceMargins(const ReportInputs& inputs, const Registry& registry, const std::string& out,
@@ -134,17 +140,10 @@ ProducerResult ProduceAccuracy(const ReportInputs& inputs, const Registry& regis
   if (!reference::RunAccuracyStudy(inputs.vehicles, options, registry, &rows, &error)) {
     return Fail(kExitInvalidInput, "accuracy: " + error);
   }
-  ProducerResult written = WriteResult(out, "accuracy.json", reference::AccuracyToJson(rows, options).dump(1) + "\n");
-  if (!written.ok) return written;
   std::ostringstream csv;
   reference::WriteAccuracyCsv(rows, csv);
-  written = WriteResult(out, "accuracy.csv", csv.str());
-  if (!written.ok) return written;
-  (*manifest)["files"]["accuracy"] = "accuracy.json";
-  (*manifest)["files"]["accuracy_csv"] = "accuracy.csv";
-  std::fprintf(stderr, "ftalloc report: accuracy: %zu rows in %.1f s -> accuracy.json\n", rows.size(),
-               SecondsSince(start));
-  return {};
+  return WriteRows(out, "accuracy", reference::AccuracyToJson(rows, options), csv.str(), rows.size(),
+                   SecondsSince(start), manifest);
 }
 
 ProducerResult ProduceSimulations(const ReportInputs& inputs, const Registry& registry, const std::string& out,
