@@ -32,17 +32,29 @@ inline void WriteAll(const std::string& path, const std::string& content) {
   std::ofstream(path, std::ios::binary) << content;
 }
 
-// `ftalloc <arguments>` through the shell; `prefix` goes before the binary (e.g. "timeout ...").
-inline CommandRun Ftalloc(const std::string& arguments, const std::string& prefix = "") {
+// `ftalloc <arguments> <input` through the shell, capturing standard output and error.
+inline CommandRun RunFtalloc(const std::string& prefix, const std::string& arguments, const std::string& input) {
   const std::string out = TempPath("stdout"), err = TempPath("stderr");
   const std::string command =
-      prefix + " " + std::string(FTALLOC_BINARY) + " " + arguments + " </dev/null >" + out + " 2>" + err;
+      prefix + " " + std::string(FTALLOC_BINARY) + " " + arguments + " <" + input + " >" + out + " 2>" + err;
   const int status = std::system(command.c_str());
   CommandRun run;
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   run.out = ReadAll(out);
   run.err = ReadAll(err);
   return run;
+}
+
+// `ftalloc <arguments>` with no input; `prefix` goes before the binary (e.g. "timeout ...").
+inline CommandRun Ftalloc(const std::string& arguments, const std::string& prefix = "") {
+  return RunFtalloc(prefix, arguments, "/dev/null");
+}
+
+// `ftalloc <arguments>` with `standard_input` on its standard input.
+inline CommandRun FtallocWithInput(const std::string& arguments, const std::string& standard_input) {
+  const std::string in = TempPath("stdin");
+  std::ofstream(in, std::ios::binary) << standard_input;
+  return RunFtalloc("", arguments, in);
 }
 
 inline std::string Vehicle(const std::string& name) {

@@ -9,36 +9,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_runner.h"
+
 namespace {
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-// Per process: ctest runs the tests of this file in parallel, each in its own process.
-std::string TempPath(const std::string& name) {
-  return std::string(::testing::TempDir()) + "/ftalloc_cli_" + std::to_string(getpid()) + "_" + name;
-}
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream file(path);
-  return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
-}
-
-// Runs `ftalloc <arguments>` through the shell, capturing standard output and error.
-CommandRun Ftalloc(const std::string& arguments, const std::string& standard_input = "") {
-  const std::string in = TempPath("stdin"), out = TempPath("stdout"), err = TempPath("stderr");
-  std::ofstream(in) << standard_input;
-  const std::string command =
-      std::string(FTALLOC_BINARY) + " " + arguments + " <" + in + " >" + out + " 2>" + err;
-  const int status = std::system(command.c_str());
-  CommandRun run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = ReadAll(out);
-  run.err = ReadAll(err);
-  return run;
-}
+using namespace ftalloc::cli_test;
 
 std::string WriteProblem(const std::string& name, const std::string& json) {
   const std::string path = TempPath(name + ".json");
@@ -80,7 +55,7 @@ TEST(CliSolve, SolvesOneProblemIntoOneObject) {
 
 TEST(CliSolve, ReadsAnArrayFromStandardInputAndAnswersWithAnArray) {
   const std::string input = std::string("[") + kProblem + "," + kProblem + "]";
-  const CommandRun run = Ftalloc("solve --allocator clipped-pseudo-inverse -", input);
+  const CommandRun run = FtallocWithInput("solve --allocator clipped-pseudo-inverse -", input);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json results = nlohmann::json::parse(run.out);
   ASSERT_TRUE(results.is_array());
@@ -88,7 +63,7 @@ TEST(CliSolve, ReadsAnArrayFromStandardInputAndAnswersWithAnArray) {
 }
 
 TEST(CliSolve, UnattainableDemandIsBestEffortAndExitsZero) {
-  const CommandRun run = Ftalloc("solve -a redistributed-pseudo-inverse -",
+  const CommandRun run = FtallocWithInput("solve -a redistributed-pseudo-inverse -",
                           R"({"B": [[1, 1]], "tau": [5], "lower": [-1, -1], "upper": [1, 1]})");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(nlohmann::json::parse(run.out)["status"], "best-effort");
@@ -97,7 +72,7 @@ TEST(CliSolve, UnattainableDemandIsBestEffortAndExitsZero) {
 TEST(CliSolve, InvalidProblemExitsTwoNamingTheFieldAndStillAnswersTheOthers) {
   const std::string bad = R"({"B": [[1, 1, 0], [0, 1, 1]], "tau": [0.5, 0.5], "lower": [-1, 2, -1],
                               "upper": [1, 1, 1]})";
-  const CommandRun run = Ftalloc("solve -a pseudo-inverse -", std::string("[") + kProblem + "," + bad + "]");
+  const CommandRun run = FtallocWithInput("solve -a pseudo-inverse -", std::string("[") + kProblem + "," + bad + "]");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("problems[1]"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("lower[1] = 2 > upper[1] = 1"), std::string::npos) << run.err;
@@ -112,14 +87,14 @@ TEST(CliSolve, InvalidProblemExitsTwoNamingTheFieldAndStillAnswersTheOthers) {
 TEST(CliSolve, RateLimitsBoundTheCommandsAndBadOnesAreNamed) {
   const std::string limited = R"({"B": [[1, 1, 0], [0, 1, 1]], "tau": [-0.5, 0.5], "lower": [-1, -1, -1],
       "upper": [1, 1, 1], "rate_limit": [2, "inf", null], "previous_command": [0.9, 0, 0], "cycle_time": 0.05})";
-  CommandRun run = Ftalloc("solve -a svd-pseudo-inverse -", limited);
+  CommandRun run = FtallocWithInput("solve -a svd-pseudo-inverse -", limited);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json result = nlohmann::json::parse(run.out);
   EXPECT_GE(result["u"][0].get<double>(), 0.8 - 1e-12);
   EXPECT_LE(result["u"][0].get<double>(), 1.0);
   nlohmann::json bad = nlohmann::json::parse(limited);
   bad["cycle_time"] = 0;
-  run = Ftalloc("solve -a svd-pseudo-inverse -", bad.dump());
+  run = FtallocWithInput("solve -a svd-pseudo-inverse -", bad.dump());
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("cycle_time = 0"), std::string::npos) << run.err;
 }
@@ -141,21 +116,21 @@ TEST(CliAccuracy, WritesTheTableCsvAndJsonWithProvenance) {
 }
 
 TEST(CliSolve, MalformedJsonExitsTwoAndSaysSo) {
-  const CommandRun run = Ftalloc("solve -a pseudo-inverse -", "{\"B\": [[1, 2]");
+  const CommandRun run = FtallocWithInput("solve -a pseudo-inverse -", "{\"B\": [[1, 2]");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("malformed JSON"), std::string::npos) << run.err;
   EXPECT_TRUE(run.out.empty());
 }
 
 TEST(CliSolve, WrongTypeNamesTheField) {
-  const CommandRun run = Ftalloc("solve -a pseudo-inverse -",
+  const CommandRun run = FtallocWithInput("solve -a pseudo-inverse -",
                           R"({"B": [[1, 1]], "tau": ["x"], "lower": [-1, -1], "upper": [1, 1]})");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("problem.tau[0]"), std::string::npos) << run.err;
 }
 
 TEST(CliSolve, AllActuatorsFailedIsInvalidInput) {
-  const CommandRun run = Ftalloc("solve -a weighted-pseudo-inverse -",
+  const CommandRun run = FtallocWithInput("solve -a weighted-pseudo-inverse -",
                           R"({"B": [[1, 1]], "tau": [1], "lower": [-1, -1], "upper": [1, 1],
                               "health": [{"effectiveness": 0}, {"effectiveness": 0}]})");
   EXPECT_EQ(run.exit_code, 2);

@@ -9,17 +9,10 @@
 #include "ftalloc/reference/problem_json.h"
 #include "ftalloc/reference/vehicle_json.h"
 #include "shipped_vehicles.h"
-#include "tiny_vehicle.h"
+#include "tiny_vehicle_fixture.h"
 
 namespace ftalloc::reference {
 namespace {
-
-Vehicle TinyVehicle() {
-  Vehicle v;
-  std::string error;
-  EXPECT_TRUE(ParseVehicle(nlohmann::json::parse(kTinyVehicleJson), "tiny", &v, &error)) << error;
-  return v;
-}
 
 VehicleMargins TinyMargins(const MarginOptions& options = {}) {
   VehicleMargins m;

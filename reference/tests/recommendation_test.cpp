@@ -5,17 +5,10 @@
 
 #include "ftalloc/reference/all_allocators.h"
 #include "ftalloc/reference/vehicle_json.h"
-#include "tiny_vehicle.h"
+#include "tiny_vehicle_fixture.h"
 
 namespace ftalloc::reference {
 namespace {
-
-Vehicle TinyVehicle() {
-  Vehicle v;
-  std::string error;
-  EXPECT_TRUE(ParseVehicle(nlohmann::json::parse(kTinyVehicleJson), "tiny", &v, &error)) << error;
-  return v;
-}
 
 const AllocatorAssessment& Find(const Recommendation& r, const std::string& name) {
   for (const auto& a : r.ranking) {
