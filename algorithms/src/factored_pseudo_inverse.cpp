@@ -52,13 +52,15 @@ void FactoredPseudoInverse<Scalar>::Reserve(Eigen::Index m, Eigen::Index n) {
   if (A_.rows() == m && A_.cols() == n) return;
   A_.resize(m, n);
   root_weight_.resize(n);
-  qr_.resize(n, m);
+  // Aᵀ padded with zero rows to at least m (fewer actuators than axes): Householder QR needs
+  // rows ≥ columns, and [A 0]⁺ = [A⁺; 0], so the padding changes nothing but the shape.
+  qr_.resize(std::max(n, m), m);
   hcoeff_.resize(m);
   inverse_sigma_.resize(m);
   inverse_eigenvalue_.resize(m);
   small_.resize(m, m);
   small_hcoeff_.resize(m);
-  x_.resize(n);
+  x_.resize(std::max(n, m));
   if (method_ == PseudoInverseMethod::kPrecomputed) {
     precomputed_.resize(n, m);
     cached_B_.resize(m, n);
@@ -118,9 +120,16 @@ void FactoredPseudoInverse<Scalar>::Factor(const Eigen::MatrixXd& B, const Eigen
 }
 
 template <typename Scalar>
+void FactoredPseudoInverse<Scalar>::LoadTransposeForQr() {
+  const Eigen::Index n = A_.cols();
+  qr_.topRows(n) = A_.transpose();
+  qr_.bottomRows(qr_.rows() - n).setZero();
+}
+
+template <typename Scalar>
 void FactoredPseudoInverse<Scalar>::FactorSvd() {
   const Eigen::Index m = A_.rows();
-  qr_ = A_.transpose();                                   // Aᵀ, n×m
+  LoadTransposeForQr();                                   // Aᵀ, n×m (padded)
   internal::HouseholderQrInPlace(qr_, hcoeff_, nullptr);  // Aᵀ = Q R
   small_.setZero(m, m);
   for (Eigen::Index j = 0; j < m; ++j)
@@ -144,7 +153,7 @@ void FactoredPseudoInverse<Scalar>::FactorSvd() {
 template <typename Scalar>
 void FactoredPseudoInverse<Scalar>::FactorCod() {
   const Eigen::Index m = A_.rows();
-  qr_ = A_.transpose();
+  LoadTransposeForQr();
   internal::HouseholderQrInPlace(qr_, hcoeff_, permutation_.data());  // Aᵀ Π = Q R
   const double largest = std::abs(static_cast<double>(qr_(0, 0)));
   Eigen::Index k = 0;
@@ -260,7 +269,7 @@ void FactoredPseudoInverse<Scalar>::SolveFactored(const SmallVector& r, Vector& 
     case PseudoInverseMethod::kPrecomputed: {  // A⁺ r = Q U Σ⁺ Vᵀ r
       y.noalias() = svd_.matrixV().transpose() * r;
       y.array() *= inverse_sigma_.array();
-      x.setZero(n);
+      x.setZero(qr_.rows());
       x.head(m).noalias() = svd_.matrixU() * y;
       internal::ApplyQ(qr_, hcoeff_, x);
       return;
@@ -273,7 +282,7 @@ void FactoredPseudoInverse<Scalar>::SolveFactored(const SmallVector& r, Vector& 
         for (Eigen::Index j = i + 1; j < k; ++j) sum -= small_(i, j) * y[j];
         y[i] = sum / small_(i, i);
       }
-      x.setZero(n);
+      x.setZero(qr_.rows());
       x.head(k) = y.head(k);
       internal::ApplyQ(qr_, hcoeff_, x);
       return;
@@ -346,8 +355,8 @@ void FactoredPseudoInverse<Scalar>::Apply(const Eigen::VectorXd& residual, Eigen
   SmallVector r(m);  // r/(sρ), ‖·‖∞ = 1, in Scalar
   for (Eigen::Index i = 0; i < m; ++i) r[i] = static_cast<Scalar>(residual[i] / scale_ / magnitude);
   if (method_ == PseudoInverseMethod::kPrecomputed) {
-    x_.setZero(n);
-    for (Eigen::Index i = 0; i < m; ++i) x_ += precomputed_.col(i) * r[i];  // D·A⁺ r
+    x_.setZero();
+    for (Eigen::Index i = 0; i < m; ++i) x_.head(n) += precomputed_.col(i) * r[i];  // D·A⁺ r
     for (Eigen::Index j = 0; j < n; ++j) step[j] = magnitude * static_cast<double>(x_[j]);
     return;
   }

@@ -103,6 +103,29 @@ TEST_P(RankLoss, NearlyParallelColumnsGiveFiniteCommandsInTheBox) {
   }
 }
 
+// Fewer actuators than axes (n < m): B has full column rank at most n, so a demand in its range
+// is met by exactly one command. Found by the allocate fuzzer (2026-12-13): the SVD-based
+// pseudo-inverses ran their Householder QR of the n×m Bᵀ past its n rows.
+TEST_P(RankLoss, FewerActuatorsThanAxesMeetADemandInTheRangeOfB) {
+  const double tolerance = Registry::Global().Find(GetParam())->traits.demand_tolerance;
+  for (const auto& [m, n] : {std::pair{6, 1}, std::pair{5, 2}, std::pair{4, 3}, std::pair{2, 1}}) {
+    for (unsigned seed = 0; seed < 5; ++seed) {
+      Rng rng(100 + seed);
+      Problem problem = RandomProblem(rng, m, n);
+      const Eigen::VectorXd target = RandomVector(rng, n, -0.5, 0.5);  // inside [−1, 1]
+      problem.tau = problem.B * target;
+      Solution solution;
+      const Status status = allocator_->allocate(problem, &solution);
+      const std::string where = std::to_string(m) + "x" + std::to_string(n) + " seed " + std::to_string(seed);
+      EXPECT_EQ(status, Status::kExact) << where << ": " << solution.message();
+      EXPECT_TRUE(solution.u.allFinite()) << where;
+      EXPECT_TRUE(WithinBounds(solution.u, problem.lower, problem.upper)) << where;
+      const double scale = ForceScale(problem.B, problem.upper, problem.tau);
+      EXPECT_LE((solution.tau_achieved - problem.tau).lpNorm<Eigen::Infinity>(), 2.0 * tolerance * scale) << where;
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(EveryAllocator, RankLoss, ::testing::ValuesIn(RegisteredNames()),
                          [](const auto& info) { return ParamName(info.param); });
 

@@ -76,6 +76,7 @@ class FactoredPseudoInverse {
 
  private:
   void Load(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight);
+  void LoadTransposeForQr();  // qr_ ← [Aᵀ; 0] (max(n, m)×m)
   void FactorSvd();
   void FactorCod();
   void FactorCholesky();
@@ -90,7 +91,7 @@ class FactoredPseudoInverse {
   bool acting_ = false;           // some actuator acts (else B⁺ = 0)
   Matrix A_;                      // m×n, (B/s)·D
   Vector root_weight_;            // n, diag(D)
-  Matrix qr_;                     // n×m, Householder QR of Aᵀ (R above, reflectors below)
+  Matrix qr_;                     // max(n, m)×m, Householder QR of [Aᵀ; 0] (R above, reflectors below)
   SmallVector hcoeff_;            // m, reflector coefficients of qr_
   std::array<int, kMaxAxes> permutation_{};  // kCod, kCholesky: axis at each pivot position
   Eigen::JacobiSVD<SmallMatrix, Eigen::NoQRPreconditioner> svd_;  // kSvd: of R
@@ -104,7 +105,7 @@ class FactoredPseudoInverse {
   Eigen::MatrixXd cached_B_;      // kPrecomputed: the B and W⁻¹ of precomputed_
   Eigen::VectorXd cached_weight_;
   bool cached_ = false;
-  Vector x_;                      // n, scratch
+  Vector x_;                      // max(n, m), scratch
   int rank_ = 0;
   double error_growth_ = 1.0;
   std::uint64_t dropped_axes_ = 0;
