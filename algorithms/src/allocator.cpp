@@ -1,10 +1,12 @@
 #include "ftalloc/allocator.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <new>
 
 #include "ftalloc/validation.h"
+#include "product_kernels.h"
 
 namespace ftalloc {
 
@@ -61,15 +63,24 @@ Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept 
     solution->u.setConstant(std::numeric_limits<double>::quiet_NaN());
   }
 
-  for (Eigen::Index j = 0; j < effective.free.size(); ++j) {
-    if (!effective.free[j]) solution->u[j] = builder_.removed_command()[j];
+  const Eigen::Index n = effective.actuators();
+  double* u = solution->u.data();
+  if (effective.free_count < n) {  // some actuator removed (failed or stuck): write its command
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (!effective.free[j]) u[j] = builder_.removed_command()[j];
+    }
   }
-  if (effective.rate_pinned_count > 0) {
-    solution->AppendMessage("%srate box misses the position box for %d actuator(s) (first %d): at the nearest bound",
-                            solution->message().empty() ? "" : "; ", effective.rate_pinned_count,
-                            effective.first_rate_pinned);
+  if (effective.rate_pinned_count > 0) {  // printf-free: rate-limited loops may hit this every cycle
+    if (!solution->message().empty()) solution->AppendText("; ");
+    solution->AppendText("rate box misses the position box for ");
+    solution->AppendInteger(effective.rate_pinned_count);
+    solution->AppendText(" actuator(s) (first ");
+    solution->AppendInteger(effective.first_rate_pinned);
+    solution->AppendText("): at the nearest bound");
   }
-  if (!solution->u.allFinite()) {
+  bool finite = true;  // u.allFinite(), without Eigen's reduction machinery
+  for (Eigen::Index j = 0; j < n; ++j) finite = finite && std::isfinite(u[j]);
+  if (!finite) {
     // Never hand out NaN: fall back to u_p clamped into the faulted box, and say so.
     for (Eigen::Index j = 0; j < effective.free.size(); ++j) {
       solution->u[j] = effective.free[j] ? std::clamp(effective.preferred[j], effective.lower[j], effective.upper[j])
@@ -78,7 +89,7 @@ Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept 
     solution->SetMessage("%s produced a non-finite command; u is u_p clamped into the bounds", name().data());
     status = Status::kNumericalFailure;
   }
-  solution->tau_achieved.noalias() = builder_.model_B() * solution->u;
+  internal::Gemv(builder_.model_B(), solution->u, solution->tau_achieved);  // = model_B·u, bit for bit
   solution->status = status;
   return status;
 }

@@ -17,11 +17,19 @@ AllocatorTraits ClippedPseudoInverseAllocator::traits() const noexcept {
 Status ClippedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& problem,
                                                  Solution* solution) {
   residual_.resize(problem.axes());
-  pseudo_inverse_.Update(problem.B, problem.inverse_weight);  // eq. 37, cached
+  // eq. 37, cached: B and W⁻¹ are those of the last call when the actuators' id is.
+  if (problem.actuators_id == 0 || problem.actuators_id != pseudo_inverse_id_) {
+    pseudo_inverse_.Update(problem.B, problem.inverse_weight);
+    pseudo_inverse_id_ = problem.actuators_id;
+  }
   internal::PseudoInverseStep(problem, pseudo_inverse_.matrix(), problem.preferred, residual_,
                               solution->u);
   const int clipped = internal::ClampIntoBox(problem, solution->u);  // eq. 38
-  if (clipped > 0) solution->SetMessage("%d actuator(s) clipped", clipped);
+  if (clipped > 0) {  // "%d actuator(s) clipped", printf-free (status.h)
+    solution->ClearMessage();
+    solution->AppendInteger(clipped);
+    solution->AppendText(" actuator(s) clipped");
+  }
   solution->iterations = 1;
   return internal::PseudoInverseStatus(problem, solution->u, options_.demand_tolerance,
                                        pseudo_inverse_.rank(), solution);

@@ -3,14 +3,21 @@
 #include <algorithm>
 #include <cmath>
 
+#include "product_kernels.h"
+
 namespace ftalloc {
 
 bool DemandMet(const EffectiveProblem& problem, const Eigen::VectorXd& u, double tolerance) {
-  const double largest_weight = problem.demand_weight.maxCoeff();
+  // Raw loops (m ≤ 6): the same sums as B.row(i).dot(u) (internal::RowDot) without Eigen's
+  // strided-row reduction, which cost ~80 instructions per row.
+  const Eigen::Index m = problem.B.rows();
+  const double* demand_weight = problem.demand_weight.data();
+  double largest_weight = demand_weight[0];  // maxCoeff(): weights are validated finite
+  for (Eigen::Index i = 1; i < m; ++i) largest_weight = std::max(largest_weight, demand_weight[i]);
   double worst = 0.0;
-  for (Eigen::Index i = 0; i < problem.B.rows(); ++i) {
-    const double miss = problem.B.row(i).dot(u) - problem.tau[i];
-    worst = std::max(worst, problem.demand_weight[i] * std::abs(miss));
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const double miss = internal::RowDot(problem.B, i, u.data()) - problem.tau[i];
+    worst = std::max(worst, demand_weight[i] * std::abs(miss));
   }
   return worst <= tolerance * problem.force_scale * largest_weight;
 }

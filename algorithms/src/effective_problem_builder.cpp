@@ -3,14 +3,30 @@
 #include "small_kernels.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace ftalloc {
+
+namespace {
+
+bool EqualHealth(const ActuatorHealth& a, const ActuatorHealth& b) {
+  return a.effectiveness == b.effectiveness && a.range == b.range && a.stuck == b.stuck;
+}
+
+// EffectiveProblem::actuators_id: process-wide, so that no two builders hand out the same id.
+std::atomic<std::uint64_t> next_actuators_id{1};
+
+}  // namespace
 
 void EffectiveProblemBuilder::Build(const Problem& p) {
   const Eigen::Index m = p.B.rows();
   const Eigen::Index n = p.B.cols();
   EffectiveProblem& e = effective_;
+  // Until this Build() completes (a resize may throw), nothing built before may be reused:
+  // SameActuators() fails and no cache keyed on the id matches.
+  built_ = false;
+  e.actuators_id = 0;
   // resize() to the current size is a no-op, so this allocates only when m or n change.
   e.B.resize(m, n);
   model_B_.resize(m, n);
@@ -82,6 +98,10 @@ void EffectiveProblemBuilder::Build(const Problem& p) {
     input_actuator_weight_[j] = p.actuator_weight.size() == n ? p.actuator_weight[j] : 1.0;
     input_health_[static_cast<std::size_t>(j)] = p.health.empty() ? healthy : p.health[static_cast<std::size_t>(j)];
   }
+  input_all_healthy_ = std::all_of(input_health_.begin(), input_health_.end(),
+                                   [&healthy](const ActuatorHealth& h) { return EqualHealth(h, healthy); });
+  input_preferred_zero_ = (input_preferred_.array() == 0.0).all();
+  input_weight_one_ = (input_actuator_weight_.array() == 1.0).all();
   input_fault_model_ = p.fault_model;
   // Kept at size n whether or not rate limits are given, so toggling them does not allocate.
   input_has_rate_limits_ = p.has_rate_limits();
@@ -90,31 +110,18 @@ void EffectiveProblemBuilder::Build(const Problem& p) {
   input_cycle_time_ = p.cycle_time;
   built_ = true;
   ++actuator_generation_;
+  e.actuators_id = next_actuators_id.fetch_add(1, std::memory_order_relaxed);
   UpdateDemand(p);
 }
 
-namespace {
-
-// An optional per-actuator field against its filled-in copy: empty means `fill` throughout.
-bool EqualOptional(const Eigen::VectorXd& given, const Eigen::VectorXd& filled, double fill) {
-  return given.size() == 0 ? (filled.array() == fill).all() : internal::SameBytes(given, filled);
-}
-
-bool EqualHealth(const ActuatorHealth& a, const ActuatorHealth& b) {
-  return a.effectiveness == b.effectiveness && a.range == b.range && a.stuck == b.stuck;
-}
-
-}  // namespace
-
 bool EffectiveProblemBuilder::SameActuators(const Problem& p) const {
   // Byte comparison: the stored copies passed validation (finite), so equal bytes are equal
-  // values; −0 against +0 only costs a rebuild.
+  // values; −0 against +0 only costs a rebuild. Every field the caller gives is compared in
+  // full every call (a B changed in place must be seen); only an empty optional field is
+  // compared with a flag computed at Build().
   if (!built_ || p.fault_model != input_fault_model_ || !internal::SameBytes(p.B, input_B_)) return false;
   if (p.health.empty()) {
-    const ActuatorHealth healthy;
-    for (const ActuatorHealth& h : input_health_) {
-      if (!EqualHealth(h, healthy)) return false;
-    }
+    if (!input_all_healthy_) return false;
   } else {
     if (p.health.size() != input_health_.size()) return false;
     for (std::size_t j = 0; j < p.health.size(); ++j) {
@@ -126,21 +133,27 @@ bool EffectiveProblemBuilder::SameActuators(const Problem& p) const {
       (input_has_rate_limits_ && !internal::SameBytes(p.rate_limit, input_rate_limit_))) {
     return false;
   }
-  return internal::SameBytes(p.lower, input_lower_) && internal::SameBytes(p.upper, input_upper_) &&
-         EqualOptional(p.preferred, input_preferred_, 0.0) &&
-         EqualOptional(p.actuator_weight, input_actuator_weight_, 1.0);
+  if (!internal::SameBytes(p.lower, input_lower_) || !internal::SameBytes(p.upper, input_upper_)) return false;
+  if (p.preferred.size() == 0 ? !input_preferred_zero_ : !internal::SameBytes(p.preferred, input_preferred_)) {
+    return false;
+  }
+  return p.actuator_weight.size() == 0 ? input_weight_one_
+                                       : internal::SameBytes(p.actuator_weight, input_actuator_weight_);
 }
 
 void EffectiveProblemBuilder::UpdateDemand(const Problem& p) {
+  // Written out (m ≤ 6): Eigen's expression machinery costs more than the arithmetic here.
   EffectiveProblem& e = effective_;
-  e.tau = p.tau - stuck_force_;
-  e.gamma = p.gamma;
-  if (p.demand_weight.size() == e.tau.size()) {
-    e.demand_weight = p.demand_weight;
-  } else {
-    e.demand_weight.setOnes();
+  const Eigen::Index m = e.tau.size();
+  double largest = 0.0;  // ‖τ‖∞ (validated finite: the order of the maximum does not matter)
+  for (Eigen::Index i = 0; i < m; ++i) {
+    e.tau[i] = p.tau[i] - stuck_force_[i];
+    largest = std::max(largest, std::abs(p.tau[i]));
   }
-  e.force_scale = p.tau.lpNorm<Eigen::Infinity>() + actuator_scale_;
+  e.gamma = p.gamma;
+  const bool weighted = p.demand_weight.size() == m;
+  for (Eigen::Index i = 0; i < m; ++i) e.demand_weight[i] = weighted ? p.demand_weight[i] : 1.0;
+  e.force_scale = largest + actuator_scale_;
   ApplyRateBox(p);
 }
 

@@ -338,9 +338,16 @@ void FactoredPseudoInverse<Scalar>::Apply(const Eigen::VectorXd& residual, Eigen
   SmallVector r(m);  // r/(sρ), ‖·‖∞ = 1, in Scalar
   for (Eigen::Index i = 0; i < m; ++i) r[i] = static_cast<Scalar>(residual[i] / scale_ / magnitude);
   if (method_ == PseudoInverseMethod::kPrecomputed) {
-    x_.setZero(n);
-    for (Eigen::Index i = 0; i < m; ++i) x_ += precomputed_.col(i) * r[i];  // D·A⁺ r
-    for (Eigen::Index j = 0; j < n; ++j) step[j] = magnitude * static_cast<double>(x_[j]);
+    // x = D·A⁺ r as Σ_i column_i · r_i, accumulated in this order from 0 — the arithmetic of the
+    // Eigen loop `x_ += precomputed_.col(i) * r[i]` it replaces, without its per-column dispatch.
+    Scalar* x = x_.data();
+    for (Eigen::Index j = 0; j < n; ++j) x[j] = Scalar(0);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const Scalar* column = precomputed_.data() + i * n;
+      const Scalar ri = r[i];
+      for (Eigen::Index j = 0; j < n; ++j) x[j] = x[j] + column[j] * ri;
+    }
+    for (Eigen::Index j = 0; j < n; ++j) step[j] = magnitude * static_cast<double>(x[j]);
     return;
   }
   SolveFactored(r, x_);

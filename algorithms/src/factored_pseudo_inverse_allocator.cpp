@@ -6,6 +6,7 @@
 #include <cmath>
 #include <type_traits>
 
+#include "product_kernels.h"
 #include "pseudo_inverse_steps.h"
 
 namespace ftalloc {
@@ -61,24 +62,39 @@ template <typename Scalar>
 Status FactoredPseudoInverseAllocator<Scalar>::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
   residual_.resize(problem.axes());
   step_.resize(problem.actuators());
-  pseudo_inverse_.Factor(problem.B, problem.inverse_weight);  // eq. 37 (kPrecomputed: cached)
-  residual_ = problem.tau;
-  residual_.noalias() -= problem.B * problem.preferred;  // τ − B u_p, in double
-  pseudo_inverse_.Apply(residual_, step_);                // B⁺(τ − B u_p), in Scalar
-  solution->u = problem.preferred + step_;
+  // eq. 37. kPrecomputed keeps B⁺ while B and W⁻¹ stay; with the same actuators' id they have.
+  const bool cached = method_ == PseudoInverseMethod::kPrecomputed && problem.actuators_id != 0 &&
+                      problem.actuators_id == factored_id_;
+  if (!cached) {
+    factored_id_ = 0;  // until Factor() has succeeded
+    pseudo_inverse_.Factor(problem.B, problem.inverse_weight);
+    factored_id_ = problem.actuators_id;
+  }
+  residual_ = problem.tau;  // τ − B u_p, in double, with Eigen's GEMV arithmetic (product_kernels.h)
+  internal::GemvAccumulate(problem.B.data(), problem.axes(), problem.actuators(), problem.preferred.data(), -1.0,
+                           residual_.data());
+  pseudo_inverse_.Apply(residual_, step_);  // B⁺(τ − B u_p), in Scalar
+  for (Eigen::Index j = 0; j < problem.actuators(); ++j) solution->u[j] = problem.preferred[j] + step_[j];
   // B⁺τ rounds at ε of Scalar: a vertex demand lands up to a few ε (relative) outside.
   const double alpha = internal::ShortenIntoBox(
       problem, solution->u, std::max(1e-12, 64.0 * static_cast<double>(std::numeric_limits<Scalar>::epsilon())));
-  if (alpha < 1.0) solution->SetMessage("step shortened to %.4g of the pseudo-inverse's", alpha);
+  if (alpha < 1.0) internal::SetShortenedMessage(alpha, solution);
   solution->iterations = 1;
   const int rank = pseudo_inverse_.rank();
   const Status status =
       internal::PseudoInverseStatus(problem, solution->u, traits().demand_tolerance, rank, solution);
   if (rank < problem.axes()) {
-    solution->AppendMessage("; %s dropped axes (sigma <= %.2g sigma_max):", ToString(method_).data(),
-                            pseudo_inverse_.threshold());
+    // "; %s dropped axes (sigma <= %.2g sigma_max):" and " %d" per axis, printf-free (status.h)
+    solution->AppendText("; ");
+    solution->AppendText(ToString(method_));
+    solution->AppendText(" dropped axes (sigma <= ");
+    solution->AppendGeneral(pseudo_inverse_.threshold(), 2);
+    solution->AppendText(" sigma_max):");
     for (int i = 0; i < problem.axes(); ++i) {
-      if ((pseudo_inverse_.dropped_axes() >> i) & 1u) solution->AppendMessage(" %d", i);
+      if ((pseudo_inverse_.dropped_axes() >> i) & 1u) {
+        solution->AppendText(" ");
+        solution->AppendInteger(i);
+      }
     }
   }
   return status;

@@ -16,16 +16,20 @@ AllocatorTraits PseudoInverseAllocator::traits() const noexcept {
 
 Status PseudoInverseAllocator::DoAllocate(const EffectiveProblem& problem,
                                           Solution* solution) {
-  unit_inverse_weight_.resize(problem.actuators());
   residual_.resize(problem.axes());
-  for (Eigen::Index j = 0; j < problem.free.size(); ++j) {
-    unit_inverse_weight_[j] = problem.free[j] ? 1.0 : 0.0;  // W = I over the free actuators
+  // B and the free set are those of the last call when the actuators' id is: B⁺ is current.
+  if (problem.actuators_id == 0 || problem.actuators_id != pseudo_inverse_id_) {
+    unit_inverse_weight_.resize(problem.actuators());
+    for (Eigen::Index j = 0; j < problem.free.size(); ++j) {
+      unit_inverse_weight_[j] = problem.free[j] ? 1.0 : 0.0;  // W = I over the free actuators
+    }
+    pseudo_inverse_.Update(problem.B, unit_inverse_weight_);
+    pseudo_inverse_id_ = problem.actuators_id;
   }
-  pseudo_inverse_.Update(problem.B, unit_inverse_weight_);
   internal::PseudoInverseStep(problem, pseudo_inverse_.matrix(), problem.preferred, residual_,
                               solution->u);
   const double alpha = internal::ShortenIntoBox(problem, solution->u);
-  if (alpha < 1.0) solution->SetMessage("step shortened to %.4g of the pseudo-inverse's", alpha);
+  if (alpha < 1.0) internal::SetShortenedMessage(alpha, solution);
   solution->iterations = 1;
   return internal::PseudoInverseStatus(problem, solution->u, options_.demand_tolerance,
                                        pseudo_inverse_.rank(), solution);

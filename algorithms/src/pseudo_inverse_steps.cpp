@@ -1,5 +1,7 @@
 #include "pseudo_inverse_steps.h"
 
+#include "product_kernels.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -8,55 +10,82 @@ namespace ftalloc::internal {
 void PseudoInverseStep(const EffectiveProblem& problem, const Eigen::MatrixXd& pseudo_inverse,
                        const Eigen::VectorXd& start, Eigen::VectorXd& residual,
                        Eigen::VectorXd& u) {
+  // residual = τ − B·start; u = start + B⁺·residual, with Eigen's GEMV arithmetic (product_kernels.h).
+  const Eigen::Index m = problem.B.rows(), n = problem.B.cols();
   residual = problem.tau;
-  residual.noalias() -= problem.B * start;  // τ − B·start
+  GemvAccumulate(problem.B.data(), m, n, start.data(), -1.0, residual.data());
   u = start;
-  u.noalias() += pseudo_inverse * residual;
+  GemvAccumulate(pseudo_inverse.data(), n, m, residual.data(), 1.0, u.data());
 }
 
 int ClampIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u) {
+  const double* lower = problem.lower.data();
+  const double* upper = problem.upper.data();
+  double* x = u.data();
   int clamped = 0;
   for (Eigen::Index j = 0; j < u.size(); ++j) {
-    const double inside = std::clamp(u[j], problem.lower[j], problem.upper[j]);
-    clamped += inside != u[j] ? 1 : 0;
-    u[j] = inside;
+    const double inside = std::clamp(x[j], lower[j], upper[j]);
+    clamped += inside != x[j] ? 1 : 0;
+    x[j] = inside;
   }
   return clamped;
 }
 
 double ShortenIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u, double rounding) {
+  const double* lower = problem.lower.data();
+  const double* upper = problem.upper.data();
+  const double* preferred = problem.preferred.data();
+  double* x = u.data();
+  const Eigen::Index n = u.size();
   double alpha = 1.0;
-  for (Eigen::Index j = 0; j < u.size(); ++j) {
-    const double start = std::clamp(problem.preferred[j], problem.lower[j], problem.upper[j]);
-    const double step = u[j] - start;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    // Inside the box neither test below can pass (slack ≥ 0): only an entry outside it needs
+    // its slack, and most cycles have none.
+    if (!(x[j] > upper[j] || x[j] < lower[j])) continue;
+    const double start = std::clamp(preferred[j], lower[j], upper[j]);
+    const double step = x[j] - start;
     // Rounding of B⁺τ scales with the numbers involved, not only with the range (which is 0
     // for a degenerate box u̲ = ū that B⁺τ leaves by an ulp).
-    const double slack = rounding * (problem.upper[j] - problem.lower[j] + std::abs(start) + std::abs(step));
-    if (u[j] > problem.upper[j] + slack) alpha = std::min(alpha, (problem.upper[j] - start) / step);
-    if (u[j] < problem.lower[j] - slack) alpha = std::min(alpha, (problem.lower[j] - start) / step);
+    const double slack = rounding * (upper[j] - lower[j] + std::abs(start) + std::abs(step));
+    if (x[j] > upper[j] + slack) alpha = std::min(alpha, (upper[j] - start) / step);
+    if (x[j] < lower[j] - slack) alpha = std::min(alpha, (lower[j] - start) / step);
   }
   alpha = std::max(alpha, 0.0);
-  for (Eigen::Index j = 0; j < u.size(); ++j) {
-    const double start = std::clamp(problem.preferred[j], problem.lower[j], problem.upper[j]);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double start = std::clamp(preferred[j], lower[j], upper[j]);
     // Rounding in start + α·step may land a hair outside the bound it was shortened to.
-    u[j] = std::clamp(start + alpha * (u[j] - start), problem.lower[j], problem.upper[j]);
+    x[j] = std::clamp(start + alpha * (x[j] - start), lower[j], upper[j]);
   }
   return alpha;
 }
 
+void SetShortenedMessage(double alpha, Solution* solution) {
+  // "step shortened to %.4g of the pseudo-inverse's", without printf (status.h).
+  solution->ClearMessage();
+  solution->AppendText("step shortened to ");
+  solution->AppendGeneral(alpha, 4);
+  solution->AppendText(" of the pseudo-inverse's");
+}
 
 Status PseudoInverseStatus(const EffectiveProblem& problem, const Eigen::VectorXd& u,
                            double tolerance, int rank, Solution* solution) {
   solution->rank = rank;
-  if (rank < problem.axes()) {
-    solution->AppendMessage("%srank %d < %d axes after faults", solution->message().empty() ? "" : "; ",
-                            rank, problem.axes());
+  if (rank < problem.axes()) {  // printf-free: a faulted vehicle reports this every cycle
+    if (!solution->message().empty()) solution->AppendText("; ");
+    solution->AppendText("rank ");
+    solution->AppendInteger(rank);
+    solution->AppendText(" < ");
+    solution->AppendInteger(problem.axes());
+    solution->AppendText(" axes after faults");
     if (problem.unreachable_axes != 0) {
-      solution->AppendMessage(" (unreachable axes:");
+      solution->AppendText(" (unreachable axes:");
       for (int i = 0; i < std::min(problem.axes(), 64); ++i) {
-        if ((problem.unreachable_axes >> i) & 1u) solution->AppendMessage(" %d", i);
+        if ((problem.unreachable_axes >> i) & 1u) {
+          solution->AppendText(" ");
+          solution->AppendInteger(i);
+        }
       }
-      solution->AppendMessage(")");
+      solution->AppendText(")");
     }
   }
   return DemandMet(problem, u, tolerance) ? Status::kExact : Status::kBestEffort;
@@ -70,11 +99,24 @@ namespace ftalloc::internal {
 void CopyMultipliers(const AxisVector& demand_multiplier, const Eigen::VectorXd& bound_multiplier,
                      const Eigen::VectorXd& inverse_actuator_weight, const EffectiveProblem& problem,
                      Solution* solution) {
-  solution->demand_multiplier = demand_multiplier;
-  solution->bound_multiplier = bound_multiplier;
+  solution->demand_multiplier = demand_multiplier;  // sizes on the first call only
+  if (bound_multiplier.size() != problem.actuators()) {  // not a solver's n-vector: the general form
+    solution->bound_multiplier = bound_multiplier;
+    for (Eigen::Index j = 0; j < problem.actuators(); ++j) {
+      const bool immobile = problem.lower[j] == problem.upper[j] || inverse_actuator_weight[j] == 0.0;
+      if (immobile || !std::isfinite(solution->bound_multiplier[j])) solution->bound_multiplier[j] = 0.0;
+    }
+    return;
+  }
+  solution->bound_multiplier.resize(bound_multiplier.size());
+  const double* lower = problem.lower.data();
+  const double* upper = problem.upper.data();
+  const double* weight = inverse_actuator_weight.data();
+  const double* g = bound_multiplier.data();
+  double* out = solution->bound_multiplier.data();
   for (Eigen::Index j = 0; j < problem.actuators(); ++j) {
-    const bool immobile = problem.lower[j] == problem.upper[j] || inverse_actuator_weight[j] == 0.0;
-    if (immobile || !std::isfinite(solution->bound_multiplier[j])) solution->bound_multiplier[j] = 0.0;
+    const bool immobile = lower[j] == upper[j] || weight[j] == 0.0;
+    out[j] = immobile || !std::isfinite(g[j]) ? 0.0 : g[j];
   }
 }
 

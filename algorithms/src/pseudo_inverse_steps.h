@@ -25,6 +25,9 @@ int ClampIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u);
 // push-only thruster at u_p = 0) gave α = 0/ulp = 0 and no command at all.
 double ShortenIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u, double rounding = 1e-12);
 
+// Sets the message "step shortened to <α, %.4g> of the pseudo-inverse's" without printf.
+void SetShortenedMessage(double alpha, Solution* solution);
+
 
 // kExact when the demand is met, kBestEffort otherwise; appends the rank loss (if any) to the
 // message and records the rank.

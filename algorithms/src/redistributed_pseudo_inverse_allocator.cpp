@@ -1,4 +1,5 @@
 #include "ftalloc/pseudo_inverse.h"
+#include "product_kernels.h"
 #include "pseudo_inverse_steps.h"
 
 namespace ftalloc {
@@ -26,7 +27,11 @@ Status RedistributedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& p
   Eigen::VectorXd& u = solution->u;
   const int max_passes = options_.max_passes > 0 ? options_.max_passes : static_cast<int>(n);
 
-  first_pass_.Update(problem.B, problem.inverse_weight);  // eq. 37, cached across cycles
+  // eq. 37, cached across cycles: B and W⁻¹ are those of the last call when the actuators' id is.
+  if (problem.actuators_id == 0 || problem.actuators_id != first_pass_id_) {
+    first_pass_.Update(problem.B, problem.inverse_weight);
+    first_pass_id_ = problem.actuators_id;
+  }
   const WeightedPseudoInverse* pass = &first_pass_;
   // Fixed actuators keep their bound in u; free ones restart from u_p each pass. Actuators
   // with zero inverse weight have zero rows in B⁺, so the step leaves them where they are.
@@ -35,9 +40,10 @@ Status RedistributedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& p
   int fixed = 0;
   while (true) {
     ++passes;
+    // τ − B·u_fixed − B·u_p,free, then u += B⁺·residual (Eigen's GEMV arithmetic, product_kernels.h)
     residual_ = problem.tau;
-    residual_.noalias() -= problem.B * u;         // τ − B·u_fixed − B·u_p,free
-    u.noalias() += pass->matrix() * residual_;
+    internal::GemvAccumulate(problem.B.data(), problem.axes(), n, u.data(), -1.0, residual_.data());
+    internal::GemvAccumulate(pass->matrix().data(), n, problem.axes(), residual_.data(), 1.0, u.data());
     int newly_fixed = 0;
     for (Eigen::Index j = 0; j < n; ++j) {
       if (pass_inverse_weight_[j] == 0.0) continue;
@@ -59,7 +65,13 @@ Status RedistributedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& p
   }
   // Actuators that never moved (zero weight) keep u_p, which may lie outside the box.
   internal::ClampIntoBox(problem, u);
-  if (fixed > 0) solution->SetMessage("%d actuator(s) fixed at a bound in %d pass(es)", fixed, passes);
+  if (fixed > 0) {  // "%d actuator(s) fixed at a bound in %d pass(es)", printf-free (status.h)
+    solution->ClearMessage();
+    solution->AppendInteger(fixed);
+    solution->AppendText(" actuator(s) fixed at a bound in ");
+    solution->AppendInteger(passes);
+    solution->AppendText(" pass(es)");
+  }
   solution->iterations = passes;
   return internal::PseudoInverseStatus(problem, u, options_.pseudo_inverse.demand_tolerance,
                                        first_pass_.rank(), solution);

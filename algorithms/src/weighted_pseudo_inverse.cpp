@@ -22,8 +22,17 @@ void WeightedPseudoInverse::Reserve(Eigen::Index m, Eigen::Index n) {
 
 bool WeightedPseudoInverse::Update(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight) {
   const bool same_size = B_.rows() == B.rows() && B_.cols() == B.cols();
-  if (valid_ && same_size && (B_.array() == B.array()).all() &&
-      (inverse_weight_.array() == inverse_weight.array()).all()) {
+  // Value comparison (−0 == +0, NaN never equal), as (B_.array() == B.array()).all() but
+  // stopping at the first difference and without Eigen's reduction.
+  const auto equal = [](const double* a, const double* b, Eigen::Index count) {
+    for (Eigen::Index k = 0; k < count; ++k) {
+      if (!(a[k] == b[k])) return false;
+    }
+    return true;
+  };
+  if (valid_ && same_size && equal(B_.data(), B.data(), B.size()) &&
+      inverse_weight_.size() == inverse_weight.size() &&
+      equal(inverse_weight_.data(), inverse_weight.data(), inverse_weight.size())) {
     return false;
   }
   if (!same_size) {

@@ -17,11 +17,15 @@ AllocatorTraits WeightedPseudoInverseAllocator::traits() const noexcept {
 Status WeightedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& problem,
                                                   Solution* solution) {
   residual_.resize(problem.axes());
-  pseudo_inverse_.Update(problem.B, problem.inverse_weight);  // eq. 37, cached
+  // eq. 37, cached: B and W⁻¹ are those of the last call when the actuators' id is.
+  if (problem.actuators_id == 0 || problem.actuators_id != pseudo_inverse_id_) {
+    pseudo_inverse_.Update(problem.B, problem.inverse_weight);
+    pseudo_inverse_id_ = problem.actuators_id;
+  }
   internal::PseudoInverseStep(problem, pseudo_inverse_.matrix(), problem.preferred, residual_,
                               solution->u);
   const double alpha = internal::ShortenIntoBox(problem, solution->u);
-  if (alpha < 1.0) solution->SetMessage("step shortened to %.4g of the pseudo-inverse's", alpha);
+  if (alpha < 1.0) internal::SetShortenedMessage(alpha, solution);
   solution->iterations = 1;
   return internal::PseudoInverseStatus(problem, solution->u, options_.demand_tolerance,
                                        pseudo_inverse_.rank(), solution);

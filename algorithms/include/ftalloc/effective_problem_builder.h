@@ -52,6 +52,11 @@ class EffectiveProblemBuilder {
   Eigen::VectorXd input_rate_limit_;  // n; meaningful when input_has_rate_limits_
   bool input_has_rate_limits_ = false;
   double input_cycle_time_ = 0.0;
+  // SameActuators() against a caller who leaves health, preferred or actuator weights empty
+  // compares with constants; whether the filled-in copies equal them is known at Build().
+  bool input_all_healthy_ = true;
+  bool input_preferred_zero_ = true;
+  bool input_weight_one_ = true;
   bool built_ = false;
   std::uint64_t actuator_generation_ = 0;
   AxisVector stuck_force_;     // m, Σ_stuck (model B)_j · stuck_j, taken out of τ

@@ -3,6 +3,7 @@
 // double or float. Registered as "<method>-pseudo-inverse" and "<method>-pseudo-inverse-f32".
 #pragma once
 
+#include <cstdint>
 #include <limits>
 
 #include "ftalloc/allocator.h"
@@ -46,6 +47,9 @@ class FactoredPseudoInverseAllocator final : public Allocator {
   PseudoInverseMethod method_;
   PseudoInverseOptions options_;
   FactoredPseudoInverse<Scalar> pseudo_inverse_;
+  // kPrecomputed: the EffectiveProblem::actuators_id B⁺ was formed for (its byte comparison of B
+  // and W⁻¹ would find them equal).
+  std::uint64_t factored_id_ = 0;
   Eigen::VectorXd residual_;  // m
   Eigen::VectorXd step_;      // n
 };

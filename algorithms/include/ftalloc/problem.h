@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string_view>
 #include <vector>
 
@@ -77,6 +78,12 @@ struct EffectiveProblem {
   // A magnitude for scale-aware tolerances on generalized force: ‖τ‖∞ + Σ_j ‖B_j‖∞·max|bound_j|
   // (the largest |Bu| any feasible u can produce, plus the demand), in the units of τ.
   double force_scale = 0.0;
+  // Unique per EffectiveProblemBuilder::Build() in the process; 0 for a problem made otherwise.
+  // Two problems with the same non-zero id have the same B, inverse_weight, free, preferred and
+  // actuator_weight, byte for byte (UpdateDemand() changes only τ, W_v, γ, the force scale and,
+  // with rate limits, lower and upper): allocators key per-actuator caches (B⁺) on it instead of
+  // comparing B every cycle.
+  std::uint64_t actuators_id = 0;
 
   int axes() const { return static_cast<int>(B.rows()); }
   int actuators() const { return static_cast<int>(B.cols()); }

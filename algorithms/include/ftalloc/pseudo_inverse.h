@@ -34,6 +34,7 @@ class PseudoInverseAllocator final : public Allocator {
  private:
   PseudoInverseOptions options_;
   WeightedPseudoInverse pseudo_inverse_;
+  std::uint64_t pseudo_inverse_id_ = 0;  // EffectiveProblem::actuators_id of pseudo_inverse_'s input
   Eigen::VectorXd unit_inverse_weight_;  // n: 1 for free actuators, 0 for removed
   Eigen::VectorXd residual_;             // m
 };
@@ -53,6 +54,7 @@ class WeightedPseudoInverseAllocator final : public Allocator {
  private:
   PseudoInverseOptions options_;
   WeightedPseudoInverse pseudo_inverse_;
+  std::uint64_t pseudo_inverse_id_ = 0;  // EffectiveProblem::actuators_id of pseudo_inverse_'s input
   Eigen::VectorXd residual_;  // m
 };
 
@@ -71,6 +73,7 @@ class ClippedPseudoInverseAllocator final : public Allocator {
  private:
   PseudoInverseOptions options_;
   WeightedPseudoInverse pseudo_inverse_;
+  std::uint64_t pseudo_inverse_id_ = 0;  // EffectiveProblem::actuators_id of pseudo_inverse_'s input
   Eigen::VectorXd residual_;  // m
 };
 
@@ -99,6 +102,7 @@ class RedistributedPseudoInverseAllocator final : public Allocator {
  private:
   RedistributedPseudoInverseOptions options_;
   WeightedPseudoInverse first_pass_;   // cached across cycles: the unreduced B⁺
+  std::uint64_t first_pass_id_ = 0;    // EffectiveProblem::actuators_id of first_pass_'s input
   WeightedPseudoInverse later_pass_;   // recomputed for each reduced actuator set
   Eigen::VectorXd pass_inverse_weight_;  // n: 0 for fixed actuators
   Eigen::VectorXd residual_;             // m

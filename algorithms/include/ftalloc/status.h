@@ -51,6 +51,14 @@ struct Solution {
   void ClearMessage() noexcept { message_[0] = '\0'; }
   // Appends to the current message.
   void AppendMessage(const char* format, ...) noexcept __attribute__((format(printf, 2, 3)));
+  // Printf-free appenders for messages written every cycle (a shortened step, clipped
+  // actuators, rank loss): vsnprintf costs ~300 instructions for a "%d" and ~1000 for a "%.4g",
+  // more than the pseudo-inverse's own work. They write exactly the bytes AppendMessage writes
+  // for "%s", "%d" and "%.<precision>g" (std::to_chars with a precision is specified as printf),
+  // truncated the same way. Never allocate.
+  void AppendText(std::string_view text) noexcept;
+  void AppendInteger(long value) noexcept;
+  void AppendGeneral(double value, int precision) noexcept;  // "%.<precision>g"
 
  private:
   std::array<char, 192> message_{};

@@ -24,7 +24,9 @@ class WeightedPseudoInverse {
   explicit WeightedPseudoInverse(double rank_tolerance = 1e-10) : rank_tolerance_(rank_tolerance) {}
 
   // Recomputes B⁺ only when B or inverse_weight differ from those of the last computation;
-  // returns true when it did. Allocates only when the sizes change.
+  // returns true when it did. Allocates only when the sizes change. An allocator that has
+  // already called it with the problem of the same EffectiveProblem::actuators_id may skip the
+  // call: the comparison would find the same values.
   bool Update(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight);
 
   // Sizes every buffer for m×n, so that the first Update() of that size allocates nothing.

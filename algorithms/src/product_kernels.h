@@ -1,0 +1,57 @@
+// Matrix–vector products of the per-cycle path written out with the exact arithmetic of the
+// Eigen expressions they replace, so that no result changes by a bit. At allocation sizes
+// (m ≤ 6, n of order 10) Eigen's GEMV spends ~100 instructions per call on dispatch and
+// blocking before the ~m·n multiply-adds; the pseudo-inverses do three per cycle. Internal to
+// ftalloc::algorithms.
+//
+// The arithmetic being reproduced (Eigen 3.4, ProductEvaluators.h and GeneralMatrixVector.h):
+// `res += alpha * A * x` with A column-major m×n is, per row i, c = 0; c = c + A(i,j)·x_j for
+// j = 0 … n−1 (columns in blocks of 16 from n ≥ 128 on, each block its own c); res_i = c·alpha
+// + res_i. `res = A * x` is res = 0 then the above with alpha = 1. A runtime 1×n A falls back
+// to res += alpha · (A(0,0)x_0 + A(0,1)x_1 + …), a dot product summed from its first term.
+// Without -mfma (the x86-64 baseline we build for) no multiply-add is fused, in Eigen's
+// packets or here.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace ftalloc::internal {
+
+// res ← res + alpha·A x for A column-major rows×cols with leading dimension `rows`.
+inline void GemvAccumulate(const double* A, Eigen::Index rows, Eigen::Index cols, const double* x, double alpha,
+                           double* res) {
+  if (rows == 1) {  // Eigen's inner-product fallback
+    double dot = A[0] * x[0];
+    for (Eigen::Index j = 1; j < cols; ++j) dot += A[j] * x[j];
+    res[0] += alpha * dot;
+    return;
+  }
+  const Eigen::Index block_cols = cols < 128 ? cols : 16;  // m ≤ 6: Eigen's stride test picks 16
+  for (Eigen::Index j2 = 0; j2 < cols; j2 += block_cols) {
+    const Eigen::Index jend = j2 + block_cols < cols ? j2 + block_cols : cols;
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      double c = 0.0;
+      const double* a = A + j2 * rows + i;
+      for (Eigen::Index j = j2; j < jend; ++j, a += rows) c += *a * x[j];
+      res[i] = c * alpha + res[i];
+    }
+  }
+}
+
+// res ← A x (`res.noalias() = A * x`).
+inline void Gemv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& res) {
+  for (Eigen::Index i = 0; i < A.rows(); ++i) res[i] = 0.0;
+  GemvAccumulate(A.data(), A.rows(), A.cols(), x.data(), 1.0, res.data());
+}
+
+// (A x)_i = A(i,0)x_0 + A(i,1)x_1 + … summed from the first term: `A.row(i).dot(x)` (a strided
+// row is not vectorised, so Eigen's reduction is this sequential sum).
+inline double RowDot(const Eigen::MatrixXd& A, Eigen::Index i, const double* x) {
+  const Eigen::Index rows = A.rows(), cols = A.cols();
+  const double* a = A.data() + i;
+  double sum = a[0] * x[0];
+  for (Eigen::Index j = 1; j < cols; ++j) sum += a[j * rows] * x[j];
+  return sum;
+}
+
+}  // namespace ftalloc::internal
