@@ -17,16 +17,40 @@
 
 namespace ftalloc::internal {
 
-// res ← res + alpha·A x for A column-major rows×cols with leading dimension `rows`.
-inline void GemvAccumulate(const double* A, Eigen::Index rows, Eigen::Index cols, const double* x, double alpha,
-                           double* res) {
-  if (rows == 1) {  // Eigen's inner-product fallback
-    double dot = A[0] * x[0];
-    for (Eigen::Index j = 1; j < cols; ++j) dot += A[j] * x[j];
-    res[0] += alpha * dot;
-    return;
-  }
+namespace product_detail {
+
+// A with M ≤ kMaxAxes rows (B: m×n): columns outer, one accumulator per row in registers. The
+// per-row order of the sum is Eigen's; only the loop nest differs.
+template <int M>
+void AccumulateShort(const double* A, Eigen::Index cols, const double* x, double alpha, double* res) {
   const Eigen::Index block_cols = cols < 128 ? cols : 16;  // m ≤ 6: Eigen's stride test picks 16
+  for (Eigen::Index j2 = 0; j2 < cols; j2 += block_cols) {
+    const Eigen::Index jend = j2 + block_cols < cols ? j2 + block_cols : cols;
+    double c[M];
+    for (int i = 0; i < M; ++i) c[i] = 0.0;
+    for (Eigen::Index j = j2; j < jend; ++j) {
+      const double* column = A + j * M;
+      const double xj = x[j];
+      for (int i = 0; i < M; ++i) c[i] += column[i] * xj;
+    }
+    for (int i = 0; i < M; ++i) res[i] = c[i] * alpha + res[i];
+  }
+}
+
+// A with N ≤ kMaxAxes columns (B⁺: n×m, fewer than 128): rows outer, the N-term sum unrolled.
+template <int N>
+void AccumulateNarrow(const double* A, Eigen::Index rows, const double* x, double alpha, double* res) {
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    double c = 0.0;
+    for (int j = 0; j < N; ++j) c += A[j * rows + i] * x[j];
+    res[i] = c * alpha + res[i];
+  }
+}
+
+// Any shape, the same arithmetic.
+inline void AccumulateGeneral(const double* A, Eigen::Index rows, Eigen::Index cols, const double* x, double alpha,
+                              double* res) {
+  const Eigen::Index block_cols = cols < 128 ? cols : 16;
   for (Eigen::Index j2 = 0; j2 < cols; j2 += block_cols) {
     const Eigen::Index jend = j2 + block_cols < cols ? j2 + block_cols : cols;
     for (Eigen::Index i = 0; i < rows; ++i) {
@@ -35,6 +59,37 @@ inline void GemvAccumulate(const double* A, Eigen::Index rows, Eigen::Index cols
       for (Eigen::Index j = j2; j < jend; ++j, a += rows) c += *a * x[j];
       res[i] = c * alpha + res[i];
     }
+  }
+}
+
+}  // namespace product_detail
+
+// res ← res + alpha·A x for A column-major rows×cols with leading dimension `rows`.
+inline void GemvAccumulate(const double* A, Eigen::Index rows, Eigen::Index cols, const double* x, double alpha,
+                           double* res) {
+  using namespace product_detail;
+  if (rows == 1) {  // Eigen's inner-product fallback
+    double dot = A[0] * x[0];
+    for (Eigen::Index j = 1; j < cols; ++j) dot += A[j] * x[j];
+    res[0] += alpha * dot;
+    return;
+  }
+  switch (rows) {  // B (m×n, m ≤ 6)
+    case 2: return AccumulateShort<2>(A, cols, x, alpha, res);
+    case 3: return AccumulateShort<3>(A, cols, x, alpha, res);
+    case 4: return AccumulateShort<4>(A, cols, x, alpha, res);
+    case 5: return AccumulateShort<5>(A, cols, x, alpha, res);
+    case 6: return AccumulateShort<6>(A, cols, x, alpha, res);
+    default: break;
+  }
+  switch (cols) {  // B⁺ (n×m, m ≤ 6)
+    case 1: return AccumulateNarrow<1>(A, rows, x, alpha, res);
+    case 2: return AccumulateNarrow<2>(A, rows, x, alpha, res);
+    case 3: return AccumulateNarrow<3>(A, rows, x, alpha, res);
+    case 4: return AccumulateNarrow<4>(A, rows, x, alpha, res);
+    case 5: return AccumulateNarrow<5>(A, rows, x, alpha, res);
+    case 6: return AccumulateNarrow<6>(A, rows, x, alpha, res);
+    default: return AccumulateGeneral(A, rows, cols, x, alpha, res);
   }
 }
 
@@ -52,6 +107,35 @@ inline double RowDot(const Eigen::MatrixXd& A, Eigen::Index i, const double* x) 
   double sum = a[0] * x[0];
   for (Eigen::Index j = 1; j < cols; ++j) sum += a[j * rows] * x[j];
   return sum;
+}
+
+namespace product_detail {
+template <int M>
+void RowDotsShort(const double* A, Eigen::Index cols, const double* x, double* out) {
+  double c[M];
+  for (int i = 0; i < M; ++i) c[i] = A[i] * x[0];
+  for (Eigen::Index j = 1; j < cols; ++j) {
+    const double* column = A + j * M;
+    const double xj = x[j];
+    for (int i = 0; i < M; ++i) c[i] += column[i] * xj;
+  }
+  for (int i = 0; i < M; ++i) out[i] = c[i];
+}
+}  // namespace product_detail
+
+// out_i = RowDot(A, i, x) for every row of A (at most kMaxAxes rows; out has room for them).
+inline void RowDots(const Eigen::MatrixXd& A, const double* x, double* out) {
+  using namespace product_detail;
+  switch (A.rows()) {
+    case 1: return RowDotsShort<1>(A.data(), A.cols(), x, out);
+    case 2: return RowDotsShort<2>(A.data(), A.cols(), x, out);
+    case 3: return RowDotsShort<3>(A.data(), A.cols(), x, out);
+    case 4: return RowDotsShort<4>(A.data(), A.cols(), x, out);
+    case 5: return RowDotsShort<5>(A.data(), A.cols(), x, out);
+    case 6: return RowDotsShort<6>(A.data(), A.cols(), x, out);
+    default:
+      for (Eigen::Index i = 0; i < A.rows(); ++i) out[i] = RowDot(A, i, x);
+  }
 }
 
 }  // namespace ftalloc::internal

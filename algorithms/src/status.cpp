@@ -60,7 +60,61 @@ void Solution::AppendInteger(long value) noexcept {
   AppendText(std::string_view(digits, static_cast<std::size_t>(end.ptr - digits)));
 }
 
+namespace {
+
+// printf's "%.<precision>g" for 1e-4 ≤ |value| < 1 and precision ≤ 6 — the step fractions of
+// the shortened pseudo-inverses — in ~40 instructions where to_chars takes ~500. Returns the
+// length written to `out` (≥ 12 bytes), or 0 when the value is outside that range or within
+// 1e-6 of a rounding tie, where only exact decimal arithmetic (to_chars) decides.
+// Why it is exact elsewhere: with X = ⌊log10 |value|⌋ (the doubles nearest 1e-1 … 1e-4 lie above
+// those powers, so `a >= 0.1` etc. compare with the exact powers), p = |value|·10^(P−1−X) has
+// at most half an ulp (< 1e-9 here) of error, so rounding p to an integer gives printf's P
+// significant digits unless p is that close to a tie; %g then writes them in fixed notation
+// (−4 ≤ X < P) without trailing zeros.
+std::size_t FormatSmallGeneral(double value, int precision, char* out) {
+  const double a = std::abs(value);
+  if (!(precision >= 1 && precision <= 6 && a >= 1e-4 && a < 1.0)) return 0;
+  static constexpr double kPower[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10};
+  static constexpr long kIntegerPower[] = {1, 10, 100, 1000, 10000, 100000, 1000000};
+  int exponent = a >= 0.1 ? -1 : a >= 0.01 ? -2 : a >= 0.001 ? -3 : -4;  // X
+  const double p = a * kPower[precision - 1 - exponent];
+  const double whole = std::floor(p);
+  const double fraction = p - whole;  // exact: p < 1e6
+  if (std::abs(fraction - 0.5) < 1e-6) return 0;
+  long digits = static_cast<long>(whole) + (fraction > 0.5 ? 1 : 0);
+  if (digits < kIntegerPower[precision - 1] || digits > kIntegerPower[precision]) return 0;  // cannot happen
+  if (digits == kIntegerPower[precision]) {  // rounded up to the next power of ten
+    digits = kIntegerPower[precision - 1];
+    ++exponent;
+  }
+  std::size_t length = 0;
+  if (std::signbit(value)) out[length++] = '-';
+  if (exponent == 0) {  // |value| rounded to 1: "1.000…" without its zeros
+    out[length++] = '1';
+    return length;
+  }
+  out[length++] = '0';
+  out[length++] = '.';
+  for (int k = 0; k < -exponent - 1; ++k) out[length++] = '0';
+  char significant[8];
+  for (int k = precision - 1; k >= 0; --k) {
+    significant[k] = static_cast<char>('0' + digits % 10);
+    digits /= 10;
+  }
+  int kept = precision;
+  while (kept > 0 && significant[kept - 1] == '0') --kept;  // %g drops trailing zeros
+  for (int k = 0; k < kept; ++k) out[length++] = significant[k];
+  return length;
+}
+
+}  // namespace
+
 void Solution::AppendGeneral(double value, int precision) noexcept {
+  char small[16];
+  if (const std::size_t length = FormatSmallGeneral(value, precision, small); length > 0) {
+    AppendText(std::string_view(small, length));
+    return;
+  }
   if (!std::isfinite(value)) {  // printf's spelling of inf and nan, rare: not worth matching by hand
     AppendMessage("%.*g", precision, value);
     return;
