@@ -89,7 +89,8 @@ Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept 
     solution->SetMessage("%s produced a non-finite command; u is u_p clamped into the bounds", name().data());
     status = Status::kNumericalFailure;
   }
-  internal::Gemv(builder_.model_B(), solution->u, solution->tau_achieved);  // = model_B·u, bit for bit
+  // = model_B·u, bit for bit (model B: the validated B times f ∈ [0, 1], finite)
+  internal::Gemv(builder_.model_B(), solution->u, solution->tau_achieved, /*finite_matrix=*/true);
   solution->status = status;
   return status;
 }

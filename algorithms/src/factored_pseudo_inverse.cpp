@@ -327,6 +327,20 @@ void FactoredPseudoInverse<Scalar>::Precompute() {
 }
 
 template <typename Scalar>
+template <int M>
+void FactoredPseudoInverse<Scalar>::PrecomputedStep(double magnitude, const SmallVector& r, Eigen::VectorXd& step) const {
+  const Eigen::Index n = precomputed_.rows();
+  const Scalar* p = precomputed_.data();
+  Scalar ri[M];
+  for (int i = 0; i < M; ++i) ri[i] = r[i];
+  for (Eigen::Index j = 0; j < n; ++j) {
+    Scalar x = Scalar(0);
+    for (int i = 0; i < M; ++i) x = x + p[i * n + j] * ri[i];
+    step[j] = magnitude * static_cast<double>(x);
+  }
+}
+
+template <typename Scalar>
 void FactoredPseudoInverse<Scalar>::Apply(const Eigen::VectorXd& residual, Eigen::VectorXd& step) {
   const Eigen::Index m = A_.rows(), n = A_.cols();
   step.resize(n);
@@ -338,17 +352,17 @@ void FactoredPseudoInverse<Scalar>::Apply(const Eigen::VectorXd& residual, Eigen
   SmallVector r(m);  // r/(sρ), ‖·‖∞ = 1, in Scalar
   for (Eigen::Index i = 0; i < m; ++i) r[i] = static_cast<Scalar>(residual[i] / scale_ / magnitude);
   if (method_ == PseudoInverseMethod::kPrecomputed) {
-    // x = D·A⁺ r as Σ_i column_i · r_i, accumulated in this order from 0 — the arithmetic of the
-    // Eigen loop `x_ += precomputed_.col(i) * r[i]` it replaces, without its per-column dispatch.
-    Scalar* x = x_.data();
-    for (Eigen::Index j = 0; j < n; ++j) x[j] = Scalar(0);
-    for (Eigen::Index i = 0; i < m; ++i) {
-      const Scalar* column = precomputed_.data() + i * n;
-      const Scalar ri = r[i];
-      for (Eigen::Index j = 0; j < n; ++j) x[j] = x[j] + column[j] * ri;
+    // x_j = (D·A⁺ r)_j = Σ_i P(j,i) r_i accumulated over i in order from 0 — the arithmetic of the
+    // Eigen loop `x_.setZero(); x_ += precomputed_.col(i) * r[i]` it replaces — row by row with
+    // the m ≤ 6 terms unrolled, instead of m passes over x.
+    switch (m) {
+      case 1: return PrecomputedStep<1>(magnitude, r, step);
+      case 2: return PrecomputedStep<2>(magnitude, r, step);
+      case 3: return PrecomputedStep<3>(magnitude, r, step);
+      case 4: return PrecomputedStep<4>(magnitude, r, step);
+      case 5: return PrecomputedStep<5>(magnitude, r, step);
+      default: return PrecomputedStep<6>(magnitude, r, step);  // m ≤ kMaxAxes
     }
-    for (Eigen::Index j = 0; j < n; ++j) step[j] = magnitude * static_cast<double>(x[j]);
-    return;
   }
   SolveFactored(r, x_);
   // B⁺ r = D·A⁺ (r/s) = ρ · D·A⁺ (r/(sρ)).

@@ -72,7 +72,7 @@ Status FactoredPseudoInverseAllocator<Scalar>::DoAllocate(const EffectiveProblem
   }
   residual_ = problem.tau;  // τ − B u_p, in double, with Eigen's GEMV arithmetic (product_kernels.h)
   internal::GemvAccumulate(problem.B.data(), problem.axes(), problem.actuators(), problem.preferred.data(), -1.0,
-                           residual_.data());
+                           residual_.data(), /*finite_matrix=*/true);  // B validated finite
   pseudo_inverse_.Apply(residual_, step_);  // B⁺(τ − B u_p), in Scalar
   for (Eigen::Index j = 0; j < problem.actuators(); ++j) solution->u[j] = problem.preferred[j] + step_[j];
   // B⁺τ rounds at ε of Scalar: a vertex demand lands up to a few ε (relative) outside.

@@ -65,13 +65,23 @@ inline void AccumulateGeneral(const double* A, Eigen::Index rows, Eigen::Index c
 }  // namespace product_detail
 
 // res ← res + alpha·A x for A column-major rows×cols with leading dimension `rows`.
+// finite_matrix: A is known finite (a validated B), which makes a zero x a shortcut.
 inline void GemvAccumulate(const double* A, Eigen::Index rows, Eigen::Index cols, const double* x, double alpha,
-                           double* res) {
+                           double* res, bool finite_matrix = false) {
   using namespace product_detail;
   if (rows == 1) {  // Eigen's inner-product fallback
     double dot = A[0] * x[0];
     for (Eigen::Index j = 1; j < cols; ++j) dot += A[j] * x[j];
     res[0] += alpha * dot;
+    return;
+  }
+  // x = 0 (u_p = 0, the usual preferred command) and A finite: every row's sum is +0 (+0 plus
+  // ±0 products), so res_i = (+0)·alpha + res_i is all that is left of the product. (With an
+  // infinite entry the product would be NaN: not taken then.)
+  bool zero = finite_matrix;
+  for (Eigen::Index j = 0; j < cols && zero; ++j) zero = x[j] == 0.0;
+  if (zero) {
+    for (Eigen::Index i = 0; i < rows; ++i) res[i] = 0.0 * alpha + res[i];
     return;
   }
   switch (rows) {  // B (m×n, m ≤ 6)
@@ -94,9 +104,9 @@ inline void GemvAccumulate(const double* A, Eigen::Index rows, Eigen::Index cols
 }
 
 // res ← A x (`res.noalias() = A * x`).
-inline void Gemv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& res) {
+inline void Gemv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& res, bool finite_matrix = false) {
   for (Eigen::Index i = 0; i < A.rows(); ++i) res[i] = 0.0;
-  GemvAccumulate(A.data(), A.rows(), A.cols(), x.data(), 1.0, res.data());
+  GemvAccumulate(A.data(), A.rows(), A.cols(), x.data(), 1.0, res.data(), finite_matrix);
 }
 
 // (A x)_i = A(i,0)x_0 + A(i,1)x_1 + … summed from the first term: `A.row(i).dot(x)` (a strided

@@ -13,7 +13,7 @@ void PseudoInverseStep(const EffectiveProblem& problem, const Eigen::MatrixXd& p
   // residual = τ − B·start; u = start + B⁺·residual, with Eigen's GEMV arithmetic (product_kernels.h).
   const Eigen::Index m = problem.B.rows(), n = problem.B.cols();
   residual = problem.tau;
-  GemvAccumulate(problem.B.data(), m, n, start.data(), -1.0, residual.data());
+  GemvAccumulate(problem.B.data(), m, n, start.data(), -1.0, residual.data(), /*finite_matrix=*/true);
   u = start;
   GemvAccumulate(pseudo_inverse.data(), n, m, residual.data(), 1.0, u.data());
 }

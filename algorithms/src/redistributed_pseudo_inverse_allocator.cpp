@@ -42,7 +42,8 @@ Status RedistributedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& p
     ++passes;
     // τ − B·u_fixed − B·u_p,free, then u += B⁺·residual (Eigen's GEMV arithmetic, product_kernels.h)
     residual_ = problem.tau;
-    internal::GemvAccumulate(problem.B.data(), problem.axes(), n, u.data(), -1.0, residual_.data());
+    internal::GemvAccumulate(problem.B.data(), problem.axes(), n, u.data(), -1.0, residual_.data(),
+                             /*finite_matrix=*/true);
     internal::GemvAccumulate(pass->matrix().data(), n, problem.axes(), residual_.data(), 1.0, u.data());
     int newly_fixed = 0;
     for (Eigen::Index j = 0; j < n; ++j) {

@@ -76,6 +76,9 @@ class FactoredPseudoInverse {
   void FactorCholesky();
   void FactorEigen();
   void Precompute();
+  // kPrecomputed's Apply for m = M: step = magnitude · D·A⁺ r.
+  template <int M>
+  void PrecomputedStep(double magnitude, const SmallVector& r, Eigen::VectorXd& step) const;
   // x (n) ← A⁺ r for the current factorization (not kPrecomputed's matrix).
   void SolveFactored(const SmallVector& r, Vector& x) const;
 
