@@ -2,7 +2,9 @@
 # deployment links nothing else.
 add_library(ftalloc_algorithms
   src/active_set_sls_allocator.cpp
+  src/active_set_sls_f32.cpp
   src/active_set_wls_allocator.cpp
+  src/active_set_wls_f32.cpp
   src/allocator.cpp
   src/box_active_set.cpp
   src/builtin_allocators.cpp
@@ -12,6 +14,7 @@ add_library(ftalloc_algorithms
   src/free_column_qr.cpp
   src/factored_pseudo_inverse.cpp
   src/factored_pseudo_inverse_allocator.cpp
+  src/float_boundary.cpp
   src/health.cpp
   src/pseudo_inverse_qp_allocator.cpp
   src/pseudo_inverse_allocator.cpp

@@ -1,18 +1,34 @@
 #include "ftalloc/active_set.h"
 #include "pseudo_inverse_steps.h"
 
+#include <limits>
+#include <type_traits>
+
 namespace ftalloc {
 
-ActiveSetSlsAllocator::ActiveSetSlsAllocator(ProblemClass declared, WarmStart warm_start,
-                                             ActiveSetSlsOptions options)
+template <typename Scalar>
+BasicActiveSetSlsAllocator<Scalar>::BasicActiveSetSlsAllocator(ProblemClass declared, WarmStart warm_start,
+                                                               ActiveSetSlsOptions options)
     : declared_(declared), warm_start_(warm_start), options_(options), solver_(options.sls) {}
 
-std::string_view ActiveSetSlsAllocator::name() const noexcept {
-  if (declared_ == ProblemClass::kSls) return warm_start_ == WarmStart::kWarm ? "warm-active-set-sls" : "active-set-sls";
-  return warm_start_ == WarmStart::kWarm ? "warm-active-set-min-norm" : "active-set-min-norm";
+template <typename Scalar>
+std::string_view BasicActiveSetSlsAllocator<Scalar>::name() const noexcept {
+  const bool warm = warm_start_ == WarmStart::kWarm;
+  if constexpr (std::is_same_v<Scalar, float>) {
+    if (declared_ == ProblemClass::kSls) return warm ? "warm-active-set-sls-f32" : "active-set-sls-f32";
+    return warm ? "warm-active-set-min-norm-f32" : "active-set-min-norm-f32";
+  }
+  if (declared_ == ProblemClass::kSls) return warm ? "warm-active-set-sls" : "active-set-sls";
+  return warm ? "warm-active-set-min-norm" : "active-set-min-norm";
 }
 
-std::string_view ActiveSetSlsAllocator::summary() const noexcept {
+template <typename Scalar>
+std::string_view BasicActiveSetSlsAllocator<Scalar>::summary() const noexcept {
+  if constexpr (std::is_same_v<Scalar, float>) {
+    if (declared_ == ProblemClass::kSls) return "float32 SLS: closest attainable tau, then least weighted norm";
+    return warm_start_ == WarmStart::kWarm ? "float32 MIN-NORM by primal active set, warm-started; SLS when unattainable"
+                                           : "float32 MIN-NORM by primal active set; SLS answer when tau is unattainable";
+  }
   if (declared_ == ProblemClass::kSls) {
     return "SLS: closest attainable tau over the box, then least weighted norm (two active-set stages)";
   }
@@ -21,11 +37,16 @@ std::string_view ActiveSetSlsAllocator::summary() const noexcept {
              : "MIN-NORM by primal active set (eqs. 43-49); SLS answer when tau is unattainable";
 }
 
-AllocatorTraits ActiveSetSlsAllocator::traits() const noexcept {
-  return {declared_, warm_start_ == WarmStart::kWarm, /*allocation_free=*/true, options_.demand_tolerance};
+template <typename Scalar>
+AllocatorTraits BasicActiveSetSlsAllocator<Scalar>::traits() const noexcept {
+  AllocatorTraits traits{declared_, warm_start_ == WarmStart::kWarm, /*allocation_free=*/true,
+                         options_.demand_tolerance};
+  traits.epsilon = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
+  return traits;
 }
 
-Status ActiveSetSlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
+template <>
+Status BasicActiveSetSlsAllocator<double>::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
   const int m = problem.axes(), n = problem.actuators();
   solver_.Resize(m, n);
   const bool resume = warm_start_ == WarmStart::kWarm && has_start_ && u_.size() == n;
@@ -62,5 +83,8 @@ Status ActiveSetSlsAllocator::DoAllocate(const EffectiveProblem& problem, Soluti
                           solver_.used_exact_stage() ? "" : "; ");
   return Status::kBestEffort;
 }
+
+template class BasicActiveSetSlsAllocator<double>;
+template class BasicActiveSetSlsAllocator<float>;
 
 }  // namespace ftalloc

@@ -1,27 +1,44 @@
 #include "ftalloc/active_set.h"
 #include "pseudo_inverse_steps.h"
 
+#include <limits>
+#include <type_traits>
+
 namespace ftalloc {
 
-ActiveSetWlsAllocator::ActiveSetWlsAllocator(WarmStart warm_start, ActiveSetWlsOptions options)
+template <typename Scalar>
+BasicActiveSetWlsAllocator<Scalar>::BasicActiveSetWlsAllocator(WarmStart warm_start, ActiveSetWlsOptions options)
     : warm_start_(warm_start), options_(options), solver_(options.active_set) {}
 
-std::string_view ActiveSetWlsAllocator::name() const noexcept {
+template <typename Scalar>
+std::string_view BasicActiveSetWlsAllocator<Scalar>::name() const noexcept {
+  if constexpr (std::is_same_v<Scalar, float>) {
+    return warm_start_ == WarmStart::kWarm ? "warm-active-set-wls-f32" : "active-set-wls-f32";
+  }
   return warm_start_ == WarmStart::kWarm ? "warm-active-set-wls" : "active-set-wls";
 }
 
-std::string_view ActiveSetWlsAllocator::summary() const noexcept {
+template <typename Scalar>
+std::string_view BasicActiveSetWlsAllocator<Scalar>::summary() const noexcept {
+  if constexpr (std::is_same_v<Scalar, float>) {
+    return warm_start_ == WarmStart::kWarm ? "float32 WLS by primal active set, warm-started"
+                                           : "float32 WLS by primal active set (normalised, converted at the boundary)";
+  }
   return warm_start_ == WarmStart::kWarm
              ? "WLS by primal active set, warm-started from the previous cycle's working set and factor"
              : "WLS (Haerkegaard) by primal active set on the m x m Schur complement, cold start";
 }
 
-AllocatorTraits ActiveSetWlsAllocator::traits() const noexcept {
-  return {ProblemClass::kWls, warm_start_ == WarmStart::kWarm, /*allocation_free=*/true,
-          options_.demand_tolerance};
+template <typename Scalar>
+AllocatorTraits BasicActiveSetWlsAllocator<Scalar>::traits() const noexcept {
+  AllocatorTraits traits{ProblemClass::kWls, warm_start_ == WarmStart::kWarm, /*allocation_free=*/true,
+                         options_.demand_tolerance};
+  traits.epsilon = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
+  return traits;
 }
 
-Status ActiveSetWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
+template <>
+Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
   const int m = problem.axes(), n = problem.actuators();
   solver_.Resize(m, n);
   inverse_actuator_weight_.resize(n);
@@ -55,5 +72,8 @@ Status ActiveSetWlsAllocator::DoAllocate(const EffectiveProblem& problem, Soluti
   return DemandMet(problem, solution->u, options_.demand_tolerance) ? Status::kExact
                                                                               : Status::kBestEffort;
 }
+
+template class BasicActiveSetWlsAllocator<double>;
+template class BasicActiveSetWlsAllocator<float>;
 
 }  // namespace ftalloc

@@ -9,19 +9,22 @@
 namespace ftalloc {
 namespace {
 
-// An inverse weight below the smallest normal double counts as 0 (the actuator stays at u_p):
+// An inverse weight below the smallest normal Scalar counts as 0 (the actuator stays at u_p):
 // 1/d would overflow to ∞ and p_u/d give ∞/∞.
-bool Mobile(double inverse_weight) { return inverse_weight >= std::numeric_limits<double>::min(); }
+template <typename Scalar>
+bool Mobile(Scalar inverse_weight) { return inverse_weight >= std::numeric_limits<Scalar>::min(); }
 
 // The multiplier of the bound a held actuator sits at, from g = D(u − u_p) − Bᵀλ: g at u̲, −g
 // at ū (≥ 0 at the optimum); 0 for the pinned.
-double Multiplier(BoundState state, double g) {
-  return state == BoundState::kAtLower ? g : state == BoundState::kAtUpper ? -g : 0.0;
+template <typename Scalar>
+Scalar Multiplier(BoundState state, Scalar g) {
+  return state == BoundState::kAtLower ? g : state == BoundState::kAtUpper ? -g : Scalar(0);
 }
 
 }  // namespace
 
-void BoxActiveSet::Resize(int axes, int actuators) {
+template <typename Scalar>
+void BasicBoxActiveSet<Scalar>::Resize(int axes, int actuators) {
   if (schur_.rows() == axes && candidate_.size() == actuators) return;
   schur_.resize(axes, axes);
   primal_.resize(axes, axes);
@@ -39,9 +42,10 @@ void BoxActiveSet::Resize(int axes, int actuators) {
   factor_valid_ = false;
 }
 
-bool BoxActiveSet::SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau,
-                                   const Eigen::VectorXd& preferred, const Eigen::VectorXd& d,
-                                   const Eigen::VectorXd& c, const Eigen::VectorXd& u,
+template <typename Scalar>
+bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& tau,
+                                   const Vector& preferred, const Vector& d,
+                                   const Vector& c, const Vector& u,
                                    const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
   const Eigen::Index n = B.cols();
   const bool equality = c.maxCoeff() == 0.0;  // MIN-NORM: S may be singular
@@ -96,7 +100,7 @@ bool BoxActiveSet::SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::Vector
       schur_.setZero();
       schur_.diagonal() = c;
       for (Eigen::Index j = 0; j < n; ++j) {
-        if (factor_free_[j] && Mobile(d[j])) schur_.selfadjointView<Eigen::Lower>().rankUpdate(B.col(j), d[j]);
+        if (factor_free_[j] && Mobile(d[j])) schur_.template selfadjointView<Eigen::Lower>().rankUpdate(B.col(j), d[j]);
       }
       // S = Γ⁻¹ + B_F D_F B_Fᵀ is positive definite, but when Γ⁻¹ is below the rounding of a
       // rank-deficient B_F D_F B_Fᵀ (huge γ or inverse weights) Cholesky can fail: then the
@@ -112,11 +116,11 @@ bool BoxActiveSet::SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::Vector
         eigen_.compute(schur_);
         if (eigen_.info() != Eigen::Success) return false;
         const AxisVector& eigenvalue = eigen_.eigenvalues();
-        const double largest = eigenvalue[eigenvalue.size() - 1];
+        const Scalar largest = eigenvalue[eigenvalue.size() - 1];
         rank_ = 0;
         for (Eigen::Index i = 0; i < eigenvalue.size(); ++i) {
           const bool kept = largest > 0.0 && eigenvalue[i] > options_.rank_tolerance * largest;
-          inverse_eigenvalue_[i] = kept ? 1.0 / eigenvalue[i] : 0.0;
+          inverse_eigenvalue_[i] = kept ? Scalar(1) / eigenvalue[i] : Scalar(0);
           rank_ += kept ? 1 : 0;
         }
       }
@@ -147,7 +151,7 @@ bool BoxActiveSet::SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::Vector
   // r = τ − B_X u_X − B_F u_p,F
   residual_ = tau;
   for (Eigen::Index j = 0; j < n; ++j) {
-    const double at = state[j] == BoundState::kFree ? preferred[j] : u[j];
+    const Scalar at = state[j] == BoundState::kFree ? preferred[j] : u[j];
     if (at == 0.0) continue;
     for (Eigen::Index i = 0; i < B.rows(); ++i) residual_[i] -= B(i, j) * at;
   }
@@ -172,7 +176,7 @@ bool BoxActiveSet::SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::Vector
   }
   for (Eigen::Index j = 0; j < n; ++j) {
     if (state[j] == BoundState::kFree) {
-      candidate_[j] = preferred[j] + (Mobile(d[j]) ? d[j] * internal::ColumnDot(B, j, lambda_.data()) : 0.0);
+      candidate_[j] = preferred[j] + (Mobile(d[j]) ? d[j] * internal::ColumnDot(B, j, lambda_.data()) : Scalar(0));
     }
   }
   if (refine_) {
@@ -192,8 +196,8 @@ bool BoxActiveSet::SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::Vector
           candidate_[j] += d[j] * internal::ColumnDot(B, j, projected_.data());
         }
       }
-      if (projected_.lpNorm<Eigen::Infinity>() <= 4.0 * std::numeric_limits<double>::epsilon() *
-                                                     lambda_.lpNorm<Eigen::Infinity>()) {
+      if (projected_.template lpNorm<Eigen::Infinity>() <= 4.0 * std::numeric_limits<Scalar>::epsilon() *
+                                                     lambda_.template lpNorm<Eigen::Infinity>()) {
         break;  // converged to rounding
       }
     }
@@ -201,11 +205,13 @@ bool BoxActiveSet::SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::Vector
   return candidate_.allFinite() && lambda_.allFinite();
 }
 
-void BoxActiveSet::RemoveFreeRange(AxisVector& direction) const { column_qr_.RemoveRange(direction); }
+template <typename Scalar>
+void BasicBoxActiveSet<Scalar>::RemoveFreeRange(AxisVector& direction) const { column_qr_.RemoveRange(direction); }
 
-void BoxActiveSet::RecoverMultipliers(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau,
-                                      const Eigen::VectorXd& preferred, const Eigen::VectorXd& d,
-                                      const Eigen::VectorXd& c, const Eigen::VectorXd& u,
+template <typename Scalar>
+void BasicBoxActiveSet<Scalar>::RecoverMultipliers(const Matrix& B, const Vector& tau,
+                                      const Vector& preferred, const Vector& d,
+                                      const Vector& c, const Vector& u,
                                       const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
   // λ = Γ(τ − Bu) from the final u: exact for that u, whereas S⁻¹r carries S's conditioning
   // (up to γ|B|²) into λ; then g = D(u − u_p) − Bᵀλ.
@@ -217,19 +223,20 @@ void BoxActiveSet::RecoverMultipliers(const Eigen::MatrixXd& B, const Eigen::Vec
       gradient_[j] = 0.0;
       continue;
     }
-    const double pull = internal::ColumnDot(B, j, lambda_.data());
-    const double offset = u[j] - preferred[j];
+    const Scalar pull = internal::ColumnDot(B, j, lambda_.data());
+    const Scalar offset = u[j] - preferred[j];
     if (Mobile(d[j])) {
       gradient_[j] = offset / d[j] - pull;
     } else {
-      gradient_[j] = offset == 0.0 ? -pull : std::copysign(std::numeric_limits<double>::infinity(), offset);
+      gradient_[j] = offset == 0.0 ? -pull : std::copysign(std::numeric_limits<Scalar>::infinity(), offset);
     }
   }
 }
 
-Status BoxActiveSet::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,
-                           const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred,
-                           const Eigen::VectorXd& d, const Eigen::VectorXd& c, Eigen::VectorXd& u,
+template <typename Scalar>
+Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, const Vector& lower,
+                           const Vector& upper, const Vector& preferred,
+                           const Vector& d, const Vector& c, Vector& u,
                            Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations) {
   const Eigen::Index n = B.cols();
   // Project the start onto the (possibly new) bounds: a stale warm start stays usable.
@@ -260,16 +267,16 @@ Status BoxActiveSet::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau,
     // more than rounding (bound_tolerance of the range) is clamped rather than blocking, and so
     // is one that already sits on the bound and would block a zero step (zero_step_tolerance:
     // two such actuators otherwise hold and release each other in turn on a degenerate face).
-    double step = 1.0;
+    Scalar step = 1.0;
     Eigen::Index blocking = -1;
     bool blocking_at_upper = false;
     for (Eigen::Index j = 0; j < n; ++j) {
       if (state[j] != BoundState::kFree) continue;
-      const double target = candidate_[j];
-      const double range = upper[j] - lower[j];
+      const Scalar target = candidate_[j];
+      const Scalar range = upper[j] - lower[j];
       const bool left_upper = j == released && released_from_upper, left_lower = j == released && !released_from_upper;
-      const double upper_slack = (u[j] == upper[j] ? options_.zero_step_tolerance : options_.bound_tolerance) * range;
-      const double lower_slack = (u[j] == lower[j] ? options_.zero_step_tolerance : options_.bound_tolerance) * range;
+      const Scalar upper_slack = (u[j] == upper[j] ? options_.zero_step_tolerance : options_.bound_tolerance) * range;
+      const Scalar lower_slack = (u[j] == lower[j] ? options_.zero_step_tolerance : options_.bound_tolerance) * range;
       if (target > upper[j] + upper_slack && !left_upper && (upper[j] - u[j]) < step * (target - u[j])) {
         step = (upper[j] - u[j]) / (target - u[j]);
         blocking = j;
@@ -305,22 +312,22 @@ Status BoxActiveSet::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau,
       // multipliers, g_j ≈ −γ b_jᵀe): b⊥ᵀe > 0 at u̲, < 0 at ū, b⊥ the column outside the free
       // range. None: the caller sees the miss.
       const AxisVector& miss = column_qr_.inconsistency();
-      double reach = tau.lpNorm<Eigen::Infinity>();
-      for (Eigen::Index j = 0; j < n; ++j) reach += B.col(j).lpNorm<Eigen::Infinity>() * std::abs(u[j]);
-      if (miss.lpNorm<Eigen::Infinity>() > options_.inconsistency_tolerance * reach) {
-        const double miss_norm = miss.norm();
+      Scalar reach = tau.template lpNorm<Eigen::Infinity>();
+      for (Eigen::Index j = 0; j < n; ++j) reach += B.col(j).template lpNorm<Eigen::Infinity>() * std::abs(u[j]);
+      if (miss.template lpNorm<Eigen::Infinity>() > options_.inconsistency_tolerance * reach) {
+        const Scalar miss_norm = miss.norm();
         Eigen::Index release = -1;
-        double best = 0.0;
+        Scalar best = 0.0;
         for (Eigen::Index j = 0; j < n; ++j) {
           if (state[j] != BoundState::kAtLower && state[j] != BoundState::kAtUpper) continue;
           // b_j's part outside the free columns' range: b_jᵀe itself is swamped by the rounding
           // of e along that range when b_j nearly lies in it (cond(B) of 1e8).
           column_outside_ = B.col(j);
           column_qr_.RemoveRange(column_outside_);
-          const double outside = column_outside_.norm(), size = B.col(j).norm();
+          const Scalar outside = column_outside_.norm(), size = B.col(j).norm();
           if (!(outside > options_.inconsistency_cosine * size)) continue;  // adds no direction
-          const double push = column_outside_.dot(miss) / (outside * miss_norm);
-          const double inward = state[j] == BoundState::kAtLower ? push : -push;
+          const Scalar push = column_outside_.dot(miss) / (outside * miss_norm);
+          const Scalar inward = state[j] == BoundState::kAtLower ? push : -push;
           if (inward > options_.inconsistency_alignment && inward * outside / size > best) {
             best = inward * outside / size;
             release = j;
@@ -343,21 +350,21 @@ Status BoxActiveSet::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau,
     }
     // Bound multipliers g_j = D_j(u_j − u_p,j) − b_jᵀλ of the held actuators (eq. 48); drop the
     // most negative one, if any.
-    double scale = 0.0;
+    Scalar scale = 0.0;
     bool any_negative = false;
     for (Eigen::Index j = 0; j < n; ++j) {
       if (state[j] == BoundState::kFree) {
         gradient_[j] = 0.0;
         continue;
       }
-      const double pull = internal::ColumnDot(B, j, lambda_.data());  // b_jᵀλ
-      const double offset = u[j] - preferred[j];
-      double g;
+      const Scalar pull = internal::ColumnDot(B, j, lambda_.data());  // b_jᵀλ
+      const Scalar offset = u[j] - preferred[j];
+      Scalar g;
       if (Mobile(d[j])) {
         g = offset / d[j] - pull;
         if (std::isfinite(offset / d[j])) scale = std::max(scale, std::abs(offset / d[j]));
       } else {
-        g = offset == 0.0 ? -pull : std::copysign(std::numeric_limits<double>::infinity(), offset);
+        g = offset == 0.0 ? -pull : std::copysign(std::numeric_limits<Scalar>::infinity(), offset);
       }
       scale = std::max(scale, std::abs(pull));
       gradient_[j] = g;
@@ -367,18 +374,18 @@ Status BoxActiveSet::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau,
     // ε_mach(‖τ‖∞ + Σ‖b_j‖∞|u_j|), times Γ: large when Γ is (SLS's penalty stage, Γ ~ 1e12). A
     // multiplier no more negative than that noise, |b_j|ᵀ|Γ|·rounding, is no reason to release
     // the bound: releasing it would move u_j outward, block at once, and cycle.
-    double most_negative = 0.0;
+    Scalar most_negative = 0.0;
     Eigen::Index release = -1;
     if (any_negative) {
       if (!equality) {
-        double rounding = tau.lpNorm<Eigen::Infinity>();
-        for (Eigen::Index j = 0; j < n; ++j) rounding += B.col(j).lpNorm<Eigen::Infinity>() * std::abs(u[j]);
-        rounding *= 4.0 * std::numeric_limits<double>::epsilon();
+        Scalar rounding = tau.template lpNorm<Eigen::Infinity>();
+        for (Eigen::Index j = 0; j < n; ++j) rounding += B.col(j).template lpNorm<Eigen::Infinity>() * std::abs(u[j]);
+        rounding *= 4.0 * std::numeric_limits<Scalar>::epsilon();
         lambda_noise_ = c.cwiseInverse() * rounding;
       }
       for (Eigen::Index j = 0; j < n; ++j) {
         if (state[j] != BoundState::kAtLower && state[j] != BoundState::kAtUpper) continue;
-        double multiplier = Multiplier(state[j], gradient_[j]);
+        Scalar multiplier = Multiplier(state[j], gradient_[j]);
         if (!equality) multiplier += B.col(j).cwiseAbs().dot(lambda_noise_);  // beyond the noise only
         if (multiplier < most_negative) {
           most_negative = multiplier;
@@ -400,5 +407,8 @@ Status BoxActiveSet::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau,
     ++*iterations;
   }
 }
+
+template class BasicBoxActiveSet<double>;
+template class BasicBoxActiveSet<float>;
 
 }  // namespace ftalloc

@@ -23,6 +23,12 @@ void RegisterBuiltinAllocators(Registry& registry) {
   registry.Add([] { return std::make_unique<ActiveSetSlsAllocator>(ProblemClass::kMinNorm, WarmStart::kCold); });
   registry.Add([] { return std::make_unique<ActiveSetSlsAllocator>(ProblemClass::kMinNorm, WarmStart::kWarm); });
   registry.Add([] { return std::make_unique<ActiveSetSlsAllocator>(ProblemClass::kSls, WarmStart::kCold); });
+  // The active-set solvers in float32 (normalised and converted at the boundary).
+  registry.Add([] { return std::make_unique<BasicActiveSetWlsAllocator<float>>(WarmStart::kCold); });
+  registry.Add([] { return std::make_unique<BasicActiveSetWlsAllocator<float>>(WarmStart::kWarm); });
+  registry.Add([] { return std::make_unique<BasicActiveSetSlsAllocator<float>>(ProblemClass::kMinNorm, WarmStart::kCold); });
+  registry.Add([] { return std::make_unique<BasicActiveSetSlsAllocator<float>>(ProblemClass::kMinNorm, WarmStart::kWarm); });
+  registry.Add([] { return std::make_unique<BasicActiveSetSlsAllocator<float>>(ProblemClass::kSls, WarmStart::kCold); });
   // The factored pseudo-inverses (eq. 37 by SVD, COD, Cholesky, precomputed, eigen), double then float.
   constexpr PseudoInverseMethod kMethods[] = {PseudoInverseMethod::kSvd, PseudoInverseMethod::kCod,
                                               PseudoInverseMethod::kCholesky, PseudoInverseMethod::kPrecomputed,

@@ -6,7 +6,8 @@
 
 namespace ftalloc {
 
-void FreeColumnQr::Resize(int axes, int actuators) {
+template <typename Scalar>
+void BasicFreeColumnQr<Scalar>::Resize(int axes, int actuators) {
   a_.resize(actuators, axes);
   root_d_.resize(actuators);
   row_actuator_.resize(actuators);
@@ -18,13 +19,14 @@ void FreeColumnQr::Resize(int axes, int actuators) {
   rows_ = rank_ = 0;
 }
 
-int FreeColumnQr::Factor(const Eigen::MatrixXd& B, const Eigen::VectorXd& d,
-                         const Eigen::Matrix<bool, Eigen::Dynamic, 1>& free, double rank_tolerance) {
+template <typename Scalar>
+int BasicFreeColumnQr<Scalar>::Factor(const Matrix& B, const Vector& d, const Eigen::Matrix<bool, Eigen::Dynamic, 1>& free,
+                                      double rank_tolerance) {
   const int m = static_cast<int>(B.rows());
   rows_ = 0;
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
-    if (!free[j] || !(d[j] >= std::numeric_limits<double>::min())) continue;
-    const double root = std::sqrt(d[j]);
+    if (!free[j] || !(d[j] >= std::numeric_limits<Scalar>::min())) continue;
+    const Scalar root = std::sqrt(d[j]);
     for (int i = 0; i < m; ++i) a_(rows_, i) = root * B(i, j);  // row = √d_j b_jᵀ
     root_d_[rows_] = root;
     row_actuator_[rows_] = static_cast<int>(j);
@@ -32,18 +34,18 @@ int FreeColumnQr::Factor(const Eigen::MatrixXd& B, const Eigen::VectorXd& d,
   }
   for (int i = 0; i < m; ++i) permutation_[i] = i;
   const int p = rows_;
-  double largest = 0.0;  // ‖largest column of A‖: the reference of the rank test
+  Scalar largest = 0.0;  // ‖largest column of A‖: the reference of the rank test
   rank_ = 0;
   for (int k = 0; k < std::min(p, m); ++k) {
     // Pivot: the remaining column of largest norm (recomputed, not downdated: m ≤ 6).
     int pivot = k;
     for (int c = k; c < m; ++c) {
-      double sum = 0.0;
+      Scalar sum = 0.0;
       for (int i = k; i < p; ++i) sum += a_(i, c) * a_(i, c);
       norm2_[c] = sum;
       if (sum > norm2_[pivot]) pivot = c;
     }
-    const double remaining = std::sqrt(norm2_[pivot]);
+    const Scalar remaining = std::sqrt(norm2_[pivot]);
     if (k == 0) largest = remaining;
     if (!(remaining > rank_tolerance * largest) || remaining == 0.0) break;
     if (pivot != k) {
@@ -51,19 +53,19 @@ int FreeColumnQr::Factor(const Eigen::MatrixXd& B, const Eigen::VectorXd& d,
       std::swap(permutation_[k], permutation_[pivot]);
     }
     // Householder reflector H = I − β v vᵀ, v = [1; v_tail], taking A(k:p, k) to [ν; 0].
-    const double alpha = a_(k, k);
-    double tail2 = 0.0;
+    const Scalar alpha = a_(k, k);
+    Scalar tail2 = 0.0;
     for (int i = k + 1; i < p; ++i) tail2 += a_(i, k) * a_(i, k);
     if (tail2 == 0.0) {
       beta_[k] = 0.0;  // already upper triangular in this column
     } else {
-      const double nu = -std::copysign(std::hypot(alpha, std::sqrt(tail2)), alpha);
+      const Scalar nu = -std::copysign(std::hypot(alpha, std::sqrt(tail2)), alpha);
       beta_[k] = (nu - alpha) / nu;
-      const double scale = 1.0 / (alpha - nu);
+      const Scalar scale = 1.0 / (alpha - nu);
       for (int i = k + 1; i < p; ++i) a_(i, k) *= scale;
       a_(k, k) = nu;
       for (int c = k + 1; c < m; ++c) {
-        double s = a_(k, c);
+        Scalar s = a_(k, c);
         for (int i = k + 1; i < p; ++i) s += a_(i, k) * a_(i, c);
         s *= beta_[k];
         a_(k, c) -= s;
@@ -81,13 +83,13 @@ int FreeColumnQr::Factor(const Eigen::MatrixXd& B, const Eigen::VectorXd& d,
       for (int c = i; c < m; ++c) x_[permutation_[c]] = a_(i, c);
       for (int pass = 0; pass < 2; ++pass) {
         for (int l = 0; l < i; ++l) {
-          double t = 0.0;
+          Scalar t = 0.0;
           for (int r = 0; r < m; ++r) t += basis_(r, l) * x_[r];
           for (int r = 0; r < m; ++r) x_[r] -= t * basis_(r, l);
           triangle_(l, i) += t;
         }
       }
-      double norm = 0.0;
+      Scalar norm = 0.0;
       for (int r = 0; r < m; ++r) norm += x_[r] * x_[r];
       norm = std::sqrt(norm);
       triangle_(i, i) = norm;
@@ -97,14 +99,15 @@ int FreeColumnQr::Factor(const Eigen::MatrixXd& B, const Eigen::VectorXd& d,
   return rank_;
 }
 
-void FreeColumnQr::Solve(const AxisVector& r, Eigen::VectorXd& step, AxisVector& lambda) {
+template <typename Scalar>
+void BasicFreeColumnQr<Scalar>::Solve(const AxisVector& r, Vector& step, AxisVector& lambda) {
   const int m = static_cast<int>(r.size());
   const int k = rank_;
   inconsistency_ = r;
   if (k == m) {
     // R₁₁ᵀ y = Pᵀr (forward substitution; R is in the upper triangle of a_): every r is reached.
     for (int i = 0; i < k; ++i) {
-      double sum = r[permutation_[i]];
+      Scalar sum = r[permutation_[i]];
       for (int l = 0; l < i; ++l) sum -= a_(l, i) * y_[l];
       y_[i] = sum / a_(i, i);
     }
@@ -117,7 +120,7 @@ void FreeColumnQr::Solve(const AxisVector& r, Eigen::VectorXd& step, AxisVector&
       inconsistency_ -= x_[i] * basis_.col(i);
     }
     for (int i = k - 1; i >= 0; --i) {
-      double sum = x_[i];
+      Scalar sum = x_[i];
       for (int l = i + 1; l < k; ++l) sum -= triangle_(i, l) * y_[l];
       y_[i] = sum / triangle_(i, i);
     }
@@ -126,7 +129,7 @@ void FreeColumnQr::Solve(const AxisVector& r, Eigen::VectorXd& step, AxisVector&
   for (int i = 0; i < rows_; ++i) z_[i] = i < k ? y_[i] : 0.0;
   for (int h = k - 1; h >= 0; --h) {
     if (beta_[h] == 0.0) continue;
-    double s = z_[h];
+    Scalar s = z_[h];
     for (int i = h + 1; i < rows_; ++i) s += a_(i, h) * z_[i];
     s *= beta_[h];
     z_[h] -= s;
@@ -137,7 +140,7 @@ void FreeColumnQr::Solve(const AxisVector& r, Eigen::VectorXd& step, AxisVector&
   lambda.setZero(m);
   if (k == m) {
     for (int i = k - 1; i >= 0; --i) {
-      double sum = y_[i];
+      Scalar sum = y_[i];
       for (int l = i + 1; l < k; ++l) sum -= a_(i, l) * x_[l];
       x_[i] = sum / a_(i, i);
     }
@@ -145,14 +148,15 @@ void FreeColumnQr::Solve(const AxisVector& r, Eigen::VectorXd& step, AxisVector&
     return;
   }
   for (int i = 0; i < k; ++i) {
-    double sum = y_[i];
+    Scalar sum = y_[i];
     for (int l = 0; l < i; ++l) sum -= triangle_(l, i) * x_[l];
     x_[i] = sum / triangle_(i, i);
   }
   for (int i = 0; i < k; ++i) lambda += x_[i] * basis_.col(i);
 }
 
-void FreeColumnQr::RemoveRange(AxisVector& direction) const {
+template <typename Scalar>
+void BasicFreeColumnQr<Scalar>::RemoveRange(AxisVector& direction) const {
   const int m = static_cast<int>(direction.size());
   if (rank_ == m) {
     direction.setZero();  // B_F spans every axis
@@ -162,5 +166,8 @@ void FreeColumnQr::RemoveRange(AxisVector& direction) const {
     for (int l = 0; l < rank_; ++l) direction -= basis_.col(l).dot(direction) * basis_.col(l);
   }
 }
+
+template class BasicFreeColumnQr<double>;
+template class BasicFreeColumnQr<float>;
 
 }  // namespace ftalloc

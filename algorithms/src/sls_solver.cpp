@@ -8,10 +8,12 @@
 
 namespace ftalloc {
 
-SlsSolver::SlsSolver(SlsOptions options)
+template <typename Scalar>
+BasicSlsSolver<Scalar>::BasicSlsSolver(SlsOptions options)
     : options_(options), stage_one_(options.active_set), stage_two_(options.active_set) {}
 
-void SlsSolver::Resize(int axes, int actuators) {
+template <typename Scalar>
+void BasicSlsSolver<Scalar>::Resize(int axes, int actuators) {
   stage_one_.Resize(axes, actuators);
   stage_two_.Resize(axes, actuators);
   stage_one_inverse_demand_weight_.resize(axes);
@@ -44,54 +46,55 @@ void SlsSolver::Resize(int axes, int actuators) {
   stage_one_state_.resize(actuators);
 }
 
-Status SlsSolver::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& demanded_tau, const Eigen::VectorXd& lower,
-                        const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred, const Eigen::VectorXd& d_in,
-                        const Eigen::VectorXd& demand_weight, double demanded_force_scale, Eigen::VectorXd& u,
+template <typename Scalar>
+Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau, const Vector& lower,
+                        const Vector& upper, const Vector& preferred, const Vector& d_in,
+                        const Vector& demand_weight, Scalar demanded_force_scale, Vector& u,
                         Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations, bool resume) {
   const Eigen::Index m = B.rows();
   // MIN-NORM's minimiser is unchanged by D → D·s; normalising d by its largest entry keeps S
   // clear of a subnormal scale when every d is tiny (d = exp(1 − 1/f) ≈ 1e-310 at f = 0.0014);
   // the multipliers of the normalised problem are s times those of the stated one.
-  const double largest_d = d_in.maxCoeff();
+  const Scalar largest_d = d_in.maxCoeff();
   multiplier_scale_ = largest_d > 0.0 ? largest_d : 1.0;
   normalized_d_ = d_in / multiplier_scale_;
-  const Eigen::VectorXd& d = normalized_d_;
+  const Vector& d = normalized_d_;
   // Stage 1 only has to find τ*, which does not depend on W_u: it runs on D₁⁻¹ = diag(range²)
   // (normalised) over the actuators the weights let move, so that neither the weights' dynamic
   // range (fault weights span 1e-301..1) nor the command units decide which actuators reach
   // τ*; the weights enter in stage 2, on the face.
-  double largest_range = 0.0;
+  Scalar largest_range = 0.0;
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
-    stage_one_d_[j] = d[j] >= std::numeric_limits<double>::min() ? upper[j] - lower[j] : 0.0;
+    stage_one_d_[j] = d[j] >= std::numeric_limits<Scalar>::min() ? upper[j] - lower[j] : 0.0;
     largest_range = std::max(largest_range, stage_one_d_[j]);
   }
   if (largest_range > 0.0) stage_one_d_ = (stage_one_d_ / largest_range).cwiseAbs2();
-  double largest_diagonal = 0.0;  // max_i (B D₁⁻¹ Bᵀ)_ii
+  Scalar largest_diagonal = 0.0;  // max_i (B D₁⁻¹ Bᵀ)_ii
   for (Eigen::Index i = 0; i < m; ++i) {
     largest_diagonal = std::max(largest_diagonal, B.row(i).cwiseAbs2().dot(stage_one_d_));
   }
   if (!(largest_diagonal > 0.0)) largest_diagonal = 1.0;  // nothing can move: any ε will do
-  const double epsilon = options_.stage_one_regularization * largest_diagonal;
+  const Scalar epsilon = options_.stage_one_regularization * largest_diagonal;
   for (Eigen::Index i = 0; i < m; ++i) {
     stage_one_inverse_demand_weight_[i] = epsilon / (demand_weight[i] * demand_weight[i]);
   }
   // A demand beyond kFarDemand × what the box can produce (reach) is unattainable by a margin
-  // no double resolves: its closest attainable τ* depends only on where it points, to within
+  // no Scalar resolves: its closest attainable τ* depends only on where it points, to within
   // reach²/‖τ‖. The stages aim at it scaled down to that size, so that λ = Γ(τ − Bu) of stage 1
   // (Γ ~ 1/ε) cannot overflow (τ = −1e300 did); τ* is unchanged below rounding.
-  double reach = 0.0;
+  Scalar reach = 0.0;
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
-    reach += B.col(j).lpNorm<Eigen::Infinity>() * std::max(std::abs(lower[j]), std::abs(upper[j]));
+    reach += B.col(j).template lpNorm<Eigen::Infinity>() * std::max(std::abs(lower[j]), std::abs(upper[j]));
   }
-  const double demand_size = demanded_tau.lpNorm<Eigen::Infinity>();
-  const double far = kFarDemand * (reach > 0.0 ? reach : 1.0);
+  const Scalar demand_size = demanded_tau.template lpNorm<Eigen::Infinity>();
+  const Scalar far = kFarDemand * (reach > 0.0 ? reach : 1.0);
   scaled_tau_ = demanded_tau;
-  double force_scale = demanded_force_scale;  // ‖τ‖∞ + reach: the stages' tolerances follow τ
+  Scalar force_scale = demanded_force_scale;  // ‖τ‖∞ + reach: the stages' tolerances follow τ
   if (demand_size > far) {
     scaled_tau_ *= far / demand_size;
     force_scale = far + reach;
   }
-  const Eigen::VectorXd& tau = scaled_tau_;
+  const Vector& tau = scaled_tau_;
   int stage_one_iterations = 0;
   stage_two_used_ = false;
   face_pinned_ = 0;
@@ -108,8 +111,8 @@ Status SlsSolver::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& demande
 
   // Stage 2: the exact MIN-NORM with Bu = τ* from stage 1's point and working set.
   target_.noalias() = B * u;
-  const double largest_weight = demand_weight.maxCoeff();
-  const double miss = (demand_weight.array() * (target_ - tau).array().abs()).maxCoeff();
+  const Scalar largest_weight = demand_weight.maxCoeff();
+  const Scalar miss = (demand_weight.array() * (target_ - tau).array().abs()).maxCoeff();
   // τ* = τ when stage 1 (nearly) met it, else the closest attainable B u₁: stage 2 then picks
   // the least D-norm command among those that produce τ* (SLS's second stage).
   // (Unless the last Solve() found this very τ unattainable by a hair with the same B and box —
@@ -120,7 +123,7 @@ Status SlsSolver::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& demande
   bool attainable = !known_unattainable && miss <= options_.attainable_tolerance * force_scale * largest_weight;
   hair_unattainable_ = false;
   if (attainable) target_ = tau;
-  const double tolerance = options_.equality_tolerance * force_scale * largest_weight;
+  const Scalar tolerance = options_.equality_tolerance * force_scale * largest_weight;
   stage_two_.set_max_iterations(options_.stage_two_max_iterations > 0 ? options_.stage_two_max_iterations
                                                                       : static_cast<int>(B.cols()) + 4);
   // Resuming from the very point where stage 2 stalled last time: it would stall again.
@@ -131,8 +134,8 @@ Status SlsSolver::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& demande
   }
   stage_two_target_ = target_;
   face_pinned_ = attainable ? 0 : PinFace(B, tau, lower, upper, preferred, stage_one_d_, demand_weight, epsilon);
-  const Eigen::VectorXd& two_lower = face_pinned_ > 0 ? face_lower_ : lower;
-  const Eigen::VectorXd& two_upper = face_pinned_ > 0 ? face_upper_ : upper;
+  const Vector& two_lower = face_pinned_ > 0 ? face_lower_ : lower;
+  const Vector& two_upper = face_pinned_ > 0 ? face_upper_ : upper;
   // Resuming: the previous stage-2 answer, if it still produces τ* inside the box, is a
   // feasible start much closer to the answer than u₁ (0 changes when nothing changed).
   if (resume && has_previous_two_ && previous_two_u_.size() == u.size()) {
@@ -141,7 +144,7 @@ Status SlsSolver::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& demande
       inside = previous_two_u_[j] >= two_lower[j] && previous_two_u_[j] <= two_upper[j];
     }
     target_.noalias() = B * previous_two_u_;
-    const double previous_miss =
+    const Scalar previous_miss =
         (demand_weight.array() * (target_ - stage_two_target_).array().abs()).maxCoeff();
     if (inside && previous_miss <= tolerance) {
       u = previous_two_u_;
@@ -197,9 +200,10 @@ Status SlsSolver::Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& demande
   return Status::kExact;
 }
 
-bool SlsSolver::SolveStageTwo(const Eigen::MatrixXd& B, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                              const Eigen::VectorXd& preferred, const Eigen::VectorXd& d,
-                              const Eigen::VectorXd& demand_weight, double tolerance, Eigen::VectorXd& u,
+template <typename Scalar>
+bool BasicSlsSolver<Scalar>::SolveStageTwo(const Matrix& B, const Vector& lower, const Vector& upper,
+                              const Vector& preferred, const Vector& d,
+                              const Vector& demand_weight, Scalar tolerance, Vector& u,
                               Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations) {
   int stage_two_iterations = 0;
   const Status status =
@@ -216,9 +220,10 @@ bool SlsSolver::SolveStageTwo(const Eigen::MatrixXd& B, const Eigen::VectorXd& l
   return true;
 }
 
-int SlsSolver::PinFace(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,
-                       const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred, const Eigen::VectorXd& d,
-                       const Eigen::VectorXd& demand_weight, double epsilon) {
+template <typename Scalar>
+int BasicSlsSolver<Scalar>::PinFace(const Matrix& B, const Vector& tau, const Vector& lower,
+                       const Vector& upper, const Vector& preferred, const Vector& d,
+                       const Vector& demand_weight, Scalar epsilon) {
   face_lower_ = lower;
   face_upper_ = upper;
   // ν = W_v²(τ − Bu₁): stage 1 resolves it to about 1e-10 of its size (its multiplier test is
@@ -227,7 +232,7 @@ int SlsSolver::PinFace(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, con
   normal_ = tau;
   normal_.noalias() -= B * stage_one_u_;
   normal_.array() *= demand_weight.array().square();
-  const double normal_size = normal_.norm();
+  const Scalar normal_size = normal_.norm();
   int pinned = 0;
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
     const BoundState held = stage_one_state_[j];
@@ -235,23 +240,24 @@ int SlsSolver::PinFace(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, con
     // b_jᵀν > 0: the demand pushes u_j up. An actuator spanning the face has b_jᵀν = 0 up to
     // stage 1's resolution and to ε times what its effort term could pull over its range (∞
     // or NaN when d_j = 0: never pinned, the effort holds it).
-    const double along = B.col(j).dot(normal_);
-    const double outward = held == BoundState::kAtUpper ? along : -along;
-    const double effort = (std::abs(stage_one_u_[j] - preferred[j]) + (upper[j] - lower[j])) / d[j];
-    const double threshold = std::max(options_.face_cosine * B.col(j).norm() * normal_size,
+    const Scalar along = B.col(j).dot(normal_);
+    const Scalar outward = held == BoundState::kAtUpper ? along : -along;
+    const Scalar effort = (std::abs(stage_one_u_[j] - preferred[j]) + (upper[j] - lower[j])) / d[j];
+    const Scalar threshold = std::max(options_.face_cosine * B.col(j).norm() * normal_size,
                                       options_.face_dominance * epsilon * effort);
     if (!(outward > threshold)) continue;
-    const double bound = held == BoundState::kAtUpper ? upper[j] : lower[j];
+    const Scalar bound = held == BoundState::kAtUpper ? upper[j] : lower[j];
     face_lower_[j] = face_upper_[j] = bound;
     ++pinned;
   }
   return pinned;
 }
 
-void SlsSolver::CompleteFaceMultipliers(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau,
-                                        const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                                        const Eigen::VectorXd& preferred, const Eigen::VectorXd& d,
-                                        const Eigen::VectorXd& demand_weight, const Eigen::VectorXd& u,
+template <typename Scalar>
+void BasicSlsSolver<Scalar>::CompleteFaceMultipliers(const Matrix& B, const Vector& tau,
+                                        const Vector& lower, const Vector& upper,
+                                        const Vector& preferred, const Vector& d,
+                                        const Vector& demand_weight, const Vector& u,
                                         const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
   // ν = W_v²(τ − Bu), cleaned of rounding along the face (the free columns' span), so that
   // adding αν to λ leaves the free actuators' stationarity untouched.
@@ -261,14 +267,14 @@ void SlsSolver::CompleteFaceMultipliers(const Eigen::MatrixXd& B, const Eigen::V
   stage_two_.RemoveFreeRange(normal_);
   // The smallest α ≥ 0 with g_j = D_j(u_j − u_p,j) − b_jᵀ(λ + αν) ≤ 0 at ū (b_jᵀν > 0) and
   // ≥ 0 at u̲ (b_jᵀν < 0) for every actuator pinned to the face.
-  double alpha = 0.0;
+  Scalar alpha = 0.0;
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
     const bool face = face_lower_[j] == face_upper_[j] && lower[j] != upper[j];
     if (!face) continue;
-    const double along = B.col(j).dot(normal_);
+    const Scalar along = B.col(j).dot(normal_);
     const bool outward = face_upper_[j] == upper[j] ? along > 0.0 : along < 0.0;
     if (!outward) continue;
-    const double need = ((u[j] - preferred[j]) / d[j] - B.col(j).dot(lambda_)) / along;
+    const Scalar need = ((u[j] - preferred[j]) / d[j] - B.col(j).dot(lambda_)) / along;
     if (std::isfinite(need)) alpha = std::max(alpha, need);
   }
   lambda_ += alpha * normal_;
@@ -277,12 +283,15 @@ void SlsSolver::CompleteFaceMultipliers(const Eigen::MatrixXd& B, const Eigen::V
       gradient_[j] = 0.0;
       continue;
     }
-    const double pull = B.col(j).dot(lambda_);
-    const double offset = u[j] - preferred[j];
-    gradient_[j] = d[j] >= std::numeric_limits<double>::min()
+    const Scalar pull = B.col(j).dot(lambda_);
+    const Scalar offset = u[j] - preferred[j];
+    gradient_[j] = d[j] >= std::numeric_limits<Scalar>::min()
                        ? offset / d[j] - pull
-                       : (offset == 0.0 ? -pull : std::copysign(std::numeric_limits<double>::infinity(), offset));
+                       : (offset == 0.0 ? -pull : std::copysign(std::numeric_limits<Scalar>::infinity(), offset));
   }
 }
+
+template class BasicSlsSolver<double>;
+template class BasicSlsSolver<float>;
 
 }  // namespace ftalloc

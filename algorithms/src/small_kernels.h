@@ -19,36 +19,41 @@ bool SameBytes(const A& a, const B& b) {
          std::memcmp(a.data(), b.data(), sizeof(typename A::Scalar) * static_cast<std::size_t>(a.size())) == 0;
 }
 
-// r ← r − B·x (B column-major m×n; columns with x_j = 0 skipped).
-inline void SubtractProduct(const Eigen::MatrixXd& B, const Eigen::VectorXd& x, double* r) {
+// r ← r − B·x (B column-major m×n; columns with x_j = 0 skipped). In the scalar of B.
+template <typename Scalar>
+inline void SubtractProduct(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B,
+                            const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& x, Scalar* r) {
   const Eigen::Index m = B.rows();
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
-    const double xj = x[j];
-    if (xj == 0.0) continue;
-    const double* column = B.data() + j * m;
+    const Scalar xj = x[j];
+    if (xj == Scalar(0)) continue;
+    const Scalar* column = B.data() + j * m;
     for (Eigen::Index i = 0; i < m; ++i) r[i] -= column[i] * xj;
   }
 }
 
 // b_jᵀv for column j of B and an m-vector v.
-inline double ColumnDot(const Eigen::MatrixXd& B, Eigen::Index j, const double* v) {
+template <typename Scalar>
+inline Scalar ColumnDot(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B, Eigen::Index j, const Scalar* v) {
   const Eigen::Index m = B.rows();
-  const double* column = B.data() + j * m;
-  double sum = 0.0;
+  const Scalar* column = B.data() + j * m;
+  Scalar sum = Scalar(0);
   for (Eigen::Index i = 0; i < m; ++i) sum += column[i] * v[i];
   return sum;
 }
 
-// x ← (L Lᵀ)⁻¹ x, with L the lower triangle of `factor` (Eigen::LLT::matrixLLT()), k×k.
-inline void CholeskySolveInPlace(const AxisMatrix& factor, double* x) {
+// x ← (L Lᵀ)⁻¹ x, with L the lower triangle of `factor` (Eigen::LLT::matrixLLT()), k×k, any scalar.
+template <typename MatrixType>
+inline void CholeskySolveInPlace(const MatrixType& factor, typename MatrixType::Scalar* x) {
+  using Scalar = typename MatrixType::Scalar;
   const Eigen::Index k = factor.rows();
   for (Eigen::Index i = 0; i < k; ++i) {  // L y = x
-    double sum = x[i];
+    Scalar sum = x[i];
     for (Eigen::Index p = 0; p < i; ++p) sum -= factor(i, p) * x[p];
     x[i] = sum / factor(i, i);
   }
   for (Eigen::Index i = k - 1; i >= 0; --i) {  // Lᵀ z = y
-    double sum = x[i];
+    Scalar sum = x[i];
     for (Eigen::Index p = i + 1; p < k; ++p) sum -= factor(p, i) * x[p];
     x[i] = sum / factor(i, i);
   }

@@ -2,8 +2,12 @@
 // paper's two-stage pseudo-inverse + QP correction (eqs. 39–42).
 #pragma once
 
+#include <limits>
+#include <type_traits>
+
 #include "ftalloc/allocator.h"
 #include "ftalloc/box_active_set.h"
+#include "ftalloc/float_boundary.h"
 #include "ftalloc/sls_solver.h"
 #include "ftalloc/weighted_pseudo_inverse.h"
 
@@ -11,6 +15,17 @@ namespace ftalloc {
 
 // Whether an allocator keeps its working set, iterate and factor between calls.
 enum class WarmStart { kCold, kWarm };
+
+// The status-exact tolerance of an active-set allocator computing in Scalar: the requested one,
+// raised to 1024 ε of Scalar (Higham's γ_{mn} for the residual of a Householder solve at m = 6,
+// n = 32, with a margin of 5; the same floor as the factored pseudo-inverses). Double keeps
+// the requested value (1e-5 WLS, 1e-9 MIN-NORM/SLS, both above 1024 ε_d = 2.3e-13); float
+// gives 1024 ε_f = 1.2e-4.
+template <typename Scalar>
+constexpr double ActiveSetDemandTolerance(double requested) {
+  const double floor = 1024.0 * static_cast<double>(std::numeric_limits<Scalar>::epsilon());
+  return requested > floor ? requested : floor;
+}
 
 struct ActiveSetWlsOptions {
   BoxActiveSetOptions active_set;
@@ -20,13 +35,26 @@ struct ActiveSetWlsOptions {
   double demand_tolerance = 1e-5;
 };
 
+template <typename Scalar>
+ActiveSetWlsOptions ActiveSetWlsOptionsFor() {
+  ActiveSetWlsOptions options;
+  options.active_set = BoxActiveSetOptionsFor<Scalar>();
+  options.demand_tolerance = ActiveSetDemandTolerance<Scalar>(options.demand_tolerance);
+  return options;
+}
+
 // Härkegård's WLS, min ‖W_u(u − u_p)‖² + γ‖W_v(Bu − τ)‖² over the box, with the fault weights
 // of eq. 32 in W_u, by BoxActiveSet. Cold: starts every call from clamp(u_p) with every actuator
 // free. Warm: starts from the previous call's solution and working set (projected onto the new
 // bounds) and keeps the factor of S while B, weights and working set are unchanged.
-class ActiveSetWlsAllocator final : public Allocator {
+// Scalar = float ("active-set-wls-f32", "warm-active-set-wls-f32"): the problem is normalised
+// and converted by FloatBoundary, BoxActiveSet runs in float, u comes back clamped into the
+// double box; τ_achieved and the status are computed in double (active_set_wls_f32.cpp).
+template <typename Scalar>
+class BasicActiveSetWlsAllocator final : public Allocator {
  public:
-  explicit ActiveSetWlsAllocator(WarmStart warm_start = WarmStart::kCold, ActiveSetWlsOptions options = {});
+  explicit BasicActiveSetWlsAllocator(WarmStart warm_start = WarmStart::kCold,
+                                      ActiveSetWlsOptions options = ActiveSetWlsOptionsFor<Scalar>());
   std::string_view name() const noexcept override;
   std::string_view summary() const noexcept override;
   AllocatorTraits traits() const noexcept override;
@@ -38,27 +66,49 @@ class ActiveSetWlsAllocator final : public Allocator {
  private:
   WarmStart warm_start_;
   ActiveSetWlsOptions options_;
-  BoxActiveSet solver_;
+  BasicBoxActiveSet<Scalar> solver_;
   Eigen::VectorXd inverse_actuator_weight_;  // n, d = (ω/w_u)²: D = W_u² with fault weights
   Eigen::VectorXd inverse_demand_weight_;    // m, c = 1/(γ w_v²)
   Eigen::VectorXd u_;                        // the iterate, kept between calls when warm
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> state_;
   bool has_start_ = false;
+  // Scalar = float only: the normalised problem, the float iterate and the multipliers in double.
+  FloatBoundary boundary_;
+  typename ScalarTypes<Scalar>::Vector scaled_u_;
+  AxisVector demand_multiplier_;
+  Eigen::VectorXd bound_multiplier_;
 };
+
+template <> Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem&, Solution*);
+template <> Status BasicActiveSetWlsAllocator<float>::DoAllocate(const EffectiveProblem&, Solution*);
+extern template class BasicActiveSetWlsAllocator<double>;
+extern template class BasicActiveSetWlsAllocator<float>;
+using ActiveSetWlsAllocator = BasicActiveSetWlsAllocator<double>;
 
 struct ActiveSetSlsOptions {
   SlsOptions sls;
   double demand_tolerance = 1e-9;  // status exact when τ is met to this
 };
 
+template <typename Scalar>
+ActiveSetSlsOptions ActiveSetSlsOptionsFor() {
+  ActiveSetSlsOptions options;
+  options.sls = SlsOptionsFor<Scalar>();
+  options.demand_tolerance = ActiveSetDemandTolerance<Scalar>(options.demand_tolerance);
+  return options;
+}
+
 // MIN-NORM, min ½(u − u_p)ᵀW_u(u − u_p) s.t. Bu = τ and the box (W_u with the fault weights of
 // eq. 32), through SlsSolver: when τ is unattainable it returns the SLS answer (closest
 // attainable τ, then least weighted norm) with status best-effort. Registered three times:
 // "active-set-min-norm" and "warm-active-set-min-norm" (what it solves when τ is attainable)
-// and "active-set-sls".
-class ActiveSetSlsAllocator final : public Allocator {
+// and "active-set-sls". Scalar = float: the "-f32" names, through FloatBoundary as the WLS one
+// (active_set_sls_f32.cpp).
+template <typename Scalar>
+class BasicActiveSetSlsAllocator final : public Allocator {
  public:
-  ActiveSetSlsAllocator(ProblemClass declared, WarmStart warm_start, ActiveSetSlsOptions options = {});
+  BasicActiveSetSlsAllocator(ProblemClass declared, WarmStart warm_start,
+                             ActiveSetSlsOptions options = ActiveSetSlsOptionsFor<Scalar>());
   std::string_view name() const noexcept override;
   std::string_view summary() const noexcept override;
   AllocatorTraits traits() const noexcept override;
@@ -71,11 +121,22 @@ class ActiveSetSlsAllocator final : public Allocator {
   ProblemClass declared_;
   WarmStart warm_start_;
   ActiveSetSlsOptions options_;
-  SlsSolver solver_;
+  BasicSlsSolver<Scalar> solver_;
   Eigen::VectorXd u_;
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> state_;
   bool has_start_ = false;
+  // Scalar = float only: the normalised problem, the float iterate and the multipliers in double.
+  FloatBoundary boundary_;
+  typename ScalarTypes<Scalar>::Vector scaled_u_;
+  AxisVector demand_multiplier_;
+  Eigen::VectorXd bound_multiplier_;
 };
+
+template <> Status BasicActiveSetSlsAllocator<double>::DoAllocate(const EffectiveProblem&, Solution*);
+template <> Status BasicActiveSetSlsAllocator<float>::DoAllocate(const EffectiveProblem&, Solution*);
+extern template class BasicActiveSetSlsAllocator<double>;
+extern template class BasicActiveSetSlsAllocator<float>;
+using ActiveSetSlsAllocator = BasicActiveSetSlsAllocator<double>;
 
 // The paper's two-stage method (eqs. 37–42): T = u_p + B⁺(τ − Bu_p) with the fault-weighted B⁺
 // of eq. 37; T_sat = sat(T) (eq. 38); then the correction M of

@@ -6,9 +6,12 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <cstdint>
+#include <limits>
+#include <type_traits>
 
 #include "ftalloc/free_column_qr.h"
 #include "ftalloc/problem.h"
+#include "ftalloc/scalar_types.h"
 #include "ftalloc/status.h"
 
 namespace ftalloc {
@@ -59,6 +62,43 @@ struct BoxActiveSetOptions {
   double rank_tolerance = 1e-13;
 };
 
+// The defaults above are double's. Those that are multiples of rounding are re-derived for
+// float from ε_f = 2^-23 ≈ 1.19e-7 (the others, iteration caps and condition thresholds not
+// tied to ε, follow the comment of each): the double values stay exactly as above.
+//  - multiplier_tolerance  1024 ε_f = 1.2e-4: the multipliers' rounding is ~n ε of the gradient
+//    scale (n ≤ 32) with a margin of 32; the allocators' float demand tolerance is the same.
+//  - bound_tolerance       64 ε_f = 7.6e-6 of the range: an overshoot of a few ulps of a float
+//    bound (double: 1e-12 ≈ 4500 ε_d).
+//  - zero_step_tolerance   8192 ε_f = 9.8e-4: 128 × bound_tolerance (double: 1000 ×), the
+//    rounding of a subproblem of the condition float resolves (≤ 1e3) with a margin of 8.
+//  - equality_rank_tolerance 256 ε_f = 3.1e-5: an exactly dependent column is left at ~n ε‖A‖_F
+//    = 32 ε_f for n = 32; a margin of 8 (double: 1e-11, far above its 1e-14 floor).
+//  - inconsistency_tolerance 256 ε_f = 3.1e-5 of the reach (the miss e rounds at ~m ε of it)
+//    and inconsistency_cosine 256 ε_f (b⊥ of a column in the free range is ~m ε |b_j|);
+//    inconsistency_alignment 8192 ε_f ≈ 9.8e-4 (e then carries up to ~1/64 of relative noise in
+//    its direction only when it is barely above the tolerance; double keeps 1e-6).
+//  - refine_condition 128: refine λ = S⁻¹r once one float solve's relative error ε_f·cond(S)
+//    can exceed 1.5e-5, 1/8 of the float demand tolerance (double: 1e6).
+//  - rank_tolerance 512 ε_f = 6.1e-5: S's eigenvalues are accurate to ~m ε λ_max (double:
+//    1e-13 ≈ 450 ε_d).
+template <typename Scalar>
+BoxActiveSetOptions BoxActiveSetOptionsFor() {
+  BoxActiveSetOptions options;
+  if constexpr (!std::is_same_v<Scalar, double>) {
+    constexpr double epsilon = std::numeric_limits<Scalar>::epsilon();
+    options.multiplier_tolerance = 1024 * epsilon;
+    options.bound_tolerance = 64 * epsilon;
+    options.zero_step_tolerance = 8192 * epsilon;
+    options.equality_rank_tolerance = 256 * epsilon;
+    options.inconsistency_tolerance = 256 * epsilon;
+    options.inconsistency_cosine = 256 * epsilon;
+    options.inconsistency_alignment = 8192 * epsilon;
+    options.refine_condition = 128;
+    options.rank_tolerance = 512 * epsilon;
+  }
+  return options;
+}
+
 // Solves  min ½(u − u_p)ᵀ D (u − u_p) + ½(Bu − τ)ᵀ Γ (Bu − τ)  s.t. u̲ ≤ u ≤ ū,
 // with D = diag(1/d) and Γ⁻¹ = diag(c) given in inverse form (d ≥ 0, c ≥ 0):
 //  - WLS (Härkegård): d = 1/w_u², c = 1/(γ w_v²) — the WLS objective divided by 2;
@@ -73,9 +113,17 @@ struct BoxActiveSetOptions {
 // smaller, and free of the cancellation in u_p + D⁻¹Bᵀλ when λ is huge (τ far out of reach). Held actuator j has bound
 // multiplier g_j = D_j(u_j − u_p,j) − b_jᵀλ: ≥ 0 at u̲ and ≤ 0 at ū at the optimum.
 // d_j = 0 (an infinitely expensive actuator) keeps u_j at u_p,j, or at the nearest bound.
-class BoxActiveSet {
+// In double or float (the "-f32" allocators, which normalise and convert at their boundary);
+// instantiated for both in box_active_set.cpp.
+template <typename Scalar>
+class BasicBoxActiveSet {
  public:
-  explicit BoxActiveSet(BoxActiveSetOptions options = {}) : options_(options) {}
+  using Matrix = typename ScalarTypes<Scalar>::Matrix;
+  using Vector = typename ScalarTypes<Scalar>::Vector;
+  using AxisVector = typename ScalarTypes<Scalar>::AxisVector;
+  using AxisMatrix = typename ScalarTypes<Scalar>::AxisMatrix;
+
+  explicit BasicBoxActiveSet(BoxActiveSetOptions options = BoxActiveSetOptionsFor<Scalar>()) : options_(options) {}
 
   // Sizes the workspace; Solve() allocates nothing afterwards.
   void Resize(int axes, int actuators);
@@ -85,13 +133,13 @@ class BoxActiveSet {
   // with u̲ = ū, held there). On return u, state, the
   // demand multiplier λ and the bound multipliers hold the last iterate. Returns kExact at a KKT
   // point, kMaxIterations at the cap. *iterations = working-set changes.
-  Status Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,
-               const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred,
-               const Eigen::VectorXd& inverse_actuator_weight, const Eigen::VectorXd& inverse_demand_weight,
-               Eigen::VectorXd& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations);
+  Status Solve(const Matrix& B, const Vector& tau, const Vector& lower,
+               const Vector& upper, const Vector& preferred,
+               const Vector& inverse_actuator_weight, const Vector& inverse_demand_weight,
+               Vector& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations);
 
   const AxisVector& demand_multiplier() const { return lambda_; }        // λ, m
-  const Eigen::VectorXd& bound_multiplier() const { return gradient_; }  // g, n (0 where free)
+  const Vector& bound_multiplier() const { return gradient_; }  // g, n (0 where free)
   int subproblem_rank() const { return rank_; }
   // MIN-NORM only (after a Solve() that returned kExact): removes from `direction` its
   // component in the span of the free actuators' columns (the range of S, to the rank
@@ -104,20 +152,20 @@ class BoxActiveSet {
 
  private:
   // Fills candidate_ (u with the subproblem's minimiser on F) and lambda_. False if S failed.
-  bool SolveSubproblem(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& preferred,
-                       const Eigen::VectorXd& d, const Eigen::VectorXd& c, const Eigen::VectorXd& u,
+  bool SolveSubproblem(const Matrix& B, const Vector& tau, const Vector& preferred,
+                       const Vector& d, const Vector& c, const Vector& u,
                        const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
 
   // WLS only: λ and g recomputed from the final u.
-  void RecoverMultipliers(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& preferred,
-                          const Eigen::VectorXd& d, const Eigen::VectorXd& c, const Eigen::VectorXd& u,
+  void RecoverMultipliers(const Matrix& B, const Vector& tau, const Vector& preferred,
+                          const Vector& d, const Vector& c, const Vector& u,
                           const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
 
   BoxActiveSetOptions options_;
   AxisMatrix schur_;                      // m×m, S
   Eigen::LLT<AxisMatrix> llt_;            // S when Γ⁻¹ > 0 (positive definite)
   Eigen::SelfAdjointEigenSolver<AxisMatrix> eigen_;  // S of WLS when Cholesky failed
-  FreeColumnQr column_qr_;                // MIN-NORM (Γ⁻¹ = 0): QR of diag(√d_F)B_Fᵀ
+  BasicFreeColumnQr<Scalar> column_qr_;               // MIN-NORM (Γ⁻¹ = 0): QR of diag(√d_F)B_Fᵀ
   AxisVector inverse_eigenvalue_;         // m
   AxisVector residual_;                   // m, r
   AxisVector projected_;                  // m, Vᵀr
@@ -128,11 +176,11 @@ class BoxActiveSet {
   Eigen::LLT<AxisMatrix> primal_llt_;
   AxisVector primal_rhs_;                 // |F|
   Eigen::Matrix<int, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxAxes, 1> free_index_{kMaxAxes};
-  Eigen::VectorXd candidate_;             // n
-  Eigen::VectorXd gradient_;              // n
+  Vector candidate_;             // n
+  Vector gradient_;              // n
   // What the current factor of S was built from.
-  Eigen::MatrixXd factor_B_;
-  Eigen::VectorXd factor_d_;
+  Matrix factor_B_;
+  Vector factor_d_;
   AxisVector factor_c_;
   Eigen::Matrix<bool, Eigen::Dynamic, 1> factor_free_;
   bool factor_valid_ = false;
@@ -143,5 +191,9 @@ class BoxActiveSet {
   int rank_ = 0;
   long factorizations_ = 0;
 };
+
+extern template class BasicBoxActiveSet<double>;
+extern template class BasicBoxActiveSet<float>;
+using BoxActiveSet = BasicBoxActiveSet<double>;
 
 }  // namespace ftalloc

@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 
-#include "ftalloc/problem.h"
+#include "ftalloc/scalar_types.h"
 
 namespace ftalloc {
 
@@ -17,21 +17,28 @@ namespace ftalloc {
 // it: at cond(B) ≈ 1e7 they miss an attainable τ by 1e-9 of the force scale.
 // The multiplier λ with u_F − u_p,F = D_F⁻¹B_Fᵀλ is returned as the minimum-norm one (unique
 // when B_F has rank m; on a rank-deficient B_F from the rows of R that were kept).
-// Sized once by Resize(); Factor() and Solve() allocate nothing.
-class FreeColumnQr {
+// Sized once by Resize(); Factor() and Solve() allocate nothing. In double or float (the
+// "-f32" allocators), instantiated for both in free_column_qr.cpp.
+template <typename Scalar>
+class BasicFreeColumnQr {
  public:
+  using Matrix = typename ScalarTypes<Scalar>::Matrix;
+  using Vector = typename ScalarTypes<Scalar>::Vector;
+  using AxisVector = typename ScalarTypes<Scalar>::AxisVector;
+  using AxisMatrix = typename ScalarTypes<Scalar>::AxisMatrix;
+
   void Resize(int axes, int actuators);
 
-  // Factors A for the actuators with free[j] and d[j] ≥ the smallest normal double (the others
+  // Factors A for the actuators with free[j] and d[j] ≥ the smallest normal Scalar (the others
   // stay at u_p). A column of A P whose remaining norm, after the Householder steps before it,
   // is at most rank_tolerance × the largest column norm is dependent: rank() stops there.
-  int Factor(const Eigen::MatrixXd& B, const Eigen::VectorXd& d, const Eigen::Matrix<bool, Eigen::Dynamic, 1>& free,
+  int Factor(const Matrix& B, const Vector& d, const Eigen::Matrix<bool, Eigen::Dynamic, 1>& free,
              double rank_tolerance);
 
   // For r (m): step_j = u_j − u_p,j for each factored actuator (other entries untouched) and
   // λ (m). When r is outside the range of B_F (rank-deficient), the step is the least-squares
   // one of least norm, and inconsistency() holds what it cannot produce.
-  void Solve(const AxisVector& r, Eigen::VectorXd& step, AxisVector& lambda);
+  void Solve(const AxisVector& r, Vector& step, AxisVector& lambda);
   // r − B_F·step of the last Solve(): the part of r orthogonal to the range of B_F (0 at full rank).
   const AxisVector& inconsistency() const { return inconsistency_; }
 
@@ -41,19 +48,23 @@ class FreeColumnQr {
   int rank() const { return rank_; }
 
  private:
-  Eigen::MatrixXd a_;                // |F|×m in the top rows: Householder vectors below R
-  Eigen::VectorXd root_d_;           // |F|, √d of each row's actuator
+  Matrix a_;                         // |F|×m in the top rows: Householder vectors below R
+  Vector root_d_;                    // |F|, √d of each row's actuator
   Eigen::VectorXi row_actuator_;     // |F|, the actuator of each row
   AxisVector beta_;                  // m, Householder coefficients
   Eigen::Matrix<int, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxAxes, 1> permutation_;  // column k of AP is axis permutation_[k]
   AxisVector norm2_;                 // m, remaining squared column norms (scratch)
   AxisVector y_, x_;                 // m, scratch
   AxisVector inconsistency_;         // m
-  Eigen::VectorXd z_;                // |F|, scratch
+  Vector z_;                         // |F|, scratch
   // Rank-deficient only: M = P[R₁₁ R₁₂]ᵀ = U T (m×k, U orthonormal, T upper triangular).
   AxisMatrix basis_, triangle_;
   int rows_ = 0;
   int rank_ = 0;
 };
+
+extern template class BasicFreeColumnQr<double>;
+extern template class BasicFreeColumnQr<float>;
+using FreeColumnQr = BasicFreeColumnQr<double>;
 
 }  // namespace ftalloc

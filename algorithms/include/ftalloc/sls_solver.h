@@ -50,23 +50,54 @@ struct SlsOptions {
   int stage_two_max_iterations = 0;
 };
 
-class SlsSolver {
+// The defaults above are double's (kept exactly). For float, those that are multiples of
+// rounding are re-derived from ε_f = 2^-23 ≈ 1.19e-7, with the active set's own
+// (BoxActiveSetOptionsFor<float>):
+//  - stage_one_regularization 64 ε_f = 7.6e-6: ε must stay well above float's rounding so that
+//    S (condition up to 1/ε ≈ 1.3e5) is resolved, with λ refined (ε_f·1.3e5 = 1.6e-2 contraction
+//    per refinement step); it shifts τ* by about this fraction, below the 1024 ε_f demand
+//    tolerance (double: 1e-12, S's condition below 1e12).
+//  - attainable_tolerance 8192 ε_f = 9.8e-4: 128 × ε of stage 1 (double: 1e6 × its 1e-12).
+//  - equality_tolerance 1024 ε_f = 1.2e-4: the float allocators' demand tolerance (double 1e-9).
+//  - face_cosine 8192 ε_f = 9.8e-4: stage 1 resolves b_jᵀν only to about its ε (7.6e-6) in
+//    float, so 128 × that (double: 1e-8, 100 × its 1e-10). face_dominance is a ratio, kept.
+template <typename Scalar>
+SlsOptions SlsOptionsFor() {
+  SlsOptions options;
+  options.active_set = BoxActiveSetOptionsFor<Scalar>();
+  if constexpr (!std::is_same_v<Scalar, double>) {
+    constexpr double epsilon = std::numeric_limits<Scalar>::epsilon();
+    options.stage_one_regularization = 64 * epsilon;
+    options.attainable_tolerance = 8192 * epsilon;
+    options.equality_tolerance = 1024 * epsilon;
+    options.face_cosine = 8192 * epsilon;
+  }
+  return options;
+}
+
+// In double or float (the "-f32" allocators); instantiated for both in sls_solver.cpp.
+template <typename Scalar>
+class BasicSlsSolver {
  public:
-  explicit SlsSolver(SlsOptions options = {});
+  using Matrix = typename ScalarTypes<Scalar>::Matrix;
+  using Vector = typename ScalarTypes<Scalar>::Vector;
+  using AxisVector = typename ScalarTypes<Scalar>::AxisVector;
+
+  explicit BasicSlsSolver(SlsOptions options = SlsOptionsFor<Scalar>());
   void Resize(int axes, int actuators);
 
   // `u`, `state`: stage 1's start and working set in, the answer out. `resume`: a warm start;
   // stage 2 may then start from its own previous answer.
   // Returns kExact when stage 2 converged (whether or not τ was attainable; the caller
   // compares Bu with τ), kMaxIterations or kNumericalFailure.
-  Status Solve(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,
-               const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred,
-               const Eigen::VectorXd& inverse_actuator_weight, const Eigen::VectorXd& demand_weight,
-               double force_scale, Eigen::VectorXd& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state,
+  Status Solve(const Matrix& B, const Vector& tau, const Vector& lower,
+               const Vector& upper, const Vector& preferred,
+               const Vector& inverse_actuator_weight, const Vector& demand_weight,
+               Scalar force_scale, Vector& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state,
                int* iterations, bool resume = false);
 
   // Stage 1's answer and working set of the last Solve(): where a warm start resumes stage 1.
-  const Eigen::VectorXd& stage_one_u() const { return stage_one_u_; }
+  const Vector& stage_one_u() const { return stage_one_u_; }
   const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& stage_one_state() const { return stage_one_state_; }
 
   // Whether the last answer came from the exact (equality) stage.
@@ -77,58 +108,65 @@ class SlsSolver {
   // λ (m) and g_j = D_j(u_j − u_p,j) − b_jᵀλ (n, 0 where free). For stage 2's answers they
   // satisfy MIN-NORM's KKT conditions with τ* in place of τ.
   const AxisVector& demand_multiplier() const { return lambda_; }
-  const Eigen::VectorXd& bound_multiplier() const { return gradient_; }
+  const Vector& bound_multiplier() const { return gradient_; }
   // Actuators stage 2 pinned to the face of the attainable set in the last Solve().
   int face_pinned() const { return face_pinned_; }
 
  private:
   SlsOptions options_;
-  BoxActiveSet stage_one_;
-  BoxActiveSet stage_two_;
-  Eigen::VectorXd stage_one_inverse_demand_weight_;  // m, ε / w_v²
-  Eigen::VectorXd equality_;                          // m, zeros: Γ⁻¹ = 0
-  Eigen::VectorXd target_;                            // m, B u (scratch)
-  Eigen::VectorXd stage_two_target_;                  // m, τ*
-  Eigen::VectorXd scaled_tau_;                        // m, τ, scaled down when absurdly far out of reach
-  static constexpr double kFarDemand = 1e100;
+  BasicBoxActiveSet<Scalar> stage_one_;
+  BasicBoxActiveSet<Scalar> stage_two_;
+  Vector stage_one_inverse_demand_weight_;  // m, ε / w_v²
+  Vector equality_;                          // m, zeros: Γ⁻¹ = 0
+  Vector target_;                            // m, B u (scratch)
+  Vector stage_two_target_;                  // m, τ*
+  Vector scaled_tau_;                        // m, τ, scaled down when absurdly far out of reach
+  // Far out of reach (see Solve()): 1e100 in double; in float 1e12, so that stage 1's
+  // λ = Γ(τ − Bu) (Γ up to 1/ε ≈ 1.3e5 of the normalised problem) stays far below FLT_MAX,
+  // while reach²/‖τ‖ = 1e-12 of the reach is still below float's rounding.
+  static constexpr Scalar kFarDemand = std::is_same_v<Scalar, double> ? static_cast<Scalar>(1e100) : Scalar(1e12);
   // The last Solve() found τ unattainable with this B and box, though stage 1 came within
   // attainable_tolerance of it.
   bool hair_unattainable_ = false;
-  Eigen::VectorXd hair_tau_, hair_lower_, hair_upper_;
-  Eigen::MatrixXd hair_B_;
-  Eigen::VectorXd normalized_d_;                      // n, d / max d
-  Eigen::VectorXd stage_one_d_;                       // n, stage 1's D₁⁻¹: range² (normalised), 0 if immobile
-  Eigen::VectorXd stage_one_u_;                       // n, kept if stage 2 fails
+  Vector hair_tau_, hair_lower_, hair_upper_;
+  Matrix hair_B_;
+  Vector normalized_d_;                      // n, d / max d
+  Vector stage_one_d_;                       // n, stage 1's D₁⁻¹: range² (normalised), 0 if immobile
+  Vector stage_one_u_;                       // n, kept if stage 2 fails
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> stage_one_state_;
   bool stage_two_used_ = false;
-  Eigen::VectorXd previous_two_u_;                    // n, stage 2's last answer
+  Vector previous_two_u_;                    // n, stage 2's last answer
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> previous_two_state_;
   bool has_previous_two_ = false;
   bool stalled_ = false;                              // stage 2 stalled from stalled_from_
-  Eigen::VectorXd stalled_from_, stalled_target_, stalled_lower_, stalled_upper_, stalled_preferred_;
-  Eigen::VectorXd face_lower_, face_upper_;           // n, stage 2's bounds under face reduction
+  Vector stalled_from_, stalled_target_, stalled_lower_, stalled_upper_, stalled_preferred_;
+  Vector face_lower_, face_upper_;           // n, stage 2's bounds under face reduction
   AxisVector normal_;                                 // m, ν = W_v²(τ − τ*)
   AxisVector lambda_;                                 // m, the answer's λ
-  Eigen::VectorXd gradient_;                          // n, the answer's g
+  Vector gradient_;                          // n, the answer's g
   int face_pinned_ = 0;
 
   // Stage 2 from (u, state): MIN-NORM with Bu = stage_two_target_ on [lower, upper]. True if it
   // converged and met the target; then u, state, λ and g hold its answer.
-  bool SolveStageTwo(const Eigen::MatrixXd& B, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                     const Eigen::VectorXd& preferred, const Eigen::VectorXd& d, const Eigen::VectorXd& demand_weight,
-                     double tolerance, Eigen::VectorXd& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state,
+  bool SolveStageTwo(const Matrix& B, const Vector& lower, const Vector& upper,
+                     const Vector& preferred, const Vector& d, const Vector& demand_weight,
+                     Scalar tolerance, Vector& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state,
                      int* iterations);
   // Fills face_lower_/face_upper_ from stage 1's answer: held actuators whose bound the demand
   // holds are pinned there. Returns how many.
-  int PinFace(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,
-              const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred, const Eigen::VectorXd& d,
-              const Eigen::VectorXd& demand_weight, double epsilon);
+  int PinFace(const Matrix& B, const Vector& tau, const Vector& lower,
+              const Vector& upper, const Vector& preferred, const Vector& d,
+              const Vector& demand_weight, Scalar epsilon);
   // λ ← λ + αν̂ for the pinned actuators, then g from λ for every held actuator.
-  void CompleteFaceMultipliers(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,
-                               const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred,
-                               const Eigen::VectorXd& d, const Eigen::VectorXd& demand_weight,
-                               const Eigen::VectorXd& u, const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
-  double multiplier_scale_ = 1.0;
+  void CompleteFaceMultipliers(const Matrix& B, const Vector& tau, const Vector& lower,
+                               const Vector& upper, const Vector& preferred,
+                               const Vector& d, const Vector& demand_weight,
+                               const Vector& u, const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
+  Scalar multiplier_scale_ = 1;
 };
+
+extern template class BasicSlsSolver<double>;
+extern template class BasicSlsSolver<float>;
+using SlsSolver = BasicSlsSolver<double>;
 
 }  // namespace ftalloc

@@ -1,0 +1,52 @@
+// "active-set-wls-f32", "warm-active-set-wls-f32": Härkegård's WLS by BasicBoxActiveSet<float>
+// on the problem FloatBoundary normalises (u = s_u u', B = s_B B', c' = c/(s_B² d_max)).
+#include "ftalloc/active_set.h"
+#include "pseudo_inverse_steps.h"
+
+namespace ftalloc {
+
+template <>
+Status BasicActiveSetWlsAllocator<float>::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
+  const int m = problem.axes(), n = problem.actuators();
+  solver_.Resize(m, n);
+  inverse_actuator_weight_.resize(n);
+  inverse_demand_weight_.resize(m);
+  // As in double: d = 1/W_u² (eq. 32's fault weights, inverse form), c = 1/(γ W_v²).
+  inverse_actuator_weight_ = problem.inverse_weight.cwiseAbs2();
+  inverse_demand_weight_ = (problem.gamma * problem.demand_weight.cwiseAbs2()).cwiseInverse();
+  if (!boundary_.Load(problem.B, problem.tau, problem.lower, problem.upper, problem.preferred,
+                      inverse_actuator_weight_, &inverse_demand_weight_, problem.demand_weight, solution)) {
+    // Beyond float: u_p clamped into the box, warm-start state untouched.
+    solution->u = problem.preferred.cwiseMax(problem.lower).cwiseMin(problem.upper);
+    return Status::kNumericalFailure;
+  }
+  const bool resume = warm_start_ == WarmStart::kWarm && has_start_ && u_.size() == n;
+  if (!resume) {
+    u_ = problem.preferred;
+    state_.setConstant(n, BoundState::kFree);
+  }
+  boundary_.ToScaled(u_, scaled_u_);
+  const Status status = solver_.Solve(boundary_.B(), boundary_.tau(), boundary_.lower(), boundary_.upper(),
+                                      boundary_.preferred(), boundary_.d(), boundary_.c(), scaled_u_, state_,
+                                      &solution->iterations);
+  if (status == Status::kNumericalFailure) {
+    has_start_ = false;  // do not resume from a broken iterate
+    solver_.ForgetFactor();
+    solution->SetMessage("the Schur complement could not be factored (float32)");
+    boundary_.FromScaled(scaled_u_, problem.lower, problem.upper, solution->u);
+    return status;
+  }
+  has_start_ = true;
+  boundary_.FromScaled(scaled_u_, problem.lower, problem.upper, u_);  // inside the double box
+  solution->u = u_;
+  boundary_.Multipliers(solver_.demand_multiplier(), solver_.bound_multiplier(), 1.0, demand_multiplier_,
+                        bound_multiplier_);
+  internal::CopyMultipliers(demand_multiplier_, bound_multiplier_, inverse_actuator_weight_, problem, solution);
+  if (status == Status::kMaxIterations) {
+    solution->SetMessage("stopped after %d working-set changes", solution->iterations);
+    return status;
+  }
+  return DemandMet(problem, solution->u, options_.demand_tolerance) ? Status::kExact : Status::kBestEffort;
+}
+
+}  // namespace ftalloc
