@@ -17,6 +17,7 @@ add_library(ftalloc_algorithms
   src/float_boundary.cpp
   src/health.cpp
   src/pseudo_inverse_qp_allocator.cpp
+  src/pseudo_inverse_qp_f32.cpp
   src/pseudo_inverse_allocator.cpp
   src/pseudo_inverse_steps.cpp
   src/redistributed_pseudo_inverse_allocator.cpp

@@ -6,8 +6,10 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "counterexample.h"
 #include "ftalloc/effective_problem_builder.h"
@@ -166,6 +168,82 @@ FTALLOC_PROPERTY(ExactAllocators, MinNormSolversMatchTheOracleWhenAttainable) { 
 // equality subproblem moved from the normal equations to a column-pivoted QR (FreeColumnQr) and
 // the oracle refined its long-double solves; 7 seeds x 500 cases pass.
 FTALLOC_PROPERTY(ExactAllocators, MinNormSolversMatchTheOracleWhenAttainableOnRankDeficientAndIllConditionedB) { MinNormMatchesTheOracle(true); }
+
+// The float32 active sets ("-f32") against the long-double oracle. A backward-stable solve in
+// float returns the exact answer of a problem perturbed by about n ε_f relative (n ≤ 7 here; 64
+// leaves a margin of 9), which moves the optimum's objective by that times κ, the condition
+// number of B: tolerance 64 κ ε_f of the objective's scale (the double properties above keep
+// their 1e-10 and 1e-8). Restricted to κ ≤ 1e3, what float resolves: at the families' cond 1e8
+// (or a rank-deficient B, whose dependent column float leaves at ~n ε_f‖A‖) κ ε_f exceeds 1 and
+// the float answer is not expected to match; those stay double-only.
+double FloatResolvableCondition(const oracle::OracleProblem& p) {
+  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(p.B).singularValues();
+  return sigma[0] / sigma[sigma.size() - 1];
+}
+constexpr double kFloatCondition = 1e3;
+const double kFloatEpsilon = static_cast<double>(std::numeric_limits<float>::epsilon());
+
+FTALLOC_PROPERTY(ExactAllocators, FloatWlsSolversMatchTheOracleWithinFloatTolerance) {
+  oracle::OracleProblem p = GenerateSmallProblem(true);
+  const double condition = FloatResolvableCondition(p);
+  RC_PRE(condition <= kFloatCondition);
+  SetDemand(p, Pick(0, 2) == 1);
+  Keep(ToProblem(p));
+  const oracle::OracleAnswer best = oracle::SolveWls(p);
+  RC_ASSERT(std::isfinite(static_cast<double>(best.objective)));
+  for (const char* name : {"active-set-wls-f32", "warm-active-set-wls-f32"}) {
+    const RegisteredAllocator* entry = reference::AllAllocators().Find(name);
+    RC_ASSERT(entry != nullptr && entry->traits.epsilon == kFloatEpsilon);
+    Solution s;
+    const Status status = entry->create()->allocate(ToProblem(p), &s);
+    RC_LOG() << name << ": " << ToString(status) << ", " << s.iterations << " iterations, kappa " << condition << "\n";
+    RC_ASSERT(status == Status::kExact || status == Status::kBestEffort);
+    RC_ASSERT(std::abs(WlsObjective(p, s.u) - static_cast<double>(best.objective)) <=
+              64.0 * condition * entry->traits.epsilon * WlsScale(p));
+  }
+}
+
+FTALLOC_PROPERTY(ExactAllocators, FloatMinNormSolversMatchTheOracleWithinFloatTolerance) {
+  oracle::OracleProblem p = GenerateSmallProblem(true);
+  const double condition = FloatResolvableCondition(p);
+  RC_PRE(condition <= kFloatCondition);
+  SetDemand(p, true);
+  Keep(ToProblem(p));
+  const auto best = oracle::SolveMinNorm(p);
+  RC_PRE(best.has_value());
+  const Eigen::VectorXd reach = p.lower.cwiseAbs().cwiseMax(p.upper.cwiseAbs()) + p.preferred.cwiseAbs();
+  const double scale = 0.5 * p.actuator_weight.cwiseProduct(reach.cwiseAbs2()).sum() + 1e-300;
+  for (const char* name : {"active-set-min-norm-f32", "warm-active-set-min-norm-f32", "active-set-sls-f32"}) {
+    const RegisteredAllocator* entry = reference::AllAllocators().Find(name);
+    RC_ASSERT(entry != nullptr && entry->traits.epsilon == kFloatEpsilon);
+    Solution s;
+    const Status status = entry->create()->allocate(ToProblem(p), &s);
+    RC_LOG() << name << ": " << ToString(status) << ", " << s.iterations << " iterations, kappa " << condition << ", "
+             << s.message() << "\n";
+    RC_ASSERT(status == Status::kExact);
+    const double objective = 0.5 * p.actuator_weight.cwiseProduct((s.u - p.preferred).cwiseAbs2()).sum();
+    RC_ASSERT(std::abs(objective - static_cast<double>(best->objective)) <= 64.0 * condition * entry->traits.epsilon * scale);
+  }
+}
+
+// The paper's two-stage method in float meets every attainable demand to its declared float
+// tolerance (1024 ε_f of the force scale), on the B float resolves (κ ≤ 1e3, as above).
+FTALLOC_PROPERTY(ExactAllocators, FloatPaperTwoStageMeetsEveryAttainableDemandWithinFloatTolerance) {
+  oracle::OracleProblem p = GenerateSmallProblem(true);
+  RC_PRE(FloatResolvableCondition(p) <= kFloatCondition);
+  SetDemand(p, true);
+  Keep(ToProblem(p));
+  const RegisteredAllocator* entry = reference::AllAllocators().Find("pseudo-inverse-qp-f32");
+  RC_ASSERT(entry != nullptr && entry->traits.epsilon == kFloatEpsilon);
+  Solution s;
+  RC_ASSERT(entry->create()->allocate(ToProblem(p), &s) == Status::kExact);
+  double scale = p.tau.lpNorm<Eigen::Infinity>();
+  for (int j = 0; j < s.u.size(); ++j) {
+    scale += p.B.col(j).lpNorm<Eigen::Infinity>() * std::max(std::abs(p.lower[j]), std::abs(p.upper[j]));
+  }
+  RC_ASSERT((p.B * s.u - p.tau).lpNorm<Eigen::Infinity>() <= entry->traits.demand_tolerance * scale);
+  for (int j = 0; j < s.u.size(); ++j) RC_ASSERT(s.u[j] >= p.lower[j] && s.u[j] <= p.upper[j]);
+}
 
 void MinNormKkt(bool families) {
   oracle::OracleProblem p = GenerateSmallProblem(families);

@@ -3,6 +3,7 @@
 #include "ftalloc/active_set.h"
 #include "ftalloc/factored_pseudo_inverse_allocator.h"
 #include "ftalloc/pseudo_inverse.h"
+#include "ftalloc/pseudo_inverse_qp_f32.h"
 #include "ftalloc/registry.h"
 
 namespace ftalloc {
@@ -29,6 +30,7 @@ void RegisterBuiltinAllocators(Registry& registry) {
   registry.Add([] { return std::make_unique<BasicActiveSetSlsAllocator<float>>(ProblemClass::kMinNorm, WarmStart::kCold); });
   registry.Add([] { return std::make_unique<BasicActiveSetSlsAllocator<float>>(ProblemClass::kMinNorm, WarmStart::kWarm); });
   registry.Add([] { return std::make_unique<BasicActiveSetSlsAllocator<float>>(ProblemClass::kSls, WarmStart::kCold); });
+  registry.Add([] { return std::make_unique<PseudoInverseQpF32Allocator>(); });
   // The factored pseudo-inverses (eq. 37 by SVD, COD, Cholesky, precomputed, eigen), double then float.
   constexpr PseudoInverseMethod kMethods[] = {PseudoInverseMethod::kSvd, PseudoInverseMethod::kCod,
                                               PseudoInverseMethod::kCholesky, PseudoInverseMethod::kPrecomputed,

@@ -18,9 +18,22 @@ double LargestMagnitude(const Eigen::VectorXd& a, const Eigen::VectorXd& b, cons
 // 1 where the scale is 0 (an all-zero B, box or weight): nothing to normalise.
 double UnitOrOne(double scale) { return scale > 0.0 ? scale : 1.0; }
 
-// Demand weights below this fraction of the largest are refused: SLS's stage 1 divides its ε
-// (64 ε_f of the normalised problem) by w_v'², which must stay below FLT_MAX (1e-18² · 1e38 > 1).
+// Normalised demand weights are raised to at least this: SLS's stage 1 divides its ε (64 ε_f
+// of the normalised problem) by w_v'², which must stay a normal float below FLT_MAX
+// (1e-36 > FLT_MIN = 1.2e-38). An axis weighted below 1e-18 of the largest carries a term
+// w'²r² under float's rounding of the others' either way, so the clamp changes nothing float
+// resolves.
 constexpr double kSmallestDemandWeight = 1e-18;
+// c' = c/(s_B² d_max) is clamped into [kSmallestInverseDemandWeight, kLargestInverseDemandWeight]:
+//  - above 1e30 the demand term moves u' by at most √m ‖τ'‖∞ n / c' ≤ 2.5 · 1e12 · 32 / 1e30 =
+//    8e-17 (‖τ'‖∞ ≤ 1e12 reach after the far-demand scaling, d' ≤ 1): below float's rounding
+//    of u' ∈ [−1, 1], so the clamp is invisible (γ w_v² s_B² d_max < 1e-30: the actuators'
+//    weights make the demand irrelevant);
+//  - below 1e-20 (Γ' above 1e20) the residual Bu − τ changes by a fraction c'/… ≤ 1e-20 of
+//    itself, again below rounding, while λ' = Γ'(τ' − B'u') ≤ 1e20 · 1e12 · 32 stays far
+//    below FLT_MAX = 3.4e38 (γ w_v² s_B² d_max > 1e20: WLS is MIN-NORM to float's resolution).
+constexpr double kSmallestInverseDemandWeight = 1e-20;
+constexpr double kLargestInverseDemandWeight = 1e30;
 
 }  // namespace
 
@@ -32,32 +45,22 @@ bool FloatBoundary::Load(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, c
   command_unit_ = UnitOrOne(LargestMagnitude(lower, upper, preferred));
   weight_unit_ = UnitOrOne(d.maxCoeff());
   const double largest_demand_weight = demand_weight.maxCoeff();
-  for (Eigen::Index i = 0; i < m; ++i) {
-    if (!(demand_weight[i] >= kSmallestDemandWeight * largest_demand_weight)) {
-      solution->SetMessage("demand_weight[%d] = %g is below 1e-18 of the largest: beyond float32", static_cast<int>(i),
-                           demand_weight[i]);
-      return false;
-    }
-  }
-  if (c != nullptr) {
-    // c' = c/(s_B² d_max) = 1/(γ w_v² s_B² d_max) must be a normal float.
-    for (Eigen::Index i = 0; i < m; ++i) {
-      const double scaled = (*c)[i] / (force_unit_ * force_unit_) / weight_unit_;
-      if (!(scaled >= std::numeric_limits<float>::min() && scaled <= std::numeric_limits<float>::max())) {
-        solution->SetMessage(
-            "gamma * demand_weight[%d]^2 = %g: 1/(gamma w_v^2) is %g after normalisation, beyond float32's range",
-            static_cast<int>(i), 1.0 / (*c)[i], scaled);
-        return false;
-      }
-    }
-  }
   B_ = (B / force_unit_).cast<float>();
   lower_ = (lower / command_unit_).cast<float>();
   upper_ = (upper / command_unit_).cast<float>();
   preferred_ = (preferred / command_unit_).cast<float>();
   d_ = (d / weight_unit_).cast<float>();
-  if (c != nullptr) c_ = (*c / (force_unit_ * force_unit_ * weight_unit_)).cast<float>();
-  demand_weight_ = (demand_weight / largest_demand_weight).cast<float>();
+  if (c != nullptr) {
+    c_.resize(m);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      c_[i] = static_cast<float>(std::clamp((*c)[i] / (force_unit_ * force_unit_) / weight_unit_,
+                                            kSmallestInverseDemandWeight, kLargestInverseDemandWeight));
+    }
+  }
+  demand_weight_.resize(m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    demand_weight_[i] = static_cast<float>(std::max(demand_weight[i] / largest_demand_weight, kSmallestDemandWeight));
+  }
   // Reach of the normalised box, in double: Σ_j ‖B'_j‖∞ max(|u̲'_j|, |ū'_j|) ≤ n.
   double reach = 0.0;
   for (Eigen::Index j = 0; j < n; ++j) {
@@ -71,6 +74,19 @@ bool FloatBoundary::Load(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, c
   if (demand_scaled_) tau_double_ *= far / demand_size;
   tau_ = tau_double_.cast<float>();
   force_scale_ = static_cast<float>(tau_double_.lpNorm<Eigen::Infinity>() + reach);
+  // Every entry is now in float's range by construction; a non-finite one would be a defect of
+  // the normalisation above: refuse it, naming the field, rather than solve with ∞.
+  const char* field = !B_.allFinite()                                ? "B"
+                      : !tau_.allFinite()                            ? "tau"
+                      : !(lower_.allFinite() && upper_.allFinite())  ? "bounds"
+                      : !preferred_.allFinite()                      ? "preferred"
+                      : !d_.allFinite()                              ? "actuator weights"
+                      : c != nullptr && !c_.allFinite()              ? "gamma"
+                                                                     : nullptr;
+  if (field != nullptr) {
+    solution->SetMessage("%s is not finite in float32 after normalisation", field);
+    return false;
+  }
   return true;
 }
 

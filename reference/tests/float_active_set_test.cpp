@@ -4,7 +4,6 @@
 // tolerances derived from float's ε, and the working-set changes compared.
 #include <gtest/gtest.h>
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +13,7 @@
 #include "ftalloc/reference/all_allocators.h"
 #include "ftalloc/reference/demand_sets.h"
 #include "ftalloc/reference/vehicle_json.h"
+#include "float_tolerance.h"
 
 namespace ftalloc::reference {
 namespace {
@@ -23,26 +23,6 @@ std::vector<Vehicle> Vehicles() {
   std::string error;
   EXPECT_TRUE(LoadVehicles(std::string(FTALLOC_DATA_DIR) + "/vehicles", &vehicles, &error)) << error;
   return vehicles;
-}
-
-// κ of B W^{-1/2} over the actuators that can move (the weighted B the float solve works on):
-// a perturbation of ε relative in the data moves the unique MIN-NORM/WLS command by about κ ε
-// of its range.
-double WeightedCondition(const EffectiveProblem& e) {
-  Eigen::MatrixXd A(e.axes(), e.actuators());
-  int columns = 0;
-  for (int j = 0; j < e.actuators(); ++j) {
-    if (!e.free[j] || !(e.inverse_weight[j] > 0.0) || e.lower[j] == e.upper[j]) continue;
-    A.col(columns++) = e.B.col(j) * std::sqrt(e.inverse_weight[j]);
-  }
-  if (columns == 0) return 1.0;
-  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(A.leftCols(columns)).singularValues();
-  // An axis lost to a fault (σ = 0 to rounding) is lost in both: κ of the range that is left.
-  double smallest = sigma[0];
-  for (Eigen::Index i = 0; i < sigma.size(); ++i) {
-    if (sigma[i] > 1e-10 * sigma[0]) smallest = sigma[i];
-  }
-  return sigma[0] > 0.0 ? sigma[0] / smallest : 1.0;
 }
 
 struct Agreement {
@@ -89,9 +69,8 @@ Agreement Compare(const std::string& name) {
             const double demand = (f.tau_achieved - d.tau_achieved).lpNorm<Eigen::Infinity>() / e.force_scale;
             // Both meet the same τ (or the same closest attainable τ*) to their declared tolerances.
             EXPECT_LE(demand, demand_tolerance) << what;
-            // The unique answer moves by about κ ε_f of the range; 1024 κ ε_f is Higham's γ_{mn}
-            // margin of the demand tolerance applied to the command.
-            EXPECT_LE(command, 1024.0 * condition * epsilon) << what << " (kappa " << condition << ")";
+            // The unique answer moves by about κ ε_f of the range (FloatCommandTolerance).
+            EXPECT_LE(command, FloatCommandTolerance(condition)) << what << " (kappa " << condition << ")";
             EXPECT_EQ(float_status, double_status) << what;
             EXPECT_EQ(f.message().find("penalty-stage"), std::string_view::npos) << what;
             total.command = std::max(total.command, command);

@@ -13,6 +13,7 @@
 #include "ftalloc/reference/all_allocators.h"
 #include "ftalloc/reference/json_reader.h"
 #include "ftalloc/reference/problem_json.h"
+#include "float_tolerance.h"
 
 namespace ftalloc::reference {
 namespace {
@@ -92,7 +93,7 @@ void ExpectClassAgrees(const std::vector<ProblemClass>& classes) {
         for (const auto& name : kept[field].value("allocators", nlohmann::json::array())) open.push_back(name);
       }
     }
-    std::vector<std::pair<std::string, std::unique_ptr<Allocator>>> exact;
+    std::vector<std::pair<std::string, std::unique_ptr<Allocator>>> exact, single;  // double, float32
     for (const RegisteredAllocator& entry : AllAllocators().entries()) {
       auto allocator = entry.create();
       const AllocatorTraits traits = allocator->traits();
@@ -103,9 +104,9 @@ void ExpectClassAgrees(const std::vector<ProblemClass>& classes) {
         std::cout << "open exactness defect, not compared: " << file << " / " << entry.name << "\n";
         continue;
       }
-      exact.emplace_back(entry.name, std::move(allocator));
+      (traits.epsilon > 1e-10 ? single : exact).emplace_back(entry.name, std::move(allocator));
     }
-    if (exact.size() < 2) continue;  // nothing left to compare
+    if (exact.empty() || exact.size() + single.size() < 2) continue;  // nothing left to compare
     for (std::size_t k = 0; k < problems.size(); ++k) {
       const Problem& p = problems[k];
       EffectiveProblemBuilder faulted;
@@ -124,6 +125,25 @@ void ExpectClassAgrees(const std::vector<ProblemClass>& classes) {
       }
       EXPECT_EQ(first.message().find("penalty-stage"), std::string_view::npos) << file << " #" << k << ": "
                                                                                 << exact[0].first;
+      // The float32 allocators (replayed in order too, so their warm starts follow the file's
+      // sequence) against the first double one, with float's tolerances (float_tolerance.h), on
+      // the cases whose κ float resolves. Most kept cases are beyond it by construction (cond
+      // 1e5–1e8, near-parallel columns, demands unattainable by a hair): reported, not compared.
+      const double condition = WeightedCondition(faulted.effective());
+      for (auto& [name, allocator] : single) {
+        Solution s;
+        const Status status = allocator->allocate(p, &s);
+        if (condition > kFloatResolvableCondition) continue;
+        const std::string what = file + " #" + std::to_string(k) + ": " + name + " vs " + exact[0].first +
+                                 " (kappa " + std::to_string(condition) + "): " + std::string(s.message());
+        EXPECT_EQ(status, first_status) << what;
+        EXPECT_EQ(s.message().find("penalty-stage"), std::string_view::npos) << what;
+        EXPECT_LE((s.u - first.u).cwiseAbs().cwiseQuotient(range).maxCoeff(), FloatCommandTolerance(condition)) << what;
+      }
+      if (!single.empty() && condition > kFloatResolvableCondition) {
+        std::cout << "beyond float32 (kappa " << condition << " > 1e3), float allocators not compared: " << file
+                  << " #" << k << "\n";
+      }
     }
   }
 }

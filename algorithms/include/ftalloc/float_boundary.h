@@ -21,10 +21,11 @@ namespace ftalloc {
 // A demand beyond kFarDemand = 1e12 × what the normalised box can reach is scaled down to it in
 // double before the conversion: the minimiser then depends only on τ's direction, to within
 // reach/‖τ‖ = 1e-12 relative, below float's rounding (MIN-NORM/SLS: τ* of an unattainable τ;
-// WLS: the effort term's share), and τ' cannot overflow. Load() refuses, with a message naming
-// the field, what float cannot represent after normalisation: c'_i (γ·w_v,i² s_B² d_max outside
-// float's normal range) and demand weights below 1e-18 of the largest (SLS's stage 1 divides
-// by w_v²). Allocation-free after the first Load() of a size.
+// WLS: the effort term's share), and τ' cannot overflow. c' is clamped into [1e-20, 1e30] and
+// W_v' = W_v / max W_v to ≥ 1e-18, bounds beyond which the answer no longer changes in float
+// (derivations in float_boundary.cpp), so every valid double problem has a float image; Load()
+// still refuses a non-finite converted entry, naming the field. Allocation-free after the first
+// Load() of a size.
 class FloatBoundary {
  public:
   using Matrix = ScalarTypes<float>::Matrix;
@@ -35,7 +36,7 @@ class FloatBoundary {
 
   // c: inverse demand weights (m) of WLS, or nullptr (MIN-NORM/SLS). demand_weight: W_v (m),
   // normalised by its largest entry. force_scale: EffectiveProblem::force_scale of the problem.
-  // False (with solution's message set) when a normalised value is beyond float.
+  // False (with solution's message set, naming the field) if a converted entry is not finite.
   bool Load(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,
             const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred, const Eigen::VectorXd& d,
             const Eigen::VectorXd* c, const Eigen::VectorXd& demand_weight, Solution* solution);

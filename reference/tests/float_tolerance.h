@@ -1,0 +1,42 @@
+// Tolerances for comparing a float32 allocator ("-f32") with its double counterpart, derived
+// from float's ε and the problem's conditioning. Shared by the vehicle and regression suites.
+#pragma once
+
+#include <Eigen/SVD>
+#include <cmath>
+#include <limits>
+
+#include "ftalloc/problem.h"
+
+namespace ftalloc::reference {
+
+inline constexpr double kFloatEpsilon = std::numeric_limits<float>::epsilon();
+// Beyond this κ, float (κ ε_f > 1e-4, the float demand tolerance) is not expected to resolve
+// the answer: such cases are compared in double only.
+inline constexpr double kFloatResolvableCondition = 1e3;
+
+// κ of B W^{-1/2} over the actuators that can move (the weighted B the float solve works on):
+// a perturbation of ε relative in the data moves the unique MIN-NORM/WLS command by about κ ε
+// of its range. An axis lost to a fault (σ below 1e-10 σ_max) is lost in both: κ of the rest.
+inline double WeightedCondition(const EffectiveProblem& e) {
+  Eigen::MatrixXd A(e.axes(), e.actuators());
+  int columns = 0;
+  for (int j = 0; j < e.actuators(); ++j) {
+    if (!e.free[j] || !(e.inverse_weight[j] > 0.0) || e.lower[j] == e.upper[j]) continue;
+    A.col(columns++) = e.B.col(j) * std::sqrt(e.inverse_weight[j]);
+  }
+  if (columns == 0) return 1.0;
+  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(A.leftCols(columns)).singularValues();
+  double smallest = sigma[0];
+  for (Eigen::Index i = 0; i < sigma.size(); ++i) {
+    if (sigma[i] > 1e-10 * sigma[0]) smallest = sigma[i];
+  }
+  return sigma[0] > 0.0 ? sigma[0] / smallest : 1.0;
+}
+
+// The command tolerance, relative to each actuator's range: 1024 κ ε_f (the 1024 ε of the
+// float demand tolerance — Higham's γ_{mn} at m = 6, n = 32 with a margin of 5 — carried to
+// the command through κ).
+inline double FloatCommandTolerance(double condition) { return 1024.0 * condition * kFloatEpsilon; }
+
+}  // namespace ftalloc::reference
