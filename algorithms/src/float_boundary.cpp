@@ -49,6 +49,7 @@ bool FloatBoundary::Load(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, c
   lower_ = (lower / command_unit_).cast<float>();
   upper_ = (upper / command_unit_).cast<float>();
   preferred_ = (preferred / command_unit_).cast<float>();
+  preferred_double_ = preferred;
   d_ = (d / weight_unit_).cast<float>();
   if (c != nullptr) {
     c_.resize(m);
@@ -90,6 +91,14 @@ bool FloatBoundary::Load(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, c
   return true;
 }
 
+void FloatBoundary::Reserve(Eigen::Index axes, Eigen::Index actuators) {
+  B_.resize(axes, actuators);
+  for (Vector* v : {&lower_, &upper_, &preferred_, &d_}) v->resize(actuators);
+  for (Vector* v : {&tau_, &c_, &demand_weight_}) v->resize(axes);
+  tau_double_.resize(axes);
+  preferred_double_.resize(actuators);
+}
+
 void FloatBoundary::ToScaled(const Eigen::VectorXd& u, Vector& scaled) const {
   scaled = (u / command_unit_).cast<float>();
 }
@@ -98,7 +107,19 @@ void FloatBoundary::FromScaled(const Vector& scaled, const Eigen::VectorXd& lowe
                                Eigen::VectorXd& u) const {
   u.resize(scaled.size());
   for (Eigen::Index j = 0; j < scaled.size(); ++j) {
-    u[j] = std::clamp(command_unit_ * static_cast<double>(scaled[j]), lower[j], upper[j]);
+    // A float command equal to the converted bound or u_p is the solver holding it there (a
+    // bound in the working set; an actuator float cannot move, d' below FLT_MIN, at u_p): the
+    // double value itself, not s_u times its float rounding — that rounding, divided by a tiny
+    // inverse weight, would be a huge effort in the stated problem.
+    if (scaled[j] == lower_[j]) {
+      u[j] = lower[j];
+    } else if (scaled[j] == upper_[j]) {
+      u[j] = upper[j];
+    } else if (!(d_[j] >= std::numeric_limits<float>::min()) || scaled[j] == preferred_[j]) {
+      u[j] = std::clamp(preferred_double_[j], lower[j], upper[j]);
+    } else {
+      u[j] = std::clamp(command_unit_ * static_cast<double>(scaled[j]), lower[j], upper[j]);
+    }
   }
 }
 

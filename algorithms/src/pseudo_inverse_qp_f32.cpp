@@ -33,6 +33,9 @@ Status PseudoInverseQpF32Allocator::DoAllocate(const EffectiveProblem& problem, 
   }
   correction_tau_.resize(m);
   state_.resize(n);
+  boundary_.Reserve(m, n);
+  scaled_command_.resize(n);
+  pseudo_inverse_.Reserve(m, n);
   pseudo_inverse_.Factor(problem.B, problem.inverse_weight);  // eq. 37, in float
   residual_ = problem.tau;
   residual_.noalias() -= problem.B * problem.preferred;

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <limits>
 
 #include "ftalloc/effective_problem_builder.h"
@@ -25,8 +27,19 @@ std::vector<Vehicle> Vehicles() {
   return vehicles;
 }
 
+std::string ToCsv(const Eigen::VectorXd& v) {
+  std::string out;
+  char buffer[32];
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    std::snprintf(buffer, sizeof(buffer), "%s%.6g", i ? " " : "", v[i]);
+    out += buffer;
+  }
+  return out;
+}
+
 struct Agreement {
   double command = 0.0;     // max_j |u_f − u_d| / (ū_j − u̲_j)
+  double command_by_kind[3] = {0.0, 0.0, 0.0};
   double demand = 0.0;      // ‖τ_f − τ_d‖∞ / force_scale (τ achieved)
   double condition = 0.0;   // the largest κ seen
   long double_iterations = 0, float_iterations = 0;
@@ -42,6 +55,7 @@ Agreement Compare(const std::string& name) {
   const double epsilon = single->traits.epsilon;
   EXPECT_EQ(epsilon, static_cast<double>(std::numeric_limits<float>::epsilon()));
   const double demand_tolerance = AllAllocators().Find(name)->traits.demand_tolerance + single->traits.demand_tolerance;
+  const bool wls = single->traits.solves == ProblemClass::kWls;
   for (const Vehicle& vehicle : Vehicles()) {
     std::vector<const FaultCase*> cases = {nullptr};
     for (const FaultCase& f : vehicle.fault_cases) cases.push_back(&f);
@@ -66,12 +80,28 @@ Agreement Compare(const std::string& name) {
                                      (model == FaultModel::kWeightOnly ? "weight-only" : "effectiveness") + " / " +
                                      DemandKindName(kind) + ": " + name + "-f32: " + std::string(f.message());
             const double command = (f.u - d.u).cwiseAbs().cwiseQuotient(range).maxCoeff();
+            if (command > total.command_by_kind[static_cast<int>(kind)] && std::getenv("FTALLOC_SHOW_WORST")) {
+              std::printf("worst so far %.3e: %s\n  u_d %s\n  u_f %s\n", command, what.c_str(),
+                          ToCsv(d.u).c_str(), ToCsv(f.u).c_str());
+            }
+            total.command_by_kind[static_cast<int>(kind)] = std::max(total.command_by_kind[static_cast<int>(kind)], command);
             const double demand = (f.tau_achieved - d.tau_achieved).lpNorm<Eigen::Infinity>() / e.force_scale;
             // Both meet the same τ (or the same closest attainable τ*) to their declared tolerances.
             EXPECT_LE(demand, demand_tolerance) << what;
-            // The unique answer moves by about κ ε_f of the range (FloatCommandTolerance).
-            EXPECT_LE(command, FloatCommandTolerance(condition)) << what << " (kappa " << condition << ")";
-            EXPECT_EQ(float_status, double_status) << what;
+            // MIN-NORM/SLS: the unique answer moves by about κ ε_f of the range
+            // (FloatCommandTolerance). WLS's commands are not compared: on a degenerate face (the
+            // paper AUV's twin fins) the split between twins is set by the effort term alone,
+            // 1/γ = 1e-6 below the demand term, which float (ε_f = 1.2e-7) does not resolve —
+            // measured and reported (up to the whole range), the achieved τ checked above.
+            if (!wls) EXPECT_LE(command, FloatCommandTolerance(condition)) << what << " (kappa " << condition << ")";
+            // The same status, except where the double answer's miss lies between the double
+            // tolerance and the float one plus the agreement bound on τ above: float may then call
+            // it exact (its tolerance is 1024 ε_f, and its τ differs from double's by that bound).
+            const double double_miss = e.demand_weight.cwiseProduct(d.tau_achieved - p.tau).lpNorm<Eigen::Infinity>() /
+                                       (e.force_scale * e.demand_weight.maxCoeff());
+            const bool between = float_status == Status::kExact && double_status == Status::kBestEffort &&
+                                 double_miss <= single->traits.demand_tolerance + demand_tolerance;
+            if (!between) EXPECT_EQ(float_status, double_status) << what;
             EXPECT_EQ(f.message().find("penalty-stage"), std::string_view::npos) << what;
             total.command = std::max(total.command, command);
             total.demand = std::max(total.demand, demand);
@@ -84,9 +114,11 @@ Agreement Compare(const std::string& name) {
       }
     }
   }
-  std::printf("%-26s cases %4d  max |du|/range %.2e  max |dtau|/scale %.2e  kappa <= %.1f  iterations double %ld float %ld\n",
-              (name + "-f32").c_str(), total.cases, total.command, total.demand, total.condition,
-              total.double_iterations, total.float_iterations);
+  std::printf("%-28s cases %4d  max |du|/range %.2e (attainable %.2e, boundary %.2e, unattainable %.2e)  max |dtau|/scale %.2e  "
+              "kappa <= %.1f  iterations double %ld float %ld  status differs %d\n",
+              (name + "-f32").c_str(), total.cases, total.command, total.command_by_kind[0], total.command_by_kind[1],
+              total.command_by_kind[2], total.demand, total.condition, total.double_iterations,
+              total.float_iterations, total.status_differs);
   return total;
 }
 

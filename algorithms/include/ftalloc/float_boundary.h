@@ -41,10 +41,14 @@ class FloatBoundary {
             const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred, const Eigen::VectorXd& d,
             const Eigen::VectorXd* c, const Eigen::VectorXd& demand_weight, Solution* solution);
 
+  // Sizes every buffer for m×n, so that a first Load() of that size later allocates nothing.
+  void Reserve(Eigen::Index axes, Eigen::Index actuators);
+
   // u' = u/s_u (a warm start, double → float).
   void ToScaled(const Eigen::VectorXd& u, Vector& scaled) const;
-  // u = s_u u', clamped into [lower, upper]: a float rounding of a bound can lie outside the
-  // double box by an ulp of float.
+  // u = s_u u', clamped into [lower, upper] (a float rounding of a bound can lie outside the
+  // double box by an ulp of float); exactly the bound or u_p where u' is exactly their float
+  // image or the actuator cannot move in float. lower/upper: those of the last Load().
   void FromScaled(const Vector& scaled, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                   Eigen::VectorXd& u) const;
   // λ, g of the stated problem from those of the normalised one (divided by `extra`, the
@@ -69,6 +73,7 @@ class FloatBoundary {
   Matrix B_;
   Vector tau_, lower_, upper_, preferred_, d_, c_, demand_weight_;
   Eigen::VectorXd tau_double_;  // m, τ' before conversion (scratch)
+  Eigen::VectorXd preferred_double_;  // n, u_p of the last Load()
   double force_unit_ = 1.0;     // s_B
   double command_unit_ = 1.0;   // s_u
   double weight_unit_ = 1.0;    // d_max
