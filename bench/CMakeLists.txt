@@ -25,6 +25,10 @@ target_link_libraries(allocator_latency PRIVATE ftalloc_bench_support benchmark:
 add_executable(allocator_instructions allocator_instructions.cpp)
 target_link_libraries(allocator_instructions PRIVATE ftalloc_bench_support)
 
+# float32 active sets against double on the same sets: agreement, iterations (bench/README.md).
+add_executable(float_agreement float_agreement.cpp)
+target_link_libraries(float_agreement PRIVATE ftalloc_bench_support)
+
 # The control-loop mode: fixed-rate allocation pinned on one core, background load on another.
 add_executable(allocator_control_loop control_loop.cpp)
 target_link_libraries(allocator_control_loop PRIVATE ftalloc_bench_support)
