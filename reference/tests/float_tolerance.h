@@ -34,6 +34,28 @@ inline double WeightedCondition(const EffectiveProblem& e) {
   return sigma[0] > 0.0 ? sigma[0] / smallest : 1.0;
 }
 
+// Whether float is expected to resolve the problem at all: κ ≤ kFloatResolvableCondition, B over
+// the movable actuators of full row rank (a dependent row is exact in double but rounded apart
+// in float, which changes which faces of the attainable set exist), and command units within a
+// factor 1e3 of each other (after normalisation by the largest bound, an actuator 1e3 times
+// smaller sits in B'u' under the rounding of the others' terms: κ ε_f of the largest).
+inline bool FloatResolvable(const EffectiveProblem& e) {
+  if (WeightedCondition(e) > kFloatResolvableCondition) return false;
+  Eigen::MatrixXd A(e.axes(), e.actuators());
+  int columns = 0;
+  double largest = 0.0, smallest = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < e.actuators(); ++j) {
+    if (!e.free[j] || !(e.inverse_weight[j] > 0.0) || e.lower[j] == e.upper[j]) continue;
+    A.col(columns++) = e.B.col(j) * std::sqrt(e.inverse_weight[j]);
+    const double size = std::max(std::abs(e.lower[j]), std::abs(e.upper[j]));
+    largest = std::max(largest, size);
+    smallest = std::min(smallest, size);
+  }
+  if (columns < e.axes()) return false;
+  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(A.leftCols(columns)).singularValues();
+  return sigma[sigma.size() - 1] > 1e-10 * sigma[0] && largest <= 1e3 * smallest;
+}
+
 // The command tolerance, relative to each actuator's range: 1024 κ ε_f (the 1024 ε of the
 // float demand tolerance — Higham's γ_{mn} at m = 6, n = 32 with a margin of 5 — carried to
 // the command through κ).

@@ -127,21 +127,23 @@ void ExpectClassAgrees(const std::vector<ProblemClass>& classes) {
                                                                                 << exact[0].first;
       // The float32 allocators (replayed in order too, so their warm starts follow the file's
       // sequence) against the first double one, with float's tolerances (float_tolerance.h), on
-      // the cases whose κ float resolves. Most kept cases are beyond it by construction (cond
-      // 1e5–1e8, near-parallel columns, demands unattainable by a hair): reported, not compared.
+      // the cases float resolves (FloatResolvable). Most kept cases are beyond it by
+      // construction (cond 1e5–1e8, near-parallel or repeated columns, bounds 1e10 apart,
+      // demands unattainable by a hair): reported, not compared.
       const double condition = WeightedCondition(faulted.effective());
+      const bool resolvable = FloatResolvable(faulted.effective());
       for (auto& [name, allocator] : single) {
         Solution s;
         const Status status = allocator->allocate(p, &s);
-        if (condition > kFloatResolvableCondition) continue;
+        if (!resolvable) continue;
         const std::string what = file + " #" + std::to_string(k) + ": " + name + " vs " + exact[0].first +
                                  " (kappa " + std::to_string(condition) + "): " + std::string(s.message());
         EXPECT_EQ(status, first_status) << what;
         EXPECT_EQ(s.message().find("penalty-stage"), std::string_view::npos) << what;
         EXPECT_LE((s.u - first.u).cwiseAbs().cwiseQuotient(range).maxCoeff(), FloatCommandTolerance(condition)) << what;
       }
-      if (!single.empty() && condition > kFloatResolvableCondition) {
-        std::cout << "beyond float32 (kappa " << condition << " > 1e3), float allocators not compared: " << file
+      if (!single.empty() && !resolvable) {
+        std::cout << "beyond float32 (kappa " << condition << ", rank or command units), float allocators not compared: " << file
                   << " #" << k << "\n";
       }
     }
