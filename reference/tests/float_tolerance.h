@@ -38,14 +38,19 @@ inline double WeightedCondition(const EffectiveProblem& e) {
 // the movable actuators of full row rank (a dependent row is exact in double but rounded apart
 // in float, which changes which faces of the attainable set exist), and command units within a
 // factor 1e3 of each other (after normalisation by the largest bound, an actuator 1e3 times
-// smaller sits in B'u' under the rounding of the others' terms: κ ε_f of the largest).
+// smaller sits in B'u' under the rounding of the others' terms: κ ε_f of the largest), and
+// inverse weights of the movable actuators within 1e-19 (√FLT_MIN) of the largest (below it an
+// actuator d'² underflows in float and cannot move, while double still moves it: SLS's first
+// stage then finds a different closest attainable τ*).
 inline bool FloatResolvable(const EffectiveProblem& e) {
   if (WeightedCondition(e) > kFloatResolvableCondition) return false;
   Eigen::MatrixXd A(e.axes(), e.actuators());
   int columns = 0;
   double largest = 0.0, smallest = std::numeric_limits<double>::infinity();
+  const double heaviest = e.inverse_weight.maxCoeff();
   for (int j = 0; j < e.actuators(); ++j) {
     if (!e.free[j] || !(e.inverse_weight[j] > 0.0) || e.lower[j] == e.upper[j]) continue;
+    if (e.inverse_weight[j] < 1e-19 * heaviest) return false;
     A.col(columns++) = e.B.col(j) * std::sqrt(e.inverse_weight[j]);
     const double size = std::max(std::abs(e.lower[j]), std::abs(e.upper[j]));
     largest = std::max(largest, size);

@@ -138,9 +138,22 @@ void ExpectClassAgrees(const std::vector<ProblemClass>& classes) {
         if (!resolvable) continue;
         const std::string what = file + " #" + std::to_string(k) + ": " + name + " vs " + exact[0].first +
                                  " (kappa " + std::to_string(condition) + "): " + std::string(s.message());
-        EXPECT_EQ(status, first_status) << what;
+        // As in float_active_set_test: the same status unless the double miss lies in the gap
+        // between the tolerances (float's is 1024 ε_f); τ achieved within the sum of the two
+        // declared tolerances; commands for MIN-NORM/SLS within 1024 κ ε_f of the range, not
+        // for WLS (a twin split is set by the effort term, 1/γ below the demand term).
+        const EffectiveProblem& e = faulted.effective();
+        const double tolerance = allocator->traits().demand_tolerance + exact[0].second->traits().demand_tolerance;
+        const double double_miss = e.demand_weight.cwiseProduct(first.tau_achieved - p.tau).lpNorm<Eigen::Infinity>() /
+                                   (e.force_scale * e.demand_weight.maxCoeff());
+        const bool between = status == Status::kExact && first_status == Status::kBestEffort && double_miss <= tolerance +
+                             allocator->traits().demand_tolerance;
+        if (!between) EXPECT_EQ(status, first_status) << what;
         EXPECT_EQ(s.message().find("penalty-stage"), std::string_view::npos) << what;
-        EXPECT_LE((s.u - first.u).cwiseAbs().cwiseQuotient(range).maxCoeff(), FloatCommandTolerance(condition)) << what;
+        EXPECT_LE((s.tau_achieved - first.tau_achieved).lpNorm<Eigen::Infinity>(), tolerance * e.force_scale) << what;
+        if (allocator->traits().solves != ProblemClass::kWls) {
+          EXPECT_LE((s.u - first.u).cwiseAbs().cwiseQuotient(range).maxCoeff(), FloatCommandTolerance(condition)) << what;
+        }
       }
       if (!single.empty() && !resolvable) {
         std::cout << "beyond float32 (kappa " << condition << ", rank or command units), float allocators not compared: " << file
