@@ -79,7 +79,7 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
     stage_one_inverse_demand_weight_[i] = epsilon / (demand_weight[i] * demand_weight[i]);
   }
   // A demand beyond kFarDemand × what the box can produce (reach) is unattainable by a margin
-  // no Scalar resolves: its closest attainable τ* depends only on where it points, to within
+  // no double resolves (float: kFarDemand = 1e12): its closest attainable τ* depends only on where it points, to within
   // reach²/‖τ‖. The stages aim at it scaled down to that size, so that λ = Γ(τ − Bu) of stage 1
   // (Γ ~ 1/ε) cannot overflow (τ = −1e300 did); τ* is unchanged below rounding.
   Scalar reach = 0.0;

@@ -80,6 +80,7 @@ Agreement Compare(const std::string& name) {
                                      (model == FaultModel::kWeightOnly ? "weight-only" : "effectiveness") + " / " +
                                      DemandKindName(kind) + ": " + name + "-f32: " + std::string(f.message());
             const double command = (f.u - d.u).cwiseAbs().cwiseQuotient(range).maxCoeff();
+            // FTALLOC_SHOW_WORST=1: print each new worst command difference of a demand kind.
             if (command > total.command_by_kind[static_cast<int>(kind)] && std::getenv("FTALLOC_SHOW_WORST")) {
               std::printf("worst so far %.3e: %s\n  u_d %s\n  u_f %s\n", command, what.c_str(),
                           ToCsv(d.u).c_str(), ToCsv(f.u).c_str());
@@ -93,7 +94,9 @@ Agreement Compare(const std::string& name) {
             // paper AUV's twin fins) the split between twins is set by the effort term alone,
             // 1/γ = 1e-6 below the demand term, which float (ε_f = 1.2e-7) does not resolve —
             // measured and reported (up to the whole range), the achieved τ checked above.
-            if (!wls) EXPECT_LE(command, FloatCommandTolerance(condition)) << what << " (kappa " << condition << ")";
+            if (!wls) {
+              EXPECT_LE(command, FloatCommandTolerance(condition)) << what << " (kappa " << condition << ")";
+            }
             // The same status, except where the double answer's miss lies between the double
             // tolerance and the float one plus the agreement bound on τ above: float may then call
             // it exact (its tolerance is 1024 ε_f, and its τ differs from double's by that bound).
@@ -101,7 +104,9 @@ Agreement Compare(const std::string& name) {
                                        (e.force_scale * e.demand_weight.maxCoeff());
             const bool between = float_status == Status::kExact && double_status == Status::kBestEffort &&
                                  double_miss <= single->traits.demand_tolerance + demand_tolerance;
-            if (!between) EXPECT_EQ(float_status, double_status) << what;
+            if (!between) {
+              EXPECT_EQ(float_status, double_status) << what;
+            }
             EXPECT_EQ(f.message().find("penalty-stage"), std::string_view::npos) << what;
             total.command = std::max(total.command, command);
             total.demand = std::max(total.demand, demand);

@@ -148,7 +148,9 @@ void ExpectClassAgrees(const std::vector<ProblemClass>& classes) {
                                    (e.force_scale * e.demand_weight.maxCoeff());
         const bool between = status == Status::kExact && first_status == Status::kBestEffort && double_miss <= tolerance +
                              allocator->traits().demand_tolerance;
-        if (!between) EXPECT_EQ(status, first_status) << what;
+        if (!between) {
+          EXPECT_EQ(status, first_status) << what;
+        }
         EXPECT_EQ(s.message().find("penalty-stage"), std::string_view::npos) << what;
         EXPECT_LE((s.tau_achieved - first.tau_achieved).lpNorm<Eigen::Infinity>(), tolerance * e.force_scale) << what;
         if (allocator->traits().solves != ProblemClass::kWls) {
