@@ -13,6 +13,7 @@
 #include "ftalloc/reference/all_allocators.h"
 #include "ftalloc/reference/json_reader.h"
 #include "ftalloc/reference/problem_json.h"
+#include "float_tolerance.h"
 
 namespace ftalloc::reference {
 namespace {
@@ -92,7 +93,7 @@ void ExpectClassAgrees(const std::vector<ProblemClass>& classes) {
         for (const auto& name : kept[field].value("allocators", nlohmann::json::array())) open.push_back(name);
       }
     }
-    std::vector<std::pair<std::string, std::unique_ptr<Allocator>>> exact;
+    std::vector<std::pair<std::string, std::unique_ptr<Allocator>>> exact, single;  // double, float32
     for (const RegisteredAllocator& entry : AllAllocators().entries()) {
       auto allocator = entry.create();
       const AllocatorTraits traits = allocator->traits();
@@ -103,9 +104,9 @@ void ExpectClassAgrees(const std::vector<ProblemClass>& classes) {
         std::cout << "open exactness defect, not compared: " << file << " / " << entry.name << "\n";
         continue;
       }
-      exact.emplace_back(entry.name, std::move(allocator));
+      (traits.epsilon > 1e-10 ? single : exact).emplace_back(entry.name, std::move(allocator));
     }
-    if (exact.size() < 2) continue;  // nothing left to compare
+    if (exact.empty() || exact.size() + single.size() < 2) continue;  // nothing left to compare
     for (std::size_t k = 0; k < problems.size(); ++k) {
       const Problem& p = problems[k];
       EffectiveProblemBuilder faulted;
@@ -124,6 +125,42 @@ void ExpectClassAgrees(const std::vector<ProblemClass>& classes) {
       }
       EXPECT_EQ(first.message().find("penalty-stage"), std::string_view::npos) << file << " #" << k << ": "
                                                                                 << exact[0].first;
+      // The float32 allocators (replayed in order too, so their warm starts follow the file's
+      // sequence) against the first double one, with float's tolerances (float_tolerance.h), on
+      // the cases float resolves (FloatResolvable). Most kept cases are beyond it by
+      // construction (cond 1e5–1e8, near-parallel or repeated columns, bounds 1e10 apart,
+      // demands unattainable by a hair): reported, not compared.
+      const double condition = WeightedCondition(faulted.effective());
+      const bool resolvable = FloatResolvable(faulted.effective());
+      for (auto& [name, allocator] : single) {
+        Solution s;
+        const Status status = allocator->allocate(p, &s);
+        if (!resolvable) continue;
+        const std::string what = file + " #" + std::to_string(k) + ": " + name + " vs " + exact[0].first +
+                                 " (kappa " + std::to_string(condition) + "): " + std::string(s.message());
+        // As in float_active_set_test: the same status unless the double miss lies in the gap
+        // between the tolerances (float's is 1024 ε_f); τ achieved within the sum of the two
+        // declared tolerances; commands for MIN-NORM/SLS within 1024 κ ε_f of the range, not
+        // for WLS (a twin split is set by the effort term, 1/γ below the demand term).
+        const EffectiveProblem& e = faulted.effective();
+        const double tolerance = allocator->traits().demand_tolerance + exact[0].second->traits().demand_tolerance;
+        const double double_miss = e.demand_weight.cwiseProduct(first.tau_achieved - p.tau).lpNorm<Eigen::Infinity>() /
+                                   (e.force_scale * e.demand_weight.maxCoeff());
+        const bool between = status == Status::kExact && first_status == Status::kBestEffort && double_miss <= tolerance +
+                             allocator->traits().demand_tolerance;
+        if (!between) {
+          EXPECT_EQ(status, first_status) << what;
+        }
+        EXPECT_EQ(s.message().find("penalty-stage"), std::string_view::npos) << what;
+        EXPECT_LE((s.tau_achieved - first.tau_achieved).lpNorm<Eigen::Infinity>(), tolerance * e.force_scale) << what;
+        if (allocator->traits().solves != ProblemClass::kWls) {
+          EXPECT_LE((s.u - first.u).cwiseAbs().cwiseQuotient(range).maxCoeff(), FloatCommandTolerance(condition)) << what;
+        }
+      }
+      if (!single.empty() && !resolvable) {
+        std::cout << "beyond float32 (kappa " << condition << ", rank or command units), float allocators not compared: " << file
+                  << " #" << k << "\n";
+      }
     }
   }
 }

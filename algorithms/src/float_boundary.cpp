@@ -1,0 +1,133 @@
+#include "ftalloc/float_boundary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ftalloc {
+namespace {
+
+double LargestMagnitude(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& c) {
+  double largest = 0.0;
+  for (Eigen::Index j = 0; j < a.size(); ++j) {
+    largest = std::max({largest, std::abs(a[j]), std::abs(b[j]), std::abs(c[j])});
+  }
+  return largest;
+}
+
+// 1 where the scale is 0 (an all-zero B, box or weight): nothing to normalise.
+double UnitOrOne(double scale) { return scale > 0.0 ? scale : 1.0; }
+
+// Normalised demand weights are raised to at least this: SLS's stage 1 divides its ε (64 ε_f
+// of the normalised problem) by w_v'², which must stay a normal float below FLT_MAX
+// (1e-36 > FLT_MIN = 1.2e-38). An axis weighted below 1e-18 of the largest carries a term
+// w'²r² under float's rounding of the others' either way, so the clamp changes nothing float
+// resolves.
+constexpr double kSmallestDemandWeight = 1e-18;
+// c' = c/(s_B² d_max) is clamped into [kSmallestInverseDemandWeight, kLargestInverseDemandWeight]:
+//  - above 1e30 the demand term moves u' by at most √m ‖τ'‖∞ n / c' ≤ 2.5 · 1e12 · 32 / 1e30 =
+//    8e-17 (‖τ'‖∞ ≤ 1e12 reach after the far-demand scaling, d' ≤ 1): below float's rounding
+//    of u' ∈ [−1, 1], so the clamp is invisible (γ w_v² s_B² d_max < 1e-30: the actuators'
+//    weights make the demand irrelevant);
+//  - below 1e-20 (Γ' above 1e20) the residual Bu − τ changes by a fraction c'/… ≤ 1e-20 of
+//    itself, again below rounding, while λ' = Γ'(τ' − B'u') ≤ 1e20 · 1e12 · 32 stays far
+//    below FLT_MAX = 3.4e38 (γ w_v² s_B² d_max > 1e20: WLS is MIN-NORM to float's resolution).
+constexpr double kSmallestInverseDemandWeight = 1e-20;
+constexpr double kLargestInverseDemandWeight = 1e30;
+
+}  // namespace
+
+bool FloatBoundary::Load(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, const Eigen::VectorXd& lower,
+                         const Eigen::VectorXd& upper, const Eigen::VectorXd& preferred, const Eigen::VectorXd& d,
+                         const Eigen::VectorXd* c, const Eigen::VectorXd& demand_weight, Solution* solution) {
+  const Eigen::Index m = B.rows(), n = B.cols();
+  force_unit_ = UnitOrOne(B.cwiseAbs().maxCoeff());
+  command_unit_ = UnitOrOne(LargestMagnitude(lower, upper, preferred));
+  weight_unit_ = UnitOrOne(d.maxCoeff());
+  const double largest_demand_weight = demand_weight.maxCoeff();
+  B_ = (B / force_unit_).cast<float>();
+  lower_ = (lower / command_unit_).cast<float>();
+  upper_ = (upper / command_unit_).cast<float>();
+  preferred_ = (preferred / command_unit_).cast<float>();
+  preferred_double_ = preferred;
+  d_ = (d / weight_unit_).cast<float>();
+  if (c != nullptr) {
+    c_.resize(m);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      c_[i] = static_cast<float>(std::clamp((*c)[i] / (force_unit_ * force_unit_) / weight_unit_,
+                                            kSmallestInverseDemandWeight, kLargestInverseDemandWeight));
+    }
+  }
+  demand_weight_.resize(m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    demand_weight_[i] = static_cast<float>(std::max(demand_weight[i] / largest_demand_weight, kSmallestDemandWeight));
+  }
+  // Reach of the normalised box, in double: Σ_j ‖B'_j‖∞ max(|u̲'_j|, |ū'_j|) ≤ n.
+  double reach = 0.0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    reach += (B.col(j).cwiseAbs().maxCoeff() / force_unit_) *
+             (std::max(std::abs(lower[j]), std::abs(upper[j])) / command_unit_);
+  }
+  tau_double_ = tau / (force_unit_ * command_unit_);
+  const double demand_size = tau_double_.lpNorm<Eigen::Infinity>();
+  const double far = kFarDemand * (reach > 0.0 ? reach : 1.0);
+  demand_scaled_ = demand_size > far;
+  if (demand_scaled_) tau_double_ *= far / demand_size;
+  tau_ = tau_double_.cast<float>();
+  force_scale_ = static_cast<float>(tau_double_.lpNorm<Eigen::Infinity>() + reach);
+  // Every entry is now in float's range by construction; a non-finite one would be a defect of
+  // the normalisation above: refuse it, naming the field, rather than solve with ∞.
+  const char* field = !B_.allFinite()                                ? "B"
+                      : !tau_.allFinite()                            ? "tau"
+                      : !(lower_.allFinite() && upper_.allFinite())  ? "bounds"
+                      : !preferred_.allFinite()                      ? "preferred"
+                      : !d_.allFinite()                              ? "actuator weights"
+                      : c != nullptr && !c_.allFinite()              ? "gamma"
+                                                                     : nullptr;
+  if (field != nullptr) {
+    solution->SetMessage("%s is not finite in float32 after normalisation", field);
+    return false;
+  }
+  return true;
+}
+
+void FloatBoundary::Reserve(Eigen::Index axes, Eigen::Index actuators) {
+  B_.resize(axes, actuators);
+  for (Vector* v : {&lower_, &upper_, &preferred_, &d_}) v->resize(actuators);
+  for (Vector* v : {&tau_, &c_, &demand_weight_}) v->resize(axes);
+  tau_double_.resize(axes);
+  preferred_double_.resize(actuators);
+}
+
+void FloatBoundary::ToScaled(const Eigen::VectorXd& u, Vector& scaled) const {
+  scaled = (u / command_unit_).cast<float>();
+}
+
+void FloatBoundary::FromScaled(const Vector& scaled, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                               Eigen::VectorXd& u) const {
+  u.resize(scaled.size());
+  for (Eigen::Index j = 0; j < scaled.size(); ++j) {
+    // A float command equal to the converted bound or u_p is the solver holding it there (a
+    // bound in the working set; an actuator float cannot move, d' below FLT_MIN, at u_p): the
+    // double value itself, not s_u times its float rounding — that rounding, divided by a tiny
+    // inverse weight, would be a huge effort in the stated problem.
+    if (scaled[j] == lower_[j]) {
+      u[j] = lower[j];
+    } else if (scaled[j] == upper_[j]) {
+      u[j] = upper[j];
+    } else if (!(d_[j] >= std::numeric_limits<float>::min()) || scaled[j] == preferred_[j]) {
+      u[j] = std::clamp(preferred_double_[j], lower[j], upper[j]);
+    } else {
+      u[j] = std::clamp(command_unit_ * static_cast<double>(scaled[j]), lower[j], upper[j]);
+    }
+  }
+}
+
+void FloatBoundary::Multipliers(const AxisVector& lambda, const Vector& g, double extra, ftalloc::AxisVector& lambda_out,
+                                Eigen::VectorXd& g_out) const {
+  // λ = λ'·s_u/(s_B d_max), g = g'·s_u/d_max (see the class comment).
+  lambda_out = lambda.cast<double>() * (command_unit_ / (force_unit_ * weight_unit_ * extra));
+  g_out = g.cast<double>() * (command_unit_ / (weight_unit_ * extra));
+}
+
+}  // namespace ftalloc
