@@ -48,12 +48,8 @@ Status PseudoInverseQpF32Allocator::DoAllocate(const EffectiveProblem& problem, 
     return Status::kExact;
   }
   // Correction problem (eqs. 39–42) in M: bounds shifted by T_sat, preferred M = 0.
-  correction_tau_ = problem.tau;
-  correction_tau_.noalias() -= problem.B * saturated_;
-  correction_lower_ = problem.lower - saturated_;
-  correction_upper_ = problem.upper - saturated_;
-  correction_preferred_.setZero(n);
-  correction_command_.setZero(n);
+  internal::SetUpCorrection(problem, saturated_, correction_tau_, correction_lower_, correction_upper_,
+                            correction_preferred_, correction_command_);
   if (!boundary_.Load(problem.B, correction_tau_, correction_lower_, correction_upper_, correction_preferred_,
                       problem.inverse_weight, nullptr, problem.demand_weight, solution)) {
     solution->u = saturated_;  // beyond float: T_sat, inside the box
@@ -66,19 +62,9 @@ Status PseudoInverseQpF32Allocator::DoAllocate(const EffectiveProblem& problem, 
                                                  boundary_.force_scale(), scaled_command_, state_,
                                                  &solution->iterations);
   boundary_.FromScaled(scaled_command_, correction_lower_, correction_upper_, correction_command_);
-  solution->u = saturated_ + correction_command_;
-  internal::ClampIntoBox(problem, solution->u);  // T_sat + M can round a hair past a bound
-  if (status == Status::kNumericalFailure) {
-    solution->SetMessage("correction QP (float32): the Schur complement could not be decomposed");
-    solution->u = saturated_;
-    return status;
-  }
-  solution->SetMessage("%d actuator(s) clipped, corrected by the QP", clipped);
-  if (status == Status::kMaxIterations) return status;
-  if (!correction_solver_.used_exact_stage()) solution->AppendMessage("; penalty-stage answer (the exact stage failed)");
-  if (DemandMet(problem, solution->u, options_.demand_tolerance)) return Status::kExact;
-  solution->AppendMessage("; correction infeasible: its SLS answer");
-  return Status::kBestEffort;
+  return internal::FinishCorrection(problem, status, correction_solver_.used_exact_stage(), clipped, saturated_,
+                                    correction_command_, options_.demand_tolerance, "correction QP (float32)",
+                                    solution);
 }
 
 }  // namespace ftalloc

@@ -74,6 +74,35 @@ void SetShortenedMessage(double alpha, Solution* solution) {
   solution->AppendText(" of the pseudo-inverse's");
 }
 
+void SetUpCorrection(const EffectiveProblem& problem, const Eigen::VectorXd& saturated, Eigen::VectorXd& tau,
+                     Eigen::VectorXd& lower, Eigen::VectorXd& upper, Eigen::VectorXd& preferred,
+                     Eigen::VectorXd& command) {
+  tau = problem.tau;
+  tau.noalias() -= problem.B * saturated;
+  lower = problem.lower - saturated;
+  upper = problem.upper - saturated;
+  preferred.setZero();
+  command.setZero();
+}
+
+Status FinishCorrection(const EffectiveProblem& problem, Status correction_status, bool used_exact_stage, int clipped,
+                        const Eigen::VectorXd& saturated, const Eigen::VectorXd& command, double tolerance,
+                        const char* correction, Solution* solution) {
+  solution->u = saturated + command;
+  ClampIntoBox(problem, solution->u);
+  if (correction_status == Status::kNumericalFailure) {
+    solution->SetMessage("%s: the Schur complement could not be decomposed", correction);
+    solution->u = saturated;
+    return correction_status;
+  }
+  solution->SetMessage("%d actuator(s) clipped, corrected by the QP", clipped);
+  if (correction_status == Status::kMaxIterations) return correction_status;
+  if (!used_exact_stage) solution->AppendMessage("; penalty-stage answer (the exact stage failed)");
+  if (DemandMet(problem, solution->u, tolerance)) return Status::kExact;
+  solution->AppendMessage("; correction infeasible: its SLS answer");
+  return Status::kBestEffort;
+}
+
 Status PseudoInverseStatus(const EffectiveProblem& problem, const Eigen::VectorXd& u,
                            double tolerance, int rank, Solution* solution) {
   solution->rank = rank;

@@ -29,6 +29,20 @@ double ShortenIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u, doubl
 void SetShortenedMessage(double alpha, Solution* solution);
 
 
+// The paper's correction problem (eqs. 39–42) for M after T_sat: B M = τ − B T_sat within
+// u̲ − T_sat ≤ M ≤ ū − T_sat, preferred M = 0, start M = 0 (every output already sized).
+void SetUpCorrection(const EffectiveProblem& problem, const Eigen::VectorXd& saturated, Eigen::VectorXd& tau,
+                     Eigen::VectorXd& lower, Eigen::VectorXd& upper, Eigen::VectorXd& preferred,
+                     Eigen::VectorXd& command);
+
+// The two-stage method's answer from the correction solver's: u = T_sat + M clamped into the box
+// (the sum can round a hair past a bound), T_sat alone if the solver failed numerically; the
+// message (`correction` names the QP) and the status: kExact when B u meets τ to `tolerance`,
+// else the SLS answer of an infeasible correction, kBestEffort.
+Status FinishCorrection(const EffectiveProblem& problem, Status correction_status, bool used_exact_stage, int clipped,
+                        const Eigen::VectorXd& saturated, const Eigen::VectorXd& command, double tolerance,
+                        const char* correction, Solution* solution);
+
 // kExact when the demand is met, kBestEffort otherwise; appends the rank loss (if any) to the
 // message and records the rank.
 Status PseudoInverseStatus(const EffectiveProblem& problem, const Eigen::VectorXd& u,
