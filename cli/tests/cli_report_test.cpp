@@ -158,8 +158,9 @@ TEST(CliReport, AFailingGeneratorFailsTheCommandAndLeavesNoPage) {
   const std::string out = TempPath("failing_generator_out");
   fs::create_directories(out);
   WriteAll(out + "/report.html", "<html>an earlier page</html>");
-  const CommandRun run = Ftalloc("report --compare-demands 1 --margin-demands 1 --recommend-demands 1 --out " + out +
-                                 " --vehicle " + Vehicle("paper_auv") + " --scenarios " + TinyScenario() +
+  // --accuracy-cases 1: the accuracy study at its default 40 cases takes minutes under ASan.
+  const CommandRun run = Ftalloc("report --compare-demands 1 --margin-demands 1 --recommend-demands 1 --accuracy-cases 1"
+                                 " --out " + out + " --vehicle " + Vehicle("paper_auv") + " --scenarios " + TinyScenario() +
                                  " --generator " + generator);
   EXPECT_EQ(run.exit_code, 1) << run.err;
   EXPECT_NE(run.err.find("failed (exit 3)"), std::string::npos) << run.err;
