@@ -68,11 +68,18 @@ bool FloatBoundary::Load(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, c
     reach += (B.col(j).cwiseAbs().maxCoeff() / force_unit_) *
              (std::max(std::abs(lower[j]), std::abs(upper[j])) / command_unit_);
   }
-  tau_double_ = tau / (force_unit_ * command_unit_);
-  const double demand_size = tau_double_.lpNorm<Eigen::Infinity>();
+  // ‖τ'‖∞ = ‖τ‖∞/(s_B s_u) may overflow even double when s_B is subnormal (every actuator that
+  // acts has f ≈ 1e-300): a far demand is then taken as its direction, τ·(far/‖τ‖∞), never as
+  // ∞·0 (found by the allocate fuzzer).
+  const double tau_size = tau.lpNorm<Eigen::Infinity>();
+  const double demand_size = tau_size / force_unit_ / command_unit_;
   const double far = kFarDemand * (reach > 0.0 ? reach : 1.0);
   demand_scaled_ = demand_size > far;
-  if (demand_scaled_) tau_double_ *= far / demand_size;
+  if (demand_scaled_) {
+    tau_double_ = tau * (far / tau_size);
+  } else {
+    tau_double_ = tau / (force_unit_ * command_unit_);
+  }
   tau_ = tau_double_.cast<float>();
   force_scale_ = static_cast<float>(tau_double_.lpNorm<Eigen::Infinity>() + reach);
   // Every entry is now in float's range by construction; a non-finite one would be a defect of
