@@ -71,17 +71,7 @@ Status BasicActiveSetSlsAllocator<double>::DoAllocate(const EffectiveProblem& pr
                             solution);
   solution->demand_multiplier /= solver_.multiplier_scale();  // undo SlsSolver's D normalisation
   solution->bound_multiplier /= solver_.multiplier_scale();
-  if (status == Status::kMaxIterations) {
-    solution->SetMessage("stopped after %d working-set changes", solution->iterations);
-    return status;
-  }
-  if (!solver_.used_exact_stage()) {
-    solution->SetMessage("penalty-stage answer (the exact stage failed): tau* is the closest attainable, the effort only approximately least");
-  }
-  if (DemandMet(problem, solution->u, options_.demand_tolerance)) return Status::kExact;
-  solution->AppendMessage("%stau unattainable: closest attainable tau, least weighted norm (SLS)",
-                          solver_.used_exact_stage() ? "" : "; ");
-  return Status::kBestEffort;
+  return internal::SlsAnswerStatus(problem, status, solver_.used_exact_stage(), options_.demand_tolerance, solution);
 }
 
 template class BasicActiveSetSlsAllocator<double>;

@@ -39,17 +39,7 @@ Status BasicActiveSetSlsAllocator<float>::DoAllocate(const EffectiveProblem& pro
   boundary_.Multipliers(solver_.demand_multiplier(), solver_.bound_multiplier(), solver_.multiplier_scale(),
                         demand_multiplier_, bound_multiplier_);
   internal::CopyMultipliers(demand_multiplier_, bound_multiplier_, problem.inverse_weight, problem, solution);
-  if (status == Status::kMaxIterations) {
-    solution->SetMessage("stopped after %d working-set changes", solution->iterations);
-    return status;
-  }
-  if (!solver_.used_exact_stage()) {
-    solution->SetMessage("penalty-stage answer (the exact stage failed): tau* is the closest attainable, the effort only approximately least");
-  }
-  if (DemandMet(problem, solution->u, options_.demand_tolerance)) return Status::kExact;
-  solution->AppendMessage("%stau unattainable: closest attainable tau, least weighted norm (SLS)",
-                          solver_.used_exact_stage() ? "" : "; ");
-  return Status::kBestEffort;
+  return internal::SlsAnswerStatus(problem, status, solver_.used_exact_stage(), options_.demand_tolerance, solution);
 }
 
 }  // namespace ftalloc

@@ -103,6 +103,20 @@ Status FinishCorrection(const EffectiveProblem& problem, Status correction_statu
   return Status::kBestEffort;
 }
 
+Status SlsAnswerStatus(const EffectiveProblem& problem, Status solver_status, bool used_exact_stage, double tolerance,
+                       Solution* solution) {
+  if (solver_status == Status::kMaxIterations) {
+    solution->SetMessage("stopped after %d working-set changes", solution->iterations);
+    return solver_status;
+  }
+  if (!used_exact_stage) {
+    solution->SetMessage("penalty-stage answer (the exact stage failed): tau* is the closest attainable, the effort only approximately least");
+  }
+  if (DemandMet(problem, solution->u, tolerance)) return Status::kExact;
+  solution->AppendMessage("%stau unattainable: closest attainable tau, least weighted norm (SLS)", used_exact_stage ? "" : "; ");
+  return Status::kBestEffort;
+}
+
 Status PseudoInverseStatus(const EffectiveProblem& problem, const Eigen::VectorXd& u,
                            double tolerance, int rank, Solution* solution) {
   solution->rank = rank;

@@ -43,6 +43,12 @@ Status FinishCorrection(const EffectiveProblem& problem, Status correction_statu
                         const Eigen::VectorXd& saturated, const Eigen::VectorXd& command, double tolerance,
                         const char* correction, Solution* solution);
 
+// MIN-NORM/SLS's status from SlsSolver's (kExact or kMaxIterations) and its answer u: the cap
+// reported; a penalty-stage answer said so; kExact when B u meets τ to `tolerance`, else the
+// SLS answer of an unattainable τ, kBestEffort.
+Status SlsAnswerStatus(const EffectiveProblem& problem, Status solver_status, bool used_exact_stage, double tolerance,
+                       Solution* solution);
+
 // kExact when the demand is met, kBestEffort otherwise; appends the rank loss (if any) to the
 // message and records the rank.
 Status PseudoInverseStatus(const EffectiveProblem& problem, const Eigen::VectorXd& u,
