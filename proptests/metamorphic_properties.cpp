@@ -133,7 +133,10 @@ void PermutingPermutes(Covered covered) {
     }
     RC_ASSERT(status == permuted_status);
     RC_ASSERT((s.tau_achieved - t.tau_achieved).lpNorm<Eigen::Infinity>() <= relative * force_scale);
-    if (entry->traits.solves != ProblemClass::kWls) continue;
+    // Float WLS commands are determined along B's null space only to ε_float·γ|b|²/w² of the
+    // range (the effort term is 1/γ below the demand term; README, float32 allocators): its
+    // τ_achieved is compared above, its commands are not.
+    if (entry->traits.solves != ProblemClass::kWls || in_float) continue;
     for (int j = 0; j < n; ++j) {
       const double width = std::max(std::abs(p.upper[j] - p.lower[j]), 1e-300);
       RC_ASSERT(std::abs(s.u[j] - t.u[order[static_cast<std::size_t>(j)]]) <= 1e-6 * width);
@@ -225,11 +228,17 @@ void ScalingScales(Covered covered) {
 }
 
 FTALLOC_PROPERTY(Metamorphic, PermutingActuatorsPermutesTheAnswer) { PermutingPermutes(Covered::kCorrectingHeuristics); }
-// WLS: fails on 3 of 7 seeds × 500 cases (2026-12-13). With γ|b|² ≫ w_u² (γ = 1e8, |b| ~ 1e3)
-// the split between twin columns is decided by multipliers below the rounding floor of
-// λ = Γ(τ − Bu), so the answer depends on the order (0.4 % of the range; data/regressions/
-// wls_twin_multiplier_below_rounding_floor.json). Enable when fixed.
-FTALLOC_PROPERTY(Metamorphic, DISABLED_PermutingActuatorsPermutesTheWlsAnswer) { PermutingPermutes(Covered::kWls); }
+// WLS. Enabled 2026-12-13 (7 seeds × 500 cases pass). With γ|b|² ≫ w_u² (γ = 1e8, |b| ~ 1e3)
+// the split between twin columns was decided by multipliers below the rounding floor of
+// λ = Γ(τ − Bu) formed from u (data/regressions/wls_twin_multiplier_below_rounding_floor.json),
+// or by the ε·cond(H_FF) rounding of an ill-conditioned primal system
+// (wls_twin_fins_split_by_ill_conditioned_primal_system.json); in float, an immobile free
+// actuator made S singular (wls_f32_immobile_free_actuator_makes_schur_singular.json) and
+// light actuators' multipliers hid below the heavy ones' tolerance
+// (wls_f32_light_actuator_multiplier_hidden_by_heavy_ones.json). box_active_set.cpp now takes
+// λ solved from Sλ = r before concluding, the Schur form for an ill-conditioned primal system,
+// and each multiplier's own rounding.
+FTALLOC_PROPERTY(Metamorphic, PermutingActuatorsPermutesTheWlsAnswer) { PermutingPermutes(Covered::kWls); }
 // pseudo-inverse (and weighted-pseudo-inverse and the factored ones, same shortening). Kept
 // case: on a square 4×4 B with a vertex demand B⁺τ landed on the box in one order and 1 ulp
 // outside in the other (data/regressions/pinv_step_shortened_to_zero_at_vertex.json).

@@ -29,11 +29,12 @@ void BasicBoxActiveSet<Scalar>::Resize(int axes, int actuators) {
   schur_.resize(axes, axes);
   primal_.resize(axes, axes);
   primal_rhs_.resize(axes);
-  for (AxisVector* v : {&inverse_eigenvalue_, &residual_, &projected_, &lambda_, &lambda_noise_, &column_outside_}) {
+  for (AxisVector* v : {&inverse_eigenvalue_, &residual_, &projected_, &lambda_, &lambda_noise_, &column_outside_, &noise_direction_}) {
     v->resize(axes);
   }
   candidate_.resize(actuators);
   gradient_.setZero(actuators);
+  multiplier_scale_.setZero(actuators);
   column_qr_.Resize(axes, actuators);
   factor_B_.resize(axes, actuators);
   factor_d_.resize(actuators);
@@ -59,15 +60,17 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
   // Few free actuators (|F| ≤ m): the primal |F|×|F| system (D_F + B_FᵀΓB_F) u_F = D_F u_p,F +
   // B_FᵀΓ(τ − B_X u_X) is the smaller one, and better conditioned when τ is far out of reach
   // (λ = Γ(τ − Bu) is then huge, and u_p + D⁻¹Bᵀλ cancels it to a small u). Otherwise the m×m S.
+  // F counts the mobile free actuators only: an immobile one (inverse weight below the smallest
+  // normal number: f ≲ 0.0014, or 0.011 in float) is a constant at u_p in either form, and
+  // left in S it would make S singular where Γ⁻¹ is tiny, as it is in float.
   Eigen::Index free_count = 0;
-  bool all_mobile = true;
   for (Eigen::Index j = 0; j < n; ++j) {
-    if (state[j] != BoundState::kFree) continue;
+    if (state[j] != BoundState::kFree || !Mobile(d[j])) continue;
     if (free_count < kMaxAxes) free_index_[free_count] = static_cast<int>(j);
     ++free_count;
-    all_mobile = all_mobile && Mobile(d[j]);
   }
-  bool primal = !equality && all_mobile && free_count <= B.rows();
+  bool primal = !equality && free_count <= B.rows();
+  bool primal_ill_conditioned = false;  // factored, but the Schur form may do better
   if (same_factor) primal = factor_primal_;  // the system the kept factor is of
   if (!same_factor) {
     for (Eigen::Index j = 0; j < n; ++j) factor_free_[j] = state[j] == BoundState::kFree;
@@ -86,7 +89,17 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       }
       primal_llt_.compute(primal_);
       // Numerically indefinite (D_F ≪ B_FᵀΓB_F with B_F rank-deficient): the Schur form below.
+      // Ill-conditioned (the estimate (max L_ii / min L_ii)² above refine_condition: nearly
+      // parallel free columns with γ|b|² ≫ w², whose split the primal solve leaves to
+      // ε·cond(H_FF) — 1e-6 of the range for twin fins at γ = 1e8): the Schur form too, whose
+      // u_F = u_p + D_F B_Fᵀλ gives parallel columns of equal weight the same command, where its
+      // refinement converges (checked below).
+      const auto primal_diagonal = primal_llt_.matrixLLT().diagonal().cwiseAbs();
       primal = primal_llt_.info() == Eigen::Success;
+      primal_ill_conditioned =
+          primal && free_count > 0 &&
+          primal_diagonal.maxCoeff() > std::sqrt(options_.refine_condition) * primal_diagonal.minCoeff();
+      primal = primal && !primal_ill_conditioned;
       rank_ = static_cast<int>(free_count);
     }
     factor_primal_ = primal;
@@ -111,7 +124,18 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       const auto diagonal = llt_.matrixLLT().diagonal().cwiseAbs();
       refine_ = !schur_by_eigen_ && diagonal.maxCoeff() > std::sqrt(options_.refine_condition) * diagonal.minCoeff();
       rank_ = static_cast<int>(schur_.rows());
-      if (schur_by_eigen_) {
+      // Instead of an ill-conditioned primal system only where each refinement step contracts
+      // the error, ε·cond(S) ≤ 1e-2 (in double, not float with a tiny Γ⁻¹); else the primal.
+      const Scalar schur_condition =
+          schur_by_eigen_ ? Scalar(0) : Eigen::numext::abs2(diagonal.maxCoeff() / diagonal.minCoeff());
+      if (primal_ill_conditioned &&
+          (schur_by_eigen_ || !(schur_condition * std::numeric_limits<Scalar>::epsilon() <= Scalar(1e-2)))) {
+        primal = true;
+        factor_primal_ = true;
+        schur_by_eigen_ = false;
+        refine_ = false;
+        rank_ = static_cast<int>(free_count);
+      } else if (schur_by_eigen_) {
         // S = VΛVᵀ; λ = VΛ⁺Vᵀr is the minimum-norm λ when B_F has lost rank.
         eigen_.compute(schur_);
         if (eigen_.info() != Eigen::Success) return false;
@@ -129,11 +153,16 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
   }
   candidate_ = u;
   if (primal) {
-    // r_X = τ − B_X u_X; u_F = H_FF⁻¹ (D_F u_p,F + B_FᵀΓ r_X); λ = Γ(τ − B u).
+    // r_X = τ − B_X u_X (X: the held actuators and the immobile free ones, at u_p);
+    // u_F = H_FF⁻¹ (D_F u_p,F + B_FᵀΓ r_X); λ = Γ(τ − B u).
     residual_ = tau;
     for (Eigen::Index j = 0; j < n; ++j) {
-      if (state[j] != BoundState::kFree && u[j] != 0.0) {
-        for (Eigen::Index i = 0; i < B.rows(); ++i) residual_[i] -= B(i, j) * u[j];
+      const bool free = state[j] == BoundState::kFree;
+      if (free && Mobile(d[j])) continue;
+      if (free) candidate_[j] = preferred[j];
+      const Scalar at = candidate_[j];
+      if (at != 0.0) {
+        for (Eigen::Index i = 0; i < B.rows(); ++i) residual_[i] -= B(i, j) * at;
       }
     }
     projected_ = residual_.cwiseQuotient(c);  // Γ r_X
@@ -146,6 +175,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     residual_ = tau;
     internal::SubtractProduct(B, candidate_, residual_.data());
     lambda_ = residual_.cwiseQuotient(c);
+    lambda_source_ = LambdaSource::kFormedFromU;
     return candidate_.allFinite() && lambda_.allFinite();
   }
   // r = τ − B_X u_X − B_F u_p,F
@@ -166,6 +196,9 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     }
     return candidate_.allFinite() && lambda_.allFinite();
   }
+  // The eigen fallback's dropped directions carry Γ's scale: its λ is as noisy as one formed
+  // from u.
+  lambda_source_ = schur_by_eigen_ ? LambdaSource::kFormedFromU : LambdaSource::kSolved;
   if (!schur_by_eigen_) {
     lambda_ = residual_;
     internal::CholeskySolveInPlace(llt_.matrixLLT(), lambda_.data());
@@ -180,6 +213,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     }
   }
   if (refine_) {
+    lambda_source_ = LambdaSource::kFormedFromU;  // until it converges
     // Iterative refinement of Sλ = r with the residual taken through the primal, ρ = (τ − Bu) −
     // Γ⁻¹λ (= Γ⁻¹(Γ(τ − Bu) − λ), which is what leaves the free actuators' gradient
     // g_F = B_Fᵀ(λ − Γ(τ − Bu)) non-zero): on an ill-conditioned S (cond(B) 1e6 makes it 1e12)
@@ -198,11 +232,136 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       }
       if (projected_.template lpNorm<Eigen::Infinity>() <= 4.0 * std::numeric_limits<Scalar>::epsilon() *
                                                      lambda_.template lpNorm<Eigen::Infinity>()) {
+        lambda_source_ = LambdaSource::kRefined;
         break;  // converged to rounding
       }
     }
   }
   return candidate_.allFinite() && lambda_.allFinite();
+}
+
+template <typename Scalar>
+void BasicBoxActiveSet<Scalar>::HeldMultipliers(const Matrix& B, const Vector& preferred, const Vector& d,
+                                                const Vector& u,
+                                                const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state,
+                                                bool* any_negative) {
+  for (Eigen::Index j = 0; j < B.cols(); ++j) {
+    multiplier_scale_[j] = 0.0;
+    if (state[j] == BoundState::kFree) {
+      gradient_[j] = 0.0;
+      continue;
+    }
+    const Scalar pull = internal::ColumnDot(B, j, lambda_.data());  // b_jᵀλ
+    const Scalar offset = u[j] - preferred[j];
+    Scalar g;
+    Scalar scale = std::abs(pull);
+    if (Mobile(d[j])) {
+      g = offset / d[j] - pull;
+      if (std::isfinite(offset / d[j])) scale += std::abs(offset / d[j]);
+    } else {
+      g = offset == 0.0 ? -pull : std::copysign(std::numeric_limits<Scalar>::infinity(), offset);
+    }
+    multiplier_scale_[j] = scale;
+    gradient_[j] = g;
+    *any_negative = *any_negative || Multiplier(state[j], g) < 0.0;
+  }
+}
+
+// λ = S⁻¹r with S = Γ⁻¹ + B_F D_F B_Fᵀ and r = τ − B_X u_X − B_F u_p,F: by Woodbury the same λ
+// as Γ(τ − Bu) at the subproblem's minimiser, without the cancellation in τ − Bu. Leaves S's
+// Cholesky factor in llt_ (free on the primal path, whose factor is primal_llt_; the next
+// change of the free set refactors). False when Cholesky fails (S numerically singular).
+template <typename Scalar>
+bool BasicBoxActiveSet<Scalar>::SolveSchurMultiplier(const Matrix& B, const Vector& tau, const Vector& preferred,
+                                                     const Vector& d, const Vector& c, const Vector& u,
+                                                     const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
+  schur_.setZero();
+  schur_.diagonal() = c;
+  residual_ = tau;
+  for (Eigen::Index j = 0; j < B.cols(); ++j) {
+    const bool free = state[j] == BoundState::kFree;
+    if (free) schur_.template selfadjointView<Eigen::Lower>().rankUpdate(B.col(j), d[j]);
+    const Scalar at = free ? preferred[j] : u[j];
+    if (at != 0.0) {
+      for (Eigen::Index i = 0; i < B.rows(); ++i) residual_[i] -= B(i, j) * at;
+    }
+  }
+  llt_.compute(schur_);
+  if (llt_.info() != Eigen::Success) return false;
+  // Unrefined, so only where one solve is accurate (the Schur path's refinement criterion).
+  const auto diagonal = llt_.matrixLLT().diagonal().cwiseAbs();
+  if (diagonal.maxCoeff() > std::sqrt(options_.refine_condition) * diagonal.minCoeff()) return false;
+  lambda_ = residual_;
+  internal::CholeskySolveInPlace(llt_.matrixLLT(), lambda_.data());
+  lambda_source_ = LambdaSource::kSolved;
+  return lambda_.allFinite();
+}
+
+// The held actuator whose multiplier is the most negative beyond its rounding, or −1. Two
+// roundings count: that of its own two terms, D_j⁻¹(u_j − u_p,j) and b_jᵀλ (multiplier_tolerance
+// of multiplier_scale_; not of the largest over all actuators: with weights spread over 1e4 that
+// hid multipliers of the light actuators whose release moves τ_achieved by 1e-3, in float), and
+// (WLS) that of λ. A multiplier no more negative than its rounding is no reason to release the
+// bound: releasing it would move u_j outward, block at once, and cycle. λ = Γ(τ − Bu) formed
+// from u carries the rounding of τ − Bu, about ε_mach(‖τ‖∞ + Σ‖b_j‖∞|u_j|), times Γ: large when
+// Γ is (SLS's penalty stage, Γ ~ 1e12; WLS at γ = 1e8), so its noise is |b_j|ᵀ|Γ|·rounding; λ
+// solved from Sλ = r is far more accurate (SolvedMultiplierNoise).
+template <typename Scalar>
+Eigen::Index BasicBoxActiveSet<Scalar>::MostNegativeMultiplier(const Matrix& B, const Vector& tau, const Vector& c,
+                                                              const Vector& u,
+                                                              const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state,
+                                                              bool equality) {
+  const Eigen::Index n = B.cols();
+  Scalar rounding = 0.0;
+  if (!equality) {
+    rounding = tau.template lpNorm<Eigen::Infinity>();
+    for (Eigen::Index j = 0; j < n; ++j) rounding += B.col(j).template lpNorm<Eigen::Infinity>() * std::abs(u[j]);
+    rounding *= 4.0 * std::numeric_limits<Scalar>::epsilon();
+    lambda_noise_ = c.cwiseInverse() * rounding;
+  }
+  Scalar most_negative = 0.0;
+  Eigen::Index release = -1;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (state[j] != BoundState::kAtLower && state[j] != BoundState::kAtUpper) continue;
+    Scalar multiplier = Multiplier(state[j], gradient_[j]) + options_.multiplier_tolerance * multiplier_scale_[j];
+    if (!equality && multiplier < most_negative) {  // beyond the noise only
+      multiplier += lambda_source_ == LambdaSource::kFormedFromU ? B.col(j).cwiseAbs().dot(lambda_noise_)
+                                                                 : SolvedMultiplierNoise(B, c, j, rounding);
+    }
+    if (multiplier < most_negative) {
+      most_negative = multiplier;
+      release = j;
+    }
+  }
+  return release;
+}
+
+// The rounding in b_jᵀλ when λ was solved from Sλ = r (not formed from u). Two roundings reach
+// it through S⁻¹: that of r = τ − B_X u_X − B_F u_p,F, ‖δr‖₂ ≤ √m·ρ with ρ the per-axis
+// rounding the caller passes (4ε(‖τ‖∞ + Σ‖b_k‖∞|u_k|)), and the solve's:
+//  - one Cholesky solve (cond(S) below refine_condition): backward error (S + δS)λ̂ = r with
+//    ‖δS‖₂ ≤ 4mε‖S‖ (‖S‖ ≤ m·max S_ii for S positive definite), so
+//    |b_jᵀδλ| ≤ ‖S⁻¹b_j‖₂(√m ρ + 4mε‖S‖‖λ‖);
+//  - refined to convergence: the refinement residual ρ' = (τ − Bu) − Γ⁻¹λ is formed to
+//    √m ρ + 4ε‖Γ⁻¹λ‖, and the last correction (≤ 4ε‖λ‖∞) is left out:
+//    |b_jᵀδλ| ≤ ‖S⁻¹b_j‖₂(√m ρ + 4ε‖Γ⁻¹λ‖) + 4ε‖λ‖‖b_j‖.
+// Where B_F D_F B_Fᵀ dominates Γ⁻¹ (γ|b|² ≫ w²) this is far below Γ·ρ, the noise of
+// λ = Γ(τ − Bu) formed from u.
+template <typename Scalar>
+Scalar BasicBoxActiveSet<Scalar>::SolvedMultiplierNoise(const Matrix& B, const Vector& c, Eigen::Index j,
+                                                        Scalar residual_rounding) {
+  const Scalar m = static_cast<Scalar>(B.rows());
+  const Scalar epsilon = std::numeric_limits<Scalar>::epsilon();
+  noise_direction_ = B.col(j);
+  internal::CholeskySolveInPlace(llt_.matrixLLT(), noise_direction_.data());
+  const Scalar lambda_norm = lambda_.norm();
+  if (lambda_source_ == LambdaSource::kRefined) {
+    const Scalar penalty = c.cwiseProduct(lambda_).norm();
+    return noise_direction_.norm() * (std::sqrt(m) * residual_rounding + 4 * epsilon * penalty) +
+           4 * epsilon * lambda_norm * B.col(j).norm();
+  }
+  const Scalar schur_norm = m * schur_.diagonal().maxCoeff();
+  return noise_direction_.norm() * (std::sqrt(m) * residual_rounding + 4 * m * epsilon * schur_norm * lambda_norm);
 }
 
 template <typename Scalar>
@@ -349,51 +508,21 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       }
     }
     // Bound multipliers g_j = D_j(u_j − u_p,j) − b_jᵀλ of the held actuators (eq. 48); drop the
-    // most negative one, if any.
-    Scalar scale = 0.0;
+    // most negative one beyond its rounding, if any (MostNegativeMultiplier).
     bool any_negative = false;
-    for (Eigen::Index j = 0; j < n; ++j) {
-      if (state[j] == BoundState::kFree) {
-        gradient_[j] = 0.0;
-        continue;
-      }
-      const Scalar pull = internal::ColumnDot(B, j, lambda_.data());  // b_jᵀλ
-      const Scalar offset = u[j] - preferred[j];
-      Scalar g;
-      if (Mobile(d[j])) {
-        g = offset / d[j] - pull;
-        if (std::isfinite(offset / d[j])) scale = std::max(scale, std::abs(offset / d[j]));
-      } else {
-        g = offset == 0.0 ? -pull : std::copysign(std::numeric_limits<Scalar>::infinity(), offset);
-      }
-      scale = std::max(scale, std::abs(pull));
-      gradient_[j] = g;
-      any_negative = any_negative || Multiplier(state[j], g) < 0.0;
+    HeldMultipliers(B, preferred, d, u, state, &any_negative);
+    Eigen::Index release = any_negative ? MostNegativeMultiplier(B, tau, c, u, state, equality) : -1;
+    // λ formed from u on the primal path carries Γ times the rounding of τ − Bu, which can hide
+    // a true negative multiplier (0.14 against −0.09 at γ = 1e8,
+    // data/regressions/wls_twin_multiplier_below_rounding_floor.json): before concluding that
+    // none is negative, λ is solved from Sλ = r, far more accurate, and the multipliers retaken.
+    if (release < 0 && any_negative && !equality && factor_primal_ &&
+        SolveSchurMultiplier(B, tau, preferred, d, c, u, state)) {
+      any_negative = false;
+      HeldMultipliers(B, preferred, d, u, state, &any_negative);
+      if (any_negative) release = MostNegativeMultiplier(B, tau, c, u, state, equality);
     }
-    // With Γ = diag(1/c) > 0, λ = Γ(τ − Bu) carries the rounding of τ − Bu, about
-    // ε_mach(‖τ‖∞ + Σ‖b_j‖∞|u_j|), times Γ: large when Γ is (SLS's penalty stage, Γ ~ 1e12). A
-    // multiplier no more negative than that noise, |b_j|ᵀ|Γ|·rounding, is no reason to release
-    // the bound: releasing it would move u_j outward, block at once, and cycle.
-    Scalar most_negative = 0.0;
-    Eigen::Index release = -1;
-    if (any_negative) {
-      if (!equality) {
-        Scalar rounding = tau.template lpNorm<Eigen::Infinity>();
-        for (Eigen::Index j = 0; j < n; ++j) rounding += B.col(j).template lpNorm<Eigen::Infinity>() * std::abs(u[j]);
-        rounding *= 4.0 * std::numeric_limits<Scalar>::epsilon();
-        lambda_noise_ = c.cwiseInverse() * rounding;
-      }
-      for (Eigen::Index j = 0; j < n; ++j) {
-        if (state[j] != BoundState::kAtLower && state[j] != BoundState::kAtUpper) continue;
-        Scalar multiplier = Multiplier(state[j], gradient_[j]);
-        if (!equality) multiplier += B.col(j).cwiseAbs().dot(lambda_noise_);  // beyond the noise only
-        if (multiplier < most_negative) {
-          most_negative = multiplier;
-          release = j;
-        }
-      }
-    }
-    if (release < 0 || most_negative >= -options_.multiplier_tolerance * scale) {
+    if (release < 0) {
       if (!equality) RecoverMultipliers(B, tau, preferred, d, c, u, state);
       return Status::kExact;
     }

@@ -29,8 +29,9 @@ struct BoxActiveSetOptions {
   // returned). Each change adds or drops one bound, so 2n + 10 covers every non-cycling path
   // in practice; 0 means 4n + 20.
   int max_iterations = 0;
-  // A bound multiplier counts as negative (drop that bound) below −multiplier_tolerance·scale,
-  // scale = max |D_j(u_j − u_p,j)| + max |b_jᵀλ| (the size of the gradient's terms).
+  // A bound multiplier g_j counts as negative (drop that bound) below −multiplier_tolerance·
+  // scale_j, scale_j = |D_j(u_j − u_p,j)| + |b_jᵀλ| (the size of its own two terms), and below
+  // the rounding λ carries into b_jᵀλ (WLS).
   double multiplier_tolerance = 1e-10;
   // A subproblem minimiser beyond a bound by at most this fraction of the actuator's range is
   // rounding: it is clamped onto the bound instead of blocking the step (see Solve()).
@@ -161,6 +162,21 @@ class BasicBoxActiveSet {
                           const Vector& d, const Vector& c, const Vector& u,
                           const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
 
+  // g_j for the held actuators from lambda_ (0 where free), each one's scale
+  // |D_j⁻¹(u_j − u_p,j)| + |b_jᵀλ| in multiplier_scale_; sets *any_negative.
+  void HeldMultipliers(const Matrix& B, const Vector& preferred, const Vector& d, const Vector& u,
+                         const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, bool* any_negative);
+  // The held actuator to release (its multiplier the most negative beyond rounding), or −1.
+  Eigen::Index MostNegativeMultiplier(const Matrix& B, const Vector& tau, const Vector& c, const Vector& u,
+                                      const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, bool equality);
+  // WLS on the primal path: λ solved from the Schur complement instead (see the .cpp).
+  bool SolveSchurMultiplier(const Matrix& B, const Vector& tau, const Vector& preferred, const Vector& d,
+                            const Vector& c, const Vector& u,
+                            const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
+  // WLS, λ solved from Sλ = r: the rounding floor of a held actuator's multiplier g_j, the
+  // part −b_jᵀλ of it (see the .cpp).
+  Scalar SolvedMultiplierNoise(const Matrix& B, const Vector& c, Eigen::Index j, Scalar residual_rounding);
+
   BoxActiveSetOptions options_;
   AxisMatrix schur_;                      // m×m, S
   Eigen::LLT<AxisMatrix> llt_;            // S when Γ⁻¹ > 0 (positive definite)
@@ -172,12 +188,14 @@ class BasicBoxActiveSet {
   AxisVector lambda_;                     // m, λ
   AxisVector lambda_noise_;               // m, the rounding in λ = Γ(τ − Bu)
   AxisVector column_outside_;             // m, b_j outside the free columns' range (MIN-NORM)
+  AxisVector noise_direction_;            // m, S⁻¹b_j (WLS multiplier noise)
   AxisMatrix primal_;                     // |F|×|F|, H_FF = D_F + B_FᵀΓB_F when |F| ≤ m
   Eigen::LLT<AxisMatrix> primal_llt_;
   AxisVector primal_rhs_;                 // |F|
   Eigen::Matrix<int, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxAxes, 1> free_index_{kMaxAxes};
   Vector candidate_;             // n
   Vector gradient_;              // n
+  Vector multiplier_scale_;      // n, the size of the two terms of each g_j
   // What the current factor of S was built from.
   Matrix factor_B_;
   Vector factor_d_;
@@ -187,6 +205,11 @@ class BasicBoxActiveSet {
   bool factor_primal_ = false;   // the kept factor is of the |F|×|F| primal system
   bool schur_by_eigen_ = false;  // S kept as VΛVᵀ (WLS where Cholesky failed)
   bool refine_ = false;          // S's condition estimate exceeds refine_condition
+  // How lambda_ was obtained, which sets its rounding (WLS): formed as Γ(τ − Bu) from u (or
+  // from the eigen fallback), solved once from Sλ = r, or refined until the correction was
+  // rounding.
+  enum class LambdaSource { kFormedFromU, kSolved, kRefined };
+  LambdaSource lambda_source_ = LambdaSource::kFormedFromU;
   static constexpr int kRefinementSteps = 5;
   int rank_ = 0;
   long factorizations_ = 0;
