@@ -14,6 +14,7 @@ add_library(ftalloc_algorithms
   src/free_column_qr.cpp
   src/factored_pseudo_inverse.cpp
   src/factored_pseudo_inverse_allocator.cpp
+  src/fault_weighted_pseudo_inverse.cpp
   src/float_boundary.cpp
   src/health.cpp
   src/pseudo_inverse_qp_allocator.cpp

@@ -31,6 +31,9 @@ void RegisterBuiltinAllocators(Registry& registry) {
   registry.Add([] { return std::make_unique<BasicActiveSetSlsAllocator<float>>(ProblemClass::kMinNorm, WarmStart::kWarm); });
   registry.Add([] { return std::make_unique<BasicActiveSetSlsAllocator<float>>(ProblemClass::kSls, WarmStart::kCold); });
   registry.Add([] { return std::make_unique<PseudoInverseQpF32Allocator>(); });
+  // eq. 38 and redistribution in float32: the same templates, B⁺ factored and applied in float.
+  registry.Add(Make<BasicClippedPseudoInverseAllocator<float>>);
+  registry.Add(Make<BasicRedistributedPseudoInverseAllocator<float>>);
   // The factored pseudo-inverses (eq. 37 by SVD, COD, Cholesky, precomputed, eigen), double then float.
   constexpr PseudoInverseMethod kMethods[] = {PseudoInverseMethod::kSvd, PseudoInverseMethod::kCod,
                                               PseudoInverseMethod::kCholesky, PseudoInverseMethod::kPrecomputed,

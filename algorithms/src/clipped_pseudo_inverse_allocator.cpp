@@ -1,29 +1,56 @@
+// "clipped-pseudo-inverse" and its float32 twin "clipped-pseudo-inverse-f32": eq. 37, then eq. 38.
+#include <limits>
+#include <type_traits>
+
+#include "ftalloc/factored_pseudo_inverse_allocator.h"
 #include "ftalloc/pseudo_inverse.h"
+#include "product_kernels.h"
 #include "pseudo_inverse_steps.h"
 
 namespace ftalloc {
 
-ClippedPseudoInverseAllocator::ClippedPseudoInverseAllocator(PseudoInverseOptions options)
+template <typename Scalar>
+BasicClippedPseudoInverseAllocator<Scalar>::BasicClippedPseudoInverseAllocator(PseudoInverseOptions options)
     : options_(options), pseudo_inverse_(options.rank_tolerance) {}
 
-std::string_view ClippedPseudoInverseAllocator::summary() const noexcept {
-  return "fault-weighted pseudo-inverse, each actuator clipped to its bounds (eq. 38)";
+template <typename Scalar>
+std::string_view BasicClippedPseudoInverseAllocator<Scalar>::name() const noexcept {
+  return std::is_same_v<Scalar, float> ? "clipped-pseudo-inverse-f32" : "clipped-pseudo-inverse";
 }
 
-AllocatorTraits ClippedPseudoInverseAllocator::traits() const noexcept {
-  return {ProblemClass::kHeuristic, /*warm_start=*/false, /*allocation_free=*/true};
+template <typename Scalar>
+std::string_view BasicClippedPseudoInverseAllocator<Scalar>::summary() const noexcept {
+  return std::is_same_v<Scalar, float>
+             ? "float32 fault-weighted pseudo-inverse, each actuator clipped to its bounds (eq. 38)"
+             : "fault-weighted pseudo-inverse, each actuator clipped to its bounds (eq. 38)";
 }
 
-Status ClippedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& problem,
-                                                 Solution* solution) {
+template <typename Scalar>
+AllocatorTraits BasicClippedPseudoInverseAllocator<Scalar>::traits() const noexcept {
+  AllocatorTraits traits{ProblemClass::kHeuristic, /*warm_start=*/false, /*allocation_free=*/true,
+                         ScalarDemandTolerance<Scalar>(options_.demand_tolerance)};
+  traits.epsilon = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
+  return traits;  // condition_power 2: B⁺ from the eigen-decomposition of B W⁻¹ Bᵀ
+}
+
+template <typename Scalar>
+Status BasicClippedPseudoInverseAllocator<Scalar>::DoAllocate(const EffectiveProblem& problem,
+                                                               Solution* solution) {
   residual_.resize(problem.axes());
   // eq. 37, cached: B and W⁻¹ are those of the last call when the actuators' id is.
   if (problem.actuators_id == 0 || problem.actuators_id != pseudo_inverse_id_) {
+    pseudo_inverse_id_ = 0;  // until the update has succeeded
+    pseudo_inverse_.Reserve(problem.axes(), problem.actuators());
     pseudo_inverse_.Update(problem.B, problem.inverse_weight);
     pseudo_inverse_id_ = problem.actuators_id;
   }
-  internal::PseudoInverseStep(problem, pseudo_inverse_.matrix(), problem.preferred, residual_,
-                              solution->u);
+  // u = u_p + B⁺(τ − B u_p): the residual in double with Eigen's GEMV arithmetic
+  // (product_kernels.h), the step in Scalar.
+  residual_ = problem.tau;
+  internal::GemvAccumulate(problem.B.data(), problem.axes(), problem.actuators(), problem.preferred.data(), -1.0,
+                           residual_.data(), /*finite_matrix=*/true);  // B validated finite
+  solution->u = problem.preferred;
+  pseudo_inverse_.AddStep(residual_, solution->u);
   const int clipped = internal::ClampIntoBox(problem, solution->u);  // eq. 38
   if (clipped > 0) {  // "%d actuator(s) clipped", printf-free (status.h)
     solution->ClearMessage();
@@ -31,8 +58,12 @@ Status ClippedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& problem
     solution->AppendText(" actuator(s) clipped");
   }
   solution->iterations = 1;
-  return internal::PseudoInverseStatus(problem, solution->u, options_.demand_tolerance,
-                                       pseudo_inverse_.rank(), solution);
+  return internal::PseudoInverseStatus(problem, solution->u, ScalarDemandTolerance<Scalar>(options_.demand_tolerance),
+                                       pseudo_inverse_.rank(),
+                                       solution);
 }
+
+template class BasicClippedPseudoInverseAllocator<double>;
+template class BasicClippedPseudoInverseAllocator<float>;
 
 }  // namespace ftalloc

@@ -1,25 +1,44 @@
+// "redistributed-pseudo-inverse" and its float32 twin "redistributed-pseudo-inverse-f32".
+#include <limits>
+#include <type_traits>
+
+#include "ftalloc/factored_pseudo_inverse_allocator.h"
 #include "ftalloc/pseudo_inverse.h"
 #include "product_kernels.h"
 #include "pseudo_inverse_steps.h"
 
 namespace ftalloc {
 
-RedistributedPseudoInverseAllocator::RedistributedPseudoInverseAllocator(
+template <typename Scalar>
+BasicRedistributedPseudoInverseAllocator<Scalar>::BasicRedistributedPseudoInverseAllocator(
     RedistributedPseudoInverseOptions options)
     : options_(options),
       first_pass_(options.pseudo_inverse.rank_tolerance),
       later_pass_(options.pseudo_inverse.rank_tolerance) {}
 
-std::string_view RedistributedPseudoInverseAllocator::summary() const noexcept {
-  return "fault-weighted pseudo-inverse; saturated actuators fixed at their bounds, rest re-allocated";
+template <typename Scalar>
+std::string_view BasicRedistributedPseudoInverseAllocator<Scalar>::name() const noexcept {
+  return std::is_same_v<Scalar, float> ? "redistributed-pseudo-inverse-f32" : "redistributed-pseudo-inverse";
 }
 
-AllocatorTraits RedistributedPseudoInverseAllocator::traits() const noexcept {
-  return {ProblemClass::kHeuristic, /*warm_start=*/false, /*allocation_free=*/true};
+template <typename Scalar>
+std::string_view BasicRedistributedPseudoInverseAllocator<Scalar>::summary() const noexcept {
+  return std::is_same_v<Scalar, float>
+             ? "float32 fault-weighted pseudo-inverse; saturated actuators fixed at their bounds, rest re-allocated"
+             : "fault-weighted pseudo-inverse; saturated actuators fixed at their bounds, rest re-allocated";
 }
 
-Status RedistributedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& problem,
-                                                       Solution* solution) {
+template <typename Scalar>
+AllocatorTraits BasicRedistributedPseudoInverseAllocator<Scalar>::traits() const noexcept {
+  AllocatorTraits traits{ProblemClass::kHeuristic, /*warm_start=*/false, /*allocation_free=*/true,
+                         ScalarDemandTolerance<Scalar>(options_.pseudo_inverse.demand_tolerance)};
+  traits.epsilon = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
+  return traits;  // condition_power 2: each pass's B⁺ from the eigen-decomposition of B W⁻¹ Bᵀ
+}
+
+template <typename Scalar>
+Status BasicRedistributedPseudoInverseAllocator<Scalar>::DoAllocate(const EffectiveProblem& problem,
+                                                                     Solution* solution) {
   const Eigen::Index n = problem.actuators();
   residual_.resize(problem.axes());
   later_pass_.Reserve(problem.axes(), n);  // sized now, so that a later first redistribution does not allocate
@@ -29,10 +48,12 @@ Status RedistributedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& p
 
   // eq. 37, cached across cycles: B and W⁻¹ are those of the last call when the actuators' id is.
   if (problem.actuators_id == 0 || problem.actuators_id != first_pass_id_) {
+    first_pass_id_ = 0;  // until the update has succeeded
+    first_pass_.Reserve(problem.axes(), n);
     first_pass_.Update(problem.B, problem.inverse_weight);
     first_pass_id_ = problem.actuators_id;
   }
-  const WeightedPseudoInverse* pass = &first_pass_;
+  FaultWeightedPseudoInverse<Scalar>* pass = &first_pass_;
   // Fixed actuators keep their bound in u; free ones restart from u_p each pass. Actuators
   // with zero inverse weight have zero rows in B⁺, so the step leaves them where they are.
   u = problem.preferred;
@@ -40,11 +61,11 @@ Status RedistributedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& p
   int fixed = 0;
   while (true) {
     ++passes;
-    // τ − B·u_fixed − B·u_p,free, then u += B⁺·residual (Eigen's GEMV arithmetic, product_kernels.h)
+    // τ − B·u_fixed − B·u_p,free (Eigen's GEMV arithmetic, product_kernels.h), then u += B⁺·residual
     residual_ = problem.tau;
     internal::GemvAccumulate(problem.B.data(), problem.axes(), n, u.data(), -1.0, residual_.data(),
                              /*finite_matrix=*/true);
-    internal::GemvAccumulate(pass->matrix().data(), n, problem.axes(), residual_.data(), 1.0, u.data());
+    pass->AddStep(residual_, u);
     int newly_fixed = 0;
     for (Eigen::Index j = 0; j < n; ++j) {
       if (pass_inverse_weight_[j] == 0.0) continue;
@@ -74,8 +95,11 @@ Status RedistributedPseudoInverseAllocator::DoAllocate(const EffectiveProblem& p
     solution->AppendText(" pass(es)");
   }
   solution->iterations = passes;
-  return internal::PseudoInverseStatus(problem, u, options_.pseudo_inverse.demand_tolerance,
+  return internal::PseudoInverseStatus(problem, u, ScalarDemandTolerance<Scalar>(options_.pseudo_inverse.demand_tolerance),
                                        first_pass_.rank(), solution);
 }
+
+template class BasicRedistributedPseudoInverseAllocator<double>;
+template class BasicRedistributedPseudoInverseAllocator<float>;
 
 }  // namespace ftalloc

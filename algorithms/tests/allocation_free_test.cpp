@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <memory>
@@ -242,25 +243,38 @@ TEST_P(AllocationFree, CyclesOverVaryingProblemsDoNotAllocateOnceEachWasSeen) {
 
 // The counted problems exercise what they claim to (else a zero would prove little).
 TEST(AllocationFreeProblems, CoverExactBestEffortRankLossAndInvalidCases) {
-  std::unique_ptr<Allocator> allocator = Registry::Global().Create("redistributed-pseudo-inverse");
-  const std::vector<CycleProblem> problems = SameSizeProblems();
-  int exact = 0, best_effort = 0, invalid = 0, rank_loss = 0, multi_pass = 0;
-  for (const CycleProblem& entry : problems) {
-    EXPECT_EQ(entry.problem.axes(), kAxes) << entry.what;
-    EXPECT_EQ(entry.problem.actuators(), kActuators) << entry.what;
-    Solution solution;
-    const Status status = allocator->allocate(entry.problem, &solution);
-    exact += status == Status::kExact;
-    best_effort += status == Status::kBestEffort;
-    invalid += status == Status::kInvalidInput;
-    rank_loss += solution.IsUsable() && solution.rank < kAxes;
-    multi_pass += solution.iterations >= 2;
+  for (const char* name : {"redistributed-pseudo-inverse", "redistributed-pseudo-inverse-f32"}) {
+    std::unique_ptr<Allocator> allocator = Registry::Global().Create(name);
+    ASSERT_NE(allocator, nullptr) << name;
+    const std::vector<CycleProblem> problems = SameSizeProblems();
+    int exact = 0, best_effort = 0, invalid = 0, rank_loss = 0, multi_pass = 0;
+    for (const CycleProblem& entry : problems) {
+      EXPECT_EQ(entry.problem.axes(), kAxes) << entry.what;
+      EXPECT_EQ(entry.problem.actuators(), kActuators) << entry.what;
+      Solution solution;
+      const Status status = allocator->allocate(entry.problem, &solution);
+      exact += status == Status::kExact;
+      best_effort += status == Status::kBestEffort;
+      invalid += status == Status::kInvalidInput;
+      rank_loss += solution.IsUsable() && solution.rank < kAxes;
+      multi_pass += solution.iterations >= 2;
+    }
+    EXPECT_GE(exact, 2) << name;
+    EXPECT_GE(best_effort, 3) << name;
+    EXPECT_EQ(invalid, 4) << name;
+    EXPECT_GE(rank_loss, 2) << name;
+    EXPECT_GE(multi_pass, 2) << name;
   }
-  EXPECT_GE(exact, 2);
-  EXPECT_GE(best_effort, 3);
-  EXPECT_EQ(invalid, 4);
-  EXPECT_GE(rank_loss, 2);
-  EXPECT_GE(multi_pass, 2);
+}
+
+// Every allocator that declares itself allocation-free is counted above — the float32 ones too.
+TEST(AllocationFreeProblems, CountEveryFloatAllocator) {
+  const std::vector<std::string> names = AllocationFreeNames();
+  for (const char* name : {"clipped-pseudo-inverse-f32", "redistributed-pseudo-inverse-f32", "pseudo-inverse-qp-f32",
+                           "active-set-wls-f32", "warm-active-set-wls-f32", "active-set-min-norm-f32",
+                           "warm-active-set-min-norm-f32", "active-set-sls-f32", "eigen-pseudo-inverse-f32"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryAllocationFreeAllocator, AllocationFree,

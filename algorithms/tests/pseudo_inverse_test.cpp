@@ -5,6 +5,9 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -141,19 +144,26 @@ TEST(ShortenedPseudoInverse, KeepsTheDirectionOfAnUnattainableDemand) {
   }
 }
 
+// The clip is 1-Lipschitz, so the float twin stays within the unclipped step's tolerance at ε_f.
 TEST(ClippedPseudoInverse, ClipsEachActuatorOfTheWeightedSolution) {
-  std::unique_ptr<Allocator> allocator = Registry::Global().Create("clipped-pseudo-inverse");
-  for (unsigned seed = 0; seed < 30; ++seed) {
-    Problem problem = InteriorProblem(seed);
-    problem.tau *= 4.0;  // some actuators leave the box
-    Eigen::VectorXd lower, upper;
-    AdjustedBounds(problem, &lower, &upper);
-    const Eigen::VectorXd expected =
-        WeightedMinimumNormSolution(problem).cwiseMax(lower).cwiseMin(upper);  // eq. 38
-    Solution solution;
-    allocator->allocate(problem, &solution);
-    EXPECT_LE((solution.u - expected).norm(), SolveTolerance(problem, expected.norm()))
-        << "seed " << seed;
+  for (const std::string name : {"clipped-pseudo-inverse", "clipped-pseudo-inverse-f32"}) {
+    std::unique_ptr<Allocator> allocator = Registry::Global().Create(name);
+    ASSERT_NE(allocator, nullptr) << name;
+    int clipped_cases = 0;
+    for (unsigned seed = 0; seed < 30; ++seed) {
+      Problem problem = InteriorProblem(seed);
+      problem.tau *= 4.0;  // some actuators leave the box
+      Eigen::VectorXd lower, upper;
+      AdjustedBounds(problem, &lower, &upper);
+      const Eigen::VectorXd unclipped = WeightedMinimumNormSolution(problem);
+      const Eigen::VectorXd expected = unclipped.cwiseMax(lower).cwiseMin(upper);  // eq. 38
+      clipped_cases += expected != unclipped ? 1 : 0;
+      Solution solution;
+      allocator->allocate(problem, &solution);
+      EXPECT_LE((solution.u - expected).norm(), SolveTolerance(problem, unclipped.norm(), AllocatorEpsilon(name)))
+          << name << ", seed " << seed;
+    }
+    EXPECT_GE(clipped_cases, 5) << name;  // the premise: clipping was exercised (8 of the 30 seeds)
   }
 }
 
@@ -170,43 +180,57 @@ Problem OneSaturatingActuator() {
   return problem;
 }
 
+// In float the same answer to 16 ε_f |τ|: G = B W⁻¹ Bᵀ is 1×1 here (κ = 1), each pass a few roundings.
 TEST(RedistributedPseudoInverse, MeetsAttainableDemandThatClippingMisses) {
   const Problem problem = OneSaturatingActuator();
-  const double tolerance = 16 * kEpsilon * problem.tau.norm();
-  Solution clipped, redistributed;
-  Registry::Global().Create("clipped-pseudo-inverse")->allocate(problem, &clipped);
-  Registry::Global().Create("redistributed-pseudo-inverse")->allocate(problem, &redistributed);
+  for (const char* suffix : {"", "-f32"}) {
+    const std::string clipped_name = std::string("clipped-pseudo-inverse") + suffix;
+    const std::string redistributed_name = std::string("redistributed-pseudo-inverse") + suffix;
+    const double tolerance = 16 * AllocatorEpsilon(redistributed_name) * problem.tau.norm();
+    Solution clipped, redistributed;
+    Registry::Global().Create(clipped_name)->allocate(problem, &clipped);
+    Registry::Global().Create(redistributed_name)->allocate(problem, &redistributed);
 
-  EXPECT_EQ(clipped.status, Status::kBestEffort);
-  EXPECT_LE((clipped.u - Eigen::Vector3d(1.0, 0.4, 0.4)).norm(), tolerance);
-  EXPECT_EQ(redistributed.status, Status::kExact) << redistributed.message();
-  EXPECT_LE((redistributed.u - Eigen::Vector3d(1.0, 0.7, 0.7)).norm(), tolerance);
-  EXPECT_LE(std::abs(redistributed.tau_achieved[0] - 2.4), tolerance);
-  EXPECT_GE(redistributed.iterations, 2);
+    EXPECT_EQ(clipped.status, Status::kBestEffort) << clipped_name;
+    EXPECT_LE((clipped.u - Eigen::Vector3d(1.0, 0.4, 0.4)).norm(), tolerance) << clipped_name;
+    EXPECT_EQ(redistributed.status, Status::kExact) << redistributed_name << ": " << redistributed.message();
+    EXPECT_LE((redistributed.u - Eigen::Vector3d(1.0, 0.7, 0.7)).norm(), tolerance) << redistributed_name;
+    EXPECT_LE(std::abs(redistributed.tau_achieved[0] - 2.4), tolerance) << redistributed_name;
+    EXPECT_GE(redistributed.iterations, 2) << redistributed_name;
+  }
 }
 
+// A case decides "saturates" from the double reference; one whose eq. 37 answer lies within the
+// float solve's rounding of a bound could go either way in float, so the float twin is held to
+// the pass counts only where the margin to the box exceeds that rounding.
 TEST(RedistributedPseudoInverse, TakesMoreThanOnePassWhenTheWeightedSolutionSaturates) {
-  std::unique_ptr<Allocator> allocator = Registry::Global().Create("redistributed-pseudo-inverse");
-  int saturated_cases = 0;
-  for (unsigned seed = 0; seed < 60; ++seed) {
-    Problem problem = InteriorProblem(seed);
-    problem.tau *= 1.0 + seed % 5;  // ×1 (inside) up to ×5 (beyond the box)
-    Eigen::VectorXd lower, upper;
-    AdjustedBounds(problem, &lower, &upper);
-    const Eigen::VectorXd weighted = WeightedMinimumNormSolution(problem);
-    const bool saturates = !WithinBounds(weighted, lower, upper);
-    Solution solution;
-    allocator->allocate(problem, &solution);
-    if (saturates) {
-      ++saturated_cases;
-      EXPECT_GE(solution.iterations, 2) << "seed " << seed;
-    } else {
-      EXPECT_EQ(solution.iterations, 1) << "seed " << seed;
+  for (const std::string name : {"redistributed-pseudo-inverse", "redistributed-pseudo-inverse-f32"}) {
+    std::unique_ptr<Allocator> allocator = Registry::Global().Create(name);
+    ASSERT_NE(allocator, nullptr) << name;
+    int saturated_cases = 0;
+    for (unsigned seed = 0; seed < 60; ++seed) {
+      Problem problem = InteriorProblem(seed);
+      problem.tau *= 1.0 + seed % 5;  // ×1 (inside) up to ×5 (beyond the box)
+      Eigen::VectorXd lower, upper;
+      AdjustedBounds(problem, &lower, &upper);
+      const Eigen::VectorXd weighted = WeightedMinimumNormSolution(problem);
+      double margin = std::numeric_limits<double>::infinity();  // nearest approach to a bound of a movable actuator
+      for (int j = 0; j < problem.actuators(); ++j) {
+        if (upper[j] > lower[j]) margin = std::min({margin, std::abs(weighted[j] - lower[j]), std::abs(upper[j] - weighted[j])});
+      }
+      const bool in_float = AllocatorEpsilon(name) > kEpsilon;
+      const bool decided = !in_float || margin > SolveTolerance(problem, weighted.norm(), AllocatorEpsilon(name));
+      const bool saturates = !WithinBounds(weighted, lower, upper);
+      Solution solution;
+      allocator->allocate(problem, &solution);
+      if (saturates) ++saturated_cases;
+      if (decided && saturates) EXPECT_GE(solution.iterations, 2) << name << ", seed " << seed;
+      if (decided && !saturates) EXPECT_EQ(solution.iterations, 1) << name << ", seed " << seed;
+      EXPECT_LE(solution.iterations, problem.actuators()) << name << ", seed " << seed;
+      EXPECT_TRUE(WithinBounds(solution.u, lower, upper)) << name << ", seed " << seed;
     }
-    EXPECT_LE(solution.iterations, problem.actuators()) << "seed " << seed;
-    EXPECT_TRUE(WithinBounds(solution.u, lower, upper)) << "seed " << seed;
+    EXPECT_GE(saturated_cases, 10) << name;  // the premise: saturation was exercised
   }
-  EXPECT_GE(saturated_cases, 10);  // the premise: saturation was exercised
 }
 
 // Non-zero preferred command: u = u_p + B⁺(τ − B u_p), in a box too wide to bite.
@@ -244,7 +268,9 @@ INSTANTIATE_TEST_SUITE_P(Registered, PseudoInverseFamily, ::testing::ValuesIn(kP
 INSTANTIATE_TEST_SUITE_P(Registered, FaultWeightedFamily,
                          ::testing::ValuesIn([] {
                            std::vector<std::string> names = {"weighted-pseudo-inverse", "clipped-pseudo-inverse",
-                                                             "redistributed-pseudo-inverse"};
+                                                             "redistributed-pseudo-inverse",
+                                                             "clipped-pseudo-inverse-f32",
+                                                             "redistributed-pseudo-inverse-f32"};
                            names.insert(names.end(), kFactoredPseudoInverses.begin(), kFactoredPseudoInverses.end());
                            return names;
                          }()),

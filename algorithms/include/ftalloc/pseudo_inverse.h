@@ -3,6 +3,7 @@
 #pragma once
 
 #include "ftalloc/allocator.h"
+#include "ftalloc/fault_weighted_pseudo_inverse.h"
 #include "ftalloc/weighted_pseudo_inverse.h"
 
 namespace ftalloc {
@@ -59,11 +60,15 @@ class WeightedPseudoInverseAllocator final : public Allocator {
 };
 
 // The paper's clipped pseudo-inverse (eq. 38): u = sat(u_p + B⁺(τ − B u_p)) with the
-// fault-weighted B⁺ of eq. 37, each actuator clipped to its own bounds.
-class ClippedPseudoInverseAllocator final : public Allocator {
+// fault-weighted B⁺ of eq. 37, each actuator clipped to its own bounds. Scalar = float
+// ("clipped-pseudo-inverse-f32"): B⁺ by FaultWeightedPseudoInverse<float> (factored and applied
+// in float on the normalised system); the residual τ − B u_p, the clip and the status in double,
+// exact at 1024 ε_f = 1.2e-4 of the force scale (ScalarDemandTolerance).
+template <typename Scalar>
+class BasicClippedPseudoInverseAllocator final : public Allocator {
  public:
-  explicit ClippedPseudoInverseAllocator(PseudoInverseOptions options = {});
-  std::string_view name() const noexcept override { return "clipped-pseudo-inverse"; }
+  explicit BasicClippedPseudoInverseAllocator(PseudoInverseOptions options = {});
+  std::string_view name() const noexcept override;
   std::string_view summary() const noexcept override;
   AllocatorTraits traits() const noexcept override;
 
@@ -72,10 +77,13 @@ class ClippedPseudoInverseAllocator final : public Allocator {
 
  private:
   PseudoInverseOptions options_;
-  WeightedPseudoInverse pseudo_inverse_;
+  FaultWeightedPseudoInverse<Scalar> pseudo_inverse_;
   std::uint64_t pseudo_inverse_id_ = 0;  // EffectiveProblem::actuators_id of pseudo_inverse_'s input
   Eigen::VectorXd residual_;  // m
 };
+using ClippedPseudoInverseAllocator = BasicClippedPseudoInverseAllocator<double>;
+extern template class BasicClippedPseudoInverseAllocator<double>;
+extern template class BasicClippedPseudoInverseAllocator<float>;
 
 struct RedistributedPseudoInverseOptions {
   PseudoInverseOptions pseudo_inverse;
@@ -88,11 +96,15 @@ struct RedistributedPseudoInverseOptions {
 // leaves its bounds at the bound it crossed, re-allocate the remaining demand
 // τ − B u_fixed over the actuators still free, and repeat until none saturates or none is
 // free. iterations = passes. Reallocating with a fixed actuator is the same as giving it a
-// zero inverse weight, so each pass is one WeightedPseudoInverse update.
-class RedistributedPseudoInverseAllocator final : public Allocator {
+// zero inverse weight, so each pass is one update of the pseudo-inverse. Scalar = float
+// ("redistributed-pseudo-inverse-f32"): each pass's B⁺ factored and applied in float
+// (FaultWeightedPseudoInverse<float>); residuals, the saturation test, the fixing at the bound
+// and the status in double, exact at 1024 ε_f (ScalarDemandTolerance).
+template <typename Scalar>
+class BasicRedistributedPseudoInverseAllocator final : public Allocator {
  public:
-  explicit RedistributedPseudoInverseAllocator(RedistributedPseudoInverseOptions options = {});
-  std::string_view name() const noexcept override { return "redistributed-pseudo-inverse"; }
+  explicit BasicRedistributedPseudoInverseAllocator(RedistributedPseudoInverseOptions options = {});
+  std::string_view name() const noexcept override;
   std::string_view summary() const noexcept override;
   AllocatorTraits traits() const noexcept override;
 
@@ -101,11 +113,14 @@ class RedistributedPseudoInverseAllocator final : public Allocator {
 
  private:
   RedistributedPseudoInverseOptions options_;
-  WeightedPseudoInverse first_pass_;   // cached across cycles: the unreduced B⁺
-  std::uint64_t first_pass_id_ = 0;    // EffectiveProblem::actuators_id of first_pass_'s input
-  WeightedPseudoInverse later_pass_;   // recomputed for each reduced actuator set
+  FaultWeightedPseudoInverse<Scalar> first_pass_;  // cached across cycles: the unreduced B⁺
+  std::uint64_t first_pass_id_ = 0;                 // EffectiveProblem::actuators_id of first_pass_'s input
+  FaultWeightedPseudoInverse<Scalar> later_pass_;  // recomputed for each reduced actuator set
   Eigen::VectorXd pass_inverse_weight_;  // n: 0 for fixed actuators
   Eigen::VectorXd residual_;             // m
 };
+using RedistributedPseudoInverseAllocator = BasicRedistributedPseudoInverseAllocator<double>;
+extern template class BasicRedistributedPseudoInverseAllocator<double>;
+extern template class BasicRedistributedPseudoInverseAllocator<float>;
 
 }  // namespace ftalloc

@@ -217,10 +217,12 @@ inline const std::vector<std::string> kFactoredPseudoInverses = {
     "cod-pseudo-inverse-f32",      "cholesky-pseudo-inverse-f32", "precomputed-pseudo-inverse-f32",
     "eigen-pseudo-inverse-f32"};
 
-// The pseudo-inverse family of pseudo_inverse.h (eqs. 37–38, redistribution) and the factored ones.
+// The pseudo-inverse family of pseudo_inverse.h (eqs. 37–38, redistribution; clipped and
+// redistributed also in float) and the factored ones.
 inline const std::vector<std::string> kPseudoInverseFamily = [] {
   std::vector<std::string> names = {"pseudo-inverse", "weighted-pseudo-inverse", "clipped-pseudo-inverse",
-                                    "redistributed-pseudo-inverse"};
+                                    "redistributed-pseudo-inverse", "clipped-pseudo-inverse-f32",
+                                    "redistributed-pseudo-inverse-f32"};
   names.insert(names.end(), kFactoredPseudoInverses.begin(), kFactoredPseudoInverses.end());
   return names;
 }();

@@ -1,0 +1,59 @@
+// The fault-weighted pseudo-inverse of eq. 37, B⁺ = W⁻¹Bᵀ(BW⁻¹Bᵀ)⁻¹, in a chosen scalar, for the
+// allocators that apply it to residuals of their own (clipped, eq. 38; redistributed): one
+// template of each allocator, with this type choosing the arithmetic.
+//   double: WeightedPseudoInverse's n×m matrix (cached while B and W⁻¹ stay), applied with
+//           Eigen's GEMV arithmetic — bit for bit what the double allocators computed before.
+//   float:  FactoredPseudoInverse<float> by kEigen (the eigen-decomposition of B W⁻¹ Bᵀ, the
+//           method of WeightedPseudoInverse) on the normalised system A = (B/s)·D; the residual
+//           scaled to ‖·‖∞ = 1 and converted to float, the step converted back (the boundary of
+//           factored_pseudo_inverse.h). Rank threshold: sqrt(rank_tolerance) on singular values,
+//           raised to the Gram floor sqrt(64 ε_f) = 2.8e-3 (RankThreshold).
+// Allocation-free after Reserve() / the first Update() of a size.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "ftalloc/factored_pseudo_inverse.h"
+#include "ftalloc/weighted_pseudo_inverse.h"
+
+namespace ftalloc {
+
+template <typename Scalar>
+class FaultWeightedPseudoInverse;
+
+template <>
+class FaultWeightedPseudoInverse<double> {
+ public:
+  // rank_tolerance: on the eigenvalues of B W⁻¹ Bᵀ (PseudoInverseOptions::rank_tolerance).
+  explicit FaultWeightedPseudoInverse(double rank_tolerance) : pseudo_inverse_(rank_tolerance) {}
+  void Reserve(Eigen::Index axes, Eigen::Index actuators) { pseudo_inverse_.Reserve(axes, actuators); }
+  // Recomputes B⁺ when B or W⁻¹ differ from those of the last computation.
+  void Update(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight) {
+    pseudo_inverse_.Update(B, inverse_weight);
+  }
+  // u += B⁺ residual (residual: m, units of τ; u: n, command units).
+  void AddStep(const Eigen::VectorXd& residual, Eigen::VectorXd& u);
+  int rank() const { return pseudo_inverse_.rank(); }
+
+ private:
+  WeightedPseudoInverse pseudo_inverse_;
+};
+
+template <>
+class FaultWeightedPseudoInverse<float> {
+ public:
+  explicit FaultWeightedPseudoInverse(double rank_tolerance);
+  void Reserve(Eigen::Index axes, Eigen::Index actuators);
+  // Factors B W⁻¹ on every call (the caller skips it for the same actuators' id).
+  void Update(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight) {
+    pseudo_inverse_.Factor(B, inverse_weight);
+  }
+  void AddStep(const Eigen::VectorXd& residual, Eigen::VectorXd& u);
+  int rank() const { return pseudo_inverse_.rank(); }
+
+ private:
+  FactoredPseudoInverse<float> pseudo_inverse_;
+  Eigen::VectorXd step_;  // n, B⁺ residual in double
+};
+
+}  // namespace ftalloc
