@@ -33,6 +33,7 @@ Standard library only (the system python, /usr/bin/python3).
 """
 
 import argparse
+import copy
 import datetime
 import glob
 import json
@@ -373,6 +374,29 @@ def write_run(path, run):
         f.write("\n ]}\n")
 
 
+def add_new_entries(baseline, run):
+    """The baseline with the run's entries whose keys it lacks appended: the entries it holds
+    stay byte for byte (they were measured on their own, quieter, machine state), and the
+    context lists the addition (when, from which commit, which keys). For a new allocator on a
+    shared machine: its instruction counts are deterministic, its ratios relative to the same
+    run's baselines. Returns (baseline, added keys)."""
+    merged = copy.deepcopy(baseline)
+    held = set(entries_of(baseline, "baseline"))
+    added = [e for e in run["benchmarks"] if benchmark_key(e) not in held]
+    merged["benchmarks"] += added
+    keys = sorted({benchmark_key(e) for e in added})
+    if keys:
+        merged["context"].setdefault("ftalloc_gate_additions", []).append({
+            "created_utc": run["context"].get("ftalloc_gate", {}).get("created_utc"),
+            "ftalloc_git_commit": run["context"].get("ftalloc_git_commit"),
+            "load_avg": run["context"].get("load_avg"),
+            "entries": len(keys),
+            "allocators": sorted({k.split("/")[1] if k.startswith("instructions/") else k.split("/")[0]
+                                  for k in keys}),
+        })
+    return merged, keys
+
+
 # ----------------------------------------------------------------------------- commands
 
 def add_compare_options(parser):
@@ -474,6 +498,9 @@ def main(argv=None):
     p = commands.add_parser("record", help="measure and write the baseline")
     add_measure_options(p)
     p.add_argument("--baseline", default=DEFAULT_BASELINE)
+    p.add_argument("--only-new", action="store_true",
+                   help="keep every entry the baseline holds; add only the run's entries it lacks"
+                        " (a new allocator), listed in context.ftalloc_gate_additions")
     args = parser.parse_args(argv)
 
     try:
@@ -491,6 +518,13 @@ def main(argv=None):
             if run["context"]["ftalloc_gate"]["slowdown"] != "none":
                 raise GateError("refusing to record a baseline with FTALLOC_BENCH_SLOWDOWN set")
             os.makedirs(os.path.dirname(os.path.abspath(args.baseline)), exist_ok=True)
+            if args.only_new:
+                baseline, _ = load_run(args.baseline)
+                merged, keys = add_new_entries(baseline, run)
+                write_run(args.baseline, merged)
+                print(f"added {len(keys)} entries to {os.path.relpath(args.baseline)} "
+                      f"(now {len(merged['benchmarks'])}); commit it")
+                return 0
             write_run(args.baseline, run)
             print(f"recorded {os.path.relpath(args.baseline)}: {len(run['benchmarks'])} entries "
                   f"in {run['context']['ftalloc_gate']['seconds']} s; commit it")

@@ -135,6 +135,21 @@ class Entries(unittest.TestCase):
         self.assertIn("missing", [r[6] for r in gate.compare(entries(make_run()), entries(run))])
         self.assertNotIn("missing", [r[6] for r in gate.compare(entries(make_run()), entries(run), allow_missing=True)])
 
+    def test_only_new_entries_are_added_to_a_baseline(self):
+        baseline = make_run()
+        run = make_run()
+        run["benchmarks"][0]["iterations_median"] = 99  # held in the baseline: must not change
+        run["benchmarks"].append(entry("clipped-pseudo-inverse-f32/cold-set/(6,8)", iterations_median=1))
+        run["context"] = {"ftalloc_git_commit": "abc", "ftalloc_gate": {"created_utc": "now"}}
+        merged, keys = gate.add_new_entries(baseline, run)
+        self.assertEqual(keys, ["clipped-pseudo-inverse-f32/cold-set/(6,8)"])
+        self.assertEqual(merged["benchmarks"][:3], baseline["benchmarks"])
+        self.assertEqual(len(merged["benchmarks"]), 4)
+        self.assertEqual(merged["context"]["ftalloc_gate_additions"][0]["allocators"], ["clipped-pseudo-inverse-f32"])
+        self.assertEqual(entries(baseline)["warm-active-set-wls/warm-trajectory/(6,8)"]["iterations_median"], 2)
+        self.assertEqual(verdicts(gate.compare(entries(merged), entries(run))),
+                         {("warm-active-set-wls/warm-trajectory/(6,8)", "iterations_median"): "REGRESSION"})
+
     def test_a_new_allocator_is_listed_not_failed(self):
         run = make_run()
         run["benchmarks"].append(entry("faster-wls/cold-set/(6,8)", iterations_mean=1))
