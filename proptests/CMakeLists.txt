@@ -12,7 +12,9 @@ foreach(suite conformance_properties exact_properties metamorphic_properties)
   add_executable(${suite} ${suite}.cpp)
   target_link_libraries(${suite} PRIVATE ftalloc_proptest_main ftalloc::reference rapidcheck rapidcheck_gtest GTest::gtest)
   # random_problems.h: the test support's independent fault model (ModelB, AdjustedBounds).
-  target_include_directories(${suite} PRIVATE ${PROJECT_SOURCE_DIR}/algorithms/tests/support)
+  # float_tolerance.h: the float32-vs-double tolerances the vehicle and regression suites use.
+  target_include_directories(${suite} PRIVATE ${PROJECT_SOURCE_DIR}/algorithms/tests/support
+                             ${PROJECT_SOURCE_DIR}/reference/tests)
   target_compile_definitions(${suite} PRIVATE FTALLOC_COUNTEREXAMPLE_DIR="${CMAKE_CURRENT_BINARY_DIR}/counterexamples")
   gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "RC_PARAMS=max_success=${FTALLOC_PROPERTY_CASES} seed=20261213")

@@ -6,14 +6,18 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "counterexample.h"
 #include "ftalloc/effective_problem_builder.h"
 #include "ftalloc/reference/all_allocators.h"
+#include "float_tolerance.h"
 #include "generators.h"
 #include "oracle.h"
 
@@ -346,6 +350,126 @@ FTALLOC_PROPERTY(ExactAllocators, WarmStartEqualsColdStartAlongATrajectory) {
     warm->allocate(ToProblem(p), &w);
     RC_ASSERT(w.iterations == 0);
     RC_CLASSIFY(warm_iterations <= steps, std::string(warm_name) + ": ≤ 1 iteration per cycle on average");
+  }
+}
+
+// The same trajectory for the float32 twins (warm-active-set-wls-f32 / active-set-wls-f32,
+// warm-active-set-min-norm-f32 / active-set-min-norm-f32), on the B float resolves
+// (FloatResolvable, float_tolerance.h: κ(B W^-1/2) ≤ 1e3, full row rank, command units within
+// 1e3; an exactly rank-deficient B is rounded to full rank in float, which changes the faces of
+// the attainable set: those cases say so and compare nothing). Warm and cold run the same
+// float solver from different working sets, so each answer carries float's rounding on its own:
+//  - status: the same, unless both demand misses lie within δ = 1024 ε_f of the exactness
+//    threshold (the float demand tolerance: how far apart two float answers' B u can be);
+//  - τ achieved: ‖W_v(B w − B c)‖∞ ≤ (tol_w + tol_c)·force_scale·max W_v, each answer within
+//    its declared tolerance (1024 ε_f) of the one exact τ (τ itself, or SLS's unique τ*);
+//  - MIN-NORM commands, where warm and cold hold the same working set (the same free set F; on
+//    a nearly degenerate face which bound holds is decided by multipliers of rounding size,
+//    which float does not resolve): both solve B_F u_F = τ* − B_held u_held with the least
+//    D⁻¹-norm, u_F = P r with P = D_F B_Fᵀ(B_F D_F B_Fᵀ)⁺ = D_F^{1/2} A_F⁺ (A_F = B_F D_F^{1/2}).
+//    Their τ* agree to the declared tolerances (above; τ itself when attainable, stage 1's τ*
+//    of an unattainable one, which float resolves only to them), so the commands differ by at
+//    most ‖P‖∞ (tol_w + tol_c) force_scale, plus each solve's own rounding, 1024 ε_f κ(A_F) of
+//    the command unit s_u (the QR's γ_mn through κ of the factored matrix). κ of the whole
+//    B W^-1/2 does not bound this: two nearly parallel free columns make ‖P‖ large on a B that
+//    is well conditioned (seed 2, 3: an SLS answer trades u_2 against a column 0.16 × it);
+//  - WLS commands: the objective is μ-strongly convex with Hessian H = W_u² + γ BᵀW_v²B, and a
+//    float answer's KKT residual is at most 1024 ε_f ‖H‖ s_u (s_u = the boundary's command unit,
+//    max |u̲|, |ū|, |u_p|), so each lies within 1024 ε_f κ(H) s_u of the optimum and
+//    |w − c|∞ ≤ 2·1024 ε_f κ(H) s_u. With γ = 1e6 κ(H) ≈ γ‖B‖²/w_u² puts that beyond the box
+//    (the split among actuators is set by the effort term, 1/γ below the demand term: not
+//    resolved in float); the commands are compared only where the bound is below the range.
+//  - re-solving the last problem from its own answer takes 0 working-set changes.
+FTALLOC_PROPERTY(ExactAllocators, FloatWarmStartEqualsFloatColdStartAlongATrajectory) {
+  oracle::OracleProblem p = GenerateSmallProblem(true);
+  const int n = static_cast<int>(p.B.cols());
+  Eigen::VectorXd phase(n);
+  for (int j = 0; j < n; ++j) phase[j] = Number(0.0, 6.283);
+  const double step = *rc::gen::element(0.01, 0.1);
+  p.tau = Eigen::VectorXd::Zero(p.B.rows());  // set along the trajectory; B, box and weights decide
+  const Problem first = ToProblem(p);
+  EffectiveProblemBuilder healthy;
+  healthy.Build(first);
+  const bool resolvable = reference::FloatResolvable(healthy.effective());
+  RC_CLASSIFY(!resolvable, "beyond float32: not compared");
+  if (!resolvable) return;
+  const double epsilon = reference::kFloatEpsilon;
+  // κ(H) of WLS's Hessian, H = W_u² + γ BᵀW_v²B (n×n).
+  const Eigen::MatrixXd hessian = Eigen::MatrixXd(p.actuator_weight.cwiseAbs2().asDiagonal()) +
+                                  p.gamma * p.B.transpose() * p.demand_weight.cwiseAbs2().asDiagonal() * p.B;
+  const Eigen::VectorXd curvature = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(hessian).eigenvalues();
+  const double hessian_condition = curvature[n - 1] / curvature[0];
+  const double command_unit = std::max({p.lower.cwiseAbs().maxCoeff(), p.upper.cwiseAbs().maxCoeff(),
+                                        p.preferred.cwiseAbs().maxCoeff()});
+  const Eigen::VectorXd range = p.upper - p.lower;
+  for (const auto& [warm_name, cold_name] : {std::pair{"warm-active-set-wls-f32", "active-set-wls-f32"},
+                                             std::pair{"warm-active-set-min-norm-f32", "active-set-min-norm-f32"}}) {
+    auto warm = reference::AllAllocators().Create(warm_name);
+    auto cold = reference::AllAllocators().Create(cold_name);
+    RC_ASSERT(warm != nullptr && cold != nullptr);
+    const bool wls = std::string_view(warm_name).find("wls") != std::string_view::npos;
+    const double tolerance = warm->traits().demand_tolerance + cold->traits().demand_tolerance;
+    const double wls_bound = 2.0 * 1024.0 * epsilon * hessian_condition * command_unit;
+    const bool commands_resolved = !wls || wls_bound < range.minCoeff();
+    RC_CLASSIFY(commands_resolved, std::string(warm_name) + ": commands compared");
+    Solution w, c;
+    const int steps = 60;
+    int steps_on_different_working_sets = 0;
+    for (int k = 0; k < steps; ++k) {
+      Eigen::VectorXd u_star(n);
+      for (int j = 0; j < n; ++j) u_star[j] = 1.3 * std::sin(step * k + phase[j]);
+      p.tau = p.B * u_star;  // often outside the box: saturation comes and goes
+      Problem problem = ToProblem(p);
+      Keep(problem);
+      EffectiveProblemBuilder builder;
+      builder.Build(problem);
+      const double force_scale = builder.effective().force_scale * p.demand_weight.maxCoeff();
+      const Status warm_status = warm->allocate(problem, &w);
+      const Status cold_status = cold->allocate(problem, &c);
+      const double warm_miss = p.demand_weight.cwiseProduct(p.B * w.u - p.tau).lpNorm<Eigen::Infinity>() / force_scale;
+      const double cold_miss = p.demand_weight.cwiseProduct(p.B * c.u - p.tau).lpNorm<Eigen::Infinity>() / force_scale;
+      RC_LOG() << warm_name << " step " << k << ": warm " << ToString(warm_status) << " (" << w.iterations
+               << " it, miss " << warm_miss << ", " << w.message() << "), cold " << ToString(cold_status) << " ("
+               << c.iterations << " it, miss " << cold_miss << ")\n";
+      RC_ASSERT(warm_status == Status::kExact || warm_status == Status::kBestEffort);
+      RC_ASSERT(cold_status == Status::kExact || cold_status == Status::kBestEffort);
+      const double threshold = cold->traits().demand_tolerance, gap = 1024.0 * epsilon;
+      const bool near_threshold = std::abs(warm_miss - threshold) <= gap && std::abs(cold_miss - threshold) <= gap;
+      if (!near_threshold) RC_ASSERT(warm_status == cold_status);
+      RC_ASSERT(p.demand_weight.cwiseProduct(p.B * (w.u - c.u)).lpNorm<Eigen::Infinity>() <= tolerance * force_scale);
+      if (!wls) {
+        std::vector<int> free;  // the cold answer's free set: strictly inside the box
+        bool same_working_set = true;
+        for (int j = 0; j < n; ++j) {
+          const bool warm_free = w.u[j] > p.lower[j] && w.u[j] < p.upper[j];
+          const bool cold_free = c.u[j] > p.lower[j] && c.u[j] < p.upper[j];
+          same_working_set = same_working_set && warm_free == cold_free &&
+                             (cold_free || (w.u[j] == p.lower[j]) == (c.u[j] == p.lower[j]));
+          if (cold_free) free.push_back(j);
+        }
+        steps_on_different_working_sets += same_working_set ? 0 : 1;
+        if (same_working_set && !free.empty()) {
+          Eigen::MatrixXd A(p.B.rows(), free.size());
+          Eigen::VectorXd root(free.size());
+          for (std::size_t k = 0; k < free.size(); ++k) {
+            root[k] = std::sqrt(1.0 / p.actuator_weight[free[k]]);  // D = W_u⁻¹ (healthy)
+            A.col(k) = p.B.col(free[k]) * root[k];
+          }
+          const Eigen::MatrixXd P = root.asDiagonal() * Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(A).pseudoInverse();
+          const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(A).singularValues();
+          const double free_condition = sigma[sigma.size() - 1] > 0.0 ? sigma[0] / sigma[sigma.size() - 1] : 1e300;
+          const double bound = P.cwiseAbs().rowwise().sum().maxCoeff() * tolerance * force_scale +
+                               2.0 * 1024.0 * epsilon * free_condition * command_unit;
+          for (int j : free) RC_ASSERT(std::abs(w.u[j] - c.u[j]) <= bound);
+        }
+      } else if (commands_resolved) {
+        RC_ASSERT((w.u - c.u).lpNorm<Eigen::Infinity>() <= wls_bound);
+      }
+    }
+    RC_CLASSIFY(steps_on_different_working_sets > 0, std::string(warm_name) + ": some steps on different working sets");
+    // Re-solving the last problem from its own solution changes nothing.
+    warm->allocate(ToProblem(p), &w);
+    RC_ASSERT(w.iterations == 0);
   }
 }
 

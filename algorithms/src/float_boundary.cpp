@@ -50,7 +50,21 @@ bool FloatBoundary::Load(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, c
   upper_ = (upper / command_unit_).cast<float>();
   preferred_ = (preferred / command_unit_).cast<float>();
   preferred_double_ = preferred;
-  d_ = (d / weight_unit_).cast<float>();
+  // d' = d/d_max, with a positive d' below FLT_MIN raised to FLT_MIN rather than flushed to 0.
+  // 0 would make the actuator immobile, which changes the problem: SLS's stage 1 is weight-free
+  // (every actuator with d > 0 moves, sls_solver.h), so τ* moved (data/regressions/
+  // sls_answer_depends_on_command_units.json: f = 0.00144, ω ≈ 6e-302, held at u̲ in float,
+  // at ū in double, h_j = b_jᵀ(Bu − τ) = −0.48 < 0 at u̲: not stage 1's minimiser), and MIN-NORM
+  // could lose the equality B u = τ. FLT_MIN = 1.2e-38 in its place changes nothing else float
+  // resolves: wherever the actuator need not move, its share of a motion is
+  // d'_j b_j² / Σ d'_k b_k² ≤ 1.2e-38 of the actuator with d' = 1 (MIN-NORM, stage 2), and in WLS
+  // its effort weight 1/d' ≥ 8.5e37 against a demand weight Γ' ≤ 1e20 (the clamp of c' below)
+  // moves it by at most 1e-17 of its range; float already receives d' of that size (FLT_MIN up).
+  d_.resize(n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const float scaled = static_cast<float>(d[j] / weight_unit_);
+    d_[j] = d[j] > 0.0 && !(scaled >= std::numeric_limits<float>::min()) ? std::numeric_limits<float>::min() : scaled;
+  }
   if (c != nullptr) {
     c_.resize(m);
     for (Eigen::Index i = 0; i < m; ++i) {
@@ -115,7 +129,7 @@ void FloatBoundary::FromScaled(const Vector& scaled, const Eigen::VectorXd& lowe
   u.resize(scaled.size());
   for (Eigen::Index j = 0; j < scaled.size(); ++j) {
     // A float command equal to the converted bound or u_p is the solver holding it there (a
-    // bound in the working set; an actuator float cannot move, d' below FLT_MIN, at u_p): the
+    // bound in the working set; an actuator that cannot move, d' = 0, at u_p): the
     // double value itself, not s_u times its float rounding — that rounding, divided by a tiny
     // inverse weight, would be a huge effort in the stated problem.
     if (scaled[j] == lower_[j]) {

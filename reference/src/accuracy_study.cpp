@@ -92,10 +92,14 @@ double TimeCalls(Allocator& allocator, const Problem& a, const Problem& b, int r
 
 std::vector<std::string> DefaultAccuracyAllocators(const Registry& registry) {
   std::vector<std::string> names;
-  for (const std::string& name : {"weighted-pseudo-inverse", "svd-pseudo-inverse", "cod-pseudo-inverse",
-                                  "cholesky-pseudo-inverse", "precomputed-pseudo-inverse", "eigen-pseudo-inverse",
-                                  "svd-pseudo-inverse-f32", "cod-pseudo-inverse-f32", "cholesky-pseudo-inverse-f32",
-                                  "precomputed-pseudo-inverse-f32", "eigen-pseudo-inverse-f32"}) {
+  // The box is too wide to bite (AccuracyCases), so clipped and redistributed are eq. 37 through
+  // their own code path: in float, FaultWeightedPseudoInverse<float>.
+  for (const std::string& name : {"weighted-pseudo-inverse", "clipped-pseudo-inverse", "redistributed-pseudo-inverse",
+                                  "svd-pseudo-inverse", "cod-pseudo-inverse", "cholesky-pseudo-inverse",
+                                  "precomputed-pseudo-inverse", "eigen-pseudo-inverse", "clipped-pseudo-inverse-f32",
+                                  "redistributed-pseudo-inverse-f32", "svd-pseudo-inverse-f32", "cod-pseudo-inverse-f32",
+                                  "cholesky-pseudo-inverse-f32", "precomputed-pseudo-inverse-f32",
+                                  "eigen-pseudo-inverse-f32"}) {
     if (registry.Find(name) != nullptr) names.push_back(name);
   }
   return names;

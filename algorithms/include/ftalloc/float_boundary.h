@@ -15,8 +15,10 @@ namespace ftalloc {
 //   ½(u − u_p)ᵀ diag(1/d)(u − u_p) + ½(Bu − τ)ᵀ diag(1/c)(Bu − τ)
 // to s_u²/d_max times the same objective in (B', u', τ') with d' = d/d_max and
 // c' = c/(s_B² d_max) (BoxActiveSet's form; MIN-NORM has c = 0). Every entry of B', u̲', ū', u_p'
-// is then in [−1, 1] and d' in [0, 1] — an inverse weight below float's smallest normal after
-// normalisation (1e-38 of the largest) is 0: that actuator does not move. The multipliers of
+// is then in [−1, 1] and d' in [0, 1] — a positive inverse weight below float's smallest normal
+// after normalisation (1e-38 of the largest) is raised to FLT_MIN, not flushed to 0: the actuator
+// stays mobile where it must move (SLS's weight-free stage 1), and nowhere else does float
+// resolve the difference (float_boundary.cpp). The multipliers of
 // the stated problem are λ = λ'·s_u/(s_B d_max) and g = g'·s_u/d_max.
 // A demand beyond kFarDemand = 1e12 × what the normalised box can reach is scaled down to it in
 // double before the conversion: the minimiser then depends only on τ's direction, to within
