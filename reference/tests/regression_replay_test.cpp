@@ -165,6 +165,48 @@ void ExpectClassAgrees(const std::vector<ProblemClass>& classes) {
   }
 }
 
+// data/regressions/sls_answer_depends_on_command_units.json, in float (its "comment"): actuator 1's
+// inverse weight exp(1 − 1/0.00144) = 6e-302 was flushed to 0 at the float boundary, which made
+// it immobile, and the float MIN-NORM/SLS answers held it at u̲ where the SLS answer has it at ū
+// (stage 1 is weight-free). FloatResolvable excludes the file (B has rank 3 < 5 axes), but the
+// rank loss is exact in float too (equal rows, equal columns stay equal when rounded), so the
+// float allocators are compared with double here: the same status, τ achieved within the two
+// declared tolerances, commands within 1024 κ ε_f of the range (FloatCommandTolerance, κ of
+// the B W^-1/2 that acts). Before the fix the commands differed by the whole range of u_1.
+// The float answer comes from the penalty stage (stage 2 fails beside d' = FLT_MIN): reported.
+TEST(RegressionReplay, FloatSlsMovesAnActuatorOfTinyInverseWeightAsDoubleDoes) {
+  const std::string file = std::string(FTALLOC_DATA_DIR) + "/regressions/sls_answer_depends_on_command_units.json";
+  nlohmann::json value;
+  std::vector<Problem> problems;
+  bool was_array = false;
+  std::string error;
+  ASSERT_TRUE(LoadJsonFile(file, &value, &error) && ParseProblems(value, &problems, &was_array, &error)) << error;
+  ASSERT_EQ(problems.size(), 2u);
+  for (const char* name : {"active-set-min-norm", "warm-active-set-min-norm", "active-set-sls"}) {
+    auto in_double = AllAllocators().Create(name);
+    auto in_float = AllAllocators().Create(std::string(name) + "-f32");
+    ASSERT_NE(in_float, nullptr) << name;
+    for (const Problem& p : problems) {
+      EffectiveProblemBuilder faulted;
+      faulted.Build(p);
+      const EffectiveProblem& e = faulted.effective();
+      const Eigen::VectorXd range = (e.upper - e.lower).cwiseMax(1e-300);
+      Solution d, f;
+      const Status double_status = in_double->allocate(p, &d);
+      const Status float_status = in_float->allocate(p, &f);
+      const std::string what = std::string(name) + "-f32: " + std::string(f.message());
+      EXPECT_EQ(float_status, double_status) << what;
+      const double tolerance = in_float->traits().demand_tolerance + in_double->traits().demand_tolerance;
+      EXPECT_LE((f.tau_achieved - d.tau_achieved).lpNorm<Eigen::Infinity>(), tolerance * e.force_scale) << what;
+      EXPECT_LE((f.u - d.u).cwiseAbs().cwiseQuotient(range).maxCoeff(), FloatCommandTolerance(WeightedCondition(e)))
+          << what << "\n  float  " << f.u.transpose() << "\n  double " << d.u.transpose();
+      if (f.message().find("penalty-stage") != std::string_view::npos) {
+        std::cout << "open (float stage 2 fails beside d' = FLT_MIN): " << what << "\n";
+      }
+    }
+  }
+}
+
 TEST(RegressionReplay, MinNormAndSlsSolversAgreeOnEveryKeptCase) {
   ExpectClassAgrees({ProblemClass::kMinNorm, ProblemClass::kSls});
 }
