@@ -4,6 +4,7 @@
 
 #include "ftalloc/factored_pseudo_inverse_allocator.h"
 #include "ftalloc/pseudo_inverse.h"
+#include "fault_weighted_step.h"
 #include "product_kernels.h"
 #include "pseudo_inverse_steps.h"
 
@@ -50,7 +51,7 @@ Status BasicClippedPseudoInverseAllocator<Scalar>::DoAllocate(const EffectivePro
   internal::GemvAccumulate(problem.B.data(), problem.axes(), problem.actuators(), problem.preferred.data(), -1.0,
                            residual_.data(), /*finite_matrix=*/true);  // B validated finite
   solution->u = problem.preferred;
-  pseudo_inverse_.AddStep(residual_, solution->u);
+  internal::AddFaultWeightedStep(pseudo_inverse_, residual_, solution->u);
   const int clipped = internal::ClampIntoBox(problem, solution->u);  // eq. 38
   if (clipped > 0) {  // "%d actuator(s) clipped", printf-free (status.h)
     solution->ClearMessage();

@@ -2,15 +2,7 @@
 
 #include <cmath>
 
-#include "product_kernels.h"
-
 namespace ftalloc {
-
-void FaultWeightedPseudoInverse<double>::AddStep(const Eigen::VectorXd& residual, Eigen::VectorXd& u) {
-  // u += B⁺ residual with Eigen's GEMV arithmetic (product_kernels.h), as PseudoInverseStep.
-  internal::GemvAccumulate(pseudo_inverse_.matrix().data(), u.size(), residual.size(), residual.data(), 1.0,
-                           u.data());
-}
 
 // The factored pseudo-inverses' convention: the eigenvalue threshold of B W⁻¹ Bᵀ, 1e-10, is
 // 1e-5 on singular values of B W^{-1/2}.

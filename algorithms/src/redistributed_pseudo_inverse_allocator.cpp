@@ -4,6 +4,7 @@
 
 #include "ftalloc/factored_pseudo_inverse_allocator.h"
 #include "ftalloc/pseudo_inverse.h"
+#include "fault_weighted_step.h"
 #include "product_kernels.h"
 #include "pseudo_inverse_steps.h"
 
@@ -65,7 +66,7 @@ Status BasicRedistributedPseudoInverseAllocator<Scalar>::DoAllocate(const Effect
     residual_ = problem.tau;
     internal::GemvAccumulate(problem.B.data(), problem.axes(), n, u.data(), -1.0, residual_.data(),
                              /*finite_matrix=*/true);
-    pass->AddStep(residual_, u);
+    internal::AddFaultWeightedStep(*pass, residual_, u);
     int newly_fixed = 0;
     for (Eigen::Index j = 0; j < n; ++j) {
       if (pass_inverse_weight_[j] == 0.0) continue;

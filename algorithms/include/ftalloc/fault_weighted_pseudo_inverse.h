@@ -31,8 +31,9 @@ class FaultWeightedPseudoInverse<double> {
   void Update(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight) {
     pseudo_inverse_.Update(B, inverse_weight);
   }
-  // u += B⁺ residual (residual: m, units of τ; u: n, command units).
-  void AddStep(const Eigen::VectorXd& residual, Eigen::VectorXd& u);
+  // B⁺ (n×m): the allocators apply it inline, u += B⁺ residual with Eigen's GEMV arithmetic
+  // (internal::AddFaultWeightedStep, src/fault_weighted_step.h), as before the template.
+  const Eigen::MatrixXd& matrix() const { return pseudo_inverse_.matrix(); }
   int rank() const { return pseudo_inverse_.rank(); }
 
  private:
@@ -48,6 +49,8 @@ class FaultWeightedPseudoInverse<float> {
   void Update(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight) {
     pseudo_inverse_.Factor(B, inverse_weight);
   }
+  // u += B⁺ residual (residual: m, units of τ; u: n, command units), in float on the
+  // normalised system, the step converted back.
   void AddStep(const Eigen::VectorXd& residual, Eigen::VectorXd& u);
   int rank() const { return pseudo_inverse_.rank(); }
 
