@@ -10,6 +10,7 @@ add_library(ftalloc_algorithms
   src/builtin_allocators.cpp
   src/demand_met.cpp
   src/clipped_pseudo_inverse_allocator.cpp
+  src/closest_attainable_polish.cpp
   src/effective_problem_builder.cpp
   src/free_column_qr.cpp
   src/factored_pseudo_inverse.cpp

@@ -459,11 +459,16 @@ FTALLOC_PROPERTY(ExactAllocators, WlsIsStationaryOnEveryFamilyWithWeightImmobile
 // MIN-NORM the demand miss ‖W_v(Bu − τ)‖ and the effort ½Σ w_j (u_j − u_p,j)² with
 // w_j = w_u,j exp(1/f_j − 1) — to 1e-9 of their scale. (Commands themselves are compared on
 // the well-conditioned trajectory above; here ill-conditioning can make them differ.)
-// Passes 6 of 7 seeds × 500 cases (2026-12-13; the BlueROV2 max-iterations case,
-// data/regressions/wls_max_iterations_bluerov2_t5_t8_failed.json, is fixed). Seed 3: on a
-// cond-1e6 2×21 B the MIN-NORM efforts of warm and cold differ by 8.3e-9 of the scale (limit
-// 4.3e-9) — SLS stage 1 resolves τ* only to its regularisation. Enable when fixed.
-FTALLOC_PROPERTY(ExactAllocators, DISABLED_WarmStartEqualsColdStartOnGeneratedSequences) {
+// Enabled 2026-12-13 (7 seeds × 500 cases: 1..6, 20261213). Seed 3 failed: on a cond-1e6 2×21
+// B, a boundary demand (a vertex of the attainable set) after an unattainable one, warm and cold
+// MIN-NORM efforts differed by 8.3e-9 of the scale (limit 4.3e-9). The cause was not stage 1
+// but warm stage 2's start: the previous answer was taken as a feasible start when it met the
+// new τ* to the 1e-9 an answer is accepted at (it missed by 8.4e-10), and from there, with no
+// free column to correct along, stage 2 stopped 8.4e-10 off τ; cold met τ exactly. A previous
+// answer now starts stage 2 only if it meets τ* to rounding (or τ* is unchanged), and a failed
+// warm attempt is retried from stage 1's point; stage 1's τ* is also polished exact for its
+// working set (closest_attainable_polish.h), so that point is start-independent.
+FTALLOC_PROPERTY(ExactAllocators, WarmStartEqualsColdStartOnGeneratedSequences) {
   GeneratedProblem g = GenerateProblem();
   RC_PRE(!AllFailed(g.problem));
   Problem p = g.problem;

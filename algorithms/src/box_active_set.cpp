@@ -254,9 +254,15 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
   const bool equality = c.maxCoeff() == 0.0;
   const int max_iterations = options_.max_iterations > 0 ? options_.max_iterations : static_cast<int>(4 * n + 20);
   *iterations = 0;
-  Eigen::Index released = -1;  // the actuator whose bound the last iteration dropped
-  bool released_from_upper = false;
+  // The actuator whose bound the last iteration dropped (or, resuming, the last Solve()'s).
+  Eigen::Index released = resume_released_ >= 0 && resume_released_ < n && state[resume_released_] == BoundState::kFree
+                              ? resume_released_
+                              : -1;
+  bool released_from_upper = resume_released_from_upper_;
+  resume_released_ = -1;
   while (true) {
+    last_released_ = released;
+    last_released_from_upper_ = released_from_upper;
     if (!SolveSubproblem(B, tau, preferred, d, c, u, state)) return Status::kNumericalFailure;
     // The largest step towards the subproblem's minimiser that stays in the box (eq. 47).
     // Anti-cycling: the actuator released last cannot block at the bound it left. With LICQ, releasing a bound whose

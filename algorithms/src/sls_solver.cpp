@@ -16,6 +16,7 @@ template <typename Scalar>
 void BasicSlsSolver<Scalar>::Resize(int axes, int actuators) {
   stage_one_.Resize(axes, actuators);
   stage_two_.Resize(axes, actuators);
+  polish_.Resize(axes, actuators);
   stage_one_inverse_demand_weight_.resize(axes);
   equality_.setZero(axes);
   target_.resize(axes);
@@ -27,6 +28,8 @@ void BasicSlsSolver<Scalar>::Resize(int axes, int actuators) {
   hair_lower_.resize(actuators);
   hair_upper_.resize(actuators);
   stage_one_u_.resize(actuators);
+  answer_one_u_.resize(actuators);
+  answer_one_state_.resize(actuators);
   previous_two_u_.resize(actuators);
   stalled_from_.resize(actuators);
   stalled_lower_.resize(actuators);
@@ -36,6 +39,7 @@ void BasicSlsSolver<Scalar>::Resize(int axes, int actuators) {
   stage_one_state_.setConstant(BoundState::kFree);
   stalled_target_.resize(axes);
   previous_two_state_.resize(actuators);
+  previous_two_target_.resize(axes);
   normalized_d_.resize(actuators);
   stage_one_d_.resize(actuators);
   face_lower_.resize(actuators);
@@ -103,10 +107,15 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   *iterations = stage_one_iterations;
   stage_one_u_ = u;  // where a warm start resumes, whatever stage 1's status
   stage_one_state_ = state;
+  // Stage 1's answer as stage 2 and the fallbacks use it: the penalty's, or polished below. (A
+  // warm start resumes from the penalty's own answer, where the penalty stage stops at once.)
+  answer_one_u_ = u;
+  answer_one_state_ = state;
   // Stage 1's multipliers belong to D₁, not to the stated problem: none are reported unless
   // stage 2 answers.
   lambda_.setZero(m);
   gradient_.setZero(B.cols());
+  polished_ = false;
   if (status != Status::kExact) return status;
 
   // Stage 2: the exact MIN-NORM with Bu = τ* from stage 1's point and working set.
@@ -121,6 +130,19 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
                                   internal::SameBytes(hair_B_, B) && internal::SameBytes(hair_lower_, lower) &&
                                   internal::SameBytes(hair_upper_, upper);
   bool attainable = !known_unattainable && miss <= options_.attainable_tolerance * force_scale * largest_weight;
+  // Unattainable: τ* made exact (closest_attainable_polish.h). The penalty leaves B u₁ off the
+  // closest attainable point by up to its regularisation along B's weak directions, by a
+  // different amount from each start, and stage 2's answer moves by cond(B) times that; the
+  // polished τ* depends on B, τ and the box only. (Not when stage 1 nearly met τ: τ itself is
+  // tried first — where B is nearly rank-deficient the signs of b_jᵀν that decide whether a
+  // held actuator could still close a gap of 1e-8 are below the rounding of ν — and the retry
+  // below polishes.)
+  if (!attainable && PolishStageOne(B, tau, lower, upper, demand_weight, answer_one_u_, answer_one_state_)) {
+    u = answer_one_u_;
+    state = answer_one_state_;
+    target_.noalias() = B * u;
+    attainable = polish_.rank() == m;  // the exact stage 1's free columns span every axis: τ* = τ
+  }
   hair_unattainable_ = false;
   if (attainable) target_ = tau;
   const Scalar tolerance = options_.equality_tolerance * force_scale * largest_weight;
@@ -137,34 +159,58 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   const Vector& two_lower = face_pinned_ > 0 ? face_lower_ : lower;
   const Vector& two_upper = face_pinned_ > 0 ? face_upper_ : upper;
   // Resuming: the previous stage-2 answer, if it still produces τ* inside the box, is a
-  // feasible start much closer to the answer than u₁ (0 changes when nothing changed).
+  // feasible start much closer to the answer than u₁ (0 changes when nothing changed). Feasible
+  // means B u = τ* to rounding (inconsistency_tolerance of the terms of Bu, as the active set
+  // judges it), not merely to the equality_tolerance an answer is accepted at (unless τ* is
+  // bit for bit last cycle's: the answer is then the one a cold solve gave): from a start
+  // 1e-9 off τ* (τ* moved a hair since last cycle) stage 2 runs its phase 1, which on a vertex
+  // of the attainable set (no free column to correct with) stops there — an answer 1e-9 of the
+  // force scale from τ* that cold does not give — or cycles (seed 3 of
+  // DISABLED_WarmStartEqualsColdStartOnGeneratedSequences, 2026-12-13).
+  bool from_previous = false;
   if (resume && has_previous_two_ && previous_two_u_.size() == u.size()) {
     bool inside = true;
+    Scalar terms = stage_two_target_.template lpNorm<Eigen::Infinity>();
     for (Eigen::Index j = 0; j < u.size() && inside; ++j) {
       inside = previous_two_u_[j] >= two_lower[j] && previous_two_u_[j] <= two_upper[j];
+      terms += B.col(j).template lpNorm<Eigen::Infinity>() * std::abs(previous_two_u_[j]);
     }
     target_.noalias() = B * previous_two_u_;
     const Scalar previous_miss =
         (demand_weight.array() * (target_ - stage_two_target_).array().abs()).maxCoeff();
-    if (inside && previous_miss <= tolerance) {
+    const Scalar rounding = static_cast<Scalar>(options_.active_set.inconsistency_tolerance) * terms * largest_weight;
+    const bool same_target = internal::SameBytes(previous_two_target_, stage_two_target_);
+    if (inside && previous_miss <= tolerance && (same_target || previous_miss <= rounding)) {
       u = previous_two_u_;
       state = previous_two_state_;
+      from_previous = true;
+      // Unchanged τ*: resume the active set's anti-cycling memory too (an actuator released in
+      // its last iteration stays free on the bound it left, its outward minimiser degenerate):
+      // without it the first iteration holds it again and releases it again, 2 changes for
+      // nothing — common once τ* lies exactly on a face (polished).
+      if (same_target) stage_two_.ResumeReleased(previous_two_released_, previous_two_released_from_upper_);
     }
   }
   bool solved = SolveStageTwo(B, two_lower, two_upper, preferred, d, demand_weight, tolerance, u, state, iterations);
+  if (!solved && from_previous) {  // the previous answer misled it: from stage 1's point, as cold
+    u = answer_one_u_;
+    state = answer_one_state_;
+    solved = SolveStageTwo(B, two_lower, two_upper, preferred, d, demand_weight, tolerance, u, state, iterations);
+  }
   if (!solved && attainable) {
     // Stage 1 came within attainable_tolerance of τ, but no command in the box meets it: τ is
     // unattainable by a hair (on an ill-conditioned B, 1e-8 of the force scale is a long way in
     // u). SLS's second stage then aims at τ* = B u₁, on the face.
-    stage_two_target_.noalias() = B * stage_one_u_;
+    if (!polished_) PolishStageOne(B, tau, lower, upper, demand_weight, answer_one_u_, answer_one_state_);
+    stage_two_target_.noalias() = B * answer_one_u_;
     hair_unattainable_ = true;
     hair_tau_ = tau;
     hair_B_ = B;
     hair_lower_ = lower;
     hair_upper_ = upper;
     face_pinned_ = PinFace(B, tau, lower, upper, preferred, stage_one_d_, demand_weight, epsilon);
-    u = stage_one_u_;
-    state = stage_one_state_;
+    u = answer_one_u_;
+    state = answer_one_state_;
     solved = SolveStageTwo(B, face_pinned_ > 0 ? face_lower_ : lower, face_pinned_ > 0 ? face_upper_ : upper,
                            preferred, d, demand_weight, tolerance, u, state, iterations);
   }
@@ -173,13 +219,13 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   }
   if (!solved && face_pinned_ > 0) {  // the reduction misjudged the face: the plain stage 2
     face_pinned_ = 0;
-    u = stage_one_u_;
-    state = stage_one_state_;
+    u = answer_one_u_;
+    state = answer_one_state_;
     solved = SolveStageTwo(B, lower, upper, preferred, d, demand_weight, tolerance, u, state, iterations);
   }
   if (!solved) {
-    u = stage_one_u_;
-    state = stage_one_state_;
+    u = answer_one_u_;
+    state = answer_one_state_;
     lambda_.setZero(m);
     gradient_.setZero(B.cols());
     stage_two_used_ = false;
@@ -196,8 +242,21 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   stalled_ = false;
   previous_two_u_ = u;
   previous_two_state_ = state;
+  previous_two_target_ = stage_two_target_;
+  previous_two_released_ = stage_two_.last_released();
+  previous_two_released_from_upper_ = stage_two_.last_released_from_upper();
   has_previous_two_ = true;
   return Status::kExact;
+}
+
+template <typename Scalar>
+bool BasicSlsSolver<Scalar>::PolishStageOne(const Matrix& B, const Vector& tau, const Vector& lower,
+                                            const Vector& upper, const Vector& demand_weight, Vector& u,
+                                            Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
+  polished_ = polish_.Polish(B, tau, lower, upper, stage_one_d_, demand_weight, state,
+                             options_.active_set.equality_rank_tolerance, options_.face_cosine,
+                             options_.active_set.bound_tolerance, u);
+  return polished_;
 }
 
 template <typename Scalar>
@@ -230,19 +289,19 @@ int BasicSlsSolver<Scalar>::PinFace(const Matrix& B, const Vector& tau, const Ve
   // relative to the demand term), but not the effort term's share of the multipliers, so the
   // face is judged by b_jᵀν, never by stage 1's working set alone.
   normal_ = tau;
-  normal_.noalias() -= B * stage_one_u_;
+  normal_.noalias() -= B * answer_one_u_;
   normal_.array() *= demand_weight.array().square();
   const Scalar normal_size = normal_.norm();
   int pinned = 0;
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
-    const BoundState held = stage_one_state_[j];
+    const BoundState held = answer_one_state_[j];
     if (held != BoundState::kAtLower && held != BoundState::kAtUpper) continue;
     // b_jᵀν > 0: the demand pushes u_j up. An actuator spanning the face has b_jᵀν = 0 up to
     // stage 1's resolution and to ε times what its effort term could pull over its range (∞
     // or NaN when d_j = 0: never pinned, the effort holds it).
     const Scalar along = B.col(j).dot(normal_);
     const Scalar outward = held == BoundState::kAtUpper ? along : -along;
-    const Scalar effort = (std::abs(stage_one_u_[j] - preferred[j]) + (upper[j] - lower[j])) / d[j];
+    const Scalar effort = (std::abs(answer_one_u_[j] - preferred[j]) + (upper[j] - lower[j])) / d[j];
     const Scalar threshold = std::max(options_.face_cosine * B.col(j).norm() * normal_size,
                                       options_.face_dominance * epsilon * effort);
     if (!(outward > threshold)) continue;

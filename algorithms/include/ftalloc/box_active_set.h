@@ -146,6 +146,16 @@ class BasicBoxActiveSet {
   // tolerance), leaving a direction no free actuator can act along.
   // (Equality subproblems use FreeColumnQr, WLS ones S.)
   void RemoveFreeRange(AxisVector& direction) const;
+  // Anti-cycling memory (see Solve()): the actuator released just before the last iteration of
+  // the last Solve() (−1: none), which that iteration let stay free on the bound it left.
+  // ResumeReleased() hands it to the next Solve() only: resuming from that Solve()'s own answer
+  // and working set, its first iteration is then the last one again (0 changes).
+  Eigen::Index last_released() const { return last_released_; }
+  bool last_released_from_upper() const { return last_released_from_upper_; }
+  void ResumeReleased(Eigen::Index actuator, bool from_upper) {
+    resume_released_ = actuator;
+    resume_released_from_upper_ = from_upper;
+  }
   long factorizations() const { return factorizations_; }  // times S was built and factored
   void ForgetFactor() { factor_valid_ = false; }
   void set_max_iterations(int max_iterations) { options_.max_iterations = max_iterations; }
@@ -190,6 +200,8 @@ class BasicBoxActiveSet {
   static constexpr int kRefinementSteps = 5;
   int rank_ = 0;
   long factorizations_ = 0;
+  Eigen::Index last_released_ = -1, resume_released_ = -1;
+  bool last_released_from_upper_ = false, resume_released_from_upper_ = false;
 };
 
 extern template class BasicBoxActiveSet<double>;

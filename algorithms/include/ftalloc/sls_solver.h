@@ -2,6 +2,7 @@
 #pragma once
 
 #include "ftalloc/box_active_set.h"
+#include "ftalloc/closest_attainable_polish.h"
 
 namespace ftalloc {
 
@@ -13,9 +14,16 @@ namespace ftalloc {
 // D₁⁻¹ = diag(range_j²)/max (the actuators D lets move; the weights do not change τ*, and their
 // dynamic range would) and ε = stage_one_regularization · max_i (B D₁⁻¹ Bᵀ)_ii: strictly convex,
 // so the primal active set cannot cycle, and B u₁ is the closest attainable τ* to within O(ε)
-// (the penalty form of the lexicographic problem's first stage). Stage 2 then solves MIN-NORM with the equality Bu = τ* exactly
-// (τ* = τ when stage 1 nearly met it, else B u₁), from stage 1's point and working set
-// (usually 0–1 iterations).
+// (the penalty form of the lexicographic problem's first stage). Stage 1's answer is then
+// polished (ClosestAttainablePolish): for its final working set the exact first stage is a
+// least-squares problem, τ* = B_X u_X + P_range(W_v B_F)(τ − B_X u_X), solved by QR; when the
+// corrected command is still in the box and the working set still satisfies stage 1's KKT
+// conditions (else a few steps of the exact stage 1's active set from there get it back), τ*
+// is the closest attainable point to rounding, independent of where stage 1 started (warm =
+// cold). That is done when τ is unattainable (stage 1 missed it by more than
+// attainable_tolerance, or stage 2 could not meet it). Stage 2 then solves MIN-NORM with the
+// equality Bu = τ* exactly (τ when stage 1 nearly met it, else the polished B u₁, or B u₁
+// where the polish fails), from stage 1's point and working set (usually 0–1 iterations).
 // When τ is unattainable, τ* lies on a face of the attainable set B·box whose outward normal is
 // ν = W_v²(τ − τ*). Every minimiser of stage 1 holds the actuators with b_jᵀν ≠ 0 at the bound
 // that pushes towards τ (they span the face's normal), so stage 2 pins them there ("face
@@ -100,6 +108,8 @@ class BasicSlsSolver {
   const Vector& stage_one_u() const { return stage_one_u_; }
   const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& stage_one_state() const { return stage_one_state_; }
 
+  // Whether stage 1's τ* of the last Solve() was made exact for its working set.
+  bool polished() const { return polished_; }
   // Whether the last answer came from the exact (equality) stage.
   bool used_exact_stage() const { return stage_two_used_; }
   // The multipliers below are those of the problem with D scaled by this: divide by it.
@@ -116,6 +126,7 @@ class BasicSlsSolver {
   SlsOptions options_;
   BasicBoxActiveSet<Scalar> stage_one_;
   BasicBoxActiveSet<Scalar> stage_two_;
+  BasicClosestAttainablePolish<Scalar> polish_;
   Vector stage_one_inverse_demand_weight_;  // m, ε / w_v²
   Vector equality_;                          // m, zeros: Γ⁻¹ = 0
   Vector target_;                            // m, B u (scratch)
@@ -132,11 +143,17 @@ class BasicSlsSolver {
   Matrix hair_B_;
   Vector normalized_d_;                      // n, d / max d
   Vector stage_one_d_;                       // n, stage 1's D₁⁻¹: range² (normalised), 0 if immobile
-  Vector stage_one_u_;                       // n, kept if stage 2 fails
+  Vector stage_one_u_;                       // n, the penalty stage's answer (warm starts resume here)
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> stage_one_state_;
+  Vector answer_one_u_;                      // n, stage 1's answer, polished when it could be; kept if stage 2 fails
+  Eigen::Matrix<BoundState, Eigen::Dynamic, 1> answer_one_state_;
   bool stage_two_used_ = false;
+  bool polished_ = false;
   Vector previous_two_u_;                    // n, stage 2's last answer
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> previous_two_state_;
+  Vector previous_two_target_;               // m, the τ* it produced
+  Eigen::Index previous_two_released_ = -1;  // the actuator its last iteration kept free on a bound
+  bool previous_two_released_from_upper_ = false;
   bool has_previous_two_ = false;
   bool stalled_ = false;                              // stage 2 stalled from stalled_from_
   Vector stalled_from_, stalled_target_, stalled_lower_, stalled_upper_, stalled_preferred_;
@@ -146,13 +163,17 @@ class BasicSlsSolver {
   Vector gradient_;                          // n, the answer's g
   int face_pinned_ = 0;
 
+  // Stage 1's answer (u, state) made exact (closest_attainable_polish.h); sets polished_. On
+  // false u and state are untouched.
+  bool PolishStageOne(const Matrix& B, const Vector& tau, const Vector& lower, const Vector& upper,
+                      const Vector& demand_weight, Vector& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
   // Stage 2 from (u, state): MIN-NORM with Bu = stage_two_target_ on [lower, upper]. True if it
   // converged and met the target; then u, state, λ and g hold its answer.
   bool SolveStageTwo(const Matrix& B, const Vector& lower, const Vector& upper,
                      const Vector& preferred, const Vector& d, const Vector& demand_weight,
                      Scalar tolerance, Vector& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state,
                      int* iterations);
-  // Fills face_lower_/face_upper_ from stage 1's answer: held actuators whose bound the demand
+  // Fills face_lower_/face_upper_ from stage 1's answer (answer_one_u_): held actuators whose bound the demand
   // holds are pinned there. Returns how many.
   int PinFace(const Matrix& B, const Vector& tau, const Vector& lower,
               const Vector& upper, const Vector& preferred, const Vector& d,
