@@ -466,8 +466,11 @@ FTALLOC_PROPERTY(ExactAllocators, WlsIsStationaryOnEveryFamilyWithWeightImmobile
 // new τ* to the 1e-9 an answer is accepted at (it missed by 8.4e-10), and from there, with no
 // free column to correct along, stage 2 stopped 8.4e-10 off τ; cold met τ exactly. A previous
 // answer now starts stage 2 only if it meets τ* to rounding (or τ* is unchanged), and a failed
-// warm attempt is retried from stage 1's point; stage 1's τ* is also polished exact for its
-// working set (closest_attainable_polish.h), so that point is start-independent.
+// warm attempt is retried from stage 1's point (data/regressions/
+// warm_min_norm_stage_two_previous_start_off_vertex_demand.json). For unattainable demands
+// stage 1's τ* is also made exact (closest_attainable_polish.h: least squares on range(W_v B_F),
+// then the exact first stage's active set, residuals in long double), so that point no longer
+// depends on the start; that fixed the nearly-rank-1 trajectories of the test above too.
 FTALLOC_PROPERTY(ExactAllocators, WarmStartEqualsColdStartOnGeneratedSequences) {
   GeneratedProblem g = GenerateProblem();
   RC_PRE(!AllFailed(g.problem));

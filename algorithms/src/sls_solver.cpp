@@ -166,7 +166,8 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   // 1e-9 off τ* (τ* moved a hair since last cycle) stage 2 runs its phase 1, which on a vertex
   // of the attainable set (no free column to correct with) stops there — an answer 1e-9 of the
   // force scale from τ* that cold does not give — or cycles (seed 3 of
-  // DISABLED_WarmStartEqualsColdStartOnGeneratedSequences, 2026-12-13).
+  // ExactAllocators.WarmStartEqualsColdStartOnGeneratedSequences, disabled until 2026-12-13;
+  // data/regressions/warm_min_norm_stage_two_previous_start_off_vertex_demand.json).
   bool from_previous = false;
   if (resume && has_previous_two_ && previous_two_u_.size() == u.size()) {
     bool inside = true;
