@@ -5,14 +5,18 @@
 // difference relative to the force scale, the mean working-set changes of each, and how often
 // the status differs. Prints a markdown table; the latency ratio comes from allocator_latency.
 //   build/release/bench/float_agreement [set-name regex, default every set]
+//   (FTALLOC_SHOW_WORST=1 also prints each new worst case as a problem file)
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <iostream>
 #include <regex>
 #include <string>
 
 #include "ftalloc/effective_problem_builder.h"
 #include "ftalloc/reference/all_allocators.h"
+#include "ftalloc/reference/problem_json.h"
 #include "problem_families.h"
 
 namespace ftalloc::bench {
@@ -38,7 +42,15 @@ Row Compare(const std::string& name, const ProblemSet& set) {
     Solution d, f;
     const Status double_status = in_double->allocate(p, &d);
     const Status float_status = in_float->allocate(p, &f);
-    row.command = std::max(row.command, (f.u - d.u).cwiseAbs().cwiseQuotient(range).maxCoeff());
+    const double du = (f.u - d.u).cwiseAbs().cwiseQuotient(range).maxCoeff();
+    // FTALLOC_SHOW_WORST=1: each new worst command difference of a set, as a problem file for
+    // `ftalloc solve`, on standard error.
+    if (du > row.command && std::getenv("FTALLOC_SHOW_WORST")) {
+      std::cerr << name << " " << set.name << ": |du|/range " << du << "\n"
+                << ftalloc::reference::ProblemToJson(p).dump() << "\n  u double " << d.u.transpose()
+                << "\n  u float  " << f.u.transpose() << "\n";
+    }
+    row.command = std::max(row.command, du);
     row.demand = std::max(row.demand, (f.tau_achieved - d.tau_achieved).lpNorm<Eigen::Infinity>() /
                                           faulted.effective().force_scale);
     row.double_iterations += d.iterations;

@@ -469,6 +469,7 @@ FTALLOC_PROPERTY(ExactAllocators, FloatWarmStartEqualsFloatColdStartAlongATrajec
     RC_CLASSIFY(steps_on_different_working_sets > 0, std::string(warm_name) + ": some steps on different working sets");
     // Re-solving the last problem from its own solution changes nothing.
     warm->allocate(ToProblem(p), &w);
+    RC_LOG() << warm_name << " re-solved: " << w.iterations << " it, " << w.message() << "\n";
     RC_ASSERT(w.iterations == 0);
   }
 }

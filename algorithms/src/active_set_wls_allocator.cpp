@@ -1,4 +1,5 @@
 #include "ftalloc/active_set.h"
+#include "effort_polish_note.h"
 #include "pseudo_inverse_steps.h"
 
 #include <limits>
@@ -63,12 +64,17 @@ Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& pr
   }
   has_start_ = true;
   solution->u = u_;
+  if (solver_.polish_changes() >= 0) {  // a warm start resumes from the WLS method's own answer
+    u_ = solver_.unpolished_u();
+    state_ = solver_.unpolished_state();
+  }
   internal::CopyMultipliers(solver_.demand_multiplier(), solver_.bound_multiplier(), inverse_actuator_weight_, problem,
                             solution);
   if (status == Status::kMaxIterations) {
     solution->SetMessage("stopped after %d working-set changes", solution->iterations);
     return status;
   }
+  internal::NoteEffortPolish(solver_, solution);
   return DemandMet(problem, solution->u, options_.demand_tolerance) ? Status::kExact
                                                                               : Status::kBestEffort;
 }

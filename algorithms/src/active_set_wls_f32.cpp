@@ -1,6 +1,7 @@
 // "active-set-wls-f32", "warm-active-set-wls-f32": Härkegård's WLS by BasicBoxActiveSet<float>
 // on the problem FloatBoundary normalises (u = s_u u', B = s_B B', c' = c/(s_B² d_max)).
 #include "ftalloc/active_set.h"
+#include "effort_polish_note.h"
 #include "pseudo_inverse_steps.h"
 
 namespace ftalloc {
@@ -39,6 +40,10 @@ Status BasicActiveSetWlsAllocator<float>::DoAllocate(const EffectiveProblem& pro
   has_start_ = true;
   boundary_.FromScaled(scaled_u_, problem.lower, problem.upper, u_);  // inside the double box
   solution->u = u_;
+  if (solver_.polish_changes() >= 0) {  // a warm start resumes from the WLS method's own answer
+    boundary_.FromScaled(solver_.unpolished_u(), problem.lower, problem.upper, u_);
+    state_ = solver_.unpolished_state();
+  }
   boundary_.Multipliers(solver_.demand_multiplier(), solver_.bound_multiplier(), 1.0, demand_multiplier_,
                         bound_multiplier_);
   internal::CopyMultipliers(demand_multiplier_, bound_multiplier_, inverse_actuator_weight_, problem, solution);
@@ -46,6 +51,7 @@ Status BasicActiveSetWlsAllocator<float>::DoAllocate(const EffectiveProblem& pro
     solution->SetMessage("stopped after %d working-set changes", solution->iterations);
     return status;
   }
+  internal::NoteEffortPolish(solver_, solution);
   return DemandMet(problem, solution->u, options_.demand_tolerance) ? Status::kExact : Status::kBestEffort;
 }
 

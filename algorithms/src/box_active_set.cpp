@@ -29,9 +29,13 @@ void BasicBoxActiveSet<Scalar>::Resize(int axes, int actuators) {
   schur_.resize(axes, axes);
   primal_.resize(axes, axes);
   primal_rhs_.resize(axes);
-  for (AxisVector* v : {&inverse_eigenvalue_, &residual_, &projected_, &lambda_, &lambda_noise_, &column_outside_, &noise_direction_}) {
+  for (AxisVector* v : {&residual_, &projected_, &lambda_, &lambda_noise_, &column_outside_, &noise_direction_}) {
     v->resize(axes);
   }
+  no_demand_weight_.setZero(axes);
+  polish_tau_.resize(axes);
+  polish_start_u_.resize(actuators);
+  polish_start_state_.resize(actuators);
   candidate_.resize(actuators);
   gradient_.setZero(actuators);
   multiplier_scale_.setZero(actuators);
@@ -92,8 +96,8 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       // Ill-conditioned (the estimate (max L_ii / min L_ii)² above refine_condition: nearly
       // parallel free columns with γ|b|² ≫ w², whose split the primal solve leaves to
       // ε·cond(H_FF) — 1e-6 of the range for twin fins at γ = 1e8): the Schur form too, whose
-      // u_F = u_p + D_F B_Fᵀλ gives parallel columns of equal weight the same command, where its
-      // refinement converges (checked below).
+      // u_F = u_p + D_F B_Fᵀλ gives parallel columns of equal weight the same command (by
+      // Cholesky of S where its refinement converges, else by the QR of S's square root).
       const auto primal_diagonal = primal_llt_.matrixLLT().diagonal().cwiseAbs();
       primal = primal_llt_.info() == Eigen::Success;
       primal_ill_conditioned =
@@ -103,7 +107,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       rank_ = static_cast<int>(free_count);
     }
     factor_primal_ = primal;
-    schur_by_eigen_ = false;
+    schur_by_qr_ = false;
     refine_ = false;
     if (equality) {
       // MIN-NORM: an orthogonal factorization of diag(√d_F)B_Fᵀ, not S (which squares cond(B_F)).
@@ -116,37 +120,27 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
         if (factor_free_[j] && Mobile(d[j])) schur_.template selfadjointView<Eigen::Lower>().rankUpdate(B.col(j), d[j]);
       }
       // S = Γ⁻¹ + B_F D_F B_Fᵀ is positive definite, but when Γ⁻¹ is below the rounding of a
-      // rank-deficient B_F D_F B_Fᵀ (huge γ or inverse weights) Cholesky can fail: then the
-      // eigen-decomposition with the negligible eigenvalues dropped.
+      // rank-deficient B_F D_F B_Fᵀ (huge γ or inverse weights, float) Cholesky can fail, and
+      // where it succeeds one solve is accurate only to ε·cond(S).
       llt_.compute(schur_);
-      schur_by_eigen_ = llt_.info() != Eigen::Success;
+      const bool schur_factored = llt_.info() == Eigen::Success;
       // (max L_ii / min L_ii)² ≤ cond(S): a cheap lower estimate, within a small factor for m ≤ 6.
       const auto diagonal = llt_.matrixLLT().diagonal().cwiseAbs();
-      refine_ = !schur_by_eigen_ && diagonal.maxCoeff() > std::sqrt(options_.refine_condition) * diagonal.minCoeff();
+      refine_ = schur_factored && diagonal.maxCoeff() > std::sqrt(options_.refine_condition) * diagonal.minCoeff();
       rank_ = static_cast<int>(schur_.rows());
-      // Instead of an ill-conditioned primal system only where each refinement step contracts
-      // the error, ε·cond(S) ≤ 1e-2 (in double, not float with a tiny Γ⁻¹); else the primal.
-      const Scalar schur_condition =
-          schur_by_eigen_ ? Scalar(0) : Eigen::numext::abs2(diagonal.maxCoeff() / diagonal.minCoeff());
-      if (primal_ill_conditioned &&
-          (schur_by_eigen_ || !(schur_condition * std::numeric_limits<Scalar>::epsilon() <= Scalar(1e-2)))) {
-        primal = true;
-        factor_primal_ = true;
-        schur_by_eigen_ = false;
+      // Refinement contracts the error where ε·cond(S) ≤ 1e-2 (double, nearly always; float
+      // with a tiny Γ⁻¹, often not). Beyond that — and where Cholesky failed — S's square root
+      // A = [diag(√d_F)B_Fᵀ; diag(√c)] by column-pivoted QR (FreeColumnQr: cond(A) = √cond(S)).
+      // An eigen-decomposition of S with its negligible eigenvalues dropped did this before and
+      // lost, in float, a direction at 5e-6 of S's largest eigenvalue that only a free actuator
+      // supplies (data/regressions/wls_f32_free_actuator_direction_dropped_by_schur_eigen_fallback.json);
+      // reverting an ill-conditioned primal system split twin fins in float (u_F = u_p +
+      // D_F B_Fᵀλ treats parallel columns alike, whatever λ's accuracy).
+      const Scalar schur_condition = Eigen::numext::abs2(diagonal.maxCoeff() / diagonal.minCoeff());
+      schur_by_qr_ = !schur_factored || !(schur_condition * std::numeric_limits<Scalar>::epsilon() <= Scalar(1e-2));
+      if (schur_by_qr_) {
         refine_ = false;
-        rank_ = static_cast<int>(free_count);
-      } else if (schur_by_eigen_) {
-        // S = VΛVᵀ; λ = VΛ⁺Vᵀr is the minimum-norm λ when B_F has lost rank.
-        eigen_.compute(schur_);
-        if (eigen_.info() != Eigen::Success) return false;
-        const AxisVector& eigenvalue = eigen_.eigenvalues();
-        const Scalar largest = eigenvalue[eigenvalue.size() - 1];
-        rank_ = 0;
-        for (Eigen::Index i = 0; i < eigenvalue.size(); ++i) {
-          const bool kept = largest > 0.0 && eigenvalue[i] > options_.rank_tolerance * largest;
-          inverse_eigenvalue_[i] = kept ? Scalar(1) / eigenvalue[i] : Scalar(0);
-          rank_ += kept ? 1 : 0;
-        }
+        rank_ = column_qr_.Factor(B, d, factor_free_, options_.equality_rank_tolerance, &c);
       }
     }
     factor_valid_ = true;
@@ -196,17 +190,26 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     }
     return candidate_.allFinite() && lambda_.allFinite();
   }
-  // The eigen fallback's dropped directions carry Γ's scale: its λ is as noisy as one formed
-  // from u.
-  lambda_source_ = schur_by_eigen_ ? LambdaSource::kFormedFromU : LambdaSource::kSolved;
-  if (!schur_by_eigen_) {
-    lambda_ = residual_;
-    internal::CholeskySolveInPlace(llt_.matrixLLT(), lambda_.data());
-  } else {
-    projected_.noalias() = eigen_.eigenvectors().transpose() * residual_;
-    projected_.array() *= inverse_eigenvalue_.array();
-    lambda_.noalias() = eigen_.eigenvectors() * projected_;
+  if (schur_by_qr_) {
+    // u_F = u_p,F + D_F^-½ z_F from the QR of S's square root; λ = Γ(τ − Bu) formed from that u
+    // (the QR's own λ is the minimum-norm one where the rank test cut a direction of Γ⁻¹ alone,
+    // which is where λ = Γe is largest).
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (state[j] == BoundState::kFree) candidate_[j] = 0.0;
+    }
+    column_qr_.Solve(residual_, candidate_, lambda_);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (state[j] == BoundState::kFree) candidate_[j] += preferred[j];
+    }
+    residual_ = tau;
+    internal::SubtractProduct(B, candidate_, residual_.data());
+    lambda_ = residual_.cwiseQuotient(c);
+    lambda_source_ = LambdaSource::kFormedFromU;
+    return candidate_.allFinite() && lambda_.allFinite();
   }
+  lambda_source_ = LambdaSource::kSolved;
+  lambda_ = residual_;
+  internal::CholeskySolveInPlace(llt_.matrixLLT(), lambda_.data());
   for (Eigen::Index j = 0; j < n; ++j) {
     if (state[j] == BoundState::kFree) {
       candidate_[j] = preferred[j] + (Mobile(d[j]) ? d[j] * internal::ColumnDot(B, j, lambda_.data()) : Scalar(0));
@@ -312,28 +315,92 @@ Eigen::Index BasicBoxActiveSet<Scalar>::MostNegativeMultiplier(const Matrix& B, 
                                                               const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state,
                                                               bool equality) {
   const Eigen::Index n = B.cols();
-  Scalar rounding = 0.0;
-  if (!equality) {
-    rounding = tau.template lpNorm<Eigen::Infinity>();
-    for (Eigen::Index j = 0; j < n; ++j) rounding += B.col(j).template lpNorm<Eigen::Infinity>() * std::abs(u[j]);
-    rounding *= 4.0 * std::numeric_limits<Scalar>::epsilon();
-    lambda_noise_ = c.cwiseInverse() * rounding;
-  }
+  const Scalar rounding = equality ? Scalar(0) : DemandRounding(B, tau, c, u);
   Scalar most_negative = 0.0;
   Eigen::Index release = -1;
   for (Eigen::Index j = 0; j < n; ++j) {
     if (state[j] != BoundState::kAtLower && state[j] != BoundState::kAtUpper) continue;
     Scalar multiplier = Multiplier(state[j], gradient_[j]) + options_.multiplier_tolerance * multiplier_scale_[j];
-    if (!equality && multiplier < most_negative) {  // beyond the noise only
-      multiplier += lambda_source_ == LambdaSource::kFormedFromU ? B.col(j).cwiseAbs().dot(lambda_noise_)
-                                                                 : SolvedMultiplierNoise(B, c, j, rounding);
-    }
+    if (!equality && multiplier < most_negative) multiplier += MultiplierNoise(B, c, j, rounding);  // beyond the noise only
     if (multiplier < most_negative) {
       most_negative = multiplier;
       release = j;
     }
   }
   return release;
+}
+
+template <typename Scalar>
+Scalar BasicBoxActiveSet<Scalar>::DemandRounding(const Matrix& B, const Vector& tau, const Vector& c, const Vector& u) {
+  Scalar rounding = tau.template lpNorm<Eigen::Infinity>();
+  for (Eigen::Index j = 0; j < B.cols(); ++j) rounding += B.col(j).template lpNorm<Eigen::Infinity>() * std::abs(u[j]);
+  rounding *= 4.0 * std::numeric_limits<Scalar>::epsilon();
+  lambda_noise_ = c.cwiseInverse() * rounding;
+  return rounding;
+}
+
+template <typename Scalar>
+Scalar BasicBoxActiveSet<Scalar>::MultiplierNoise(const Matrix& B, const Vector& c, Eigen::Index j, Scalar rounding) {
+  return lambda_source_ == LambdaSource::kFormedFromU ? B.col(j).cwiseAbs().dot(lambda_noise_)
+                                                      : SolvedMultiplierNoise(B, c, j, rounding);
+}
+
+// Whether λ's rounding can move an actuator along B's null space by more than
+// effort_resolution of its range: a free actuator j is stationary only to d_j × the rounding
+// of b_jᵀλ, and a held one whose multiplier is within that rounding may belong free.
+template <typename Scalar>
+bool BasicBoxActiveSet<Scalar>::EffortUnresolved(const Matrix& B, const Vector& tau, const Vector& lower,
+                                                 const Vector& upper, const Vector& d, const Vector& c,
+                                                 const Vector& u,
+                                                 const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
+  const Scalar rounding = DemandRounding(B, tau, c, u);
+  for (Eigen::Index j = 0; j < B.cols(); ++j) {
+    if (state[j] == BoundState::kPinned || !Mobile(d[j])) continue;
+    const Scalar noise = MultiplierNoise(B, c, j, rounding);
+      if (!(noise * d[j] > options_.effort_resolution * (upper[j] - lower[j]))) continue;
+    if (state[j] == BoundState::kFree ||
+        Multiplier(state[j], gradient_[j]) <= options_.multiplier_tolerance * multiplier_scale_[j] + noise) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Whether some actuator moved by more than effort_resolution of its range between `from` and
+// `to`: a polish that moves none changed nothing it was run for, and may have moved an
+// actuator off its bound by rounding (then free there, where WLS holds it with a multiplier).
+template <typename Scalar>
+bool BasicBoxActiveSet<Scalar>::MovedBeyondResolution(const Vector& to, const Vector& from, const Vector& lower,
+                                                      const Vector& upper) const {
+  for (Eigen::Index j = 0; j < to.size(); ++j) {
+    if (std::abs(to[j] - from[j]) > options_.effort_resolution * (upper[j] - lower[j])) return true;
+  }
+  return false;
+}
+
+// MIN-NORM on τ' = Bû from the WLS answer û and its working set (polish_effort): û is feasible
+// for it, so the iterates keep Bu = τ' and only move along B's null space, to the least effort
+// there — the point the WLS optimum is. Not kExact (max-iterations, a failure, τ' missed beyond
+// rounding): the caller keeps û.
+template <typename Scalar>
+Status BasicBoxActiveSet<Scalar>::PolishEffort(const Matrix& B, const Vector& lower, const Vector& upper,
+                                               const Vector& preferred, const Vector& d, Vector& u,
+                                               Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* changes) {
+  polish_tau_.setZero();
+  internal::SubtractProduct(B, u, polish_tau_.data());
+  polish_tau_ = -polish_tau_;
+  const Status status = Solve(B, polish_tau_, lower, upper, preferred, d, no_demand_weight_, u, state, changes);
+  if (status != Status::kExact) return status;
+  // MIN-NORM accepts a least-squares iterate that misses τ' by its inconsistency_tolerance (a
+  // share of the reach far above rounding): that would move τ_achieved, not only the effort.
+  // Kept only within the rounding of B u itself, n ε(‖τ'‖∞ + Σ‖b_j‖∞|u_j|) (with a margin of 8
+  // for the QR solve behind u).
+  Scalar rounding = polish_tau_.template lpNorm<Eigen::Infinity>();
+  for (Eigen::Index j = 0; j < B.cols(); ++j) rounding += B.col(j).template lpNorm<Eigen::Infinity>() * std::abs(u[j]);
+  rounding *= 8 * static_cast<Scalar>(B.cols()) * std::numeric_limits<Scalar>::epsilon();
+  residual_ = polish_tau_;
+  internal::SubtractProduct(B, u, residual_.data());
+  return residual_.template lpNorm<Eigen::Infinity>() <= rounding ? Status::kExact : Status::kBestEffort;
 }
 
 // The rounding in b_jᵀλ when λ was solved from Sλ = r (not formed from u). Two roundings reach
@@ -413,6 +480,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
   const bool equality = c.maxCoeff() == 0.0;
   const int max_iterations = options_.max_iterations > 0 ? options_.max_iterations : static_cast<int>(4 * n + 20);
   *iterations = 0;
+  if (!equality) polish_changes_ = -1;
   // The actuator whose bound the last iteration dropped (or, resuming, the last Solve()'s).
   Eigen::Index released = resume_released_ >= 0 && resume_released_ < n && state[resume_released_] == BoundState::kFree
                               ? resume_released_
@@ -529,7 +597,20 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       if (any_negative) release = MostNegativeMultiplier(B, tau, c, u, state, equality);
     }
     if (release < 0) {
-      if (!equality) RecoverMultipliers(B, tau, preferred, d, c, u, state);
+      if (equality) return Status::kExact;
+      if (options_.polish_effort && EffortUnresolved(B, tau, lower, upper, d, c, u, state)) {
+        polish_start_u_ = u;
+        polish_start_state_ = state;
+        int polish_changes = 0;
+        if (PolishEffort(B, lower, upper, preferred, d, u, state, &polish_changes) == Status::kExact &&
+            MovedBeyondResolution(u, polish_start_u_, lower, upper)) {
+          polish_changes_ = polish_changes;  // reported apart from *iterations, the WLS method's
+        } else {
+          u = polish_start_u_;
+          state = polish_start_state_;
+        }
+      }
+      RecoverMultipliers(B, tau, preferred, d, c, u, state);
       return Status::kExact;
     }
     if (*iterations >= max_iterations) {

@@ -8,20 +8,20 @@ namespace ftalloc {
 
 template <typename Scalar>
 void BasicFreeColumnQr<Scalar>::Resize(int axes, int actuators) {
-  a_.resize(actuators, axes);
+  a_.resize(actuators + axes, axes);
   root_d_.resize(actuators);
   row_actuator_.resize(actuators);
-  z_.resize(actuators);
+  z_.resize(actuators + axes);
   for (AxisVector* v : {&beta_, &norm2_, &y_, &x_, &inconsistency_}) v->resize(axes);
   permutation_.resize(axes);
   basis_.resize(axes, axes);
   triangle_.resize(axes, axes);
-  rows_ = rank_ = 0;
+  rows_ = actuator_rows_ = rank_ = 0;
 }
 
 template <typename Scalar>
 int BasicFreeColumnQr<Scalar>::Factor(const Matrix& B, const Vector& d, const Eigen::Matrix<bool, Eigen::Dynamic, 1>& free,
-                                      double rank_tolerance) {
+                                      double rank_tolerance, const Vector* inverse_demand_weight) {
   const int m = static_cast<int>(B.rows());
   rows_ = 0;
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
@@ -31,6 +31,13 @@ int BasicFreeColumnQr<Scalar>::Factor(const Matrix& B, const Vector& d, const Ei
     root_d_[rows_] = root;
     row_actuator_[rows_] = static_cast<int>(j);
     ++rows_;
+  }
+  actuator_rows_ = rows_;
+  if (inverse_demand_weight != nullptr) {
+    for (int r = 0; r < m; ++r) {
+      for (int i = 0; i < m; ++i) a_(rows_, i) = i == r ? std::sqrt((*inverse_demand_weight)[i]) : Scalar(0);
+      ++rows_;
+    }
   }
   for (int i = 0; i < m; ++i) permutation_[i] = i;
   const int p = rows_;
@@ -135,7 +142,7 @@ void BasicFreeColumnQr<Scalar>::Solve(const AxisVector& r, Vector& step, AxisVec
     z_[h] -= s;
     for (int i = h + 1; i < rows_; ++i) z_[i] -= s * a_(i, h);
   }
-  for (int i = 0; i < rows_; ++i) step[row_actuator_[i]] = root_d_[i] * z_[i];  // u − u_p = D^-½ z
+  for (int i = 0; i < actuator_rows_; ++i) step[row_actuator_[i]] = root_d_[i] * z_[i];  // u − u_p = D^-½ z
   // λ with [R₁₁ R₁₂] Pᵀλ = y: full rank, Pᵀλ = R₁₁⁻¹y; else the minimum-norm λ = U T⁻ᵀ y.
   lambda.setZero(m);
   if (k == m) {

@@ -7,10 +7,19 @@
 #include "small_kernels.h"
 
 namespace ftalloc {
+namespace {
+
+// Stage 1's penalty answer only sets τ*; stage 2 minimises the effort itself.
+BoxActiveSetOptions WithoutEffortPolish(BoxActiveSetOptions options) {
+  options.polish_effort = false;
+  return options;
+}
+
+}  // namespace
 
 template <typename Scalar>
 BasicSlsSolver<Scalar>::BasicSlsSolver(SlsOptions options)
-    : options_(options), stage_one_(options.active_set), stage_two_(options.active_set) {}
+    : options_(options), stage_one_(WithoutEffortPolish(options.active_set)), stage_two_(options.active_set) {}
 
 template <typename Scalar>
 void BasicSlsSolver<Scalar>::Resize(int axes, int actuators) {

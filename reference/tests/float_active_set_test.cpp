@@ -43,8 +43,18 @@ struct Agreement {
   double demand = 0.0;      // ‖τ_f − τ_d‖∞ / force_scale (τ achieved)
   double condition = 0.0;   // the largest κ seen
   long double_iterations = 0, float_iterations = 0;
+  long double_polish_changes = 0, float_polish_changes = 0;
   int cases = 0, status_differs = 0;
 };
+
+// The working-set changes of a kept WLS effort polish, from the allocator's note of it
+// (effort_polish_note.h), else 0.
+int PolishChanges(const Solution& s) {
+  const std::string_view note = "by MIN-NORM (";
+  const std::string_view message = s.message();
+  const auto at = message.find(note);
+  return at == std::string_view::npos ? 0 : std::atoi(std::string(message.substr(at + note.size())).c_str());
+}
 
 // Compares `name` with `name`-f32 over every vehicle, fault, fault model and demand kind.
 Agreement Compare(const std::string& name) {
@@ -55,7 +65,6 @@ Agreement Compare(const std::string& name) {
   const double epsilon = single->traits.epsilon;
   EXPECT_EQ(epsilon, static_cast<double>(std::numeric_limits<float>::epsilon()));
   const double demand_tolerance = AllAllocators().Find(name)->traits.demand_tolerance + single->traits.demand_tolerance;
-  const bool wls = single->traits.solves == ProblemClass::kWls;
   for (const Vehicle& vehicle : Vehicles()) {
     std::vector<const FaultCase*> cases = {nullptr};
     for (const FaultCase& f : vehicle.fault_cases) cases.push_back(&f);
@@ -89,14 +98,13 @@ Agreement Compare(const std::string& name) {
             const double demand = (f.tau_achieved - d.tau_achieved).lpNorm<Eigen::Infinity>() / e.force_scale;
             // Both meet the same τ (or the same closest attainable τ*) to their declared tolerances.
             EXPECT_LE(demand, demand_tolerance) << what;
-            // MIN-NORM/SLS: the unique answer moves by about κ ε_f of the range
-            // (FloatCommandTolerance). WLS's commands are not compared: on a degenerate face (the
-            // paper AUV's twin fins) the split between twins is set by the effort term alone,
-            // 1/γ = 1e-6 below the demand term, which float (ε_f = 1.2e-7) does not resolve —
-            // measured and reported (up to the whole range), the achieved τ checked above.
-            if (!wls) {
-              EXPECT_LE(command, FloatCommandTolerance(condition)) << what << " (kappa " << condition << ")";
-            }
+            // The unique answer moves by about κ ε_f of the range (FloatCommandTolerance). For
+            // WLS that holds because float finishes the effort along B's null space by MIN-NORM
+            // (BoxActiveSetOptions::polish_effort): the split between the paper AUV's twin fins
+            // is set by the effort term alone, 1/γ = 1e-6 below the demand term, which the WLS
+            // iteration in float (ε_f = 1.2e-7) does not resolve (it differed from double by up
+            // to the whole range before).
+            EXPECT_LE(command, FloatCommandTolerance(condition)) << what << " (kappa " << condition << ")";
             // The same status, except where the double answer's miss lies between the double
             // tolerance and the float one plus the agreement bound on τ above: float may then call
             // it exact (its tolerance is 1024 ε_f, and its τ differs from double's by that bound).
@@ -112,6 +120,8 @@ Agreement Compare(const std::string& name) {
             total.demand = std::max(total.demand, demand);
             total.double_iterations += d.iterations;
             total.float_iterations += f.iterations;
+            total.double_polish_changes += PolishChanges(d);
+            total.float_polish_changes += PolishChanges(f);
             total.status_differs += float_status != double_status ? 1 : 0;
             ++total.cases;
           }
@@ -120,10 +130,10 @@ Agreement Compare(const std::string& name) {
     }
   }
   std::printf("%-28s cases %4d  max |du|/range %.2e (attainable %.2e, boundary %.2e, unattainable %.2e)  max |dtau|/scale %.2e  "
-              "kappa <= %.1f  iterations double %ld float %ld  status differs %d\n",
+              "kappa <= %.1f  iterations double %ld float %ld (effort polish: %ld, %ld more)  status differs %d\n",
               (name + "-f32").c_str(), total.cases, total.command, total.command_by_kind[0], total.command_by_kind[1],
               total.command_by_kind[2], total.demand, total.condition, total.double_iterations,
-              total.float_iterations, total.status_differs);
+              total.float_iterations, total.double_polish_changes, total.float_polish_changes, total.status_differs);
   return total;
 }
 
@@ -132,7 +142,8 @@ class FloatActiveSet : public ::testing::TestWithParam<std::string> {};
 TEST_P(FloatActiveSet, AgreesWithDoubleOnEveryVehicleFaultAndDemandWithinFloatTolerances) {
   const Agreement a = Compare(GetParam());
   EXPECT_GT(a.cases, 0);
-  // The same working-set path up to rounding: at most one extra change per four cycles.
+  // The same working-set path up to rounding: at most one extra change per four cycles (WLS:
+  // the WLS method's changes; an effort polish's are counted apart, and double seldom needs one).
   EXPECT_LE(a.float_iterations, a.double_iterations + a.cases / 4) << GetParam();
 }
 

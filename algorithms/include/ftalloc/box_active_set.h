@@ -4,7 +4,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 #include <cstdint>
 #include <limits>
 #include <type_traits>
@@ -54,13 +53,18 @@ struct BoxActiveSetOptions {
   double inconsistency_tolerance = 1e-12;
   double inconsistency_cosine = 1e-12;
   double inconsistency_alignment = 1e-6;
+  // WLS: where λ's rounding (γ ε_mach |b|² against the effort term: float at γ = 1e6, τ far
+  // out of reach, twin actuators) could move an actuator along B's null space by more than
+  // effort_resolution of its range — a free one through its stationarity, a held one whose
+  // multiplier's sign is within that rounding — the WLS answer û is finished by MIN-NORM on τ' = Bû from û's working set (PolishEffort()). The
+  // WLS optimum u* minimises the effort among all u with Bu = Bu*, so this keeps τ_achieved
+  // and lowers the WLS objective; MIN-NORM's multipliers carry no Γ. (SLS's stage 1 turns it
+  // off: its answer only sets τ*.)
+  bool polish_effort = true;
+  double effort_resolution = 1e-6;
   // WLS on the m×m S: when S's condition estimate exceeds this, λ = S⁻¹r is refined (up to five steps,
   // residual through the primal) so that the free actuators are stationary to rounding.
   double refine_condition = 1e6;
-  // WLS where Cholesky of S failed numerically (Γ⁻¹ below the rounding of a rank-deficient
-  // B_F D_F B_Fᵀ): eigenvalues of S below this fraction of the largest count as zero. S's
-  // eigenvalues are accurate to about ε_mach·λ_max.
-  double rank_tolerance = 1e-13;
 };
 
 // The defaults above are double's. Those that are multiples of rounding are re-derived for
@@ -80,8 +84,6 @@ struct BoxActiveSetOptions {
 //    its direction only when it is barely above the tolerance; double keeps 1e-6).
 //  - refine_condition 128: refine λ = S⁻¹r once one float solve's relative error ε_f·cond(S)
 //    can exceed 1.5e-5, 1/8 of the float demand tolerance (double: 1e6).
-//  - rank_tolerance 512 ε_f = 6.1e-5: S's eigenvalues are accurate to ~m ε λ_max (double:
-//    1e-13 ≈ 450 ε_d).
 template <typename Scalar>
 BoxActiveSetOptions BoxActiveSetOptionsFor() {
   BoxActiveSetOptions options;
@@ -95,7 +97,6 @@ BoxActiveSetOptions BoxActiveSetOptionsFor() {
     options.inconsistency_cosine = 256 * epsilon;
     options.inconsistency_alignment = 8192 * epsilon;
     options.refine_condition = 128;
-    options.rank_tolerance = 512 * epsilon;
   }
   return options;
 }
@@ -158,6 +159,14 @@ class BasicBoxActiveSet {
     resume_released_from_upper_ = from_upper;
   }
   long factorizations() const { return factorizations_; }  // times S was built and factored
+  // WLS: the working-set changes of the effort polish the last Solve() kept (not in its
+  // *iterations, which count the WLS method's), or −1 when none was run or kept. When one was
+  // kept, Solve()'s u and state are the polished answer and these the WLS method's own, where a
+  // warm start resumes: from the polished point the WLS iteration, whose multipliers cannot
+  // resolve the effort, may move again, and the polish back (a cycle of two changes per cycle).
+  int polish_changes() const { return polish_changes_; }
+  const Vector& unpolished_u() const { return polish_start_u_; }
+  const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& unpolished_state() const { return polish_start_state_; }
   void ForgetFactor() { factor_valid_ = false; }
   void set_max_iterations(int max_iterations) { options_.max_iterations = max_iterations; }
 
@@ -186,19 +195,38 @@ class BasicBoxActiveSet {
   // WLS, λ solved from Sλ = r: the rounding floor of a held actuator's multiplier g_j, the
   // part −b_jᵀλ of it (see the .cpp).
   Scalar SolvedMultiplierNoise(const Matrix& B, const Vector& c, Eigen::Index j, Scalar residual_rounding);
+  // WLS: the rounding in b_jᵀλ for held actuator j, whichever way λ was obtained; `rounding`
+  // from DemandRounding() (lambda_noise_ set by it).
+  Scalar MultiplierNoise(const Matrix& B, const Vector& c, Eigen::Index j, Scalar rounding);
+  // 4ε(‖τ‖∞ + Σ‖b_j‖∞|u_j|), the rounding of τ − Bu per axis; sets lambda_noise_ = Γ × it.
+  Scalar DemandRounding(const Matrix& B, const Vector& tau, const Vector& c, const Vector& u);
+  // WLS at a KKT point: whether λ's rounding leaves the effort along B's null space unresolved
+  // (effort_resolution; see the .cpp).
+  bool EffortUnresolved(const Matrix& B, const Vector& tau, const Vector& lower, const Vector& upper,
+                        const Vector& d, const Vector& c, const Vector& u,
+                        const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
+  bool MovedBeyondResolution(const Vector& to, const Vector& from, const Vector& lower, const Vector& upper) const;
+  // WLS: the MIN-NORM finish of polish_effort; its working-set changes in *changes.
+  Status PolishEffort(const Matrix& B, const Vector& lower, const Vector& upper, const Vector& preferred,
+                      const Vector& d, Vector& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state,
+                      int* changes);
 
   BoxActiveSetOptions options_;
   AxisMatrix schur_;                      // m×m, S
   Eigen::LLT<AxisMatrix> llt_;            // S when Γ⁻¹ > 0 (positive definite)
-  Eigen::SelfAdjointEigenSolver<AxisMatrix> eigen_;  // S of WLS when Cholesky failed
-  BasicFreeColumnQr<Scalar> column_qr_;               // MIN-NORM (Γ⁻¹ = 0): QR of diag(√d_F)B_Fᵀ
-  AxisVector inverse_eigenvalue_;         // m
+  // MIN-NORM (Γ⁻¹ = 0): QR of diag(√d_F)B_Fᵀ; WLS where S is too ill-conditioned: of
+  // [diag(√d_F)B_Fᵀ; diag(√c)], S's square root.
+  BasicFreeColumnQr<Scalar> column_qr_;
   AxisVector residual_;                   // m, r
-  AxisVector projected_;                  // m, Vᵀr
+  AxisVector projected_;                  // m, scratch (Γ r_X, refinement steps)
   AxisVector lambda_;                     // m, λ
   AxisVector lambda_noise_;               // m, the rounding in λ = Γ(τ − Bu)
   AxisVector column_outside_;             // m, b_j outside the free columns' range (MIN-NORM)
   AxisVector noise_direction_;            // m, S⁻¹b_j (WLS multiplier noise)
+  Vector polish_tau_;                     // m, τ' = Bû (PolishEffort)
+  Vector no_demand_weight_;               // m, zeros: Γ⁻¹ = 0 of MIN-NORM (PolishEffort)
+  Vector polish_start_u_;                 // n, û and its working set, kept if the polish fails
+  Eigen::Matrix<BoundState, Eigen::Dynamic, 1> polish_start_state_;
   AxisMatrix primal_;                     // |F|×|F|, H_FF = D_F + B_FᵀΓB_F when |F| ≤ m
   Eigen::LLT<AxisMatrix> primal_llt_;
   AxisVector primal_rhs_;                 // |F|
@@ -213,15 +241,16 @@ class BasicBoxActiveSet {
   Eigen::Matrix<bool, Eigen::Dynamic, 1> factor_free_;
   bool factor_valid_ = false;
   bool factor_primal_ = false;   // the kept factor is of the |F|×|F| primal system
-  bool schur_by_eigen_ = false;  // S kept as VΛVᵀ (WLS where Cholesky failed)
+  bool schur_by_qr_ = false;     // WLS: S kept as the QR of its square root (column_qr_)
   bool refine_ = false;          // S's condition estimate exceeds refine_condition
-  // How lambda_ was obtained, which sets its rounding (WLS): formed as Γ(τ − Bu) from u (or
-  // from the eigen fallback), solved once from Sλ = r, or refined until the correction was
+  // How lambda_ was obtained, which sets its rounding (WLS): formed as Γ(τ − Bu) from u (the
+  // primal path, the QR of S's square root), solved once from Sλ = r, or refined until the correction was
   // rounding.
   enum class LambdaSource { kFormedFromU, kSolved, kRefined };
   LambdaSource lambda_source_ = LambdaSource::kFormedFromU;
   static constexpr int kRefinementSteps = 5;
   int rank_ = 0;
+  int polish_changes_ = -1;
   long factorizations_ = 0;
   Eigen::Index last_released_ = -1, resume_released_ = -1;
   bool last_released_from_upper_ = false, resume_released_from_upper_ = false;

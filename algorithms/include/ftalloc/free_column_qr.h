@@ -17,6 +17,13 @@ namespace ftalloc {
 // it: at cond(B) ≈ 1e7 they miss an attainable τ by 1e-9 of the force scale.
 // The multiplier λ with u_F − u_p,F = D_F⁻¹B_Fᵀλ is returned as the minimum-norm one (unique
 // when B_F has rank m; on a rank-deficient B_F from the rows of R that were kept).
+// WLS's subproblem is the same with the demand's inverse weights c = diag(Γ⁻¹) > 0 (box_active_set.h):
+//   min ½(u_F − u_p,F)ᵀ D_F (u_F − u_p,F) + ½ eᵀΓe,  e = r − B_F(u_F − u_p,F),
+// whose multiplier λ = Γe solves Sλ = r with S = Γ⁻¹ + B_F D_F⁻¹ B_Fᵀ = AᵀA for the stacked
+// A = [diag(√d_F) B_Fᵀ; diag(√c)] ((|F|+m)×m), and z = Aλ is again the minimum-norm solution of
+// Aᵀz = r: its first |F| entries give u_F − u_p,F = D_F^-½ z_F. Factoring A rather than S
+// halves the condition number's exponent: a direction of S at 5e-6 of its largest eigenvalue
+// (below float's rounding of S) is one at 2.2e-3 of A's largest singular value (well above it).
 // Sized once by Resize(); Factor() and Solve() allocate nothing. In double or float (the
 // "-f32" allocators), instantiated for both in free_column_qr.cpp.
 template <typename Scalar>
@@ -30,10 +37,11 @@ class BasicFreeColumnQr {
   void Resize(int axes, int actuators);
 
   // Factors A for the actuators with free[j] and d[j] ≥ the smallest normal Scalar (the others
-  // stay at u_p). A column of A P whose remaining norm, after the Householder steps before it,
-  // is at most rank_tolerance × the largest column norm is dependent: rank() stops there.
+  // stay at u_p); with inverse_demand_weight (c, m entries ≥ 0) the rows diag(√c) are stacked
+  // under them (WLS). A column of A P whose remaining norm, after the Householder steps before
+  // it, is at most rank_tolerance × the largest column norm is dependent: rank() stops there.
   int Factor(const Matrix& B, const Vector& d, const Eigen::Matrix<bool, Eigen::Dynamic, 1>& free,
-             double rank_tolerance);
+             double rank_tolerance, const Vector* inverse_demand_weight = nullptr);
 
   // For r (m): step_j = u_j − u_p,j for each factored actuator (other entries untouched) and
   // λ (m). When r is outside the range of B_F (rank-deficient), the step is the least-squares
@@ -48,7 +56,7 @@ class BasicFreeColumnQr {
   int rank() const { return rank_; }
 
  private:
-  Matrix a_;                         // |F|×m in the top rows: Householder vectors below R
+  Matrix a_;                         // (|F| (+ m))×m in the top rows: Householder vectors below R
   Vector root_d_;                    // |F|, √d of each row's actuator
   Eigen::VectorXi row_actuator_;     // |F|, the actuator of each row
   AxisVector beta_;                  // m, Householder coefficients
@@ -56,10 +64,11 @@ class BasicFreeColumnQr {
   AxisVector norm2_;                 // m, remaining squared column norms (scratch)
   AxisVector y_, x_;                 // m, scratch
   AxisVector inconsistency_;         // m
-  Vector z_;                         // |F|, scratch
+  Vector z_;                         // |F| (+ m), scratch
   // Rank-deficient only: M = P[R₁₁ R₁₂]ᵀ = U T (m×k, U orthonormal, T upper triangular).
   AxisMatrix basis_, triangle_;
-  int rows_ = 0;
+  int rows_ = 0;           // of A: the actuator rows, then the m rows diag(√c) when regularised
+  int actuator_rows_ = 0;  // |F|
   int rank_ = 0;
 };
 

@@ -36,7 +36,8 @@ struct Solution {
   // cannot move (removed, u̲ = ū, or an inverse weight of 0), and all 0 on max-iterations.
   Eigen::VectorXd demand_multiplier;
   Eigen::VectorXd bound_multiplier;
-  int iterations = 0;            // allocator-specific: active-set changes, redistribution passes
+  int iterations = 0;            // allocator-specific: active-set changes (WLS: of the WLS method;
+                                 // an effort polish's are in the message), redistribution passes
   int rank = -1;                 // rank of the effectiveness the allocator used; -1 if not computed
   std::uint64_t unreachable_axes = 0;  // bit i: no free actuator acts on axis i
 
