@@ -353,11 +353,33 @@ bool BasicBoxActiveSet<Scalar>::EffortUnresolved(const Matrix& B, const Vector& 
                                                  const Vector& upper, const Vector& d, const Vector& c,
                                                  const Vector& u,
                                                  const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
+  // A screen over all actuators at once, from bounds that need no per-column work: |B_ij| ≤ β,
+  // so the rounding of τ − Bu is at most 4ε(‖τ‖∞ + β‖u‖₁), ‖b_j‖ ≤ √m β and |b_j|ᵀ|Γ| ≤ β Σ 1/c.
+  Scalar mobility = 0.0;  // max d_j / (ū_j − u̲_j) over the actuators that can move
+  for (Eigen::Index j = 0; j < B.cols(); ++j) {
+    if (state[j] != BoundState::kPinned && Mobile(d[j])) mobility = std::max(mobility, d[j] / (upper[j] - lower[j]));
+  }
+  const Scalar largest_entry = B.cwiseAbs().maxCoeff();
+  const Scalar rounding_bound = 4 * std::numeric_limits<Scalar>::epsilon() *
+                                (tau.template lpNorm<Eigen::Infinity>() + largest_entry * u.template lpNorm<1>());
+  const Scalar noise_bound =
+      lambda_source_ == LambdaSource::kFormedFromU
+          ? largest_entry * rounding_bound * c.cwiseInverse().sum()
+          : SolvedMultiplierNoiseThrough(Scalar(1) / c.minCoeff(), B, c, -1, rounding_bound) *
+                std::sqrt(static_cast<Scalar>(B.rows())) * largest_entry;
+  if (!(noise_bound * mobility > options_.effort_resolution)) return false;
   const Scalar rounding = DemandRounding(B, tau, c, u);
+  // S ⪰ Γ⁻¹ = diag(c), so ‖S⁻¹b_j‖ ≤ ‖b_j‖ / min c: a bound that spares most actuators the solve
+  // (SolvedMultiplierNoise is linear in ‖S⁻¹b_j‖ and ‖b_j‖: its value at ‖b_j‖ = 1 scales).
+  const bool solved = lambda_source_ != LambdaSource::kFormedFromU;
+  const Scalar unit_bound =
+      solved ? SolvedMultiplierNoiseThrough(Scalar(1) / c.minCoeff(), B, c, -1, rounding) : Scalar(0);
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
     if (state[j] == BoundState::kPinned || !Mobile(d[j])) continue;
+    const Scalar allowed = options_.effort_resolution * (upper[j] - lower[j]);
+    if (solved && !(unit_bound * B.col(j).norm() * d[j] > allowed)) continue;
     const Scalar noise = MultiplierNoise(B, c, j, rounding);
-      if (!(noise * d[j] > options_.effort_resolution * (upper[j] - lower[j]))) continue;
+    if (!(noise * d[j] > allowed)) continue;
     if (state[j] == BoundState::kFree ||
         Multiplier(state[j], gradient_[j]) <= options_.multiplier_tolerance * multiplier_scale_[j] + noise) {
       return true;
@@ -417,18 +439,26 @@ Status BasicBoxActiveSet<Scalar>::PolishEffort(const Matrix& B, const Vector& lo
 template <typename Scalar>
 Scalar BasicBoxActiveSet<Scalar>::SolvedMultiplierNoise(const Matrix& B, const Vector& c, Eigen::Index j,
                                                         Scalar residual_rounding) {
-  const Scalar m = static_cast<Scalar>(B.rows());
-  const Scalar epsilon = std::numeric_limits<Scalar>::epsilon();
   noise_direction_ = B.col(j);
   internal::CholeskySolveInPlace(llt_.matrixLLT(), noise_direction_.data());
+  return SolvedMultiplierNoiseThrough(noise_direction_.norm(), B, c, j, residual_rounding);
+}
+
+// The same with ‖S⁻¹b_j‖₂ given (or a bound on it); j = −1: for a unit column.
+template <typename Scalar>
+Scalar BasicBoxActiveSet<Scalar>::SolvedMultiplierNoiseThrough(Scalar inverse_column_norm, const Matrix& B,
+                                                               const Vector& c, Eigen::Index j,
+                                                               Scalar residual_rounding) const {
+  const Scalar m = static_cast<Scalar>(B.rows());
+  const Scalar epsilon = std::numeric_limits<Scalar>::epsilon();
   const Scalar lambda_norm = lambda_.norm();
   if (lambda_source_ == LambdaSource::kRefined) {
     const Scalar penalty = c.cwiseProduct(lambda_).norm();
-    return noise_direction_.norm() * (std::sqrt(m) * residual_rounding + 4 * epsilon * penalty) +
-           4 * epsilon * lambda_norm * B.col(j).norm();
+    return inverse_column_norm * (std::sqrt(m) * residual_rounding + 4 * epsilon * penalty) +
+           4 * epsilon * lambda_norm * (j >= 0 ? B.col(j).norm() : Scalar(1));
   }
   const Scalar schur_norm = m * schur_.diagonal().maxCoeff();
-  return noise_direction_.norm() * (std::sqrt(m) * residual_rounding + 4 * m * epsilon * schur_norm * lambda_norm);
+  return inverse_column_norm * (std::sqrt(m) * residual_rounding + 4 * m * epsilon * schur_norm * lambda_norm);
 }
 
 template <typename Scalar>

@@ -82,6 +82,8 @@ struct BoxActiveSetOptions {
 //    and inconsistency_cosine 256 ε_f (b⊥ of a column in the free range is ~m ε |b_j|);
 //    inconsistency_alignment 8192 ε_f ≈ 9.8e-4 (e then carries up to ~1/64 of relative noise in
 //    its direction only when it is barely above the tolerance; double keeps 1e-6).
+//  - effort_resolution 1024 ε_f = 1.2e-4 of the range: float's own command rounding on a B of
+//    κ ~ 1e3 (the agreement float_active_set_test asks of it); below it a polish buys nothing.
 //  - refine_condition 128: refine λ = S⁻¹r once one float solve's relative error ε_f·cond(S)
 //    can exceed 1.5e-5, 1/8 of the float demand tolerance (double: 1e6).
 template <typename Scalar>
@@ -97,6 +99,7 @@ BoxActiveSetOptions BoxActiveSetOptionsFor() {
     options.inconsistency_cosine = 256 * epsilon;
     options.inconsistency_alignment = 8192 * epsilon;
     options.refine_condition = 128;
+    options.effort_resolution = 1024 * epsilon;
   }
   return options;
 }
@@ -195,6 +198,8 @@ class BasicBoxActiveSet {
   // WLS, λ solved from Sλ = r: the rounding floor of a held actuator's multiplier g_j, the
   // part −b_jᵀλ of it (see the .cpp).
   Scalar SolvedMultiplierNoise(const Matrix& B, const Vector& c, Eigen::Index j, Scalar residual_rounding);
+  Scalar SolvedMultiplierNoiseThrough(Scalar inverse_column_norm, const Matrix& B, const Vector& c, Eigen::Index j,
+                                      Scalar residual_rounding) const;
   // WLS: the rounding in b_jᵀλ for held actuator j, whichever way λ was obtained; `rounding`
   // from DemandRounding() (lambda_noise_ set by it).
   Scalar MultiplierNoise(const Matrix& B, const Vector& c, Eigen::Index j, Scalar rounding);
