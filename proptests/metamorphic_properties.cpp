@@ -134,8 +134,11 @@ void PermutingPermutes(Covered covered) {
     RC_ASSERT(status == permuted_status);
     RC_ASSERT((s.tau_achieved - t.tau_achieved).lpNorm<Eigen::Infinity>() <= relative * force_scale);
     // Float WLS commands are determined along B's null space only to ε_float·γ|b|²/w² of the
-    // range (the effort term is 1/γ below the demand term; README, float32 allocators): its
-    // τ_achieved is compared above, its commands are not.
+    // range (the effort term is 1/γ below the demand term; README, float32 allocators) where
+    // its effort polish does not run: its τ_achieved is compared above, its commands are not.
+    // (With the polish they agree on the vehicles, float_active_set_test; compared here, 7 seeds
+    // × 500 pass but a 20 000-case soak finds 1e-3 of the command unit between two orders of a
+    // 1×27 problem, one polished and one not.)
     if (entry->traits.solves != ProblemClass::kWls || in_float) continue;
     for (int j = 0; j < n; ++j) {
       const double width = std::max(std::abs(p.upper[j] - p.lower[j]), 1e-300);

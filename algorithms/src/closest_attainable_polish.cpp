@@ -99,6 +99,13 @@ bool BasicClosestAttainablePolish<Scalar>::Polish(const Matrix& B, const Vector&
       working_[blocking] = blocking_at_upper ? BoundState::kAtUpper : BoundState::kAtLower;
       continue;
     }
+    // Free columns spanning every axis and a full step inside the box: u meets τ itself, the
+    // least-squares value 0, so τ* = τ whatever ν's direction. (ν is then the rounding of the
+    // solve, ε_mach of the terms in float rather than the wide ε the checks below allow, in no
+    // particular direction: (2) would fail on it — an attainable demand declared unattainable,
+    // Metamorphic.DuplicatingAColumnWithSplitBoundsLeavesTauAchievedUnchangedOnInteriorDemands,
+    // data/regressions/sls_f32_attained_closest_point_rejected_on_rounding.json.)
+    if (qr_.rank() == m) break;
     // ν = W_v²(τ − Bu) at the corrected command, accumulated wide: its rounding is the wide
     // type's ε of the terms of τ − Bu, plus ε_mach of ν itself (in `cosine`'s share).
     WideResidual<Scalar>(B, tau, current_, demand_weight, normal_);

@@ -165,23 +165,17 @@ void ExpectClassAgrees(const std::vector<ProblemClass>& classes) {
   }
 }
 
-// data/regressions/sls_answer_depends_on_command_units.json, in float (its "comment"): actuator 1's
-// inverse weight exp(1 − 1/0.00144) = 6e-302 was flushed to 0 at the float boundary, which made
-// it immobile, and the float MIN-NORM/SLS answers held it at u̲ where the SLS answer has it at ū
-// (stage 1 is weight-free). FloatResolvable excludes the file (B has rank 3 < 5 axes), but the
-// rank loss is exact in float too (equal rows, equal columns stay equal when rounded), so the
-// float allocators are compared with double here: the same status, τ achieved within the two
-// declared tolerances, commands within 1024 κ ε_f of the range (FloatCommandTolerance, κ of
-// the B W^-1/2 that acts). Before the fix the commands differed by the whole range of u_1.
-// The float answer comes from the penalty stage (stage 2 fails beside d' = FLT_MIN): reported.
-TEST(RegressionReplay, FloatSlsMovesAnActuatorOfTinyInverseWeightAsDoubleDoes) {
-  const std::string file = std::string(FTALLOC_DATA_DIR) + "/regressions/sls_answer_depends_on_command_units.json";
+// The float MIN-NORM/SLS allocators against double on a kept file that FloatResolvable
+// excludes: the same status, τ achieved within the two declared tolerances, commands within
+// 1024 κ ε_f of the range (FloatCommandTolerance, κ of the B W^-1/2 that acts).
+void ExpectFloatMinNormAgreesOn(const std::string& name_of_file, std::size_t problem_count) {
+  const std::string file = std::string(FTALLOC_DATA_DIR) + "/regressions/" + name_of_file;
   nlohmann::json value;
   std::vector<Problem> problems;
   bool was_array = false;
   std::string error;
   ASSERT_TRUE(LoadJsonFile(file, &value, &error) && ParseProblems(value, &problems, &was_array, &error)) << error;
-  ASSERT_EQ(problems.size(), 2u);
+  ASSERT_EQ(problems.size(), problem_count);
   for (const char* name : {"active-set-min-norm", "warm-active-set-min-norm", "active-set-sls"}) {
     auto in_double = AllAllocators().Create(name);
     auto in_float = AllAllocators().Create(std::string(name) + "-f32");
@@ -194,7 +188,7 @@ TEST(RegressionReplay, FloatSlsMovesAnActuatorOfTinyInverseWeightAsDoubleDoes) {
       Solution d, f;
       const Status double_status = in_double->allocate(p, &d);
       const Status float_status = in_float->allocate(p, &f);
-      const std::string what = std::string(name) + "-f32: " + std::string(f.message());
+      const std::string what = name_of_file + ": " + std::string(name) + "-f32: " + std::string(f.message());
       EXPECT_EQ(float_status, double_status) << what;
       const double tolerance = in_float->traits().demand_tolerance + in_double->traits().demand_tolerance;
       EXPECT_LE((f.tau_achieved - d.tau_achieved).lpNorm<Eigen::Infinity>(), tolerance * e.force_scale) << what;
@@ -205,6 +199,26 @@ TEST(RegressionReplay, FloatSlsMovesAnActuatorOfTinyInverseWeightAsDoubleDoes) {
       }
     }
   }
+}
+
+// data/regressions/sls_answer_depends_on_command_units.json, in float (its "comment"): actuator 1's
+// inverse weight exp(1 − 1/0.00144) = 6e-302 was flushed to 0 at the float boundary, which made
+// it immobile, and the float MIN-NORM/SLS answers held it at u̲ where the SLS answer has it at ū
+// (stage 1 is weight-free). FloatResolvable excludes the file (B has rank 3 < 5 axes), but the
+// rank loss is exact in float too (equal rows, equal columns stay equal when rounded), so the
+// float allocators are compared with double here. Before the fix the commands differed by the
+// whole range of u_1. The float answer comes from the penalty stage (stage 2 fails beside
+// d' = FLT_MIN): reported.
+TEST(RegressionReplay, FloatSlsMovesAnActuatorOfTinyInverseWeightAsDoubleDoes) {
+  ExpectFloatMinNormAgreesOn("sls_answer_depends_on_command_units.json", 2);
+}
+
+// data/regressions/sls_f32_attained_closest_point_rejected_on_rounding.json (its "notes"): an
+// attainable demand that float MIN-NORM/SLS declared unattainable (best-effort, τ off by 3.7e-3)
+// in the duplicated problem, because the closest-attainable polish checked ν's float rounding
+// for a direction. FloatResolvable excludes it (an inverse weight of 1e-301 beside 1); κ is 1.
+TEST(RegressionReplay, FloatSlsMeetsADemandItsFreeColumnsSpan) {
+  ExpectFloatMinNormAgreesOn("sls_f32_attained_closest_point_rejected_on_rounding.json", 2);
 }
 
 TEST(RegressionReplay, MinNormAndSlsSolversAgreeOnEveryKeptCase) {
