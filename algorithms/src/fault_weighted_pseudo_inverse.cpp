@@ -6,8 +6,8 @@ namespace ftalloc {
 
 // The factored pseudo-inverses' convention: the eigenvalue threshold of B W⁻¹ Bᵀ, 1e-10, is
 // 1e-5 on singular values of B W^{-1/2}.
-FaultWeightedPseudoInverse<float>::FaultWeightedPseudoInverse(double rank_tolerance)
-    : pseudo_inverse_(PseudoInverseMethod::kEigen, std::sqrt(rank_tolerance)) {}
+FaultWeightedPseudoInverse<float>::FaultWeightedPseudoInverse(double rank_tolerance, PseudoInverseMethod method)
+    : pseudo_inverse_(method, std::sqrt(rank_tolerance)) {}
 
 void FaultWeightedPseudoInverse<float>::Reserve(Eigen::Index axes, Eigen::Index actuators) {
   pseudo_inverse_.Reserve(axes, actuators);

@@ -9,13 +9,36 @@
 #include "pseudo_inverse_steps.h"
 
 namespace ftalloc {
+namespace {
+
+// The B⁺ of the passes after the first, over the actuators still free. Double: the
+// eigen-decomposition of B W⁻¹ Bᵀ (WeightedPseudoInverse), whose rounding floor √(64 ε_d) =
+// 1.2e-7 on singular values lies below the family's threshold 1e-5. Float: fixing actuators
+// leaves B_F W_F^{-1/2} far worse conditioned than B W^{-1/2} (σ_min/σ_max = 2.8e-4 after the
+// first pass on the benchmark's random 5×8 set), and the Gram floor √(64 ε_f) = 2.8e-3 dropped
+// such directions where double keeps them, so float took another step and stopped at another
+// saturated set (|Δu| up to the whole range). The complete orthogonal decomposition of A
+// (kCod: column-pivoted Householder QR of Aᵀ, backward stable, error about m·n·ε_f·‖A‖)
+// resolves σ down to 64 ε_f σ_max = 7.6e-6, under 1e-5: float keeps the directions double
+// keeps, at the threshold max(1e-5, 64 ε_f) = 1e-5 (RankThreshold), and the step is accurate to
+// about κ ε_f rather than κ² ε_f.
+template <typename Scalar>
+FaultWeightedPseudoInverse<Scalar> LaterPassPseudoInverse(double rank_tolerance) {
+  if constexpr (std::is_same_v<Scalar, float>) {
+    return FaultWeightedPseudoInverse<float>(rank_tolerance, PseudoInverseMethod::kCod);
+  } else {
+    return FaultWeightedPseudoInverse<double>(rank_tolerance);
+  }
+}
+
+}  // namespace
 
 template <typename Scalar>
 BasicRedistributedPseudoInverseAllocator<Scalar>::BasicRedistributedPseudoInverseAllocator(
     RedistributedPseudoInverseOptions options)
     : options_(options),
       first_pass_(options.pseudo_inverse.rank_tolerance),
-      later_pass_(options.pseudo_inverse.rank_tolerance) {}
+      later_pass_(LaterPassPseudoInverse<Scalar>(options.pseudo_inverse.rank_tolerance)) {}
 
 template <typename Scalar>
 std::string_view BasicRedistributedPseudoInverseAllocator<Scalar>::name() const noexcept {
@@ -34,7 +57,7 @@ AllocatorTraits BasicRedistributedPseudoInverseAllocator<Scalar>::traits() const
   AllocatorTraits traits{ProblemClass::kHeuristic, /*warm_start=*/false, /*allocation_free=*/true,
                          ScalarDemandTolerance<Scalar>(options_.pseudo_inverse.demand_tolerance)};
   traits.epsilon = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
-  return traits;  // condition_power 2: each pass's B⁺ from the eigen-decomposition of B W⁻¹ Bᵀ
+  return traits;  // condition_power 2: the first pass's B⁺ from the eigen-decomposition of B W⁻¹ Bᵀ
 }
 
 template <typename Scalar>

@@ -200,6 +200,39 @@ TEST(RedistributedPseudoInverse, MeetsAttainableDemandThatClippingMisses) {
   }
 }
 
+// B = [0 1 1; 1 0 η] (columns c0 = (0, 1), c1 = (1, 0), c2 = (1, η)), η = 1e-3, box [−1, 1]³,
+// τ = (0.8, 1 + 0.5η). The first pass is well conditioned (κ ≈ 1.4): eq. 37 gives
+// u0 = (2 + 0.2η)/(2 + η²) = 1 + 1e-4, so actuator 0 is fixed at 1. The second pass allocates
+// r = τ − c0 = (0.8, 0.5η) over B_F = [1 1; 0 η], whose σ_min/σ_max = η/2 = 5e-4 lies between
+// the family's threshold 1e-5 (double keeps it) and the float Gram floor √(64 ε_f) = 2.8e-3:
+// B_F v = r exactly gives v = (0.3, 0.5), inside the box, so u = (1, 0.3, 0.5) meets τ. Dropping
+// the weak direction (the Gram floor did) gave v ≈ (0.4, 0.4), 0.1 off. Tolerance: an
+// orthogonal factorization's 16·m·ε·κ of the second pass, times ‖u‖.
+TEST(RedistributedPseudoInverse, LaterPassKeepsTheWeakDirectionOfTwoNearlyParallelColumnsInFloatAsInDouble) {
+  constexpr double eta = 1e-3;
+  Problem problem;
+  problem.B.resize(2, 3);
+  problem.B << 0.0, 1.0, 1.0,
+               1.0, 0.0, eta;
+  problem.tau = Eigen::Vector2d(0.8, 1.0 + 0.5 * eta);
+  problem.lower = Eigen::Vector3d::Constant(-1.0);
+  problem.upper = Eigen::Vector3d::Constant(1.0);
+  Eigen::MatrixXd second_pass(2, 2);
+  second_pass << 1.0, 1.0, 0.0, eta;
+  const double condition = ConditionNumber(second_pass);
+  ASSERT_GT(condition, 1.0 / 2.8e-3);  // the premise: beyond the float Gram floor
+  ASSERT_LT(condition, 1e5);           // and within the family's threshold
+  const Eigen::Vector3d expected(1.0, 0.3, 0.5);
+  for (const std::string name : {"redistributed-pseudo-inverse", "redistributed-pseudo-inverse-f32"}) {
+    Solution solution;
+    EXPECT_EQ(Registry::Global().Create(name)->allocate(problem, &solution), Status::kExact)
+        << name << ": " << solution.message();
+    EXPECT_EQ(solution.iterations, 2) << name;
+    const double tolerance = 16.0 * problem.axes() * AllocatorEpsilon(name) * condition * expected.norm();
+    EXPECT_LE((solution.u - expected).norm(), tolerance) << name << ": u = " << solution.u.transpose();
+  }
+}
+
 // A case decides "saturates" from the double reference; one whose eq. 37 answer lies within the
 // float solve's rounding of a bound could go either way in float, so the float twin is held to
 // the pass counts only where the margin to the box exceeds that rounding.

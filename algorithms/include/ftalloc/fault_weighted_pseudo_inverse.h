@@ -3,11 +3,15 @@
 // template of each allocator, with this type choosing the arithmetic.
 //   double: WeightedPseudoInverse's n×m matrix (cached while B and W⁻¹ stay), applied with
 //           Eigen's GEMV arithmetic — bit for bit what the double allocators computed before.
-//   float:  FactoredPseudoInverse<float> by kEigen (the eigen-decomposition of B W⁻¹ Bᵀ, the
-//           method of WeightedPseudoInverse) on the normalised system A = (B/s)·D; the residual
+//   float:  FactoredPseudoInverse<float> on the normalised system A = (B/s)·D; the residual
 //           scaled to ‖·‖∞ = 1 and converted to float, the step converted back (the boundary of
-//           factored_pseudo_inverse.h). Rank threshold: sqrt(rank_tolerance) on singular values,
-//           raised to the Gram floor sqrt(64 ε_f) = 2.8e-3 (RankThreshold).
+//           factored_pseudo_inverse.h). By default kEigen (the eigen-decomposition of B W⁻¹ Bᵀ,
+//           the method of WeightedPseudoInverse): rank threshold sqrt(rank_tolerance) on singular
+//           values raised to the Gram floor sqrt(64 ε_f) = 2.8e-3 (RankThreshold), so directions
+//           with σ < σ_max/357 are dropped where double keeps them down to 1e-5 σ_max. kCod (the
+//           complete orthogonal decomposition of A, backward stable) has the floor 64 ε_f = 7.6e-6,
+//           below 1e-5: it keeps the directions double keeps (the redistributed pseudo-inverse's
+//           later passes, whose reduced B is often that ill conditioned).
 // Allocation-free after Reserve() / the first Update() of a size.
 #pragma once
 
@@ -43,7 +47,9 @@ class FaultWeightedPseudoInverse<double> {
 template <>
 class FaultWeightedPseudoInverse<float> {
  public:
-  explicit FaultWeightedPseudoInverse(double rank_tolerance);
+  // rank_tolerance: on the eigenvalues of B W⁻¹ Bᵀ, as for double (sqrt of it on singular values).
+  // method: how B⁺ is factored (factored_pseudo_inverse.h); kEigen unless said otherwise.
+  explicit FaultWeightedPseudoInverse(double rank_tolerance, PseudoInverseMethod method = PseudoInverseMethod::kEigen);
   void Reserve(Eigen::Index axes, Eigen::Index actuators);
   // Factors B W⁻¹ on every call (the caller skips it for the same actuators' id).
   void Update(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight) {
@@ -53,6 +59,7 @@ class FaultWeightedPseudoInverse<float> {
   // normalised system, the step converted back.
   void AddStep(const Eigen::VectorXd& residual, Eigen::VectorXd& u);
   int rank() const { return pseudo_inverse_.rank(); }
+  double threshold() const { return pseudo_inverse_.threshold(); }  // δ on singular values in use
 
  private:
   FactoredPseudoInverse<float> pseudo_inverse_;

@@ -98,7 +98,10 @@ struct RedistributedPseudoInverseOptions {
 // free. iterations = passes. Reallocating with a fixed actuator is the same as giving it a
 // zero inverse weight, so each pass is one update of the pseudo-inverse. Scalar = float
 // ("redistributed-pseudo-inverse-f32"): each pass's B⁺ factored and applied in float
-// (FaultWeightedPseudoInverse<float>); residuals, the saturation test, the fixing at the bound
+// (FaultWeightedPseudoInverse<float>: the first pass by the eigen-decomposition of B W⁻¹ Bᵀ as
+// clipped-pseudo-inverse-f32, the later ones by the complete orthogonal decomposition, whose
+// rank floor 64 ε_f lies below the family's 1e-5 where the Gram floor √(64 ε_f) = 2.8e-3 does
+// not: see LaterPassPseudoInverse); residuals, the saturation test, the fixing at the bound
 // and the status in double, exact at 1024 ε_f (ScalarDemandTolerance).
 template <typename Scalar>
 class BasicRedistributedPseudoInverseAllocator final : public Allocator {
@@ -115,7 +118,7 @@ class BasicRedistributedPseudoInverseAllocator final : public Allocator {
   RedistributedPseudoInverseOptions options_;
   FaultWeightedPseudoInverse<Scalar> first_pass_;  // cached across cycles: the unreduced B⁺
   std::uint64_t first_pass_id_ = 0;                 // EffectiveProblem::actuators_id of first_pass_'s input
-  FaultWeightedPseudoInverse<Scalar> later_pass_;  // recomputed for each reduced actuator set
+  FaultWeightedPseudoInverse<Scalar> later_pass_;  // recomputed for each reduced actuator set (float: kCod)
   Eigen::VectorXd pass_inverse_weight_;  // n: 0 for fixed actuators
   Eigen::VectorXd residual_;             // m
 };
