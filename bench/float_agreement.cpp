@@ -1,5 +1,5 @@
-// The float32 active sets, the two-stage method and the clipped / redistributed pseudo-inverses
-// ("-f32") against their double counterparts on the benchmark's problem
+// The float32 active sets, the two-stage method and the plain / clipped / redistributed
+// pseudo-inverses ("-f32") against their double counterparts on the benchmark's problem
 // sets (bench/problem_families.h: the random WLS families and every vehicle × fault case): the
 // largest command difference relative to each actuator's range, the largest achieved-τ
 // difference relative to the force scale, the mean working-set changes of each, and how often
@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   std::printf("| allocator | set | solves | max abs(du)/range | max abs(dtau)/scale | iterations double | iterations float | status differs |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (const char* name : {"active-set-wls", "warm-active-set-wls", "active-set-min-norm", "warm-active-set-min-norm",
-                           "active-set-sls", "pseudo-inverse-qp", "clipped-pseudo-inverse",
+                           "active-set-sls", "pseudo-inverse-qp", "pseudo-inverse", "clipped-pseudo-inverse",
                            "redistributed-pseudo-inverse"}) {
     for (const ProblemSet& set : sets) {
       if (!std::regex_search(set.name, filter)) continue;

@@ -37,7 +37,8 @@ std::vector<const RegisteredAllocator*> Allocators(Covered covered) {
     const ProblemClass c = entry.traits.solves;
     const bool min_norm_or_sls = c == ProblemClass::kMinNorm || c == ProblemClass::kSls;
     // The shortened step of pseudo_inverse.h, and the factored pseudo-inverses that share it.
-    const bool shortened = entry.name == "pseudo-inverse" || entry.name == "weighted-pseudo-inverse" ||
+    const bool shortened = entry.name == "pseudo-inverse" || entry.name == "pseudo-inverse-f32" ||
+                           entry.name == "weighted-pseudo-inverse" ||
                            std::find(test::kFactoredPseudoInverses.begin(), test::kFactoredPseudoInverses.end(),
                                      entry.name) != test::kFactoredPseudoInverses.end();
     const bool in_float = entry.traits.epsilon > 1e-10;  // the -f32 variants

@@ -44,6 +44,12 @@ void RegisterBuiltinAllocators(Registry& registry) {
   for (const PseudoInverseMethod method : kMethods) {
     registry.Add([method] { return std::make_unique<FactoredPseudoInverseAllocator<float>>(method); });
   }
+  // The plain pseudo-inverse (W = I) in float32: B⁺ by the SVD, formed once while B stays, as
+  // "pseudo-inverse" keeps its B⁺ (and with the orthogonal floor 64 ε_f below the family's 1e-5).
+  registry.Add([] {
+    return std::make_unique<FactoredPseudoInverseAllocator<float>>(PseudoInverseMethod::kPrecomputed,
+                                                                   PseudoInverseWeights::kUnit);
+  });
 }
 
 }  // namespace ftalloc

@@ -30,6 +30,12 @@ constexpr const char* kSummaries[2][kMethods] = {
      "float32 fault-weighted pseudo-inverse (eq. 37) precomputed by SVD while B is constant; shortened",
      "float32 fault-weighted pseudo-inverse (eq. 37) by eigen-decomposition of B W^-1 B^T; shortened"}};
 
+// W = I (PseudoInverseWeights::kUnit): the plain pseudo-inverse, in double then float.
+constexpr const char* kUnitNames[2] = {"pseudo-inverse", "pseudo-inverse-f32"};
+constexpr const char* kUnitSummaries[2] = {
+    "plain Moore-Penrose pseudo-inverse, no fault weights, factored; step shortened into the box",
+    "float32 plain Moore-Penrose pseudo-inverse, no fault weights; step shortened into the box"};
+
 template <typename Scalar>
 constexpr int kScalarIndex = std::is_same_v<Scalar, float> ? 1 : 0;
 
@@ -37,17 +43,33 @@ constexpr int kScalarIndex = std::is_same_v<Scalar, float> ? 1 : 0;
 
 template <typename Scalar>
 FactoredPseudoInverseAllocator<Scalar>::FactoredPseudoInverseAllocator(PseudoInverseMethod method,
+                                                                      PseudoInverseWeights weights,
                                                                       PseudoInverseOptions options)
-    : method_(method), options_(options), pseudo_inverse_(method, std::sqrt(options.rank_tolerance)) {}
+    : method_(method),
+      weights_(weights),
+      options_(options),
+      pseudo_inverse_(method, std::sqrt(options.rank_tolerance)) {}
 
 template <typename Scalar>
 std::string_view FactoredPseudoInverseAllocator<Scalar>::name() const noexcept {
+  if (weights_ == PseudoInverseWeights::kUnit) return kUnitNames[kScalarIndex<Scalar>];
   return kNames[kScalarIndex<Scalar>][static_cast<int>(method_)];
 }
 
 template <typename Scalar>
 std::string_view FactoredPseudoInverseAllocator<Scalar>::summary() const noexcept {
+  if (weights_ == PseudoInverseWeights::kUnit) return kUnitSummaries[kScalarIndex<Scalar>];
   return kSummaries[kScalarIndex<Scalar>][static_cast<int>(method_)];
+}
+
+template <typename Scalar>
+const Eigen::VectorXd& FactoredPseudoInverseAllocator<Scalar>::InverseWeight(const EffectiveProblem& problem) {
+  if (weights_ == PseudoInverseWeights::kFault) return problem.inverse_weight;
+  unit_inverse_weight_.resize(problem.actuators());
+  for (Eigen::Index j = 0; j < problem.actuators(); ++j) {
+    unit_inverse_weight_[j] = problem.free[j] ? 1.0 : 0.0;  // W = I over the free actuators
+  }
+  return unit_inverse_weight_;
 }
 
 template <typename Scalar>
@@ -69,7 +91,7 @@ Status FactoredPseudoInverseAllocator<Scalar>::DoAllocate(const EffectiveProblem
                       problem.actuators_id == factored_id_;
   if (!cached) {
     factored_id_ = 0;  // until Factor() has succeeded
-    pseudo_inverse_.Factor(problem.B, problem.inverse_weight);
+    pseudo_inverse_.Factor(problem.B, InverseWeight(problem));
     factored_id_ = problem.actuators_id;
   }
   residual_ = problem.tau;  // τ − B u_p, in double, with Eigen's GEMV arithmetic (product_kernels.h)

@@ -272,7 +272,8 @@ TEST(AllocationFreeProblems, CountEveryFloatAllocator) {
   const std::vector<std::string> names = AllocationFreeNames();
   for (const char* name : {"clipped-pseudo-inverse-f32", "redistributed-pseudo-inverse-f32", "pseudo-inverse-qp-f32",
                            "active-set-wls-f32", "warm-active-set-wls-f32", "active-set-min-norm-f32",
-                           "warm-active-set-min-norm-f32", "active-set-sls-f32", "eigen-pseudo-inverse-f32"}) {
+                           "warm-active-set-min-norm-f32", "active-set-sls-f32", "eigen-pseudo-inverse-f32",
+                           "pseudo-inverse-f32"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
   }
 }

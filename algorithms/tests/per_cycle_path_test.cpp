@@ -71,7 +71,7 @@ TEST(PerCyclePath, ChangedInPlaceProblemIsSeenByTheCachedPseudoInverse) {
   problem.upper = Eigen::VectorXd::Constant(4, 1.0);
   for (const char* name : {"pseudo-inverse", "weighted-pseudo-inverse", "clipped-pseudo-inverse",
                            "redistributed-pseudo-inverse", "precomputed-pseudo-inverse",
-                           "precomputed-pseudo-inverse-f32"}) {
+                           "precomputed-pseudo-inverse-f32", "pseudo-inverse-f32"}) {
     auto cached = Registry::Global().Create(name);
     ASSERT_NE(cached, nullptr) << name;
     Solution solution;

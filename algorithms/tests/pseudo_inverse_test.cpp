@@ -63,20 +63,27 @@ TEST_P(PseudoInverseFamily, MeetsAttainableDemandExactly) {
   }
 }
 
+// In float ("pseudo-inverse-f32": the SVD, κ ε) the same bound at ε_f holds with room.
 TEST(PseudoInverse, EqualsMoorePenroseSolutionIgnoringWeights) {
-  std::unique_ptr<Allocator> allocator = Registry::Global().Create("pseudo-inverse");
-  for (unsigned seed = 0; seed < 60; ++seed) {
-    const Problem problem = InteriorProblem(seed);  // odd seeds: weights it must ignore
-    const Eigen::MatrixXd B = FreeB(problem);
-    const Eigen::VectorXd expected =
-        Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(B).pseudoInverse() *
-        FreeDemand(problem);
-    Solution solution;
-    allocator->allocate(problem, &solution);
-    const double condition = ConditionNumber(B);
-    EXPECT_LE((solution.u - expected).norm(),
-              16.0 * problem.axes() * kEpsilon * condition * condition * expected.norm())
-        << "seed " << seed;
+  for (const std::string name : {"pseudo-inverse", "pseudo-inverse-f32"}) {
+    std::unique_ptr<Allocator> allocator = Registry::Global().Create(name);
+    ASSERT_NE(allocator, nullptr) << name;
+    int weighted_cases = 0;
+    for (unsigned seed = 0; seed < 60; ++seed) {
+      const Problem problem = InteriorProblem(seed);  // odd seeds: weights it must ignore
+      const Eigen::MatrixXd B = FreeB(problem);
+      const Eigen::VectorXd expected =
+          Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(B).pseudoInverse() *
+          FreeDemand(problem);
+      Solution solution;
+      allocator->allocate(problem, &solution);
+      const double condition = ConditionNumber(B);
+      const double tolerance = 16.0 * problem.axes() * AllocatorEpsilon(name) * condition * condition * expected.norm();
+      EXPECT_LE((solution.u - expected).norm(), tolerance) << name << ", seed " << seed;
+      // The premise: the fault-weighted answer is further from it than that (weights matter).
+      weighted_cases += (WeightedMinimumNormSolution(problem) - expected).norm() > 10.0 * tolerance ? 1 : 0;
+    }
+    EXPECT_GE(weighted_cases, 20) << name;
   }
 }
 
@@ -126,7 +133,7 @@ TEST_P(PseudoInverseFamily, StaysInBoundsAndReportsBestEffortForUnattainableDema
 // The shortened step keeps the direction of τ: τ_achieved = α τ with α ∈ (0, 1) (full rank,
 // u_p = 0 inside the box, no stuck actuator).
 TEST(ShortenedPseudoInverse, KeepsTheDirectionOfAnUnattainableDemand) {
-  for (const char* name : {"pseudo-inverse", "weighted-pseudo-inverse"}) {
+  for (const char* name : {"pseudo-inverse", "weighted-pseudo-inverse", "pseudo-inverse-f32"}) {
     std::unique_ptr<Allocator> allocator = Registry::Global().Create(name);
     for (unsigned seed = 0; seed < 30; ++seed) {
       Rng rng(seed);
@@ -138,7 +145,7 @@ TEST(ShortenedPseudoInverse, KeepsTheDirectionOfAnUnattainableDemand) {
       EXPECT_GT(alpha, 0.0) << name << ", seed " << seed;
       EXPECT_LT(alpha, 1.0) << name << ", seed " << seed;
       EXPECT_LE((solution.tau_achieved - alpha * problem.tau).norm(),
-                SolveTolerance(problem, ForceScale(ModelB(problem), solution.u, problem.tau)))
+                SolveTolerance(problem, ForceScale(ModelB(problem), solution.u, problem.tau), AllocatorEpsilon(name)))
           << name << ", seed " << seed;
     }
   }
@@ -280,7 +287,7 @@ TEST_P(PseudoInverseFamily, StepsFromThePreferredCommand) {
     for (int j = 0; j < n; ++j)
       if (IsRemoved(problem, j)) preferred[j] = 0.0;
     Eigen::VectorXd inverse_weight = PaperInverseWeights(problem);
-    if (GetParam() == "pseudo-inverse") {
+    if (IsPlainPseudoInverse(GetParam())) {
       for (int j = 0; j < n; ++j) inverse_weight[j] = IsRemoved(problem, j) ? 0.0 : 1.0;
     }
     const Eigen::MatrixXd gram = B * inverse_weight.asDiagonal() * B.transpose();

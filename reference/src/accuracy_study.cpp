@@ -43,19 +43,30 @@ std::string FormatCondition(double kappa) {
   return text;
 }
 
+// The plain pseudo-inverses ignore the fault weights (W = I over the free actuators); the
+// others use ω of eq. 32.
+bool UsesUnitWeights(const std::string& allocator) {
+  return allocator == "pseudo-inverse" || allocator == "pseudo-inverse-f32";
+}
+
 // The long-double reference over the free actuators: u = D (A)⁺ τ_e with A = B_e D,
-// D = diag(sqrt(ω)), σ ≤ threshold·σ_max dropped (the truncated weighted Moore–Penrose inverse).
+// D = diag(sqrt(ω)) (ω = 1 on the free actuators, 0 on the removed ones, with unit_weights),
+// σ ≤ threshold·σ_max dropped (the truncated weighted Moore–Penrose inverse).
 struct Reference {
   Eigen::VectorXd u;   // n, 0 for removed actuators
   int rank = 0;
   double condition = 1.0;  // σ_max / σ_min,kept
 };
 
-Reference ComputeReference(const EffectiveProblem& e, double threshold) {
+Reference ComputeReference(const EffectiveProblem& e, double threshold, bool unit_weights = false) {
   const Eigen::Index m = e.axes(), n = e.actuators();
-  const long double largest_weight = e.inverse_weight.maxCoeff();
+  Eigen::VectorXd inverse_weight = e.inverse_weight;
+  if (unit_weights) {
+    for (Eigen::Index j = 0; j < n; ++j) inverse_weight[j] = e.free[j] ? 1.0 : 0.0;
+  }
+  const long double largest_weight = inverse_weight.maxCoeff();
   LongVector root(n);
-  for (Eigen::Index j = 0; j < n; ++j) root[j] = std::sqrt(static_cast<long double>(e.inverse_weight[j]) / largest_weight);
+  for (Eigen::Index j = 0; j < n; ++j) root[j] = std::sqrt(static_cast<long double>(inverse_weight[j]) / largest_weight);
   const LongMatrix A = e.B.cast<long double>() * root.asDiagonal();
   const Eigen::JacobiSVD<LongMatrix> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const LongVector& sigma = svd.singularValues();
@@ -93,8 +104,9 @@ double TimeCalls(Allocator& allocator, const Problem& a, const Problem& b, int r
 std::vector<std::string> DefaultAccuracyAllocators(const Registry& registry) {
   std::vector<std::string> names;
   // The box is too wide to bite (AccuracyCases), so clipped and redistributed are eq. 37 through
-  // their own code path: in float, FaultWeightedPseudoInverse<float>.
-  for (const std::string& name : {"weighted-pseudo-inverse", "clipped-pseudo-inverse", "redistributed-pseudo-inverse",
+  // their own code path: in float, FaultWeightedPseudoInverse<float>. The plain ones against the
+  // reference with W = I.
+  for (const std::string& name : {"pseudo-inverse", "pseudo-inverse-f32", "weighted-pseudo-inverse", "clipped-pseudo-inverse", "redistributed-pseudo-inverse",
                                   "svd-pseudo-inverse", "cod-pseudo-inverse", "cholesky-pseudo-inverse",
                                   "precomputed-pseudo-inverse", "eigen-pseudo-inverse", "clipped-pseudo-inverse-f32",
                                   "redistributed-pseudo-inverse-f32", "svd-pseudo-inverse-f32", "cod-pseudo-inverse-f32",
@@ -144,7 +156,9 @@ std::vector<AccuracyCase> AccuracyCases(const std::vector<Vehicle>& vehicles, co
     }
     EffectiveProblemBuilder builder;
     builder.Build(c.problem);
-    const double reach = 10.0 * ComputeReference(builder.effective(), options.rank_threshold).u.lpNorm<Eigen::Infinity>() + 1.0;
+    const double weighted = ComputeReference(builder.effective(), options.rank_threshold).u.lpNorm<Eigen::Infinity>();
+    const double plain = ComputeReference(builder.effective(), options.rank_threshold, true).u.lpNorm<Eigen::Infinity>();
+    const double reach = 10.0 * std::max(weighted, plain) + 1.0;
     c.problem.lower = c.problem.lower.cwiseMin(-reach);
     c.problem.upper = c.problem.upper.cwiseMax(reach);
   }
@@ -158,18 +172,20 @@ bool RunAccuracyStudy(const std::vector<Vehicle>& vehicles, const AccuracyOption
     if (registry.Find(name) == nullptr) return *error = "allocator '" + name + "' is not registered", false;
   }
   const std::vector<AccuracyCase> cases = AccuracyCases(vehicles, options);
-  // The references, once per case.
-  std::vector<Reference> references;
+  // The references, once per case: with the fault weights, and with W = I.
+  std::vector<Reference> weighted_references, plain_references;
   std::vector<Eigen::Matrix<bool, Eigen::Dynamic, 1>> free;
   for (const AccuracyCase& c : cases) {
     EffectiveProblemBuilder builder;
     builder.Build(c.problem);
-    references.push_back(ComputeReference(builder.effective(), options.rank_threshold));
+    weighted_references.push_back(ComputeReference(builder.effective(), options.rank_threshold));
+    plain_references.push_back(ComputeReference(builder.effective(), options.rank_threshold, true));
     free.push_back(builder.effective().free);
   }
   rows->clear();
   for (const std::string& name : names) {
     auto allocator = registry.Create(name);
+    const std::vector<Reference>& references = UsesUnitWeights(name) ? plain_references : weighted_references;
     std::size_t begin = 0;
     while (begin < cases.size()) {
       std::size_t end = begin;

@@ -217,11 +217,12 @@ inline const std::vector<std::string> kFactoredPseudoInverses = {
     "cod-pseudo-inverse-f32",      "cholesky-pseudo-inverse-f32", "precomputed-pseudo-inverse-f32",
     "eigen-pseudo-inverse-f32"};
 
-// The pseudo-inverse family of pseudo_inverse.h (eqs. 37–38, redistribution; clipped and
-// redistributed also in float) and the factored ones.
+// The pseudo-inverse family of pseudo_inverse.h (eqs. 37–38, redistribution; plain, clipped and
+// redistributed also in float — the plain one as the factored allocator with W = I) and the
+// factored ones.
 inline const std::vector<std::string> kPseudoInverseFamily = [] {
   std::vector<std::string> names = {"pseudo-inverse", "weighted-pseudo-inverse", "clipped-pseudo-inverse",
-                                    "redistributed-pseudo-inverse", "clipped-pseudo-inverse-f32",
+                                    "redistributed-pseudo-inverse", "pseudo-inverse-f32", "clipped-pseudo-inverse-f32",
                                     "redistributed-pseudo-inverse-f32"};
   names.insert(names.end(), kFactoredPseudoInverses.begin(), kFactoredPseudoInverses.end());
   return names;
@@ -231,6 +232,11 @@ inline const std::vector<std::string> kPseudoInverseFamily = [] {
 inline double AllocatorEpsilon(const std::string& name) {
   const RegisteredAllocator* entry = Registry::Global().Find(name);
   return entry != nullptr ? entry->traits.epsilon : kEpsilon;
+}
+
+// The plain pseudo-inverse (W = I, no fault priorities), in double and in float.
+inline bool IsPlainPseudoInverse(const std::string& name) {
+  return name == "pseudo-inverse" || name == "pseudo-inverse-f32";
 }
 
 inline std::vector<std::string> RegisteredNames() { return Registry::Global().names(); }

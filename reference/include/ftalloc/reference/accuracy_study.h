@@ -26,11 +26,12 @@ struct AccuracyOptions {
   // The reference drops σ ≤ rank_threshold·σ_max, the family's threshold (eigenvalues of
   // BW⁻¹Bᵀ at 1e-10, PseudoInverseOptions::rank_tolerance).
   double rank_threshold = 1e-5;
-  // Empty: weighted-pseudo-inverse and every registered "*-pseudo-inverse[-f32]" that is factored.
+  // Empty: pseudo-inverse[-f32] (against the reference with W = I), weighted-pseudo-inverse and
+  // every registered "*-pseudo-inverse[-f32]" that is factored.
   std::vector<std::string> allocators;
 };
 
-// The default implementations compared: the eigen-decomposition one and the factored ones.
+// The default implementations compared: the plain ones, the eigen-decomposition one and the factored ones.
 std::vector<std::string> DefaultAccuracyAllocators(const Registry& registry);
 
 struct AccuracyCase {
