@@ -1,11 +1,15 @@
-// The pseudo-inverse family on the paper's AUV and the BlueROV2 Heavy, healthy and faulted.
+// The pseudo-inverse family on the paper's AUV and the BlueROV2 Heavy, healthy and faulted; in
+// double and in float32 ("-f32"), each held to its own declared demand tolerance.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
+#include "ftalloc/effective_problem_builder.h"
 #include "ftalloc/registry.h"
 #include "ftalloc/reference/demand_sets.h"
 #include "ftalloc/reference/vehicle_json.h"
+#include "float_tolerance.h"
 #include "shipped_vehicles.h"
 
 namespace ftalloc::reference {
@@ -13,6 +17,14 @@ namespace {
 
 const char* const kPseudoInverses[] = {"pseudo-inverse", "weighted-pseudo-inverse",
                                        "clipped-pseudo-inverse", "redistributed-pseudo-inverse"};
+// Their float32 twins. weighted-pseudo-inverse's is eigen-pseudo-inverse-f32: the same eq. 37
+// by the eigen-decomposition of B W⁻¹ Bᵀ with the same shortening (README: no second name).
+const char* const kFloatPseudoInverses[] = {"pseudo-inverse-f32", "eigen-pseudo-inverse-f32",
+                                            "clipped-pseudo-inverse-f32", "redistributed-pseudo-inverse-f32"};
+
+// The allocator's declared demand tolerance, relative to a force scale: 1e-9 for the double
+// ones (the constant these checks used), 1024 ε_f = 1.2e-4 for the float ones.
+double DemandTolerance(const char* name) { return Registry::Global().Find(name)->traits.demand_tolerance; }
 
 Vehicle Load(const std::string& name) { return LoadShippedVehicle(name); }
 
@@ -52,7 +64,10 @@ void ExpectWithinBounds(const Problem& p, const Solution& s, const std::string& 
   }
 }
 
-class PseudoInverseOnVehicles : public ::testing::TestWithParam<const char*> {};
+class PseudoInverseOnVehicles : public ::testing::TestWithParam<const char*> {
+ protected:
+  const double tolerance_ = DemandTolerance(GetParam());
+};
 
 TEST_P(PseudoInverseOnVehicles, MeetsSmallDemandsExactlyHealthyAndUnderFaults) {
   for (const char* vehicle_name : {"paper_auv", "bluerov2_heavy"}) {
@@ -76,7 +91,7 @@ TEST_P(PseudoInverseOnVehicles, MeetsSmallDemandsExactlyHealthyAndUnderFaults) {
           // belief, so τ = B u* as built is what it aims for.
           Solution s;
           ASSERT_EQ(allocator->allocate(p, &s), Status::kExact) << what << ": " << s.message();
-          EXPECT_LE((s.tau_achieved - p.tau).lpNorm<Eigen::Infinity>(), 1e-9 * ScaleOf(p, s)) << what;
+          EXPECT_LE((s.tau_achieved - p.tau).lpNorm<Eigen::Infinity>(), tolerance_ * ScaleOf(p, s)) << what;
           ExpectWithinBounds(p, s, what);
         }
       }
@@ -115,7 +130,7 @@ TEST_P(PseudoInverseOnVehicles, BlueRovWithoutHorizontalThrustersStillControlsDe
   EXPECT_EQ(s.rank, 3);
   EXPECT_EQ(s.unreachable_axes, (1u << 0) | (1u << 1) | (1u << 5));
   // Z, K, M are still fully actuated by the four vertical thrusters and far from saturation.
-  for (int axis : {2, 3, 4}) EXPECT_NEAR(s.tau_achieved[axis], p.tau[axis], 1e-9 * 50) << axis;
+  for (int axis : {2, 3, 4}) EXPECT_NEAR(s.tau_achieved[axis], p.tau[axis], tolerance_ * 50) << axis;
   for (int j = 0; j < 4; ++j) EXPECT_EQ(s.u[j], 0.0);  // failed: commanded to rest
 }
 
@@ -132,7 +147,7 @@ TEST_P(PseudoInverseOnVehicles, BlueRovWithCoupledSurgeAndSwaySaysRankLossAndSta
   ExpectWithinBounds(p, s, "bluerov");
   p.tau << 7.0, 7.0, 0.0, 0.0, 0.0, 0.0;  // along T2 and T3: still attainable
   EXPECT_EQ(allocator->allocate(p, &s), Status::kExact) << s.message();
-  EXPECT_LE((s.tau_achieved - p.tau).norm(), 1e-9 * 100);
+  EXPECT_LE((s.tau_achieved - p.tau).norm(), tolerance_ * 100);
 }
 
 TEST_P(PseudoInverseOnVehicles, LargeDemandsStayWithinBoundsAndSayBestEffort) {
@@ -146,19 +161,21 @@ TEST_P(PseudoInverseOnVehicles, LargeDemandsStayWithinBoundsAndSayBestEffort) {
       const Status status = allocator->allocate(p, &s);
       EXPECT_TRUE(status == Status::kBestEffort || status == Status::kExact) << s.message();
       if (status == Status::kExact) {
-        EXPECT_LE((s.tau_achieved - p.tau).lpNorm<Eigen::Infinity>(), 1e-8 * ScaleOf(p, s));
+        EXPECT_LE((s.tau_achieved - p.tau).lpNorm<Eigen::Infinity>(), 10.0 * tolerance_ * ScaleOf(p, s));
       }
       ExpectWithinBounds(p, s, vehicle_name);
     }
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Family, PseudoInverseOnVehicles, ::testing::ValuesIn(kPseudoInverses),
-                         [](const auto& info) {
-                           std::string name = info.param;
-                           for (char& c : name) c = c == '-' ? '_' : c;
-                           return name;
-                         });
+std::string ParamName(const ::testing::TestParamInfo<const char*>& info) {
+  std::string name = info.param;
+  for (char& c : name) c = c == '-' ? '_' : c;
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Family, PseudoInverseOnVehicles, ::testing::ValuesIn(kPseudoInverses), ParamName);
+INSTANTIATE_TEST_SUITE_P(FloatFamily, PseudoInverseOnVehicles, ::testing::ValuesIn(kFloatPseudoInverses), ParamName);
 
 TEST(WeightedPseudoInverse, AvoidsADegradedThrusterInTheWeightOnlyModel) {
   const Vehicle vehicle = Load("bluerov2_heavy");
@@ -188,6 +205,56 @@ TEST(WeightedPseudoInverse, EffectivenessAwareModelMeetsTheRealDemandWeightOnlyD
     const double miss = (real_B * s.u - tau).norm();
     if (model == FaultModel::kEffectivenessAware) {
       EXPECT_LE(miss, 1e-9 * 100);
+    } else {
+      EXPECT_GT(miss, 0.1);  // it believed T2 whole, which it used a little
+    }
+  }
+}
+
+// The float32 twins of the two above. A command is compared to 16·m·ε_f·κ^p·‖u‖ (p = the
+// allocator's condition_power: 1 for the SVD of pseudo-inverse-f32, 2 for the eigen-decomposition),
+// κ of B W^-1/2 over the free actuators; the plain twin's B W^-1/2 is B (W = I).
+double FloatCommandBound(const char* name, const Problem& p, const Solution& s, bool unit_weights) {
+  EffectiveProblemBuilder builder;
+  builder.Build(p);
+  EffectiveProblem e = builder.effective();
+  if (unit_weights) {
+    for (int j = 0; j < e.actuators(); ++j) e.inverse_weight[j] = e.free[j] ? 1.0 : 0.0;
+  }
+  const AllocatorTraits traits = Registry::Global().Find(name)->traits;
+  return 16.0 * p.axes() * traits.epsilon * std::pow(WeightedCondition(e), traits.condition_power) *
+         s.u.lpNorm<Eigen::Infinity>();
+}
+
+TEST(FloatWeightedPseudoInverse, AvoidsADegradedThrusterInTheWeightOnlyModel) {
+  const Vehicle vehicle = Load("bluerov2_heavy");
+  Problem p = VehicleProblem(vehicle, Fault(vehicle, "T2 at 30 % effectiveness"), FaultModel::kWeightOnly);
+  p.tau = Eigen::VectorXd::Zero(6);
+  p.tau[0] = 20.0;  // surge: T2 and T3 point the same way; T3 is healthy
+  Solution weighted, plain;
+  ASSERT_EQ(Registry::Global().Create("eigen-pseudo-inverse-f32")->allocate(p, &weighted), Status::kExact)
+      << weighted.message();
+  ASSERT_EQ(Registry::Global().Create("pseudo-inverse-f32")->allocate(p, &plain), Status::kExact) << plain.message();
+  EXPECT_LT(std::abs(weighted.u[1]), 0.5 * std::abs(weighted.u[2]));  // eq. 32: w = exp(1/0.3 − 1) ≈ 10
+  EXPECT_NEAR(plain.u[1], plain.u[2], FloatCommandBound("pseudo-inverse-f32", p, plain, true));  // it does not know
+}
+
+TEST(FloatWeightedPseudoInverse, EffectivenessAwareModelMeetsTheRealDemandWeightOnlyDoesNot) {
+  const Vehicle vehicle = Load("bluerov2_heavy");
+  const FaultCase* fault = Fault(vehicle, "T2 at 30 % effectiveness");
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(6);
+  tau << 15.0, 5.0, 0.0, 0.0, 0.0, 1.0;
+  Eigen::VectorXd real_effect = Eigen::VectorXd::Ones(8);
+  real_effect[1] = 0.3;
+  const Eigen::MatrixXd real_B = vehicle.Effectiveness() * real_effect.asDiagonal();
+  for (FaultModel model : {FaultModel::kWeightOnly, FaultModel::kEffectivenessAware}) {
+    Problem p = VehicleProblem(vehicle, fault, model);
+    p.tau = tau;
+    Solution s;
+    ASSERT_EQ(Registry::Global().Create("eigen-pseudo-inverse-f32")->allocate(p, &s), Status::kExact) << s.message();
+    const double miss = (real_B * s.u - tau).norm();
+    if (model == FaultModel::kEffectivenessAware) {
+      EXPECT_LE(miss, DemandTolerance("eigen-pseudo-inverse-f32") * 100);
     } else {
       EXPECT_GT(miss, 0.1);  // it believed T2 whole, which it used a little
     }
