@@ -10,6 +10,7 @@
 #include <string>
 
 #include "ftalloc/factored_pseudo_inverse.h"
+#include "ftalloc/fault_weighted_pseudo_inverse.h"
 #include "ftalloc/factored_pseudo_inverse_allocator.h"
 #include "ftalloc/registry.h"
 #include "random_problems.h"
@@ -186,6 +187,30 @@ TEST(FactoredPseudoInverseThresholds, FollowTheScalarAndTheMethod) {
     EXPECT_EQ(in_float.rank(), gram ? 2 : 3) << ToString(method);
     if (gram) EXPECT_EQ(in_float.dropped_axes(), std::uint64_t{1} << 2) << ToString(method);
   }
+}
+
+// The redistributed pseudo-inverse's later passes in float (FaultWeightedPseudoInverse<float> by
+// kCod): σ = 1, 5e-4 — between the family's 1e-5 and the float Gram floor 2.8e-3 — is kept, as in
+// double, where the default kEigen drops it; the step B⁺r = B⁻¹r = (0.3, 0.4) to 16·m·ε_f·κ‖u‖
+// (without the weak direction it would be (0.3, 0)).
+TEST(FaultWeightedPseudoInverseInFloat, CodKeepsTheDirectionTheGramFloorDrops) {
+  Eigen::MatrixXd B(2, 2);
+  B << 1.0, 0.0, 0.0, 5e-4;  // σ_min/σ_max = 5e-4
+  const Eigen::VectorXd weight = Eigen::VectorXd::Ones(2);
+  FaultWeightedPseudoInverse<float> gram(1e-10), cod(1e-10, PseudoInverseMethod::kCod);
+  EXPECT_NEAR(gram.threshold(), 2.76e-3, 1e-5);
+  EXPECT_EQ(cod.threshold(), 1e-5);
+  gram.Update(B, weight);
+  cod.Update(B, weight);
+  EXPECT_EQ(gram.rank(), 1);
+  EXPECT_EQ(cod.rank(), 2);
+  const Eigen::Vector2d residual(0.3, 2e-4);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(2);
+  cod.AddStep(residual, u);
+  const Eigen::Vector2d expected(0.3, 0.4);
+  const double condition = 1.0 / 5e-4;
+  EXPECT_LE((u - expected).norm(), 16.0 * 2 * std::numeric_limits<float>::epsilon() * condition * expected.norm())
+      << u.transpose();
 }
 
 }  // namespace
