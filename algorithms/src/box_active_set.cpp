@@ -36,6 +36,8 @@ void BasicBoxActiveSet<Scalar>::Resize(int axes, int actuators) {
   polish_tau_.resize(axes);
   polish_start_u_.resize(actuators);
   polish_start_state_.resize(actuators);
+  kept_factor_c_.resize(axes);
+  kept_factor_free_.resize(actuators);
   candidate_.resize(actuators);
   gradient_.setZero(actuators);
   multiplier_scale_.setZero(actuators);
@@ -400,6 +402,31 @@ bool BasicBoxActiveSet<Scalar>::MovedBeyondResolution(const Vector& to, const Ve
   return false;
 }
 
+// The polish's MIN-NORM factors only column_qr_ (and rewrites the description of the factor
+// kept): S's Cholesky factor or the primal one survives it, and a warm start that re-solves the
+// same WLS subproblem next cycle need not refactor — unless the WLS factor was itself the QR of
+// S's square root, in column_qr_.
+template <typename Scalar>
+void BasicBoxActiveSet<Scalar>::KeepWlsFactor() {
+  kept_factor_valid_ = factor_valid_ && !schur_by_qr_;
+  kept_factor_c_ = factor_c_;
+  kept_factor_free_ = factor_free_;
+  kept_factor_primal_ = factor_primal_;
+  kept_refine_ = refine_;
+  kept_rank_ = rank_;
+}
+
+template <typename Scalar>
+void BasicBoxActiveSet<Scalar>::RestoreWlsFactor() {
+  factor_valid_ = kept_factor_valid_;
+  factor_c_ = kept_factor_c_;
+  factor_free_ = kept_factor_free_;
+  factor_primal_ = kept_factor_primal_;
+  schur_by_qr_ = false;
+  refine_ = kept_refine_;
+  rank_ = kept_rank_;
+}
+
 // MIN-NORM on τ' = Bû from the WLS answer û and its working set (polish_effort): û is feasible
 // for it, so the iterates keep Bu = τ' and only move along B's null space, to the least effort
 // there — the point the WLS optimum is. Not kExact (max-iterations, a failure, τ' missed beyond
@@ -631,6 +658,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       if (options_.polish_effort && EffortUnresolved(B, tau, lower, upper, d, c, u, state)) {
         polish_start_u_ = u;
         polish_start_state_ = state;
+        KeepWlsFactor();
         int polish_changes = 0;
         if (PolishEffort(B, lower, upper, preferred, d, u, state, &polish_changes) == Status::kExact &&
             MovedBeyondResolution(u, polish_start_u_, lower, upper)) {
@@ -639,6 +667,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
           u = polish_start_u_;
           state = polish_start_state_;
         }
+        RestoreWlsFactor();
       }
       RecoverMultipliers(B, tau, preferred, d, c, u, state);
       return Status::kExact;

@@ -210,6 +210,8 @@ class BasicBoxActiveSet {
   bool EffortUnresolved(const Matrix& B, const Vector& tau, const Vector& lower, const Vector& upper,
                         const Vector& d, const Vector& c, const Vector& u,
                         const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
+  void KeepWlsFactor();     // around PolishEffort: the WLS factor's description (see the .cpp)
+  void RestoreWlsFactor();
   bool MovedBeyondResolution(const Vector& to, const Vector& from, const Vector& lower, const Vector& upper) const;
   // WLS: the MIN-NORM finish of polish_effort; its working-set changes in *changes.
   Status PolishEffort(const Matrix& B, const Vector& lower, const Vector& upper, const Vector& preferred,
@@ -232,6 +234,10 @@ class BasicBoxActiveSet {
   Vector no_demand_weight_;               // m, zeros: Γ⁻¹ = 0 of MIN-NORM (PolishEffort)
   Vector polish_start_u_;                 // n, û and its working set, kept if the polish fails
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> polish_start_state_;
+  AxisVector kept_factor_c_;                         // the WLS factor's description, kept
+  Eigen::Matrix<bool, Eigen::Dynamic, 1> kept_factor_free_;  // across the polish
+  bool kept_factor_valid_ = false, kept_factor_primal_ = false, kept_refine_ = false;
+  int kept_rank_ = 0;
   AxisMatrix primal_;                     // |F|×|F|, H_FF = D_F + B_FᵀΓB_F when |F| ≤ m
   Eigen::LLT<AxisMatrix> primal_llt_;
   AxisVector primal_rhs_;                 // |F|
