@@ -348,6 +348,7 @@ FTALLOC_PROPERTY(ExactAllocators, WarmStartEqualsColdStartAlongATrajectory) {
     }
     // Re-solving the last problem from its own solution changes nothing.
     warm->allocate(ToProblem(p), &w);
+    RC_LOG() << warm_name << " re-solved: " << w.iterations << " it, " << w.message() << "\n";
     RC_ASSERT(w.iterations == 0);
     RC_CLASSIFY(warm_iterations <= steps, std::string(warm_name) + ": ≤ 1 iteration per cycle on average");
   }

@@ -380,6 +380,11 @@ bool BasicBoxActiveSet<Scalar>::EffortUnresolved(const Matrix& B, const Vector& 
     if (state[j] == BoundState::kPinned || !Mobile(d[j])) continue;
     const Scalar allowed = options_.effort_resolution * (upper[j] - lower[j]);
     if (solved && !(unit_bound * B.col(j).norm() * d[j] > allowed)) continue;
+    // A free actuator's command is as accurate as the subproblem's solve: λ's rounding reaches it
+    // only through the QR of S's square root, whose z carries λ's scale where τ is far out of
+    // reach (u_F = u_p + D_F^-½ z_F cancels it); Cholesky of S (refined) or of a well-conditioned
+    // primal system is accurate whatever λ's formation rounding.
+    if (state[j] == BoundState::kFree && !schur_by_qr_) continue;
     const Scalar noise = MultiplierNoise(B, c, j, rounding);
     if (!(noise * d[j] > allowed)) continue;
     if (state[j] == BoundState::kFree ||
