@@ -99,13 +99,6 @@ bool BasicClosestAttainablePolish<Scalar>::Polish(const Matrix& B, const Vector&
       working_[blocking] = blocking_at_upper ? BoundState::kAtUpper : BoundState::kAtLower;
       continue;
     }
-    // Free columns spanning every axis and a full step inside the box: u meets τ itself, the
-    // least-squares value 0, so τ* = τ whatever ν's direction. (ν is then the rounding of the
-    // solve, ε_mach of the terms in float rather than the wide ε the checks below allow, in no
-    // particular direction: (2) would fail on it — an attainable demand declared unattainable,
-    // Metamorphic.DuplicatingAColumnWithSplitBoundsLeavesTauAchievedUnchangedOnInteriorDemands,
-    // data/regressions/sls_f32_attained_closest_point_rejected_on_rounding.json.)
-    if (qr_.rank() == m) break;
     // ν = W_v²(τ − Bu) at the corrected command, accumulated wide: its rounding is the wide
     // type's ε of the terms of τ − Bu, plus ε_mach of ν itself (in `cosine`'s share).
     WideResidual<Scalar>(B, tau, current_, demand_weight, normal_);
@@ -114,6 +107,17 @@ bool BasicClosestAttainablePolish<Scalar>::Polish(const Matrix& B, const Vector&
     for (Eigen::Index j = 0; j < n; ++j) terms += B.col(j).template lpNorm<Eigen::Infinity>() * std::abs(current_[j]);
     const Scalar noise = 16 * WideEpsilon<Scalar>() * terms * largest_weight2;
     const Scalar normal_size = normal_.norm();
+    // Free columns spanning every axis and u meeting τ to the rounding of the solve (ε_mach of
+    // the terms, not the wide ε below): the least-squares value 0, so τ* = τ whatever ν's
+    // direction — ν is then the solve's rounding in no particular direction, and (2) would fail
+    // on it in float: an attainable demand declared unattainable
+    // (data/regressions/sls_f32_attained_closest_point_rejected_on_rounding.json). A step
+    // clamped at a bound (the actuator released last) leaves a real miss: checked as before.
+    if (qr_.rank() == m &&
+        normal_.template lpNorm<Eigen::Infinity>() <=
+            16 * static_cast<Scalar>(n) * std::numeric_limits<Scalar>::epsilon() * terms * largest_weight2) {
+      break;
+    }
     // (2) free: b_jᵀν = 0 (the projection, to B_F's conditioning); (3) held: b_jᵀν ≥ 0 at ū,
     // ≤ 0 at u̲ (nothing gained inward). The worst held one beyond rounding is released.
     Eigen::Index release = -1;
