@@ -185,7 +185,16 @@ void DuplicatingLeavesTauAchieved(Covered covered, bool only_interior_demands) {
   Keep(q);
   RC_LOG() << g.origin << ", " << ToString(g.demand) << " demand, actuator " << j << " duplicated\n";
   const double force_scale = ForceScale(p);
+  const double weighted_condition = test::WeightedCondition(p);
   for (const RegisteredAllocator* entry : Allocators(covered)) {
+    // As in PermutingPermutes: a float allocator only where its rounding, ~4ε·κ^p of the weighted
+    // B W^-1/2, is within its declared tolerance (beyond it float cannot tell an attainable
+    // demand from one missed by its rounding, e.g. MIN-NORM-f32 at κ = 1e5).
+    const double relative = std::max(1e-9, 1024.0 * entry->traits.epsilon);
+    if (entry->traits.epsilon > 1e-10 &&
+        4.0 * entry->traits.epsilon * std::pow(weighted_condition, entry->traits.condition_power) > relative) {
+      continue;
+    }
     Solution s, t;
     const Status status = entry->create()->allocate(p, &s);
     const Status duplicated_status = entry->create()->allocate(q, &t);
@@ -268,11 +277,11 @@ FTALLOC_PROPERTY(Metamorphic, PermutingActuatorsPermutesTheSlsBasedAnswers) {
 FTALLOC_PROPERTY(Metamorphic, DuplicatingAColumnWithSplitBoundsLeavesTauAchievedUnchangedOnInteriorDemands) {
   DuplicatingLeavesTauAchieved(Covered::kExact, true);
 }
-// Boundary and unattainable demands: fails on 2 of 7 seeds × 500 cases (2026-12-13; the
-// max-iteration cycles of data/regressions/wls_max_iterations_twin_columns.json are fixed). What
-// remains: boundary demands on cond-1e7 B, where MIN-NORM calls the original problem
-// best-effort (unattainable, once through the penalty stage) and the duplicated one exact, with
-// the same τ achieved to the digits printed (seeds 5 and 20261213). Enable when fixed.
+// Boundary and unattainable demands: fails on 1 of 10 seeds × 500 cases (seeds 1–9 and
+// 20261213, 2026-12-13, after the float WLS and closest-attainable fixes). What remains: a
+// boundary demand on a cond-1e7 5×24 B (seed 20261213), where double MIN-NORM's exact stage
+// fails on the duplicated problem (penalty-stage answer, best-effort) and succeeds on the
+// original, with the same τ achieved to the digits printed. Enable when fixed.
 FTALLOC_PROPERTY(Metamorphic, DISABLED_DuplicatingAColumnWithSplitBoundsLeavesTauAchievedUnchanged) {
   DuplicatingLeavesTauAchieved(Covered::kExact, false);
 }
