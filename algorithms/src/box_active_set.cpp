@@ -181,8 +181,11 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     if (at == 0.0) continue;
     for (Eigen::Index i = 0; i < B.rows(); ++i) residual_[i] -= B(i, j) * at;
   }
-  if (equality) {
-    // u_F = u_p,F + (the minimum-norm step that produces r), λ from the same factors.
+  if (equality || schur_by_qr_) {
+    // u_F = u_p,F + the column QR's minimum-norm step: MIN-NORM's, which produces r (λ from the
+    // same factors); WLS's, D_F^-½ z_F from S's square root, after which λ = Γ(τ − Bu) is formed
+    // from that u (the QR's own λ is the minimum-norm one where the rank test cut a direction
+    // of Γ⁻¹ alone, which is where λ = Γe is largest).
     for (Eigen::Index j = 0; j < n; ++j) {
       if (state[j] == BoundState::kFree) candidate_[j] = 0.0;
     }
@@ -190,19 +193,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     for (Eigen::Index j = 0; j < n; ++j) {
       if (state[j] == BoundState::kFree) candidate_[j] += preferred[j];
     }
-    return candidate_.allFinite() && lambda_.allFinite();
-  }
-  if (schur_by_qr_) {
-    // u_F = u_p,F + D_F^-½ z_F from the QR of S's square root; λ = Γ(τ − Bu) formed from that u
-    // (the QR's own λ is the minimum-norm one where the rank test cut a direction of Γ⁻¹ alone,
-    // which is where λ = Γe is largest).
-    for (Eigen::Index j = 0; j < n; ++j) {
-      if (state[j] == BoundState::kFree) candidate_[j] = 0.0;
-    }
-    column_qr_.Solve(residual_, candidate_, lambda_);
-    for (Eigen::Index j = 0; j < n; ++j) {
-      if (state[j] == BoundState::kFree) candidate_[j] += preferred[j];
-    }
+    if (equality) return candidate_.allFinite() && lambda_.allFinite();
     residual_ = tau;
     internal::SubtractProduct(B, candidate_, residual_.data());
     lambda_ = residual_.cwiseQuotient(c);

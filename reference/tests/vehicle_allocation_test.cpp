@@ -189,7 +189,10 @@ TEST(WeightedPseudoInverse, AvoidsADegradedThrusterInTheWeightOnlyModel) {
   EXPECT_NEAR(plain.u[1], plain.u[2], 1e-9);  // the plain one does not know
 }
 
-TEST(WeightedPseudoInverse, EffectivenessAwareModelMeetsTheRealDemandWeightOnlyDoesNot) {
+// T2 at 30 %: the effectiveness-aware model meets the demand on the real (degraded) B, to the
+// allocator's tolerance of the force scale (100 N); the weight-only one, which believes T2
+// whole, misses it.
+void ExpectEffectivenessAwareMeetsTheRealDemand(const char* name, double tolerance) {
   const Vehicle vehicle = Load("bluerov2_heavy");
   const FaultCase* fault = Fault(vehicle, "T2 at 30 % effectiveness");
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(6);
@@ -201,14 +204,18 @@ TEST(WeightedPseudoInverse, EffectivenessAwareModelMeetsTheRealDemandWeightOnlyD
     Problem p = VehicleProblem(vehicle, fault, model);
     p.tau = tau;
     Solution s;
-    ASSERT_EQ(Registry::Global().Create("weighted-pseudo-inverse")->allocate(p, &s), Status::kExact);
+    ASSERT_EQ(Registry::Global().Create(name)->allocate(p, &s), Status::kExact) << name << ": " << s.message();
     const double miss = (real_B * s.u - tau).norm();
     if (model == FaultModel::kEffectivenessAware) {
-      EXPECT_LE(miss, 1e-9 * 100);
+      EXPECT_LE(miss, tolerance * 100) << name;
     } else {
-      EXPECT_GT(miss, 0.1);  // it believed T2 whole, which it used a little
+      EXPECT_GT(miss, 0.1) << name;  // it believed T2 whole, which it used a little
     }
   }
+}
+
+TEST(WeightedPseudoInverse, EffectivenessAwareModelMeetsTheRealDemandWeightOnlyDoesNot) {
+  ExpectEffectivenessAwareMeetsTheRealDemand("weighted-pseudo-inverse", 1e-9);
 }
 
 // The float32 twins of the two above. A command is compared to 16·m·ε_f·κ^p·‖u‖ (p = the
@@ -240,25 +247,7 @@ TEST(FloatWeightedPseudoInverse, AvoidsADegradedThrusterInTheWeightOnlyModel) {
 }
 
 TEST(FloatWeightedPseudoInverse, EffectivenessAwareModelMeetsTheRealDemandWeightOnlyDoesNot) {
-  const Vehicle vehicle = Load("bluerov2_heavy");
-  const FaultCase* fault = Fault(vehicle, "T2 at 30 % effectiveness");
-  Eigen::VectorXd tau = Eigen::VectorXd::Zero(6);
-  tau << 15.0, 5.0, 0.0, 0.0, 0.0, 1.0;
-  Eigen::VectorXd real_effect = Eigen::VectorXd::Ones(8);
-  real_effect[1] = 0.3;
-  const Eigen::MatrixXd real_B = vehicle.Effectiveness() * real_effect.asDiagonal();
-  for (FaultModel model : {FaultModel::kWeightOnly, FaultModel::kEffectivenessAware}) {
-    Problem p = VehicleProblem(vehicle, fault, model);
-    p.tau = tau;
-    Solution s;
-    ASSERT_EQ(Registry::Global().Create("eigen-pseudo-inverse-f32")->allocate(p, &s), Status::kExact) << s.message();
-    const double miss = (real_B * s.u - tau).norm();
-    if (model == FaultModel::kEffectivenessAware) {
-      EXPECT_LE(miss, DemandTolerance("eigen-pseudo-inverse-f32") * 100);
-    } else {
-      EXPECT_GT(miss, 0.1);  // it believed T2 whole, which it used a little
-    }
-  }
+  ExpectEffectivenessAwareMeetsTheRealDemand("eigen-pseudo-inverse-f32", DemandTolerance("eigen-pseudo-inverse-f32"));
 }
 
 }  // namespace
