@@ -21,6 +21,14 @@ Scalar Multiplier(BoundState state, Scalar g) {
   return state == BoundState::kAtLower ? g : state == BoundState::kAtUpper ? -g : Scalar(0);
 }
 
+// ‖τ‖∞ + Σ_j ‖b_j‖∞ |u_j|: the size of the terms of τ − Bu, which its rounding is a multiple of.
+template <typename Matrix, typename Vector>
+typename Vector::Scalar TermsOfResidual(const Matrix& B, const Vector& tau, const Vector& u) {
+  typename Vector::Scalar terms = tau.template lpNorm<Eigen::Infinity>();
+  for (Eigen::Index j = 0; j < B.cols(); ++j) terms += B.col(j).template lpNorm<Eigen::Infinity>() * std::abs(u[j]);
+  return terms;
+}
+
 }  // namespace
 
 template <typename Scalar>
@@ -325,9 +333,7 @@ Eigen::Index BasicBoxActiveSet<Scalar>::MostNegativeMultiplier(const Matrix& B, 
 
 template <typename Scalar>
 Scalar BasicBoxActiveSet<Scalar>::DemandRounding(const Matrix& B, const Vector& tau, const Vector& c, const Vector& u) {
-  Scalar rounding = tau.template lpNorm<Eigen::Infinity>();
-  for (Eigen::Index j = 0; j < B.cols(); ++j) rounding += B.col(j).template lpNorm<Eigen::Infinity>() * std::abs(u[j]);
-  rounding *= 4.0 * std::numeric_limits<Scalar>::epsilon();
+  const Scalar rounding = 4 * std::numeric_limits<Scalar>::epsilon() * TermsOfResidual(B, tau, u);
   lambda_noise_ = c.cwiseInverse() * rounding;
   return rounding;
 }
@@ -369,13 +375,13 @@ bool BasicBoxActiveSet<Scalar>::EffortUnresolved(const Matrix& B, const Vector& 
       solved ? SolvedMultiplierNoiseThrough(Scalar(1) / c.minCoeff(), B, c, -1, rounding) : Scalar(0);
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
     if (state[j] == BoundState::kPinned || !Mobile(d[j])) continue;
-    const Scalar allowed = options_.effort_resolution * (upper[j] - lower[j]);
-    if (solved && !(unit_bound * B.col(j).norm() * d[j] > allowed)) continue;
     // A free actuator's command is as accurate as the subproblem's solve: λ's rounding reaches it
     // only through the QR of S's square root, whose z carries λ's scale where τ is far out of
     // reach (u_F = u_p + D_F^-½ z_F cancels it); Cholesky of S (refined) or of a well-conditioned
     // primal system is accurate whatever λ's formation rounding.
     if (state[j] == BoundState::kFree && !schur_by_qr_) continue;
+    const Scalar allowed = options_.effort_resolution * (upper[j] - lower[j]);
+    if (solved && !(unit_bound * B.col(j).norm() * d[j] > allowed)) continue;
     const Scalar noise = MultiplierNoise(B, c, j, rounding);
     if (!(noise * d[j] > allowed)) continue;
     if (state[j] == BoundState::kFree ||
@@ -440,9 +446,8 @@ Status BasicBoxActiveSet<Scalar>::PolishEffort(const Matrix& B, const Vector& lo
   // share of the reach far above rounding): that would move τ_achieved, not only the effort.
   // Kept only within the rounding of B u itself, n ε(‖τ'‖∞ + Σ‖b_j‖∞|u_j|) (with a margin of 8
   // for the QR solve behind u).
-  Scalar rounding = polish_tau_.template lpNorm<Eigen::Infinity>();
-  for (Eigen::Index j = 0; j < B.cols(); ++j) rounding += B.col(j).template lpNorm<Eigen::Infinity>() * std::abs(u[j]);
-  rounding *= 8 * static_cast<Scalar>(B.cols()) * std::numeric_limits<Scalar>::epsilon();
+  const Scalar rounding =
+      8 * static_cast<Scalar>(B.cols()) * std::numeric_limits<Scalar>::epsilon() * TermsOfResidual(B, polish_tau_, u);
   residual_ = polish_tau_;
   internal::SubtractProduct(B, u, residual_.data());
   return residual_.template lpNorm<Eigen::Infinity>() <= rounding ? Status::kExact : Status::kBestEffort;
@@ -598,8 +603,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       // multipliers, g_j ≈ −γ b_jᵀe): b⊥ᵀe > 0 at u̲, < 0 at ū, b⊥ the column outside the free
       // range. None: the caller sees the miss.
       const AxisVector& miss = column_qr_.inconsistency();
-      Scalar reach = tau.template lpNorm<Eigen::Infinity>();
-      for (Eigen::Index j = 0; j < n; ++j) reach += B.col(j).template lpNorm<Eigen::Infinity>() * std::abs(u[j]);
+      const Scalar reach = TermsOfResidual(B, tau, u);
       if (miss.template lpNorm<Eigen::Infinity>() > options_.inconsistency_tolerance * reach) {
         const Scalar miss_norm = miss.norm();
         Eigen::Index release = -1;
