@@ -61,6 +61,7 @@ bool BasicClosestAttainablePolish<Scalar>::Polish(const Matrix& B, const Vector&
   const Scalar largest_weight2 = demand_weight.cwiseAbs2().maxCoeff();
   const int max_changes = static_cast<int>(n) + 4;
   Eigen::Index released = -1;
+  bool released_from_upper = false;
   for (int changes = 0;; ++changes) {
     for (Eigen::Index j = 0; j < n; ++j) free_[j] = working_[j] == BoundState::kFree && mobile(j);
     qr_.Factor(weighted_B_, d, free_, rank_tolerance);
@@ -71,19 +72,24 @@ bool BasicClosestAttainablePolish<Scalar>::Polish(const Matrix& B, const Vector&
     if (!step_.allFinite()) return false;
     // (1) The largest step along δ that stays in the box; an overshoot by rounding
     // (bound_tolerance of the range) is clamped, and the actuator released last is not blocked
-    // at the bound it left (its multiplier said inward; outward is rounding).
+    // at the bound it left (its multiplier said inward; outward is rounding) — but it is at the
+    // other one: a step across its whole range was clamped there unblocked, the other free
+    // actuators moved the full step with it, and the polish failed on the ν that left
+    // (data/regressions/sls_polish_released_actuator_crosses_its_range.json).
     Scalar alpha = 1;
     Eigen::Index blocking = -1;
     bool blocking_at_upper = false;
     for (Eigen::Index j = 0; j < n; ++j) {
-      if (!free_[j] || step_[j] == 0.0 || j == released) continue;
+      if (!free_[j] || step_[j] == 0.0) continue;
       const Scalar slack = static_cast<Scalar>(bound_tolerance) * (upper[j] - lower[j]);
       const Scalar target = current_[j] + step_[j];
-      if (target > upper[j] + slack && (upper[j] - current_[j]) < alpha * step_[j]) {
+      const bool left_upper = j == released && released_from_upper;
+      const bool left_lower = j == released && !released_from_upper;
+      if (!left_upper && target > upper[j] + slack && (upper[j] - current_[j]) < alpha * step_[j]) {
         alpha = (upper[j] - current_[j]) / step_[j];
         blocking = j;
         blocking_at_upper = true;
-      } else if (target < lower[j] - slack && (lower[j] - current_[j]) > alpha * step_[j]) {
+      } else if (!left_lower && target < lower[j] - slack && (lower[j] - current_[j]) > alpha * step_[j]) {
         alpha = (lower[j] - current_[j]) / step_[j];
         blocking = j;
         blocking_at_upper = false;
@@ -139,6 +145,7 @@ bool BasicClosestAttainablePolish<Scalar>::Polish(const Matrix& B, const Vector&
     }
     if (release < 0) break;  // stage 1's KKT point
     if (changes >= max_changes) return false;
+    released_from_upper = working_[release] == BoundState::kAtUpper;
     working_[release] = BoundState::kFree;
     released = release;
   }
