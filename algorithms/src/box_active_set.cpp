@@ -47,6 +47,7 @@ void BasicBoxActiveSet<Scalar>::Resize(int axes, int actuators) {
   kept_factor_c_.resize(axes);
   kept_factor_free_.resize(actuators);
   candidate_.resize(actuators);
+  newton_.resize(actuators);
   gradient_.setZero(actuators);
   multiplier_scale_.setZero(actuators);
   column_qr_.Resize(axes, actuators);
@@ -58,8 +59,8 @@ void BasicBoxActiveSet<Scalar>::Resize(int axes, int actuators) {
 }
 
 template <typename Scalar>
-bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& tau,
-                                   const Vector& preferred, const Vector& d,
+bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& tau, const Vector& lower,
+                                   const Vector& upper, const Vector& preferred, const Vector& d,
                                    const Vector& c, const Vector& u,
                                    const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
   const Eigen::Index n = B.cols();
@@ -128,6 +129,14 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       schur_.diagonal() = c;
       for (Eigen::Index j = 0; j < n; ++j) {
         if (factor_free_[j] && Mobile(d[j])) schur_.template selfadjointView<Eigen::Lower>().rankUpdate(B.col(j), d[j]);
+      }
+      cancellation_gain_ = 0;  // max over F of d_j‖b_j‖₁ (RefineFreeCommands' screen)
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (!factor_free_[j] || !Mobile(d[j])) continue;
+        const Scalar* column = B.data() + j * B.rows();
+        Scalar column_size = 0;
+        for (Eigen::Index i = 0; i < B.rows(); ++i) column_size += std::abs(column[i]);
+        cancellation_gain_ = std::max(cancellation_gain_, d[j] * column_size);
       }
       // S = Γ⁻¹ + B_F D_F B_Fᵀ is positive definite, but when Γ⁻¹ is below the rounding of a
       // rank-deficient B_F D_F B_Fᵀ (huge γ or inverse weights, float) Cholesky can fail, and
@@ -241,7 +250,61 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       }
     }
   }
+  if (options_.refine_free_commands) RefineFreeCommands(B, tau, lower, upper, preferred, d, c, state);
   return candidate_.allFinite() && lambda_.allFinite();
+}
+
+// u_F = u_p,F + D_F⁻¹B_Fᵀλ sums terms of size d_j|b_j|ᵀ|λ|; when τ is far out of reach (λ =
+// Γ(τ − Bu) huge) they cancel to a small u_j, which keeps their rounding, ε·d_j|b_j|ᵀ|λ|, in any
+// direction — and along B_F's strong directions the gradient multiplies it by γ|b|²: on a 2×5
+// B of condition 1e8 at γ = 1e6, τ 3.6 out of reach, the free actuators' g_F = D_F(u_F − u_p,F)
+// − B_FᵀΓ(τ − Bu) was 2.4× the 1e-9·H_jj·range of the KKT property (soak, 20000 cases).
+// Refining λ does not help (it moves u and λ together, leaving that rounding). One Newton step
+// on the subproblem does: g_F formed from u (rounding ε·|b_j|ᵀ|λ| in g, not in u),
+// δu_F = −H_FF⁻¹g_F with H_FF⁻¹ = D_F⁻¹ − D_F⁻¹B_Fᵀ S⁻¹ B_F D_F⁻¹ (Woodbury, S's factor), which
+// leaves u_F's error along the strong directions at that rounding over γ|b|². Only where the
+// cancellation costs more than 16 bits of u_j's range (kCancellationBits): below that u_F is
+// within 2¹⁶ε = 1.5e-11 of the range (double) without it. On the paper AUV's unattainable
+// demands it runs in about half of the subproblems (d_j|b_j|ᵀ|λ| up to 1e6 ranges); on the
+// random WLS sets in none.
+template <typename Scalar>
+void BasicBoxActiveSet<Scalar>::RefineFreeCommands(const Matrix& B, const Vector& tau, const Vector& lower,
+                                                   const Vector& upper, const Vector& preferred, const Vector& d,
+                                                   const Vector& c,
+                                                   const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
+  const Eigen::Index m = B.rows();
+  Scalar lambda_size = 0;
+  for (Eigen::Index i = 0; i < m; ++i) lambda_size = std::max(lambda_size, std::abs(lambda_[i]));
+  constexpr Scalar kCancellation = Scalar(1ull << kCancellationBits);
+  // A screen over the whole free set first (d_j|b_j|ᵀ|λ| ≤ cancellation_gain_·‖λ‖∞, ranges ≥
+  // smallest_range_), then actuator by actuator.
+  if (!(cancellation_gain_ * lambda_size > kCancellation * smallest_range_)) return;
+  bool cancels = false;
+  for (Eigen::Index j = 0; j < B.cols() && !cancels; ++j) {
+    if (state[j] != BoundState::kFree || !Mobile(d[j])) continue;
+    const Scalar* column = B.data() + j * m;
+    Scalar column_size = 0;  // ‖b_j‖₁
+    for (Eigen::Index i = 0; i < m; ++i) column_size += std::abs(column[i]);
+    cancels = d[j] * column_size * lambda_size > kCancellation * (upper[j] - lower[j]);
+  }
+  if (!cancels) return;
+  // Γ(τ − Bu) at the current u, then D_F⁻¹g_F = (u_F − u_p,F) − D_F⁻¹B_FᵀΓ(τ − Bu).
+  projected_ = tau;
+  internal::SubtractProduct(B, candidate_, projected_.data());
+  projected_.array() /= c.array();
+  residual_.setZero();  // B_F D_F⁻¹ g_F
+  for (Eigen::Index j = 0; j < B.cols(); ++j) {
+    newton_[j] = 0.0;
+    if (state[j] != BoundState::kFree || !Mobile(d[j])) continue;
+    newton_[j] = (candidate_[j] - preferred[j]) - d[j] * internal::ColumnDot(B, j, projected_.data());
+    const Scalar* column = B.data() + j * m;
+    for (Eigen::Index i = 0; i < m; ++i) residual_[i] += newton_[j] * column[i];
+  }
+  internal::CholeskySolveInPlace(llt_.matrixLLT(), residual_.data());  // S⁻¹B_F D_F⁻¹ g_F
+  for (Eigen::Index j = 0; j < B.cols(); ++j) {
+    if (state[j] != BoundState::kFree || !Mobile(d[j])) continue;
+    candidate_[j] -= newton_[j] - d[j] * internal::ColumnDot(B, j, residual_.data());
+  }
 }
 
 template <typename Scalar>
@@ -523,6 +586,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
                            const Vector& d, const Vector& c, Vector& u,
                            Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations) {
   const Eigen::Index n = B.cols();
+  smallest_range_ = std::numeric_limits<Scalar>::infinity();
   // Project the start onto the (possibly new) bounds: a stale warm start stays usable.
   for (Eigen::Index j = 0; j < n; ++j) {
     if (lower[j] == upper[j]) {
@@ -530,6 +594,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       u[j] = lower[j];
       continue;
     }
+    smallest_range_ = std::min(smallest_range_, upper[j] - lower[j]);
     if (state[j] == BoundState::kPinned) state[j] = BoundState::kFree;
     if (state[j] == BoundState::kAtLower) u[j] = lower[j];
     if (state[j] == BoundState::kAtUpper) u[j] = upper[j];
@@ -548,7 +613,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
   while (true) {
     last_released_ = released;
     last_released_from_upper_ = released_from_upper;
-    if (!SolveSubproblem(B, tau, preferred, d, c, u, state)) return Status::kNumericalFailure;
+    if (!SolveSubproblem(B, tau, lower, upper, preferred, d, c, u, state)) return Status::kNumericalFailure;
     // The largest step towards the subproblem's minimiser that stays in the box (eq. 47).
     // Anti-cycling: the actuator released last cannot block at the bound it left. With LICQ, releasing a bound whose
     // multiplier is negative moves it inward; if its minimiser lies outward instead, that is

@@ -9,9 +9,11 @@
 namespace ftalloc {
 namespace {
 
-// Stage 1's penalty answer only sets τ*; stage 2 minimises the effort itself.
-BoxActiveSetOptions WithoutEffortPolish(BoxActiveSetOptions options) {
+// Stage 1's penalty answer only sets τ* (made exact by the closest-attainable polish); stage 2
+// minimises the effort itself.
+BoxActiveSetOptions StageOneOptions(BoxActiveSetOptions options) {
   options.polish_effort = false;
+  options.refine_free_commands = false;
   return options;
 }
 
@@ -19,7 +21,7 @@ BoxActiveSetOptions WithoutEffortPolish(BoxActiveSetOptions options) {
 
 template <typename Scalar>
 BasicSlsSolver<Scalar>::BasicSlsSolver(SlsOptions options)
-    : options_(options), stage_one_(WithoutEffortPolish(options.active_set)), stage_two_(options.active_set) {}
+    : options_(options), stage_one_(StageOneOptions(options.active_set)), stage_two_(options.active_set) {}
 
 template <typename Scalar>
 void BasicSlsSolver<Scalar>::Resize(int axes, int actuators) {

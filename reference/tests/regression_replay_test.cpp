@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -226,6 +227,66 @@ TEST(RegressionReplay, MinNormAndSlsSolversAgreeOnEveryKeptCase) {
 }
 
 TEST(RegressionReplay, WlsSolversAgreeOnEveryKeptCase) { ExpectClassAgrees({ProblemClass::kWls}); }
+
+// Every double WLS allocator's answer on every kept case is a KKT point of the fault-adjusted
+// problem, min Σ_j (u_j − u_p,j)²/d_j + Σ_i (Bu − τ)_i²/c_i with d = inverse_weight² and
+// c = 1/(γ w_v²) (active_set_wls_allocator.cpp), to the criterion of
+// ExactAllocators.WlsReportsMultipliersThatSatisfyKkt: g_j (half the gradient, in long double)
+// within 1e-9·H_jj·range_j, H_jj = 1/d_j + Σ_i b_ij²/c_i, zero inside the box, of the sign that
+// holds a bound. Agreement between allocators (above) cannot see an error they share: the
+// Schur form's u_F = u_p + D_F⁻¹B_Fᵀλ left g_F at 2.4× that with τ far out of reach
+// (data/regressions/wls_free_commands_cancelled_far_out_of_reach.json). Actuators with d_j = 0
+// or 1/d_j beyond double's range (immobile) and max-iterations answers are not judged.
+TEST(RegressionReplay, WlsAnswersAreStationaryOnEveryKeptCase) {
+  for (const std::string& file : RegressionFiles()) {
+    nlohmann::json value;
+    std::vector<Problem> problems;
+    bool was_array = false;
+    std::string error;
+    ASSERT_TRUE(LoadJsonFile(file, &value, &error) && ParseProblems(value, &problems, &was_array, &error)) << error;
+    for (const RegisteredAllocator& entry : AllAllocators().entries()) {
+      auto allocator = entry.create();
+      const AllocatorTraits traits = allocator->traits();
+      if (traits.solves != ProblemClass::kWls || !traits.allocation_free || traits.epsilon > 1e-10) continue;
+      for (std::size_t k = 0; k < problems.size(); ++k) {
+        EffectiveProblemBuilder faulted;
+        faulted.Build(problems[k]);
+        const EffectiveProblem& e = faulted.effective();
+        Solution s;
+        const Status status = allocator->allocate(problems[k], &s);
+        if (status != Status::kExact && status != Status::kBestEffort) continue;
+        const Eigen::Index m = e.B.rows(), n = e.B.cols();
+        std::vector<long double> weighted_miss(m);  // (Bu − τ)_i / c_i = γ w_v,i² (Bu − τ)_i
+        for (Eigen::Index i = 0; i < m; ++i) {
+          long double miss = -static_cast<long double>(e.tau[i]);
+          for (Eigen::Index j = 0; j < n; ++j) miss += static_cast<long double>(e.B(i, j)) * s.u[j];
+          weighted_miss[i] = miss * e.gamma * e.demand_weight[i] * e.demand_weight[i];
+        }
+        for (Eigen::Index j = 0; j < n; ++j) {
+          const long double d = static_cast<long double>(e.inverse_weight[j]) * e.inverse_weight[j];
+          if (!e.free[j] || !(d > 0) || !std::isfinite(static_cast<double>(1 / d)) || e.lower[j] == e.upper[j]) continue;
+          long double g = (s.u[j] - static_cast<long double>(e.preferred[j])) / d, curvature = 1 / d;
+          for (Eigen::Index i = 0; i < m; ++i) {
+            g += static_cast<long double>(e.B(i, j)) * weighted_miss[i];
+            curvature += static_cast<long double>(e.B(i, j)) * e.B(i, j) * e.gamma * e.demand_weight[i] * e.demand_weight[i];
+          }
+          const long double tolerance = 1e-9L * curvature * (e.upper[j] - e.lower[j]);
+          const bool at_lower = s.u[j] == e.lower[j], at_upper = s.u[j] == e.upper[j];
+          const std::string what = file + " #" + std::to_string(k) + ": " + entry.name + ", actuator " +
+                                   std::to_string(j) + ": g " + std::to_string(static_cast<double>(g)) +
+                                   ", tolerance " + std::to_string(static_cast<double>(tolerance));
+          if (!at_lower && !at_upper) {
+            EXPECT_LE(std::abs(static_cast<double>(g)), static_cast<double>(tolerance)) << what;  // stationary
+          } else if (at_lower) {
+            EXPECT_GE(static_cast<double>(g), -static_cast<double>(tolerance)) << what;  // μ̲ ≥ 0
+          } else {
+            EXPECT_LE(static_cast<double>(g), static_cast<double>(tolerance)) << what;  // μ̄ ≥ 0
+          }
+        }
+      }
+    }
+  }
+}
 
 }  // namespace
 }  // namespace ftalloc::reference

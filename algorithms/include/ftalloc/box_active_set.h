@@ -65,6 +65,10 @@ struct BoxActiveSetOptions {
   // WLS on the m×m S: when S's condition estimate exceeds this, λ = S⁻¹r is refined (up to five steps,
   // residual through the primal) so that the free actuators are stationary to rounding.
   double refine_condition = 1e6;
+  // WLS on the m×m S: one Newton step on the free commands where forming them from a huge λ
+  // (τ far out of reach) cancels more than 2¹⁶ of their range (RefineFreeCommands). SLS's
+  // stage 1 turns it off: its answer only sets τ*, which the closest-attainable polish makes exact.
+  bool refine_free_commands = true;
 };
 
 // The defaults above are double's. Those that are multiples of rounding are re-derived for
@@ -175,9 +179,14 @@ class BasicBoxActiveSet {
 
  private:
   // Fills candidate_ (u with the subproblem's minimiser on F) and lambda_. False if S failed.
-  bool SolveSubproblem(const Matrix& B, const Vector& tau, const Vector& preferred,
-                       const Vector& d, const Vector& c, const Vector& u,
+  bool SolveSubproblem(const Matrix& B, const Vector& tau, const Vector& lower, const Vector& upper,
+                       const Vector& preferred, const Vector& d, const Vector& c, const Vector& u,
                        const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
+  // WLS by S's Cholesky factor: one Newton step on the free commands where forming them from a
+  // huge λ cancelled too much (see the .cpp).
+  void RefineFreeCommands(const Matrix& B, const Vector& tau, const Vector& lower, const Vector& upper,
+                          const Vector& preferred, const Vector& d, const Vector& c,
+                          const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
 
   // WLS only: λ and g recomputed from the final u.
   void RecoverMultipliers(const Matrix& B, const Vector& tau, const Vector& preferred,
@@ -243,6 +252,7 @@ class BasicBoxActiveSet {
   AxisVector primal_rhs_;                 // |F|
   Eigen::Matrix<int, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxAxes, 1> free_index_{kMaxAxes};
   Vector candidate_;             // n
+  Vector newton_;                // n, D_F⁻¹g_F of RefineFreeCommands
   Vector gradient_;              // n
   Vector multiplier_scale_;      // n, the size of the two terms of each g_j
   // What the current factor of S was built from.
@@ -260,6 +270,9 @@ class BasicBoxActiveSet {
   enum class LambdaSource { kFormedFromU, kSolved, kRefined };
   LambdaSource lambda_source_ = LambdaSource::kFormedFromU;
   static constexpr int kRefinementSteps = 5;
+  static constexpr int kCancellationBits = 16;  // RefineFreeCommands: d_j|b_j|ᵀ|λ| > 2¹⁶ range_j
+  Scalar cancellation_gain_ = 0;  // max over the factored F of d_j‖b_j‖₁ (the Schur factor's)
+  Scalar smallest_range_ = 0;     // min over the actuators not pinned of ū_j − u̲_j (this Solve())
   int rank_ = 0;
   int polish_changes_ = -1;
   long factorizations_ = 0;
