@@ -1,5 +1,8 @@
 #include "ftalloc/box_active_set.h"
 
+#include <array>
+#include <cstdint>
+
 #include "small_kernels.h"
 
 #include <algorithm>
@@ -27,6 +30,16 @@ typename Vector::Scalar TermsOfResidual(const Matrix& B, const Vector& tau, cons
   typename Vector::Scalar terms = tau.template lpNorm<Eigen::Infinity>();
   for (Eigen::Index j = 0; j < B.cols(); ++j) terms += B.col(j).template lpNorm<Eigen::Infinity>() * std::abs(u[j]);
   return terms;
+}
+
+// A 64-bit fingerprint of a working set (FNV-1a over the actuators' states).
+std::uint64_t WorkingSetFingerprint(const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (Eigen::Index j = 0; j < state.size(); ++j) {
+    hash ^= static_cast<std::uint64_t>(state[j]) + 1;
+    hash *= 1099511628211ull;
+  }
+  return hash;
 }
 
 }  // namespace
@@ -610,9 +623,26 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
                               : -1;
   bool released_from_upper = resume_released_from_upper_;
   resume_released_ = -1;
+  // Cycling: a working set met again (kCycleMemory fingerprints of the last ones, kept once a
+  // solve runs past kCycleWatchAfter changes; most end before). On a degenerate vertex, where
+  // an actuator's minimiser lies beyond its bound by about the bound tolerance and the
+  // multipliers of two bounds are not unique (τ on the boundary of the attainable set, float),
+  // holding it there and releasing the other can return to the same working set with the
+  // objective unchanged: 4-cycles until max-iterations (float MIN-NORM on a cond-1.4 2×19 B, a
+  // boundary demand; soak, seed 20261215). Once seen, a minimiser beyond a bound by up to
+  // zero_step_tolerance of the range is clamped onto it (rounding at the subproblem's
+  // condition, as for one already on its bound) instead of blocking.
+  std::array<std::uint64_t, kCycleMemory> seen{};
+  int seen_count = 0;
+  bool cycling = false;
   while (true) {
     last_released_ = released;
     last_released_from_upper_ = released_from_upper;
+    if (!cycling && *iterations >= kCycleWatchAfter) {
+      const std::uint64_t fingerprint = WorkingSetFingerprint(state);
+      for (int k = 0; k < std::min(seen_count, kCycleMemory) && !cycling; ++k) cycling = seen[k] == fingerprint;
+      seen[seen_count++ % kCycleMemory] = fingerprint;
+    }
     if (!SolveSubproblem(B, tau, lower, upper, preferred, d, c, u, state)) return Status::kNumericalFailure;
     // The largest step towards the subproblem's minimiser that stays in the box (eq. 47).
     // Anti-cycling: the actuator released last cannot block at the bound it left. With LICQ, releasing a bound whose
@@ -631,8 +661,10 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       const Scalar target = candidate_[j];
       const Scalar range = upper[j] - lower[j];
       const bool left_upper = j == released && released_from_upper, left_lower = j == released && !released_from_upper;
-      const Scalar upper_slack = (u[j] == upper[j] ? options_.zero_step_tolerance : options_.bound_tolerance) * range;
-      const Scalar lower_slack = (u[j] == lower[j] ? options_.zero_step_tolerance : options_.bound_tolerance) * range;
+      const Scalar upper_slack =
+          (cycling || u[j] == upper[j] ? options_.zero_step_tolerance : options_.bound_tolerance) * range;
+      const Scalar lower_slack =
+          (cycling || u[j] == lower[j] ? options_.zero_step_tolerance : options_.bound_tolerance) * range;
       if (target > upper[j] + upper_slack && !left_upper && (upper[j] - u[j]) < step * (target - u[j])) {
         step = (upper[j] - u[j]) / (target - u[j]);
         blocking = j;

@@ -90,6 +90,10 @@ struct BoxActiveSetOptions {
 //    κ ~ 1e3 (the agreement float_active_set_test asks of it); below it a polish buys nothing.
 //  - refine_condition 128: refine λ = S⁻¹r once one float solve's relative error ε_f·cond(S)
 //    can exceed 1.5e-5, 1/8 of the float demand tolerance (double: 1e6).
+//  - refine_free_commands off: float's g_F carries the rounding of the error the Newton step
+//    would correct (both ε_f·d_j|b_j|ᵀ|λ|), and with it on active-set-wls-f32 cycled to
+//    max-iterations (data/regressions/wls_f32_newton_refinement_cycles.json); float's answer to
+//    a huge λ is the effort polish.
 template <typename Scalar>
 BoxActiveSetOptions BoxActiveSetOptionsFor() {
   BoxActiveSetOptions options;
@@ -104,6 +108,7 @@ BoxActiveSetOptions BoxActiveSetOptionsFor() {
     options.inconsistency_alignment = 8192 * epsilon;
     options.refine_condition = 128;
     options.effort_resolution = 1024 * epsilon;
+    options.refine_free_commands = false;
   }
   return options;
 }
@@ -270,6 +275,8 @@ class BasicBoxActiveSet {
   enum class LambdaSource { kFormedFromU, kSolved, kRefined };
   LambdaSource lambda_source_ = LambdaSource::kFormedFromU;
   static constexpr int kRefinementSteps = 5;
+  static constexpr int kCycleMemory = 8;      // working sets remembered to detect a cycle
+  static constexpr int kCycleWatchAfter = 4;  // changes before the watch starts
   static constexpr int kCancellationBits = 16;  // RefineFreeCommands: d_j|b_j|ᵀ|λ| > 2¹⁶ range_j
   Scalar cancellation_gain_ = 0;  // max over the factored F of d_j‖b_j‖₁ (the Schur factor's)
   Scalar smallest_range_ = 0;     // min over the actuators not pinned of ū_j − u̲_j (this Solve())
