@@ -158,7 +158,7 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   if (attainable) target_ = tau;
   const Scalar tolerance = options_.equality_tolerance * force_scale * largest_weight;
   stage_two_.set_max_iterations(options_.stage_two_max_iterations > 0 ? options_.stage_two_max_iterations
-                                                                      : static_cast<int>(B.cols()) + 4);
+                                                                      : 2 * static_cast<int>(B.cols()) + 4);
   // Resuming from the very point where stage 2 stalled last time: it would stall again.
   if (resume && stalled_ && (stalled_from_.array() == u.array()).all() &&
       (stalled_target_.array() == target_.array()).all() && (stalled_lower_.array() == lower.array()).all() &&

@@ -222,6 +222,33 @@ TEST(RegressionReplay, FloatSlsMeetsADemandItsFreeColumnsSpan) {
   ExpectFloatMinNormAgreesOn("sls_f32_attained_closest_point_rejected_on_rounding.json", 2);
 }
 
+// data/regressions/min_norm_stage_two_cap_duplicated_column_cond_1e8.json: an interior
+// (attainable) demand on a 4×8 B of condition 1e8 (#0) and the same problem with actuator 3
+// duplicated under split bounds (#1). Every double MIN-NORM/SLS solver meets both, with the same
+// τ achieved; before stage 2's cap became 2n + 4 the duplicated one stopped after n + 4 = 13 of
+// the 14 changes it needs and was answered best-effort.
+TEST(RegressionReplay, MinNormMeetsAnInteriorDemandWithADuplicatedColumn) {
+  const std::string file =
+      std::string(FTALLOC_DATA_DIR) + "/regressions/min_norm_stage_two_cap_duplicated_column_cond_1e8.json";
+  nlohmann::json value;
+  std::vector<Problem> problems;
+  bool was_array = false;
+  std::string error;
+  ASSERT_TRUE(LoadJsonFile(file, &value, &error) && ParseProblems(value, &problems, &was_array, &error)) << error;
+  ASSERT_EQ(problems.size(), 2u);
+  for (const char* name : {"active-set-min-norm", "warm-active-set-min-norm", "active-set-sls"}) {
+    Solution original, duplicated;
+    EXPECT_EQ(AllAllocators().Create(name)->allocate(problems[0], &original), Status::kExact) << name;
+    EXPECT_EQ(AllAllocators().Create(name)->allocate(problems[1], &duplicated), Status::kExact)
+        << name << ": " << duplicated.message();
+    EffectiveProblemBuilder faulted;
+    faulted.Build(problems[0]);
+    EXPECT_LE((duplicated.tau_achieved - original.tau_achieved).lpNorm<Eigen::Infinity>(),
+              2e-9 * faulted.effective().force_scale)
+        << name;
+  }
+}
+
 TEST(RegressionReplay, MinNormAndSlsSolversAgreeOnEveryKeptCase) {
   ExpectClassAgrees({ProblemClass::kMinNorm, ProblemClass::kSls});
 }

@@ -54,7 +54,12 @@ struct SlsOptions {
   // b_jᵀν is O(ε·that), off it O(‖b_j‖‖ν‖)).
   double face_cosine = 1e-8;
   double face_dominance = 1e3;
-  // Working-set changes allowed to stage 2 before stage 1's answer is kept; 0 means n + 4.
+  // Working-set changes allowed to stage 2 before stage 1's answer is kept; 0 means 2n + 4.
+  // From stage 1's point stage 2 usually needs 0–1; but where B is nearly rank-deficient
+  // stage 1 meets τ only to ~1e-8, and stage 2 first releases a bound per weak direction to
+  // close that gap (MIN-NORM's inconsistency releases), then finishes: 14 changes on a 4×9 B of
+  // condition 1e8 with a duplicated column, where n + 4 = 13 ended in "unattainable"
+  // (data/regressions/min_norm_stage_two_cap_duplicated_column_cond_1e8.json).
   int stage_two_max_iterations = 0;
 };
 
