@@ -144,7 +144,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
         if (factor_free_[j] && Mobile(d[j])) schur_.template selfadjointView<Eigen::Lower>().rankUpdate(B.col(j), d[j]);
       }
       cancellation_gain_ = 0;  // max over F of d_j‖b_j‖₁ (RefineFreeCommands' screen)
-      for (Eigen::Index j = 0; j < n; ++j) {
+      for (Eigen::Index j = 0; j < n && options_.refine_free_commands; ++j) {
         if (!factor_free_[j] || !Mobile(d[j])) continue;
         const Scalar* column = B.data() + j * B.rows();
         Scalar column_size = 0;
