@@ -634,7 +634,8 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
   // condition, as for one already on its bound) instead of blocking.
   std::array<std::uint64_t, kCycleMemory> seen{};
   int seen_count = 0;
-  bool cycling = false;
+  bool cycling = resume_cycling_;
+  resume_cycling_ = false;
   while (true) {
     last_released_ = released;
     last_released_from_upper_ = released_from_upper;
@@ -643,6 +644,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       for (int k = 0; k < std::min(seen_count, kCycleMemory) && !cycling; ++k) cycling = seen[k] == fingerprint;
       seen[seen_count++ % kCycleMemory] = fingerprint;
     }
+    last_cycled_ = cycling;
     if (!SolveSubproblem(B, tau, lower, upper, preferred, d, c, u, state)) return Status::kNumericalFailure;
     // The largest step towards the subproblem's minimiser that stays in the box (eq. 47).
     // Anti-cycling: the actuator released last cannot block at the bound it left. With LICQ, releasing a bound whose
@@ -689,9 +691,13 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       ++*iterations;
       continue;
     }
+    bool clamped = false;  // some free minimiser lay outside the box (clamped onto it)
     for (Eigen::Index j = 0; j < n; ++j) {
-      if (state[j] == BoundState::kFree) u[j] = std::clamp(candidate_[j], lower[j], upper[j]);
+      if (state[j] != BoundState::kFree) continue;
+      clamped = clamped || candidate_[j] < lower[j] || candidate_[j] > upper[j];
+      u[j] = std::clamp(candidate_[j], lower[j], upper[j]);
     }
+    const Eigen::Index released_at_step = released;
     released = -1;
     if (equality) {
       // MIN-NORM from an infeasible start (stage 1 meets τ only to ~1e-10): while the free
@@ -749,6 +755,37 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       any_negative = false;
       HeldMultipliers(B, preferred, d, u, state, &any_negative);
       if (any_negative) release = MostNegativeMultiplier(B, tau, c, u, state, equality);
+    }
+    // A free actuator the zero-step rule clamped onto its bound (minimiser beyond it by more
+    // than bound_tolerance) leaves the others at the minimiser for its unclamped value, which
+    // is not this iterate's: with no multiplier left to release, it is held there and the
+    // subproblem solved again (its multiplier then decides), unless it is the one released
+    // last (outward is rounding, the anti-cycling rule) or a cycle was seen (this Solve() or,
+    // resumed, the last). In float the rule's 1e-3 of the range had left a 1×3 WLS answer with
+    // the wrong actuator on its bound: cold exact (miss 7.8e-5 of the scale) where double and
+    // warm float answer best-effort (2.5e-4), the commands 7.7e-4 of a range apart (soak, seed
+    // 20261215, data/regressions/wls_f32_zero_step_clamp_leaves_others_inconsistent.json).
+    if (release < 0 && clamped && !cycling) {
+      bool held = false;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (state[j] != BoundState::kFree || j == released_at_step || !Mobile(d[j])) continue;
+        const Scalar slack = options_.bound_tolerance * (upper[j] - lower[j]);
+        if (u[j] == upper[j] && candidate_[j] > upper[j] + slack) {
+          state[j] = BoundState::kAtUpper;
+          held = true;
+        } else if (u[j] == lower[j] && candidate_[j] < lower[j] - slack) {
+          state[j] = BoundState::kAtLower;
+          held = true;
+        }
+      }
+      if (held) {
+        if (*iterations >= max_iterations) {
+          gradient_.setZero();
+          return Status::kMaxIterations;
+        }
+        ++*iterations;
+        continue;
+      }
     }
     if (release < 0) {
       if (equality) return Status::kExact;

@@ -200,7 +200,9 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
       // its last iteration stays free on the bound it left, its outward minimiser degenerate):
       // without it the first iteration holds it again and releases it again, 2 changes for
       // nothing — common once τ* lies exactly on a face (polished).
-      if (same_target) stage_two_.ResumeReleased(previous_two_released_, previous_two_released_from_upper_);
+      if (same_target) {
+        stage_two_.ResumeReleased(previous_two_released_, previous_two_released_from_upper_, previous_two_cycled_);
+      }
     }
   }
   bool solved = SolveStageTwo(B, two_lower, two_upper, preferred, d, demand_weight, tolerance, u, state, iterations);
@@ -256,6 +258,7 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   previous_two_state_ = state;
   previous_two_target_ = stage_two_target_;
   previous_two_released_ = stage_two_.last_released();
+  previous_two_cycled_ = stage_two_.last_cycled();
   previous_two_released_from_upper_ = stage_two_.last_released_from_upper();
   has_previous_two_ = true;
   return Status::kExact;

@@ -164,11 +164,15 @@ class BasicBoxActiveSet {
   // the last Solve() (−1: none), which that iteration let stay free on the bound it left.
   // ResumeReleased() hands it to the next Solve() only: resuming from that Solve()'s own answer
   // and working set, its first iteration is then the last one again (0 changes).
+  // Likewise whether the last Solve() met a working set again (its answer then keeps minimisers
+  // beyond a bound by up to zero_step_tolerance clamped onto it; a resumed Solve() starts so).
   Eigen::Index last_released() const { return last_released_; }
   bool last_released_from_upper() const { return last_released_from_upper_; }
-  void ResumeReleased(Eigen::Index actuator, bool from_upper) {
+  bool last_cycled() const { return last_cycled_; }
+  void ResumeReleased(Eigen::Index actuator, bool from_upper, bool cycled) {
     resume_released_ = actuator;
     resume_released_from_upper_ = from_upper;
+    resume_cycling_ = cycled;
   }
   long factorizations() const { return factorizations_; }  // times S was built and factored
   // WLS: the working-set changes of the effort polish the last Solve() kept (not in its
@@ -285,6 +289,7 @@ class BasicBoxActiveSet {
   long factorizations_ = 0;
   Eigen::Index last_released_ = -1, resume_released_ = -1;
   bool last_released_from_upper_ = false, resume_released_from_upper_ = false;
+  bool last_cycled_ = false, resume_cycling_ = false;
 };
 
 extern template class BasicBoxActiveSet<double>;
