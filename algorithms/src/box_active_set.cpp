@@ -631,7 +631,9 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
   // objective unchanged: 4-cycles until max-iterations (float MIN-NORM on a cond-1.4 2×19 B, a
   // boundary demand; soak, seed 20261215). Once seen, a minimiser beyond a bound by up to
   // zero_step_tolerance of the range is clamped onto it (rounding at the subproblem's
-  // condition, as for one already on its bound) instead of blocking.
+  // condition, as for one already on its bound) instead of blocking; a working set met again
+  // after that ends the solve with max-iterations at once (a 4-cycle of MIN-NORM's
+  // inconsistency releases on a cond-1e8 B had spent the whole cap, 38 changes).
   std::array<std::uint64_t, kCycleMemory> seen{};
   int seen_count = 0;
   bool cycling = resume_cycling_;
@@ -639,9 +641,18 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
   while (true) {
     last_released_ = released;
     last_released_from_upper_ = released_from_upper;
-    if (!cycling && *iterations >= kCycleWatchAfter) {
+    if (*iterations >= kCycleWatchAfter) {
       const std::uint64_t fingerprint = WorkingSetFingerprint(state);
-      for (int k = 0; k < std::min(seen_count, kCycleMemory) && !cycling; ++k) cycling = seen[k] == fingerprint;
+      bool repeated = false;
+      for (int k = 0; k < std::min(seen_count, kCycleMemory) && !repeated; ++k) repeated = seen[k] == fingerprint;
+      if (repeated && cycling) {  // cycling on with the clamp: the rest of the cap would be spent the same way
+        gradient_.setZero();
+        return Status::kMaxIterations;
+      }
+      if (repeated) {
+        cycling = true;
+        seen_count = 0;  // watched again from here
+      }
       seen[seen_count++ % kCycleMemory] = fingerprint;
     }
     last_cycled_ = cycling;
