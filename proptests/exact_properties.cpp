@@ -512,11 +512,13 @@ void MeetEveryAttainableDemand(std::initializer_list<const char*> names) {
 FTALLOC_PROPERTY(ExactAllocators, PaperTwoStageMeetsEveryAttainableDemandOnEveryFamily) {
   MeetEveryAttainableDemand({"pseudo-inverse-qp"});
 }
-// Passes 6 of 7 seeds × 500 cases (2026-12-13; the vertex demand beside a tiny inverse weight
-// and the degenerate-face penalty answers are fixed). Seed 4: stage 2 cycles beside inverse
-// weights 0 and 1e-301 on a cond-1e4 B and the penalty stage answers
-// (data/regressions/sls_stage_two_cycles_beside_tiny_inverse_weights.json). Enable when fixed.
-FTALLOC_PROPERTY(ExactAllocators, DISABLED_MinNormAndSlsMeetEveryAttainableDemandOnEveryFamily) {
+// Enabled 2026-12-13 (late): 11 seeds × 500 cases pass (1–10 and 20261213). Seed 4 had failed
+// where stage 2 cycles beside inverse weights 0 and 1e-301 on a cond-1e4 B
+// (data/regressions/sls_stage_two_cycles_beside_tiny_inverse_weights.json): it still does, and
+// the penalty stage still answers there (the file's open_exactness_defect), but after that
+// session's changes (the box active set's cycle watch, stage 2's 2n + 4 cap) its answer meets
+// the demand: exact instead of best-effort.
+FTALLOC_PROPERTY(ExactAllocators, MinNormAndSlsMeetEveryAttainableDemandOnEveryFamily) {
   MeetEveryAttainableDemand({"active-set-min-norm", "warm-active-set-min-norm", "active-set-sls"});
 }
 
