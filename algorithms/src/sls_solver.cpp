@@ -166,7 +166,16 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
     return Status::kExact;
   }
   stage_two_target_ = target_;
-  face_pinned_ = attainable ? 0 : PinFace(B, tau, lower, upper, preferred, stage_one_d_, demand_weight, epsilon);
+  // Resuming with last cycle's very τ*, where the face reduction misjudged the face and the plain
+  // stage 2 answered: that answer is this one's start, and the plain stage 2 finishes at once
+  // (with the reduction first, 4 changes for nothing on a warm re-solve of an unchanged problem;
+  // soak, 50 000 cases, seed 1).
+  const bool face_known_misjudged = resume && has_previous_two_ && previous_face_misjudged_ &&
+                                    internal::SameBytes(previous_two_target_, stage_two_target_);
+  face_pinned_ = attainable || face_known_misjudged
+                     ? 0
+                     : PinFace(B, tau, lower, upper, preferred, stage_one_d_, demand_weight, epsilon);
+  bool face_misjudged = face_known_misjudged;
   const Vector& two_lower = face_pinned_ > 0 ? face_lower_ : lower;
   const Vector& two_upper = face_pinned_ > 0 ? face_upper_ : upper;
   // Resuming: the previous stage-2 answer, if it still produces τ* inside the box, is a
@@ -232,6 +241,7 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
     CompleteFaceMultipliers(B, tau, lower, upper, preferred, d, demand_weight, u, state);
   }
   if (!solved && face_pinned_ > 0) {  // the reduction misjudged the face: the plain stage 2
+    face_misjudged = true;
     face_pinned_ = 0;
     u = answer_one_u_;
     state = answer_one_state_;
@@ -261,6 +271,7 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   previous_two_cycled_ = stage_two_.last_cycled();
   previous_two_released_from_upper_ = stage_two_.last_released_from_upper();
   has_previous_two_ = true;
+  previous_face_misjudged_ = face_misjudged;
   return Status::kExact;
 }
 

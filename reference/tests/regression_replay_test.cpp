@@ -249,6 +249,46 @@ TEST(RegressionReplay, MinNormMeetsAnInteriorDemandWithADuplicatedColumn) {
   }
 }
 
+// Every double warm-starting allocator, having solved a kept file's problems in order, re-solves
+// the last one unchanged in 0 working-set changes (issue 3: "re-solving an unchanged problem
+// with warm start takes 0 iterations"). The SLS stage 2 had retried a face reduction it had
+// found wrong for that very τ* (data/regressions/warm_sls_resolve_repeats_misjudged_face_reduction.json).
+// Allocators a file names as open (open_defect, open_exactness_defect) are reported, not judged:
+// on the two such files the penalty stage answers, and a re-solve runs stage 2 again.
+TEST(RegressionReplay, WarmReSolveOfTheLastKeptProblemTakesNoChanges) {
+  for (const std::string& file : RegressionFiles()) {
+    nlohmann::json value;
+    std::vector<Problem> problems;
+    bool was_array = false;
+    std::string error;
+    ASSERT_TRUE(LoadJsonFile(file, &value, &error) && ParseProblems(value, &problems, &was_array, &error)) << error;
+    std::vector<std::string> open;
+    for (const nlohmann::json& kept : value.is_array() ? value : nlohmann::json::array({value})) {
+      for (const char* field : {"open_defect", "open_exactness_defect"}) {
+        if (!kept.contains(field)) continue;
+        for (const auto& name : kept[field].value("allocators", nlohmann::json::array())) open.push_back(name);
+      }
+    }
+    for (const RegisteredAllocator& entry : AllAllocators().entries()) {
+      auto allocator = entry.create();
+      const AllocatorTraits traits = allocator->traits();
+      if (!traits.warm_start || traits.epsilon > 1e-10) continue;
+      if (std::find(open.begin(), open.end(), entry.name) != open.end()) {
+        std::cout << "open defect, re-solve not judged: " << file << " / " << entry.name << "\n";
+        continue;
+      }
+      Solution s;
+      Status status = Status::kNotRun;
+      for (const Problem& p : problems) status = allocator->allocate(p, &s);
+      if (status != Status::kExact && status != Status::kBestEffort) continue;  // nothing converged to resume
+      const Eigen::VectorXd previous = s.u;
+      allocator->allocate(problems.back(), &s);
+      EXPECT_EQ(s.iterations, 0) << file << ": " << entry.name << ": " << s.message();
+      EXPECT_EQ(s.u, previous) << file << ": " << entry.name;
+    }
+  }
+}
+
 TEST(RegressionReplay, MinNormAndSlsSolversAgreeOnEveryKeptCase) {
   ExpectClassAgrees({ProblemClass::kMinNorm, ProblemClass::kSls});
 }

@@ -160,6 +160,7 @@ class BasicSlsSolver {
   Eigen::Index previous_two_released_ = -1;  // the actuator its last iteration kept free on a bound
   bool previous_two_released_from_upper_ = false;
   bool previous_two_cycled_ = false;         // its Solve() met a working set again
+  bool previous_face_misjudged_ = false;     // it came from the plain stage 2 after the face reduction failed
   bool has_previous_two_ = false;
   bool stalled_ = false;                              // stage 2 stalled from stalled_from_
   Vector stalled_from_, stalled_target_, stalled_lower_, stalled_upper_, stalled_preferred_;
