@@ -74,6 +74,29 @@ TEST(RegressionReplay, EveryKeptCaseIsUsableFiniteAndWithinBoundsForEveryAllocat
   }
 }
 
+// A kept file's JSON and its problems.
+::testing::AssertionResult LoadKept(const std::string& file, nlohmann::json* value, std::vector<Problem>* problems) {
+  bool was_array = false;
+  std::string error;
+  if (LoadJsonFile(file, value, &error) && ParseProblems(*value, problems, &was_array, &error)) {
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure() << file << ": " << error;
+}
+
+// Allocators a kept file names in open_defect (not even usable) or open_exactness_defect
+// (usable, but not yet exact there): reported, not failed.
+std::vector<std::string> OpenAllocators(const nlohmann::json& value) {
+  std::vector<std::string> open;
+  for (const nlohmann::json& kept : value.is_array() ? value : nlohmann::json::array({value})) {
+    for (const char* field : {"open_defect", "open_exactness_defect"}) {
+      if (!kept.contains(field)) continue;
+      for (const auto& name : kept[field].value("allocators", nlohmann::json::array())) open.push_back(name);
+    }
+  }
+  return open;
+}
+
 // The exact allocators of one problem class answer every kept case alike: MIN-NORM and SLS
 // solvers with the same command (the SLS answer is unique also on degenerate faces) from their
 // exact stage, the WLS solvers with the same command. Cases are replayed in order through one
@@ -82,18 +105,8 @@ void ExpectClassAgrees(const std::vector<ProblemClass>& classes) {
   for (const std::string& file : RegressionFiles()) {
     nlohmann::json value;
     std::vector<Problem> problems;
-    bool was_array = false;
-    std::string error;
-    ASSERT_TRUE(LoadJsonFile(file, &value, &error) && ParseProblems(value, &problems, &was_array, &error)) << error;
-    // Allocators a file names in open_defect (not even usable) or open_exactness_defect (usable,
-    // but not yet exact there): reported, not failed.
-    std::vector<std::string> open;
-    for (const nlohmann::json& kept : value.is_array() ? value : nlohmann::json::array({value})) {
-      for (const char* field : {"open_defect", "open_exactness_defect"}) {
-        if (!kept.contains(field)) continue;
-        for (const auto& name : kept[field].value("allocators", nlohmann::json::array())) open.push_back(name);
-      }
-    }
+    ASSERT_TRUE(LoadKept(file, &value, &problems));
+    const std::vector<std::string> open = OpenAllocators(value);
     std::vector<std::pair<std::string, std::unique_ptr<Allocator>>> exact, single;  // double, float32
     for (const RegisteredAllocator& entry : AllAllocators().entries()) {
       auto allocator = entry.create();
@@ -173,9 +186,7 @@ void ExpectFloatMinNormAgreesOn(const std::string& name_of_file, std::size_t pro
   const std::string file = std::string(FTALLOC_DATA_DIR) + "/regressions/" + name_of_file;
   nlohmann::json value;
   std::vector<Problem> problems;
-  bool was_array = false;
-  std::string error;
-  ASSERT_TRUE(LoadJsonFile(file, &value, &error) && ParseProblems(value, &problems, &was_array, &error)) << error;
+  ASSERT_TRUE(LoadKept(file, &value, &problems));
   ASSERT_EQ(problems.size(), problem_count);
   for (const char* name : {"active-set-min-norm", "warm-active-set-min-norm", "active-set-sls"}) {
     auto in_double = AllAllocators().Create(name);
@@ -232,9 +243,7 @@ TEST(RegressionReplay, MinNormMeetsAnInteriorDemandWithADuplicatedColumn) {
       std::string(FTALLOC_DATA_DIR) + "/regressions/min_norm_stage_two_cap_duplicated_column_cond_1e8.json";
   nlohmann::json value;
   std::vector<Problem> problems;
-  bool was_array = false;
-  std::string error;
-  ASSERT_TRUE(LoadJsonFile(file, &value, &error) && ParseProblems(value, &problems, &was_array, &error)) << error;
+  ASSERT_TRUE(LoadKept(file, &value, &problems));
   ASSERT_EQ(problems.size(), 2u);
   for (const char* name : {"active-set-min-norm", "warm-active-set-min-norm", "active-set-sls"}) {
     Solution original, duplicated;
@@ -259,16 +268,8 @@ TEST(RegressionReplay, WarmReSolveOfTheLastKeptProblemTakesNoChanges) {
   for (const std::string& file : RegressionFiles()) {
     nlohmann::json value;
     std::vector<Problem> problems;
-    bool was_array = false;
-    std::string error;
-    ASSERT_TRUE(LoadJsonFile(file, &value, &error) && ParseProblems(value, &problems, &was_array, &error)) << error;
-    std::vector<std::string> open;
-    for (const nlohmann::json& kept : value.is_array() ? value : nlohmann::json::array({value})) {
-      for (const char* field : {"open_defect", "open_exactness_defect"}) {
-        if (!kept.contains(field)) continue;
-        for (const auto& name : kept[field].value("allocators", nlohmann::json::array())) open.push_back(name);
-      }
-    }
+    ASSERT_TRUE(LoadKept(file, &value, &problems));
+    const std::vector<std::string> open = OpenAllocators(value);
     for (const RegisteredAllocator& entry : AllAllocators().entries()) {
       auto allocator = entry.create();
       const AllocatorTraits traits = allocator->traits();
@@ -308,9 +309,7 @@ TEST(RegressionReplay, WlsAnswersAreStationaryOnEveryKeptCase) {
   for (const std::string& file : RegressionFiles()) {
     nlohmann::json value;
     std::vector<Problem> problems;
-    bool was_array = false;
-    std::string error;
-    ASSERT_TRUE(LoadJsonFile(file, &value, &error) && ParseProblems(value, &problems, &was_array, &error)) << error;
+    ASSERT_TRUE(LoadKept(file, &value, &problems));
     for (const RegisteredAllocator& entry : AllAllocators().entries()) {
       auto allocator = entry.create();
       const AllocatorTraits traits = allocator->traits();
