@@ -61,6 +61,7 @@ void BasicBoxActiveSet<Scalar>::Resize(int axes, int actuators) {
   kept_factor_free_.resize(actuators);
   candidate_.resize(actuators);
   newton_.resize(actuators);
+  column_size_.resize(actuators);
   gradient_.setZero(actuators);
   multiplier_scale_.setZero(actuators);
   column_qr_.Resize(axes, actuators);
@@ -147,9 +148,10 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       for (Eigen::Index j = 0; j < n && options_.refine_free_commands; ++j) {
         if (!factor_free_[j] || !Mobile(d[j])) continue;
         const Scalar* column = B.data() + j * B.rows();
-        Scalar column_size = 0;
-        for (Eigen::Index i = 0; i < B.rows(); ++i) column_size += std::abs(column[i]);
-        cancellation_gain_ = std::max(cancellation_gain_, d[j] * column_size);
+        Scalar size = 0;
+        for (Eigen::Index i = 0; i < B.rows(); ++i) size += std::abs(column[i]);
+        column_size_[j] = size;
+        cancellation_gain_ = std::max(cancellation_gain_, d[j] * size);
       }
       // S = Γ⁻¹ + B_F D_F B_Fᵀ is positive definite, but when Γ⁻¹ is below the rounding of a
       // rank-deficient B_F D_F B_Fᵀ (huge γ or inverse weights, float) Cholesky can fail, and
@@ -295,10 +297,7 @@ void BasicBoxActiveSet<Scalar>::RefineFreeCommands(const Matrix& B, const Vector
   bool cancels = false;
   for (Eigen::Index j = 0; j < B.cols() && !cancels; ++j) {
     if (state[j] != BoundState::kFree || !Mobile(d[j])) continue;
-    const Scalar* column = B.data() + j * m;
-    Scalar column_size = 0;  // ‖b_j‖₁
-    for (Eigen::Index i = 0; i < m; ++i) column_size += std::abs(column[i]);
-    cancels = d[j] * column_size * lambda_size > kCancellation * (upper[j] - lower[j]);
+    cancels = d[j] * column_size_[j] * lambda_size > kCancellation * (upper[j] - lower[j]);
   }
   if (!cancels) return;
   // Γ(τ − Bu) at the current u, then D_F⁻¹g_F = (u_F − u_p,F) − D_F⁻¹B_FᵀΓ(τ − Bu).
@@ -645,10 +644,8 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       const std::uint64_t fingerprint = WorkingSetFingerprint(state);
       bool repeated = false;
       for (int k = 0; k < std::min(seen_count, kCycleMemory) && !repeated; ++k) repeated = seen[k] == fingerprint;
-      if (repeated && cycling) {  // cycling on with the clamp: the rest of the cap would be spent the same way
-        gradient_.setZero();
-        return Status::kMaxIterations;
-      }
+      // Cycling on with the clamp: the rest of the cap would be spent the same way.
+      if (repeated && cycling) return StoppedWithoutMultipliers();
       if (repeated) {
         cycling = true;
         seen_count = 0;  // watched again from here
@@ -690,8 +687,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
     }
     if (blocking >= 0) {
       if (*iterations >= max_iterations) {
-        gradient_.setZero();  // not computed for this iterate
-        return Status::kMaxIterations;
+        return StoppedWithoutMultipliers();  // not computed for this iterate
       }
       for (Eigen::Index j = 0; j < n; ++j) {
         if (state[j] == BoundState::kFree) u[j] = std::clamp(u[j] + step * (candidate_[j] - u[j]), lower[j], upper[j]);
@@ -742,8 +738,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
           return Status::kExact;
         }
         if (*iterations >= max_iterations) {
-          gradient_.setZero();
-          return Status::kMaxIterations;
+          return StoppedWithoutMultipliers();
         }
         released = release;
         released_from_upper = state[release] == BoundState::kAtUpper;
@@ -791,8 +786,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       }
       if (held) {
         if (*iterations >= max_iterations) {
-          gradient_.setZero();
-          return Status::kMaxIterations;
+          return StoppedWithoutMultipliers();
         }
         ++*iterations;
         continue;
@@ -818,8 +812,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       return Status::kExact;
     }
     if (*iterations >= max_iterations) {
-      gradient_.setZero();  // this working set is not optimal: no multipliers to report
-      return Status::kMaxIterations;
+      return StoppedWithoutMultipliers();  // this working set is not optimal: no multipliers to report
     }
     released = release;
     released_from_upper = state[release] == BoundState::kAtUpper;

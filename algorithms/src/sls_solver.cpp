@@ -170,8 +170,8 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   // stage 2 answered: that answer is this one's start, and the plain stage 2 finishes at once
   // (with the reduction first, 4 changes for nothing on a warm re-solve of an unchanged problem;
   // soak, 50 000 cases, seed 1).
-  const bool face_known_misjudged = resume && has_previous_two_ && previous_face_misjudged_ &&
-                                    internal::SameBytes(previous_two_target_, stage_two_target_);
+  const bool same_target = resume && has_previous_two_ && internal::SameBytes(previous_two_target_, stage_two_target_);
+  const bool face_known_misjudged = same_target && previous_face_misjudged_;
   face_pinned_ = attainable || face_known_misjudged
                      ? 0
                      : PinFace(B, tau, lower, upper, preferred, stage_one_d_, demand_weight, epsilon);
@@ -200,7 +200,6 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
     const Scalar previous_miss =
         (demand_weight.array() * (target_ - stage_two_target_).array().abs()).maxCoeff();
     const Scalar rounding = static_cast<Scalar>(options_.active_set.inconsistency_tolerance) * terms * largest_weight;
-    const bool same_target = internal::SameBytes(previous_two_target_, stage_two_target_);
     if (inside && previous_miss <= tolerance && (same_target || previous_miss <= rounding)) {
       u = previous_two_u_;
       state = previous_two_state_;

@@ -28,16 +28,23 @@ std::vector<std::string> RegressionFiles() {
   return files;
 }
 
+// A kept file's JSON and its problems.
+::testing::AssertionResult LoadKept(const std::string& file, nlohmann::json* value, std::vector<Problem>* problems) {
+  bool was_array = false;
+  std::string error;
+  if (LoadJsonFile(file, value, &error) && ParseProblems(*value, problems, &was_array, &error)) {
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure() << file << ": " << error;
+}
+
 TEST(RegressionReplay, EveryKeptCaseIsUsableFiniteAndWithinBoundsForEveryAllocator) {
   const std::vector<std::string> files = RegressionFiles();
   ASSERT_FALSE(files.empty());
   for (const std::string& file : files) {
     nlohmann::json value;
     std::vector<Problem> problems;
-    bool was_array = false;
-    std::string error;
-    ASSERT_TRUE(LoadJsonFile(file, &value, &error) && ParseProblems(value, &problems, &was_array, &error))
-        << error;
+    ASSERT_TRUE(LoadKept(file, &value, &problems));
     std::vector<std::string> open_defect;  // allocators the kept defect still affects
     for (const nlohmann::json& kept : value.is_array() ? value : nlohmann::json::array({value})) {
       if (!kept.contains("open_defect")) continue;
@@ -72,16 +79,6 @@ TEST(RegressionReplay, EveryKeptCaseIsUsableFiniteAndWithinBoundsForEveryAllocat
       }
     }
   }
-}
-
-// A kept file's JSON and its problems.
-::testing::AssertionResult LoadKept(const std::string& file, nlohmann::json* value, std::vector<Problem>* problems) {
-  bool was_array = false;
-  std::string error;
-  if (LoadJsonFile(file, value, &error) && ParseProblems(*value, problems, &was_array, &error)) {
-    return ::testing::AssertionSuccess();
-  }
-  return ::testing::AssertionFailure() << file << ": " << error;
 }
 
 // Allocators a kept file names in open_defect (not even usable) or open_exactness_defect

@@ -197,6 +197,11 @@ class BasicBoxActiveSet {
                           const Vector& preferred, const Vector& d, const Vector& c,
                           const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
 
+  // max-iterations, with g zeroed: the iterate is not a KKT point, no multipliers to report.
+  Status StoppedWithoutMultipliers() {
+    gradient_.setZero();
+    return Status::kMaxIterations;
+  }
   // WLS only: λ and g recomputed from the final u.
   void RecoverMultipliers(const Matrix& B, const Vector& tau, const Vector& preferred,
                           const Vector& d, const Vector& c, const Vector& u,
@@ -262,6 +267,7 @@ class BasicBoxActiveSet {
   Eigen::Matrix<int, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxAxes, 1> free_index_{kMaxAxes};
   Vector candidate_;             // n
   Vector newton_;                // n, D_F⁻¹g_F of RefineFreeCommands
+  Vector column_size_;           // n, ‖b_j‖₁ of the factored free actuators (RefineFreeCommands)
   Vector gradient_;              // n
   Vector multiplier_scale_;      // n, the size of the two terms of each g_j
   // What the current factor of S was built from.
