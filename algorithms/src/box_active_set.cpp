@@ -142,7 +142,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       schur_.setZero();
       schur_.diagonal() = c;
       for (Eigen::Index j = 0; j < n; ++j) {
-        if (factor_free_[j] && Mobile(d[j])) schur_.template selfadjointView<Eigen::Lower>().rankUpdate(B.col(j), d[j]);
+        if (factor_free_[j] && Mobile(d[j])) AddSymmetricRankOne(schur_, B.data() + j * B.rows(), d[j]);
       }
       cancellation_gain_ = 0;  // max over F of d_j‖b_j‖₁ (RefineFreeCommands' screen)
       for (Eigen::Index j = 0; j < n && options_.refine_free_commands; ++j) {
@@ -359,7 +359,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSchurMultiplier(const Matrix& B, const Vect
   residual_ = tau;
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
     const bool free = state[j] == BoundState::kFree;
-    if (free) schur_.template selfadjointView<Eigen::Lower>().rankUpdate(B.col(j), d[j]);
+    if (free) AddSymmetricRankOne(schur_, B.data() + j * B.rows(), d[j]);
     const Scalar at = free ? preferred[j] : u[j];
     if (at != 0.0) {
       for (Eigen::Index i = 0; i < B.rows(); ++i) residual_[i] -= B(i, j) * at;

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "ftalloc/problem.h"
+#include "ftalloc/static_size.h"
 
 namespace ftalloc::internal {
 
@@ -23,40 +24,45 @@ bool SameBytes(const A& a, const B& b) {
 template <typename Scalar>
 inline void SubtractProduct(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B,
                             const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& x, Scalar* r) {
-  const Eigen::Index m = B.rows();
-  for (Eigen::Index j = 0; j < B.cols(); ++j) {
-    const Scalar xj = x[j];
-    if (xj == Scalar(0)) continue;
-    const Scalar* column = B.data() + j * m;
-    for (Eigen::Index i = 0; i < m; ++i) r[i] -= column[i] * xj;
-  }
+  WithStaticSize(B.rows(), [&](auto m) {
+    for (Eigen::Index j = 0; j < B.cols(); ++j) {
+      const Scalar xj = x[j];
+      if (xj == Scalar(0)) continue;
+      const Scalar* column = B.data() + j * m;
+      for (Eigen::Index i = 0; i < m; ++i) r[i] -= column[i] * xj;
+    }
+  });
 }
 
 // b_jᵀv for column j of B and an m-vector v.
 template <typename Scalar>
 inline Scalar ColumnDot(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B, Eigen::Index j, const Scalar* v) {
-  const Eigen::Index m = B.rows();
-  const Scalar* column = B.data() + j * m;
-  Scalar sum = Scalar(0);
-  for (Eigen::Index i = 0; i < m; ++i) sum += column[i] * v[i];
-  return sum;
+  return WithStaticSize(B.rows(), [&](auto m) {
+    const Scalar* column = B.data() + j * m;
+    Scalar sum = Scalar(0);
+    for (Eigen::Index i = 0; i < m; ++i) sum += column[i] * v[i];
+    return sum;
+  });
 }
 
-// x ← (L Lᵀ)⁻¹ x, with L the lower triangle of `factor` (Eigen::LLT::matrixLLT()), k×k, any scalar.
+// x ← (L Lᵀ)⁻¹ x, with L the lower triangle of `factor` (SmallCholesky::matrixLLT() or Eigen::LLT::matrixLLT()), k×k, any scalar.
 template <typename MatrixType>
 inline void CholeskySolveInPlace(const MatrixType& factor, typename MatrixType::Scalar* x) {
   using Scalar = typename MatrixType::Scalar;
-  const Eigen::Index k = factor.rows();
-  for (Eigen::Index i = 0; i < k; ++i) {  // L y = x
-    Scalar sum = x[i];
-    for (Eigen::Index p = 0; p < i; ++p) sum -= factor(i, p) * x[p];
-    x[i] = sum / factor(i, i);
-  }
-  for (Eigen::Index i = k - 1; i >= 0; --i) {  // Lᵀ z = y
-    Scalar sum = x[i];
-    for (Eigen::Index p = i + 1; p < k; ++p) sum -= factor(p, i) * x[p];
-    x[i] = sum / factor(i, i);
-  }
+  const Scalar* L = factor.data();
+  const Eigen::Index stride = factor.outerStride();
+  WithStaticSize(factor.rows(), [&](auto k) {
+    for (Eigen::Index i = 0; i < k; ++i) {  // L y = x
+      Scalar sum = x[i];
+      for (Eigen::Index p = 0; p < i; ++p) sum -= L[i + p * stride] * x[p];
+      x[i] = sum / L[i + i * stride];
+    }
+    for (Eigen::Index i = k - 1; i >= 0; --i) {  // Lᵀ z = y
+      Scalar sum = x[i];
+      for (Eigen::Index p = i + 1; p < k; ++p) sum -= L[p + i * stride] * x[p];
+      x[i] = sum / L[i + i * stride];
+    }
+  });
 }
 
 }  // namespace ftalloc::internal

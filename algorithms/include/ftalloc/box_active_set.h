@@ -2,7 +2,6 @@
 // constraints only, solved through an m×m Schur complement).
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
@@ -11,6 +10,7 @@
 #include "ftalloc/free_column_qr.h"
 #include "ftalloc/problem.h"
 #include "ftalloc/scalar_types.h"
+#include "ftalloc/small_cholesky.h"
 #include "ftalloc/status.h"
 
 namespace ftalloc {
@@ -243,7 +243,7 @@ class BasicBoxActiveSet {
 
   BoxActiveSetOptions options_;
   AxisMatrix schur_;                      // m×m, S
-  Eigen::LLT<AxisMatrix> llt_;            // S when Γ⁻¹ > 0 (positive definite)
+  SmallCholesky<AxisMatrix> llt_;         // S when Γ⁻¹ > 0 (positive definite)
   // MIN-NORM (Γ⁻¹ = 0): QR of diag(√d_F)B_Fᵀ; WLS where S is too ill-conditioned: of
   // [diag(√d_F)B_Fᵀ; diag(√c)], S's square root.
   BasicFreeColumnQr<Scalar> column_qr_;
@@ -262,7 +262,7 @@ class BasicBoxActiveSet {
   bool kept_factor_valid_ = false, kept_factor_primal_ = false, kept_refine_ = false;
   int kept_rank_ = 0;
   AxisMatrix primal_;                     // |F|×|F|, H_FF = D_F + B_FᵀΓB_F when |F| ≤ m
-  Eigen::LLT<AxisMatrix> primal_llt_;
+  SmallCholesky<AxisMatrix> primal_llt_;
   AxisVector primal_rhs_;                 // |F|
   Eigen::Matrix<int, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxAxes, 1> free_index_{kMaxAxes};
   Vector candidate_;             // n

@@ -1,0 +1,90 @@
+// Cholesky factorisation of the small symmetric positive definite systems of the active sets
+// (S = Γ⁻¹ + B_F D_F B_Fᵀ, m ≤ 6; the primal H_FF, |F| ≤ m), and the rank-one update that
+// assembles S. Eigen::LLT and selfadjointView().rankUpdate() compute the same, but at these
+// sizes their dynamic-size blocks, products and the L1 norm LLT::compute() takes for rcond()
+// cost several times the arithmetic (3000 instructions to assemble and factor a 6×6 S from 8
+// columns, of a cold WLS solve's 20 000). These loops perform the very operations of Eigen
+// 3.4's unblocked LLT (llt_inplace<Scalar, Lower>::unblocked, the one it uses below 32 rows) in
+// the same order, so the factor is bit for bit Eigen's (small_cholesky_test checks it); only
+// the overhead goes.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "ftalloc/static_size.h"
+
+namespace ftalloc {
+
+// Lower triangle of S ← S + α·v vᵀ: S(i,j) += (α v_j) v_i for i ≥ j (Eigen's
+// selfadjoint_rank1_update, in its rounding). S column-major k×k, v of length k.
+template <typename MatrixType>
+inline void AddSymmetricRankOne(MatrixType& S, const typename MatrixType::Scalar* v,
+                                typename MatrixType::Scalar alpha) {
+  using Scalar = typename MatrixType::Scalar;
+  Scalar* s = S.data();
+  const Eigen::Index stride = S.outerStride();
+  internal::WithStaticSize(S.rows(), [&](auto k) {
+    for (Eigen::Index j = 0; j < k; ++j) {
+      const Scalar scaled = alpha * v[j];
+      for (Eigen::Index i = j; i < k; ++i) s[i + j * stride] += scaled * v[i];
+    }
+  });
+}
+
+// A = L Lᵀ with L in the lower triangle (the strict upper triangle is left as it was, as
+// Eigen::LLT leaves it). Drop-in for the part of Eigen::LLT the active sets use: compute(),
+// info(), matrixLLT().
+template <typename MatrixType>
+class SmallCholesky {
+ public:
+  using Scalar = typename MatrixType::Scalar;
+
+  SmallCholesky() = default;
+  explicit SmallCholesky(Eigen::Index size) : factor_(size, size) {}
+
+  SmallCholesky& compute(const MatrixType& a) {
+    factor_ = a;
+    success_ = FactorInPlace();
+    return *this;
+  }
+  Eigen::ComputationInfo info() const { return success_ ? Eigen::Success : Eigen::NumericalIssue; }
+  const MatrixType& matrixLLT() const { return factor_; }
+
+ private:
+  // Column k: l_kk = √(a_kk − Σ_{p<k} l_kp²), then l_ik = (a_ik − Σ_{p<k} l_ip l_kp) / l_kk for
+  // i > k. Each sum runs p = 0, 1, … as Eigen's do (its squared norm of a strided row, and its
+  // GEMV kernel's accumulator that starts at 0 and is then subtracted). Fails where a pivot
+  // is ≤ 0, as Eigen's does (a NaN pivot passes that test, as in Eigen).
+  bool FactorInPlace() {
+    Scalar* a = factor_.data();
+    const Eigen::Index stride = factor_.outerStride();
+    return internal::WithStaticSize(factor_.rows(), [&](auto size) {
+      for (Eigen::Index k = 0; k < size; ++k) {
+        Scalar x = a[k + k * stride];
+        if (k > 0) {
+          Scalar squares = a[k] * a[k];
+          for (Eigen::Index p = 1; p < k; ++p) squares += a[k + p * stride] * a[k + p * stride];
+          x -= squares;
+        }
+        if (x <= Scalar(0)) return false;
+        x = std::sqrt(x);
+        a[k + k * stride] = x;
+        for (Eigen::Index i = k + 1; i < size; ++i) {
+          if (k > 0) {
+            Scalar sum = Scalar(0);
+            for (Eigen::Index p = 0; p < k; ++p) sum += a[i + p * stride] * a[k + p * stride];
+            a[i + k * stride] -= sum;
+          }
+          a[i + k * stride] /= x;
+        }
+      }
+      return true;
+    });
+  }
+
+  MatrixType factor_;
+  bool success_ = false;
+};
+
+}  // namespace ftalloc

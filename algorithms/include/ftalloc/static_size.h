@@ -1,0 +1,34 @@
+// Small kernels at a compile-time size. The axes of a problem (m ≤ kMaxAxes = 6), and the
+// systems of that order the active sets factor, are known only at run time; loops over them
+// with a run-time bound keep their loop control and, where pointers might alias, a vectorised
+// and a scalar version with a check between them — more instructions than the few
+// multiply-adds they do (a 6×6 rank-one update: 21). WithStaticSize(k, f) calls f with
+// std::integral_constant<int, k> for k = 1…kMaxAxes, so that f's loops, written against
+// `size` (an integral constant or an Eigen::Index), unroll completely; with the plain run-time
+// value otherwise. The operations and their order are those of the loop either way: the
+// results are the same bits.
+#pragma once
+
+#include <Eigen/Core>
+#include <type_traits>
+
+#include "ftalloc/problem.h"
+
+namespace ftalloc::internal {
+
+// Inlined where it is called (always_inline): a call per use would cost what it saves.
+template <typename F>
+[[gnu::always_inline]] inline decltype(auto) WithStaticSize(Eigen::Index k, F&& f) {
+  static_assert(kMaxAxes == 6, "WithStaticSize lists the sizes 1…kMaxAxes");
+  switch (k) {
+    case 1: return f(std::integral_constant<int, 1>{});
+    case 2: return f(std::integral_constant<int, 2>{});
+    case 3: return f(std::integral_constant<int, 3>{});
+    case 4: return f(std::integral_constant<int, 4>{});
+    case 5: return f(std::integral_constant<int, 5>{});
+    case 6: return f(std::integral_constant<int, 6>{});
+    default: return f(k);
+  }
+}
+
+}  // namespace ftalloc::internal
