@@ -20,10 +20,11 @@ bool SameBytes(const A& a, const B& b) {
          std::memcmp(a.data(), b.data(), sizeof(typename A::Scalar) * static_cast<std::size_t>(a.size())) == 0;
 }
 
-// r ← r − B·x (B column-major m×n; columns with x_j = 0 skipped). In the scalar of B.
+// r ← r − B·x (B column-major m×n; columns with x_j = 0 skipped). In the scalar of B. r is
+// not part of B or x.
 template <typename Scalar>
 inline void SubtractProduct(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B,
-                            const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& x, Scalar* r) {
+                            const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& x, Scalar* __restrict r) {
   WithStaticSize(B.rows(), [&](auto m) {
     for (Eigen::Index j = 0; j < B.cols(); ++j) {
       const Scalar xj = x[j];

@@ -19,10 +19,10 @@ namespace ftalloc {
 // Lower triangle of S ← S + α·v vᵀ: S(i,j) += (α v_j) v_i for i ≥ j (Eigen's
 // selfadjoint_rank1_update, in its rounding). S column-major k×k, v of length k.
 template <typename MatrixType>
-inline void AddSymmetricRankOne(MatrixType& S, const typename MatrixType::Scalar* v,
+inline void AddSymmetricRankOne(MatrixType& S, const typename MatrixType::Scalar* __restrict v,
                                 typename MatrixType::Scalar alpha) {
   using Scalar = typename MatrixType::Scalar;
-  Scalar* s = S.data();
+  Scalar* __restrict s = S.data();  // v is not part of S: the compiler may pair the updates
   const Eigen::Index stride = S.outerStride();
   internal::WithStaticSize(S.rows(), [&](auto k) {
     for (Eigen::Index j = 0; j < k; ++j) {
