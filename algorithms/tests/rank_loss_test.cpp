@@ -129,12 +129,13 @@ TEST_P(RankLoss, FewerActuatorsThanAxesMeetADemandInTheRangeOfB) {
 // Every actuator nearly failed (f = 1e-300, effectiveness-aware, B ~ 1e-10): the model B is
 // subnormal, so a normal demand is far beyond what the box can reach. Found by the allocate
 // fuzzer (2026-12-13): the float32 boundary divided τ by the subnormal force unit, ∞·0 = NaN,
-// and active-set-wls-f32 answered numerical-failure. Open for plain "pseudo-inverse" and
-// "pseudo-inverse-f32" (W = I keeps the subnormal columns and B⁺ ~ 1/σ overflows; in float the
-// step's magnitude ‖r‖∞/max|B| is already beyond DBL_MAX): they must still fall back safely —
-// numerical-failure, u_p clamped into the box, and say so.
+// and active-set-wls-f32 answered numerical-failure. Plain "pseudo-inverse" (W = I keeps the
+// subnormal columns, and B⁺ ~ 1/σ overflowed) now drops the directions B⁺ cannot hold and
+// answers with rank 0. Open for "pseudo-inverse-f32" (in float the step's magnitude
+// ‖r‖∞/max|B| is already beyond DBL_MAX): it must still fall back safely — numerical-failure,
+// u_p clamped into the box, and say so.
 TEST_P(RankLoss, EveryActuatorNearlyFailedGivesAUsableAnswerInTheBox) {
-  const bool open_defect = IsPlainPseudoInverse(GetParam());
+  const bool open_defect = GetParam() == "pseudo-inverse-f32";
   for (unsigned seed = 0; seed < 5; ++seed) {
     Rng rng(200 + seed);
     Problem problem = RandomProblem(rng, 3, 6);
