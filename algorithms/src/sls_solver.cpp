@@ -70,8 +70,21 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   // MIN-NORM's minimiser is unchanged by D → D·s; normalising d by its largest entry keeps S
   // clear of a subnormal scale when every d is tiny (d = exp(1 − 1/f) ≈ 1e-310 at f = 0.0014);
   // the multipliers of the normalised problem are s times those of the stated one.
+  // Where the mobile d span more than 1/√(smallest normal) (1e154 in double: fault weights
+  // exp(1 − 1/f) of 1e-301 beside healthy ones), normalising by the largest leaves the light
+  // actuators' d ~ 1e-302, and moving one of them by Δu takes λ ~ Δu/(d|b|): beyond the largest
+  // double once B is small (B·2⁻²⁰, a move of 20: λ ~ 1e309), and the exact stage 2 failed on
+  // its non-finite λ (soak, seed 20261215). Normalised by the geometric mean of the extremes
+  // (a power of 2) instead, d spans 1/√spread…√spread and λ stays in range.
   const Scalar largest_d = d_in.maxCoeff();
   multiplier_scale_ = largest_d > 0.0 ? largest_d : 1.0;
+  Scalar smallest_d = largest_d;  // over the actuators that can move
+  for (Eigen::Index j = 0; j < d_in.size(); ++j) {
+    if (d_in[j] >= std::numeric_limits<Scalar>::min()) smallest_d = std::min(smallest_d, d_in[j]);
+  }
+  if (largest_d > 0.0 && smallest_d < largest_d * std::sqrt(std::numeric_limits<Scalar>::min())) {
+    multiplier_scale_ = std::ldexp(Scalar(1), (std::ilogb(largest_d) + std::ilogb(smallest_d)) / 2);
+  }
   normalized_d_ = d_in / multiplier_scale_;
   const Vector& d = normalized_d_;
   // Stage 1 only has to find τ*, which does not depend on W_u: it runs on D₁⁻¹ = diag(range²)

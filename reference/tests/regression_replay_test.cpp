@@ -287,6 +287,28 @@ TEST(RegressionReplay, WarmReSolveOfTheLastKeptProblemTakesNoChanges) {
   }
 }
 
+// The paper's two-stage method (double) corrects the clipped pseudo-inverse by an SLS QP whose
+// exact stage answers every kept case: its penalty stage is a fallback, not an answer. With the
+// light actuators' d ~ 1e-302 after normalising by the largest, scaling B by 2^-20 had made
+// stage 2's λ overflow (data/regressions/pinv_qp_light_actuator_multiplier_overflows_when_scaled.json).
+TEST(RegressionReplay, PaperTwoStageCorrectionComesFromTheExactStageOnEveryKeptCase) {
+  for (const std::string& file : RegressionFiles()) {
+    nlohmann::json value;
+    std::vector<Problem> problems;
+    ASSERT_TRUE(LoadKept(file, &value, &problems));
+    const std::vector<std::string> open = OpenAllocators(value);
+    if (std::find(open.begin(), open.end(), "pseudo-inverse-qp") != open.end()) continue;
+    auto allocator = AllAllocators().Create("pseudo-inverse-qp");
+    ASSERT_NE(allocator, nullptr);
+    for (std::size_t k = 0; k < problems.size(); ++k) {
+      Solution s;
+      allocator->allocate(problems[k], &s);
+      EXPECT_EQ(s.message().find("penalty-stage"), std::string_view::npos)
+          << file << " #" << k << ": " << s.message();
+    }
+  }
+}
+
 TEST(RegressionReplay, MinNormAndSlsSolversAgreeOnEveryKeptCase) {
   ExpectClassAgrees({ProblemClass::kMinNorm, ProblemClass::kSls});
 }
