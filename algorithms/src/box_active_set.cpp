@@ -180,6 +180,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     factor_valid_ = true;
   }
   candidate_ = u;
+  lambda_at_candidate_ = false;
   if (primal) {
     // r_X = τ − B_X u_X (X: the held actuators and the immobile free ones, at u_p);
     // u_F = H_FF⁻¹ (D_F u_p,F + B_FᵀΓ r_X); λ = Γ(τ − B u).
@@ -204,6 +205,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     internal::SubtractProduct(B, candidate_, residual_.data());
     lambda_ = residual_.cwiseQuotient(c);
     lambda_source_ = LambdaSource::kFormedFromU;
+    lambda_at_candidate_ = true;
     return candidate_.allFinite() && lambda_.allFinite();
   }
   // r = τ − B_X u_X − B_F u_p,F
@@ -230,6 +232,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     internal::SubtractProduct(B, candidate_, residual_.data());
     lambda_ = residual_.cwiseQuotient(c);
     lambda_source_ = LambdaSource::kFormedFromU;
+    lambda_at_candidate_ = true;
     return candidate_.allFinite() && lambda_.allFinite();
   }
   lambda_source_ = LambdaSource::kSolved;
@@ -373,6 +376,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSchurMultiplier(const Matrix& B, const Vect
   lambda_ = residual_;
   internal::CholeskySolveInPlace(llt_.matrixLLT(), lambda_.data());
   lambda_source_ = LambdaSource::kSolved;
+  lambda_at_candidate_ = false;
   return lambda_.allFinite();
 }
 
@@ -794,7 +798,9 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
     }
     if (release < 0) {
       if (equality) return Status::kExact;
+      bool polished = false;
       if (options_.polish_effort && EffortUnresolved(B, tau, lower, upper, d, c, u, state)) {
+        polished = true;
         polish_start_u_ = u;
         polish_start_state_ = state;
         KeepWlsFactor();
@@ -808,7 +814,10 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
         }
         RestoreWlsFactor();
       }
-      RecoverMultipliers(B, tau, preferred, d, c, u, state);
+      // λ = Γ(τ − Bu) and the held multipliers from it are what HeldMultipliers just took, to
+      // the bit, when λ was formed at this very u: formed from the subproblem's minimiser (the
+      // primal path, the QR of S's square root), none of it clamped, no polish since.
+      if (polished || clamped || !lambda_at_candidate_) RecoverMultipliers(B, tau, preferred, d, c, u, state);
       return Status::kExact;
     }
     if (*iterations >= max_iterations) {

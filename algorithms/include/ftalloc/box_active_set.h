@@ -284,6 +284,7 @@ class BasicBoxActiveSet {
   // rounding.
   enum class LambdaSource { kFormedFromU, kSolved, kRefined };
   LambdaSource lambda_source_ = LambdaSource::kFormedFromU;
+  bool lambda_at_candidate_ = false;  // lambda_ = Γ(τ − B·candidate_), formed (WLS primal, QR paths)
   static constexpr int kRefinementSteps = 5;
   static constexpr int kCycleMemory = 8;      // working sets remembered to detect a cycle
   static constexpr int kCycleWatchAfter = 4;  // changes before the watch starts
