@@ -217,6 +217,17 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
       u = previous_two_u_;
       state = previous_two_state_;
       from_previous = true;
+      // An actuator the last face reduction pinned and this one does not (τ* left that face) is
+      // resumed held at the bound it sits on, not free: free there, on a vertex of the
+      // attainable set, stage 2's first minimum-norm step moves it and its neighbours off the
+      // vertex it starts on (cond 1e8, near-parallel columns), and 4 changes later it had
+      // stopped 3e-10 of the range from it, efforts 2e-9 of their scale apart from cold's (soak,
+      // seed 20261215). Held, its multiplier decides, as for any other start.
+      for (Eigen::Index j = 0; j < u.size(); ++j) {
+        if (state[j] != BoundState::kPinned || two_lower[j] == two_upper[j]) continue;
+        if (u[j] == two_lower[j]) state[j] = BoundState::kAtLower;
+        if (u[j] == two_upper[j]) state[j] = BoundState::kAtUpper;
+      }
       // Unchanged τ*: resume the active set's anti-cycling memory too (an actuator released in
       // its last iteration stays free on the bound it left, its outward minimiser degenerate):
       // without it the first iteration holds it again and releases it again, 2 changes for

@@ -255,6 +255,28 @@ TEST(RegressionReplay, MinNormMeetsAnInteriorDemandWithADuplicatedColumn) {
   }
 }
 
+// Warm MIN-NORM resuming from an answer whose stage 2 ran on a face reduction: the actuators the
+// reduction pinned resume held at their bounds. Free there, on the vertex demand that follows
+// (τ = B·that answer, cond 1e8), stage 2 moved them off the vertex and stopped 3e-10 of the range
+// from it, where cold meets it exactly.
+TEST(RegressionReplay, WarmMinNormMeetsAVertexDemandAfterAFaceReduction) {
+  const std::string file =
+      std::string(FTALLOC_DATA_DIR) + "/regressions/warm_min_norm_resumes_face_pinned_actuators_free_off_vertex.json";
+  nlohmann::json value;
+  std::vector<Problem> problems;
+  ASSERT_TRUE(LoadKept(file, &value, &problems));
+  ASSERT_EQ(problems.size(), 5u);
+  auto warm = AllAllocators().Create("warm-active-set-min-norm");
+  Solution resumed, cold;
+  for (const Problem& p : problems) warm->allocate(p, &resumed);
+  EXPECT_EQ(AllAllocators().Create("active-set-min-norm")->allocate(problems.back(), &cold), Status::kExact);
+  EffectiveProblemBuilder faulted;
+  faulted.Build(problems.back());
+  const Eigen::VectorXd range = (faulted.effective().upper - faulted.effective().lower).cwiseMax(1e-300);
+  EXPECT_LE((resumed.u - cold.u).cwiseAbs().cwiseQuotient(range).maxCoeff(), 1e-12)
+      << "warm " << resumed.u.transpose() << "\ncold " << cold.u.transpose();
+}
+
 // Every double warm-starting allocator, having solved a kept file's problems in order, re-solves
 // the last one unchanged in 0 working-set changes (issue 3: "re-solving an unchanged problem
 // with warm start takes 0 iterations"). The SLS stage 2 had retried a face reduction it had
