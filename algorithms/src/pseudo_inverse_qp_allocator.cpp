@@ -1,6 +1,9 @@
 #include "ftalloc/active_set.h"
 #include "ftalloc/pseudo_inverse.h"
 #include "pseudo_inverse_steps.h"
+#include "product_kernels.h"
+
+#include <cmath>
 
 namespace ftalloc {
 
@@ -15,6 +18,23 @@ AllocatorTraits PseudoInverseQpAllocator::traits() const noexcept {
   return {ProblemClass::kHeuristic, /*warm_start=*/false, /*allocation_free=*/true, options_.demand_tolerance};
 }
 
+// T inside the box is the answer only if it meets τ to rounding (1e-12 of the terms of B T, the
+// active set's inconsistency test), not merely to the demand tolerance: where eq. 37 dropped a
+// direction (an eigenvalue of B W⁻¹ Bᵀ below the rank tolerance, cond(B) beyond 1e5) T misses τ
+// by τ's component along it, and where it kept a weak one T carries the rounding of the Gram
+// system, ε·cond(B)²; either can be anything below the demand tolerance — B T − τ of 1.35× and
+// 1.0015× 1e-9 of the force scale on B of condition 1e8, accepted as exact (soak, seed
+// 20261215). The correction of eqs. 39–42 closes the rest; on the well-conditioned B of the
+// vehicles T meets τ to rounding and no correction runs.
+bool PseudoInverseQpAllocator::MeetsToRounding(const EffectiveProblem& problem, const Eigen::VectorXd& u) {
+  const Eigen::Index m = problem.axes();
+  double terms = problem.tau.lpNorm<Eigen::Infinity>();
+  for (Eigen::Index j = 0; j < u.size(); ++j) terms += column_size_[j] * std::abs(u[j]);
+  residual_ = problem.tau;
+  internal::GemvAccumulate(problem.B.data(), m, u.size(), u.data(), -1.0, residual_.data(), /*finite_matrix=*/true);
+  return residual_.lpNorm<Eigen::Infinity>() <= kRoundingTolerance * terms;
+}
+
 Status PseudoInverseQpAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
   const int m = problem.axes(), n = problem.actuators();
   residual_.resize(m);
@@ -25,11 +45,14 @@ Status PseudoInverseQpAllocator::DoAllocate(const EffectiveProblem& problem, Sol
   }
   correction_tau_.resize(m);
   state_.resize(n);
-  pseudo_inverse_.Update(problem.B, problem.inverse_weight);  // eq. 37, cached
+  if (pseudo_inverse_.Update(problem.B, problem.inverse_weight) || column_size_.size() != n) {  // eq. 37, cached
+    column_size_.resize(n);
+    for (int j = 0; j < n; ++j) column_size_[j] = problem.B.col(j).lpNorm<Eigen::Infinity>();  // ‖b_j‖∞
+  }
   internal::PseudoInverseStep(problem, pseudo_inverse_.matrix(), problem.preferred, residual_, saturated_);  // T
   const int clipped = internal::ClampIntoBox(problem, saturated_);  // T_sat, eq. 38
   solution->iterations = 0;
-  if (clipped == 0 && DemandMet(problem, saturated_, options_.demand_tolerance)) {
+  if (clipped == 0 && DemandMet(problem, saturated_, options_.demand_tolerance) && MeetsToRounding(problem, saturated_)) {
     solution->u = saturated_;  // T meets τ inside the box: no correction needed
     return Status::kExact;
   }

@@ -331,6 +331,28 @@ TEST(RegressionReplay, PaperTwoStageCorrectionComesFromTheExactStageOnEveryKeptC
   }
 }
 
+// T inside the box misses τ on a B of condition 1e8: along a direction eq. 37 dropped, or by the
+// rounding of its Gram system where it kept one. It was taken uncorrected, 1.66e-9 and 0.84e-9 of
+// the force scale off (accepted by the weighted demand test), where the correction of eqs. 39–42
+// meets τ to rounding (data/regressions/pinv_qp_rank_dropped_direction_left_unmet.json,
+// pinv_qp_gram_rounding_left_unmet.json).
+TEST(RegressionReplay, PaperTwoStageClosesWhatAnIllConditionedPseudoInverseMisses) {
+  for (const char* name : {"pinv_qp_rank_dropped_direction_left_unmet.json", "pinv_qp_gram_rounding_left_unmet.json"}) {
+    const std::string file = std::string(FTALLOC_DATA_DIR) + "/regressions/" + name;
+    nlohmann::json value;
+    std::vector<Problem> problems;
+    ASSERT_TRUE(LoadKept(file, &value, &problems));
+    ASSERT_EQ(problems.size(), 1u);
+    Solution s;
+    EXPECT_EQ(AllAllocators().Create("pseudo-inverse-qp")->allocate(problems[0], &s), Status::kExact)
+        << name << ": " << s.message();
+    EffectiveProblemBuilder faulted;
+    faulted.Build(problems[0]);
+    EXPECT_LE((s.tau_achieved - problems[0].tau).lpNorm<Eigen::Infinity>(), 1e-12 * faulted.effective().force_scale)
+        << name << ": " << s.message();
+  }
+}
+
 TEST(RegressionReplay, MinNormAndSlsSolversAgreeOnEveryKeptCase) {
   ExpectClassAgrees({ProblemClass::kMinNorm, ProblemClass::kSls});
 }

@@ -156,10 +156,15 @@ class PseudoInverseQpAllocator final : public Allocator {
   Status DoAllocate(const EffectiveProblem& problem, Solution* solution) override;
 
  private:
+  // Whether B u = τ to rounding (kRoundingTolerance of the terms of Bu); uses residual_.
+  bool MeetsToRounding(const EffectiveProblem& problem, const Eigen::VectorXd& u);
+  static constexpr double kRoundingTolerance = 1e-12;
+
   ActiveSetSlsOptions options_;
   WeightedPseudoInverse pseudo_inverse_;
   SlsSolver correction_solver_;
   Eigen::VectorXd residual_;                       // m
+  Eigen::VectorXd column_size_;                    // n, ‖b_j‖∞ of the B of the cached B⁺
   Eigen::VectorXd saturated_;                      // n, T_sat
   Eigen::VectorXd correction_tau_;                 // m, τ − B T_sat
   Eigen::VectorXd correction_lower_, correction_upper_, correction_preferred_;  // n
