@@ -38,6 +38,18 @@ std::vector<std::string> RegressionFiles() {
   return ::testing::AssertionFailure() << file << ": " << error;
 }
 
+// The problems of data/regressions/<name>, which must hold `count` of them.
+::testing::AssertionResult LoadKeptNamed(const std::string& name, std::size_t count, std::vector<Problem>* problems) {
+  nlohmann::json value;
+  const ::testing::AssertionResult loaded =
+      LoadKept(std::string(FTALLOC_DATA_DIR) + "/regressions/" + name, &value, problems);
+  if (!loaded) return loaded;
+  if (problems->size() != count) {
+    return ::testing::AssertionFailure() << name << ": " << problems->size() << " problems, expected " << count;
+  }
+  return ::testing::AssertionSuccess();
+}
+
 TEST(RegressionReplay, EveryKeptCaseIsUsableFiniteAndWithinBoundsForEveryAllocator) {
   const std::vector<std::string> files = RegressionFiles();
   ASSERT_FALSE(files.empty());
@@ -180,11 +192,8 @@ void ExpectClassAgrees(const std::vector<ProblemClass>& classes) {
 // excludes: the same status, τ achieved within the two declared tolerances, commands within
 // 1024 κ ε_f of the range (FloatCommandTolerance, κ of the B W^-1/2 that acts).
 void ExpectFloatMinNormAgreesOn(const std::string& name_of_file, std::size_t problem_count) {
-  const std::string file = std::string(FTALLOC_DATA_DIR) + "/regressions/" + name_of_file;
-  nlohmann::json value;
   std::vector<Problem> problems;
-  ASSERT_TRUE(LoadKept(file, &value, &problems));
-  ASSERT_EQ(problems.size(), problem_count);
+  ASSERT_TRUE(LoadKeptNamed(name_of_file, problem_count, &problems));
   for (const char* name : {"active-set-min-norm", "warm-active-set-min-norm", "active-set-sls"}) {
     auto in_double = AllAllocators().Create(name);
     auto in_float = AllAllocators().Create(std::string(name) + "-f32");
@@ -236,12 +245,8 @@ TEST(RegressionReplay, FloatSlsMeetsADemandItsFreeColumnsSpan) {
 // τ achieved; before stage 2's cap became 2n + 4 the duplicated one stopped after n + 4 = 13 of
 // the 14 changes it needs and was answered best-effort.
 TEST(RegressionReplay, MinNormMeetsAnInteriorDemandWithADuplicatedColumn) {
-  const std::string file =
-      std::string(FTALLOC_DATA_DIR) + "/regressions/min_norm_stage_two_cap_duplicated_column_cond_1e8.json";
-  nlohmann::json value;
   std::vector<Problem> problems;
-  ASSERT_TRUE(LoadKept(file, &value, &problems));
-  ASSERT_EQ(problems.size(), 2u);
+  ASSERT_TRUE(LoadKeptNamed("min_norm_stage_two_cap_duplicated_column_cond_1e8.json", 2, &problems));
   for (const char* name : {"active-set-min-norm", "warm-active-set-min-norm", "active-set-sls"}) {
     Solution original, duplicated;
     EXPECT_EQ(AllAllocators().Create(name)->allocate(problems[0], &original), Status::kExact) << name;
@@ -260,12 +265,8 @@ TEST(RegressionReplay, MinNormMeetsAnInteriorDemandWithADuplicatedColumn) {
 // (τ = B·that answer, cond 1e8), stage 2 moved them off the vertex and stopped 3e-10 of the range
 // from it, where cold meets it exactly.
 TEST(RegressionReplay, WarmMinNormMeetsAVertexDemandAfterAFaceReduction) {
-  const std::string file =
-      std::string(FTALLOC_DATA_DIR) + "/regressions/warm_min_norm_resumes_face_pinned_actuators_free_off_vertex.json";
-  nlohmann::json value;
   std::vector<Problem> problems;
-  ASSERT_TRUE(LoadKept(file, &value, &problems));
-  ASSERT_EQ(problems.size(), 5u);
+  ASSERT_TRUE(LoadKeptNamed("warm_min_norm_resumes_face_pinned_actuators_free_off_vertex.json", 5, &problems));
   auto warm = AllAllocators().Create("warm-active-set-min-norm");
   Solution resumed, cold;
   for (const Problem& p : problems) warm->allocate(p, &resumed);
@@ -338,11 +339,8 @@ TEST(RegressionReplay, PaperTwoStageCorrectionComesFromTheExactStageOnEveryKeptC
 // pinv_qp_gram_rounding_left_unmet.json).
 TEST(RegressionReplay, PaperTwoStageClosesWhatAnIllConditionedPseudoInverseMisses) {
   for (const char* name : {"pinv_qp_rank_dropped_direction_left_unmet.json", "pinv_qp_gram_rounding_left_unmet.json"}) {
-    const std::string file = std::string(FTALLOC_DATA_DIR) + "/regressions/" + name;
-    nlohmann::json value;
     std::vector<Problem> problems;
-    ASSERT_TRUE(LoadKept(file, &value, &problems));
-    ASSERT_EQ(problems.size(), 1u);
+    ASSERT_TRUE(LoadKeptNamed(name, 1, &problems));
     Solution s;
     EXPECT_EQ(AllAllocators().Create("pseudo-inverse-qp")->allocate(problems[0], &s), Status::kExact)
         << name << ": " << s.message();
