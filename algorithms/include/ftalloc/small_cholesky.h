@@ -40,9 +40,6 @@ class SmallCholesky {
  public:
   using Scalar = typename MatrixType::Scalar;
 
-  SmallCholesky() = default;
-  explicit SmallCholesky(Eigen::Index size) : factor_(size, size) {}
-
   SmallCholesky& compute(const MatrixType& a) {
     factor_ = a;
     success_ = FactorInPlace();
