@@ -268,9 +268,8 @@ void MinNormKkt(bool families) {
   }
   RC_PRE(free.size() >= static_cast<std::size_t>(p.B.rows()));
   // ... and where λ is well determined: the matrix the equality subproblem factors,
-  // B_F W_F^-1/2 (FreeColumnQr's A = diag(√d_F)B_Fᵀ, d = 1/w), with condition κ ≤ 1e6. A
-  // backward-stable λ then leaves g_F at ~ε·κ·w·range ≤ 2e-10 of it, inside the 1e-9 below;
-  // beyond, the rounding of λ alone is larger (not a KKT defect).
+  // B_F W_F^-1/2 (FreeColumnQr's A = diag(√d_F)B_Fᵀ, d = 1/w), with condition κ ≤ 1e6; beyond,
+  // λ's own rounding (ε·κ relative) is larger than any tolerance below (not a KKT defect).
   Eigen::MatrixXd free_columns(p.B.rows(), static_cast<Eigen::Index>(free.size()));
   for (std::size_t a = 0; a < free.size(); ++a) {
     free_columns.col(static_cast<Eigen::Index>(a)) = p.B.col(free[a]) / std::sqrt(p.actuator_weight[free[a]]);
@@ -278,13 +277,28 @@ void MinNormKkt(bool families) {
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(free_columns);
   RC_PRE(svd.singularValues().minCoeff() > 1e-6 * svd.singularValues().maxCoeff());
   RC_PRE(s.message().find("penalty-stage") == std::string_view::npos);
-  // KKT of MIN-NORM (DESIGN.md): W_u(u − u_p) − Bᵀλ = μ̲ − μ̄ with the reported λ.
-  const Eigen::VectorXd g = p.actuator_weight.cwiseProduct(s.u - p.preferred) - p.B.transpose() * s.demand_multiplier;
+  // KKT of MIN-NORM (DESIGN.md): g = W_u(u − u_p) − Bᵀλ = μ̲ − μ̄ with the reported λ,
+  // evaluated in long double so that the check adds no rounding of its own.
+  const oracle::LongVector lambda = s.demand_multiplier.cast<long double>();
+  const oracle::LongVector effort =
+      p.actuator_weight.cast<long double>().cwiseProduct(s.u.cast<long double>() - p.preferred.cast<long double>());
+  const Eigen::VectorXd g = (effort - p.B.cast<long double>().transpose() * lambda).cast<double>();
   // Per actuator, as for WLS: g_j / w_u,j is the first-order correction to u_j: optimal to 1e-9
-  // of its range. Answers of SLS's penalty stage (the exact stage stalled; said in the message)
-  // are excluded: their multipliers are approximate (SlsSolver).
+  // of its range, plus the floor that λ's representation in double sets. g_j is a difference of
+  // terms of size w_j|u_j − u_p,j| + Σ_i |b_ij||λ_i|, and λ ~ 1/σ_min: even the exact (u, λ)
+  // rounded to double leave g_j at up to ε of those terms, and forming Bᵀλ in double, as the
+  // solver must, adds (m+1)ε of them (Higham, Accuracy and Stability, §3.1). At κ = 1e6 with
+  // u_p four ranges outside the box that is 2.3e-10 against 1e-9·w·range = 1.2e-10 (seed
+  // 20261215 × 20 000: a (u, λ) whose exact g is 1.29e-10, where the exact (u, λ) rounded give
+  // 1.5e-11 and the exact λ for the solver's u, rounded, 6.2e-11). The floor is counted twice,
+  // once for the representation and once for the solver's own Bᵀλ.
+  // Answers of SLS's penalty stage (the exact stage stalled; said in the message) are excluded:
+  // their multipliers are approximate (SlsSolver).
+  const double epsilon = std::numeric_limits<double>::epsilon();
+  const Eigen::VectorXd terms = effort.cwiseAbs().cast<double>() + p.B.cwiseAbs().transpose() * s.demand_multiplier.cwiseAbs();
   for (int j = 0; j < s.u.size(); ++j) {
-    const double tolerance = 1e-9 * p.actuator_weight[j] * (p.upper[j] - p.lower[j]);
+    const double tolerance = 1e-9 * p.actuator_weight[j] * (p.upper[j] - p.lower[j]) +
+                             2.0 * (p.B.rows() + 1) * epsilon * terms[j];
     const bool at_lower = s.u[j] == p.lower[j], at_upper = s.u[j] == p.upper[j];
     if (!at_lower && !at_upper) RC_ASSERT(std::abs(g[j]) <= tolerance);
     if (at_lower && !at_upper) RC_ASSERT(g[j] >= -tolerance);
