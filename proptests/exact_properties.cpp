@@ -149,6 +149,44 @@ FTALLOC_PROPERTY(ExactAllocators, WlsReportsMultipliersThatSatisfyKkt) {
   RC_CLASSIFY(saturated, "saturated");
 }
 
+// How far rounding alone may move the MIN-NORM objective at u: the optimum's sensitivity to
+// the demand is its multiplier, ∂f*/∂τ = λ (for the active set at u), and a backward-stable
+// solver returns the exact optimum of a demand perturbed by ~(m+1)ε(|τ| + |B||u|) per axis
+// (Higham, Accuracy and Stability, §3.1), so f may differ from the oracle's f* by up to
+// Σ_i |λ_i| · 2(m+1)ε(|τ_i| + (|B||u|)_i) (doubled: the rounding of u itself). λ is computed
+// here, in long double, from u alone: W_F(u_F − u_p,F) = B_Fᵀλ over the free actuators F, i.e.
+// Aᵀλ = z with A = B_F W_F^-1/2 and z = W_F^1/2(u_F − u_p,F), by A's SVD. Where A is
+// rank-deficient to 1e-9 (λ is not determined; the families' exactly rank-deficient B) the
+// floor is 0: the tolerance stays as tight as on well-conditioned B. It matters at cond 1e8,
+// where λ ~ 1e7 and the floor passes 1e-8 of the scale (seed 20261215 × 20 000: a 3×3 B with
+// σ = 1, 1e-4, 1e-8, whose demand is attainable only to rounding — B⁻¹τ leaves the box by
+// 5.6e-10 — objective 1.69e-9 off the oracle's against 1.43e-9; this floor is 2.6e-8).
+double MinNormRoundingFloor(const oracle::OracleProblem& p, const Eigen::VectorXd& u) {
+  const Eigen::Index m = p.B.rows();
+  std::vector<Eigen::Index> free;
+  for (Eigen::Index j = 0; j < u.size(); ++j) {
+    if (u[j] != p.lower[j] && u[j] != p.upper[j]) free.push_back(j);
+  }
+  const auto k = static_cast<Eigen::Index>(free.size());
+  if (k < m) return 0.0;
+  oracle::LongMatrix A(m, k);
+  oracle::LongVector z(k);
+  for (Eigen::Index a = 0; a < k; ++a) {
+    const Eigen::Index j = free[static_cast<std::size_t>(a)];
+    const long double root = std::sqrt(static_cast<long double>(p.actuator_weight[j]));
+    A.col(a) = p.B.col(j).cast<long double>() / root;
+    z[a] = root * (static_cast<long double>(u[j]) - static_cast<long double>(p.preferred[j]));
+  }
+  const Eigen::JacobiSVD<oracle::LongMatrix> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const oracle::LongVector& sigma = svd.singularValues();
+  if (!(sigma[m - 1] > 1e-9L * sigma[0])) return 0.0;
+  oracle::LongVector lambda = oracle::LongVector::Zero(m);  // (Aᵀ)⁺z = U Σ⁻¹ Vᵀz
+  for (Eigen::Index i = 0; i < m; ++i) lambda += svd.matrixU().col(i) * (svd.matrixV().col(i).dot(z) / sigma[i]);
+  const Eigen::VectorXd terms = p.tau.cwiseAbs() + p.B.cwiseAbs() * u.cwiseAbs();
+  return 2.0 * static_cast<double>(m + 1) * std::numeric_limits<double>::epsilon() *
+         lambda.cwiseAbs().cast<double>().dot(terms);
+}
+
 void MinNormMatchesTheOracle(bool families) {
   oracle::OracleProblem p = GenerateSmallProblem(families);
   SetDemand(p, true);
@@ -164,10 +202,33 @@ void MinNormMatchesTheOracle(bool families) {
     RC_ASSERT(allocator->allocate(problem, &s) == Status::kExact);
     RC_LOG() << name << ": " << s.iterations << " iterations, " << s.message() << "\n";
     const double objective = 0.5 * p.actuator_weight.cwiseProduct((s.u - p.preferred).cwiseAbs2()).sum();
-    RC_ASSERT(std::abs(objective - static_cast<double>(best->objective)) <= 1e-8 * scale);
+    RC_ASSERT(std::abs(objective - static_cast<double>(best->objective)) <= 1e-8 * scale + MinNormRoundingFloor(p, s.u));
   }
 }
 FTALLOC_PROPERTY(ExactAllocators, MinNormSolversMatchTheOracleWhenAttainable) { MinNormMatchesTheOracle(false); }
+
+// The oracle itself on the case that made it change method (seed 7 × 20 000): a 2×3 B with
+// σ = 1, 1e-8 whose optimum frees actuators 0 and 2 with 1 at its upper bound, a 2×2 free
+// subproblem of condition 1e8. The KKT-matrix LU it used before rejected that working set and
+// answered 0.01153 (the next feasible one). The optimum's objective, 0.0023925843896354942, was
+// computed independently: every working set solved exactly at 60 digits (mpmath). The oracle
+// is accurate to ε_long·cond ≈ 1e-11 relative (the rounding of its residual in long double).
+TEST(Oracle, MinNormFindsTheOptimumWhoseFreeSubproblemHasCondition1e8) {
+  oracle::OracleProblem p;
+  p.B.resize(2, 3);
+  p.B << 0.1923700178705822, -0.3847400514222038, -0.12234732958308435,  //
+      -0.3847400497241248, 0.7694800916077299, 0.24469467251584628;
+  p.tau = Eigen::Vector2d(-0.02575526907060846, 0.05151053601825301);
+  p.lower = Eigen::Vector3d(0.0, 0.0, -0.081);
+  p.upper = Eigen::Vector3d(0.17980000000000002, 0.1, 0.1);
+  p.preferred = Eigen::Vector3d::Zero();
+  p.actuator_weight = Eigen::Vector3d(0.608, 0.2, 3.2527999999999997);
+  p.demand_weight = Eigen::Vector2d::Ones();
+  const auto best = oracle::SolveMinNorm(p);
+  ASSERT_TRUE(best.has_value());
+  EXPECT_NEAR(static_cast<double>(best->objective), 0.0023925843896354942, 1e-10 * 0.0023925843896354942);
+  EXPECT_EQ(best->u[1], p.upper[1]);
+}
 // Rank-deficient and ill-conditioned B (cond up to 1e8). Enabled 2026-12-13 once MIN-NORM's
 // equality subproblem moved from the normal equations to a column-pivoted QR (FreeColumnQr) and
 // the oracle refined its long-double solves; 7 seeds x 500 cases pass.

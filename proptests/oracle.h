@@ -120,24 +120,34 @@ inline std::optional<OracleAnswer> SolveMinNorm(const OracleProblem& p) {
     const int k = static_cast<int>(free.size());
     const LongVector rest = tau - B * u;
     if (k > 0) {
-      // KKT of the equality-constrained subproblem: [W_F  B_Fᵀ; B_F  0] [u_F; −λ] = [W_F u_p,F; rest]
-      LongMatrix K = LongMatrix::Zero(k + m, k + m);
-      LongVector rhs(k + m);
+      // The equality-constrained subproblem min ½‖z‖² s.t. A z = r with z = W_F^½(u_F − u_p,F),
+      // A = B_F W_F^-½ and r = τ − B_X u_X − B_F u_p,F: z = A⁺r, by a two-sided Jacobi SVD in
+      // long double (singular values below 1e-12 of the largest are dropped: the exactly
+      // rank-deficient family's rounding). Its condition is cond(A) ≤ 1e8 on the families, so z
+      // is accurate to ε_long·cond(A) ≈ 1e-11 relative, the rounding of r in long double (a
+      // refinement with that r gains nothing); the properties ask 1e-8. The KKT matrix
+      // [W_F B_Fᵀ; B_F 0] this oracle factored before squares that condition: at
+      // cond(B_F) = 1e8 its refined LU left a residual 1e-11 of the optimum's working set and
+      // rejected it (seed 7 × 20 000: the oracle answered 0.0115 where the optimum is 0.00239).
+      LongMatrix A(m, k);
+      LongVector r = rest;
       for (int a = 0; a < k; ++a) {
-        K(a, a) = wu[free[a]];
-        K.block(k, a, m, 1) = B.col(free[a]);
-        K.block(a, k, 1, m) = B.col(free[a]).transpose();
-        rhs[a] = wu[free[a]] * up[free[a]];
+        const int j = free[a];
+        A.col(a) = B.col(j) / std::sqrt(wu[j]);
+        r -= B.col(j) * up[j];
       }
-      rhs.tail(m) = rest;
-      const LongVector x = RefinedSolve(K, rhs);
-      // No solution (K singular and the system inconsistent) unless K x = rhs to rounding, on
-      // the scale of K x: λ grows like 1/σ_min(B_F)² and with it the rounding.
-      if (!((K * x - rhs).norm() <= 1e-15L * (rhs.norm() + K.norm() * x.norm()))) return;
-      // The equality B_F u_F = τ − B_X u_X must hold to long-double rounding (ε ≈ 1e-19,
-      // refined), on its own scale: a looser test admits points off the feasible set by
-      // residual/σ_min — 1e-3 of the range at cond 1e8 — and K's other rows, scaled by a huge λ,
-      // would hide it.
+      const Eigen::JacobiSVD<LongMatrix> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      const LongVector& sigma = svd.singularValues();
+      LongVector z = LongVector::Zero(k);
+      for (Eigen::Index i = 0; i < sigma.size(); ++i) {
+        if (!(sigma[i] > 1e-12L * sigma[0])) break;
+        z += svd.matrixV().col(i) * (svd.matrixU().col(i).dot(r) / sigma[i]);
+      }
+      LongVector x(k);
+      for (int a = 0; a < k; ++a) x[a] = up[free[a]] + z[a] / std::sqrt(wu[free[a]]);
+      // The equality B_F u_F = τ − B_X u_X must hold to long-double rounding (ε ≈ 1e-19), on
+      // its own scale: a looser test admits points off the feasible set by residual/σ_min —
+      // 1e-3 of the range at cond 1e8.
       LongVector equality = -rest;
       long double size = rest.norm();
       for (int a = 0; a < k; ++a) {
