@@ -99,13 +99,10 @@ Status FactoredPseudoInverseAllocator<Scalar>::DoAllocate(const EffectiveProblem
                            residual_.data(), /*finite_matrix=*/true);  // B validated finite
   pseudo_inverse_.Apply(residual_, step_);  // B⁺(τ − B u_p), in Scalar
   for (Eigen::Index j = 0; j < problem.actuators(); ++j) solution->u[j] = problem.preferred[j] + step_[j];
-  // B⁺τ is accurate to about ε·error_growth() of Scalar (κ or κ² of the kept part): a vertex
-  // demand lands up to that far outside, in one actuator order and not the other. Within 64×
-  // that an overshoot is rounding, clamped; beyond 1 % of the range it never is (a real
-  // overshoot — τ beyond the box — is shortened along τ, eq. 38's alternative).
+  // B⁺τ is accurate to about ε·error_growth() of Scalar (κ or κ² of the kept part).
   const double epsilon = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
-  const double rounding = std::min(1e-2, std::max(1e-12, 64.0 * epsilon * pseudo_inverse_.error_growth()));
-  const double alpha = internal::ShortenIntoBox(problem, solution->u, rounding);
+  const double alpha = internal::ShortenIntoBox(
+      problem, solution->u, internal::ShorteningRounding(epsilon, pseudo_inverse_.error_growth()));
   if (alpha < 1.0) internal::SetShortenedMessage(alpha, solution);
   solution->iterations = 1;
   const int rank = pseudo_inverse_.rank();

@@ -1,6 +1,8 @@
 #include "ftalloc/pseudo_inverse.h"
 #include "pseudo_inverse_steps.h"
 
+#include <limits>
+
 namespace ftalloc {
 
 PseudoInverseAllocator::PseudoInverseAllocator(PseudoInverseOptions options)
@@ -28,7 +30,10 @@ Status PseudoInverseAllocator::DoAllocate(const EffectiveProblem& problem,
   }
   internal::PseudoInverseStep(problem, pseudo_inverse_.matrix(), problem.preferred, residual_,
                               solution->u);
-  const double alpha = internal::ShortenIntoBox(problem, solution->u);
+  // B⁺τ from the eigen-decomposition of B W⁻¹ Bᵀ is accurate to ε·κ² (error_growth()).
+  const double alpha = internal::ShortenIntoBox(
+      problem, solution->u,
+      internal::ShorteningRounding(std::numeric_limits<double>::epsilon(), pseudo_inverse_.error_growth()));
   if (alpha < 1.0) internal::SetShortenedMessage(alpha, solution);
   solution->iterations = 1;
   return internal::PseudoInverseStatus(problem, solution->u, options_.demand_tolerance,

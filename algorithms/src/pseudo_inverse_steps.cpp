@@ -57,13 +57,17 @@ double ShortenIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u, doubl
     if (x[j] > upper[j] + slack) alpha = std::min(alpha, (upper[j] - start) / step);
     if (x[j] < lower[j] - slack) alpha = std::min(alpha, (lower[j] - start) / step);
   }
-  alpha = std::max(alpha, 0.0);
+  alpha = alpha > 0.0 ? alpha : 0.0;  // (bound − start)/step is −0 when the start is on that bound
   for (Eigen::Index j = 0; j < n; ++j) {
     const double start = std::clamp(preferred[j], lower[j], upper[j]);
     // Rounding in start + α·step may land a hair outside the bound it was shortened to.
     x[j] = std::clamp(start + alpha * (x[j] - start), lower[j], upper[j]);
   }
   return alpha;
+}
+
+double ShorteningRounding(double epsilon, double error_growth) {
+  return std::min(1e-2, std::max(1e-12, 64.0 * epsilon * error_growth));
 }
 
 void SetShortenedMessage(double alpha, Solution* solution) {

@@ -23,7 +23,14 @@ int ClampIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u);
 // than `rounding` of its range plus |start| + ‖u − s‖∞ is rounding of B⁺τ (a vertex demand lands a few ulps outside), not
 // a reason to shorten: it is clamped. Without this, an actuator starting on that bound (a
 // push-only thruster at u_p = 0) gave α = 0/ulp = 0 and no command at all.
-double ShortenIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u, double rounding = 1e-12);
+double ShortenIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u, double rounding);
+
+// The `rounding` of ShortenIntoBox for a B⁺ accurate to ε·error_growth relative (κ, or κ² where
+// it comes from the normal equations B W⁻¹ Bᵀ): a vertex demand lands up to that far outside, in
+// one actuator order and not the other, so within 64× that an overshoot is rounding; never below
+// 1e-12, and never beyond 1 % of the range (a real overshoot — τ beyond the box — is shortened
+// along τ, eq. 38's alternative).
+double ShorteningRounding(double epsilon, double error_growth);
 
 // Sets the message "step shortened to <α, %.4g> of the pseudo-inverse's" without printf.
 void SetShortenedMessage(double alpha, Solution* solution);

@@ -48,6 +48,7 @@ bool WeightedPseudoInverse::Update(const Eigen::MatrixXd& B, const Eigen::Vector
 void WeightedPseudoInverse::Compute() {
   ++computations_;
   valid_ = true;
+  error_growth_ = 1.0;
   // B⁺ is unchanged by W⁻¹ → W⁻¹/c, and B⁺(B/s) = s·B⁺(B): normalising both keeps G away from
   // overflow (|B| > 1e154) and from subnormals (ω = exp(1 − 1/f) ≈ 1e-310 at f = 0.0014), where
   // 1/λ would be infinite.
@@ -78,13 +79,16 @@ void WeightedPseudoInverse::Compute() {
   // add. With B's entries subnormal (1e-309: an effectiveness of 1e-300, scaled by 2⁻²⁰) that
   // exceeds the largest double: B⁺ would be infinite and B⁺·0 NaN (soak, seed 20261215); the
   // direction is then lost to the pseudo-inverse as one below the rank tolerance is.
+  double smallest_kept = 0.0;
   for (Eigen::Index i = 0; i < eigenvalue.size(); ++i) {
     const bool representable = std::isfinite(kMaxAxes / (std::sqrt(eigenvalue[i]) * largest_entry));
     const bool kept = largest > 0.0 && eigenvalue[i] > rank_tolerance_ * largest &&
                       std::isfinite(1.0 / eigenvalue[i]) && representable;
     inverse_eigenvalue_[i] = kept ? 1.0 / eigenvalue[i] : 0.0;         // Λ⁺
+    if (kept && rank_ == 0) smallest_kept = eigenvalue[i];             // ascending
     rank_ += kept ? 1 : 0;
   }
+  if (rank_ > 0) error_growth_ = largest / smallest_kept;  // κ(B W^-1/2)² of the kept part
   scaled_vectors_.noalias() = eigen_.eigenvectors() * inverse_eigenvalue_.asDiagonal();
   gram_inverse_.noalias() = scaled_vectors_ * eigen_.eigenvectors().transpose();  // G⁺
   pseudo_inverse_.noalias() = weighted_B_.transpose() * gram_inverse_;  // W⁻¹ Bᵀ G⁺ (eq. 37)

@@ -351,6 +351,23 @@ TEST(RegressionReplay, PaperTwoStageClosesWhatAnIllConditionedPseudoInverseMisse
   }
 }
 
+// A vertex demand on a 5×5 B of condition 201, in two actuator orders: the eigen-based B⁺ of
+// pseudo-inverse and weighted-pseudo-inverse is accurate to ε·κ² ≈ 9e-12, and in one order an
+// actuator starting on its bound landed 5e-14 outside it, which ShortenIntoBox's fixed 1e-12
+// slack took for a real overshoot: the step shortened to 0, best-effort with no command, where
+// the other order met τ (data/regressions/pinv_vertex_demand_shortened_to_nothing_in_one_actuator_order.json).
+TEST(RegressionReplay, PseudoInversesMeetAVertexDemandInEveryActuatorOrder) {
+  std::vector<Problem> problems;
+  ASSERT_TRUE(LoadKeptNamed("pinv_vertex_demand_shortened_to_nothing_in_one_actuator_order.json", 2, &problems));
+  for (const char* name : {"pseudo-inverse", "weighted-pseudo-inverse"}) {
+    for (std::size_t k = 0; k < problems.size(); ++k) {
+      Solution s;
+      EXPECT_EQ(AllAllocators().Create(name)->allocate(problems[k], &s), Status::kExact)
+          << name << " order " << k << ": " << s.message();
+    }
+  }
+}
+
 TEST(RegressionReplay, MinNormAndSlsSolversAgreeOnEveryKeptCase) {
   ExpectClassAgrees({ProblemClass::kMinNorm, ProblemClass::kSls});
 }

@@ -34,6 +34,9 @@ class WeightedPseudoInverse {
 
   const Eigen::MatrixXd& matrix() const { return pseudo_inverse_; }  // n×m
   int rank() const { return rank_; }
+  // B⁺r is accurate to about ε·error_growth() relative: the kept eigenvalues' spread of G,
+  // κ(B W^-1/2)² over the kept directions; 1 when nothing acts.
+  double error_growth() const { return error_growth_; }
   long computations() const { return computations_; }  // how often B⁺ was recomputed
 
  private:
@@ -52,6 +55,7 @@ class WeightedPseudoInverse {
   AxisMatrix gram_inverse_;              // m×m, G⁺
   Eigen::MatrixXd pseudo_inverse_;       // n×m, B⁺
   int rank_ = 0;
+  double error_growth_ = 1.0;
   long computations_ = 0;
   bool valid_ = false;
 };
