@@ -1,4 +1,6 @@
 // "redistributed-pseudo-inverse" and its float32 twin "redistributed-pseudo-inverse-f32".
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <type_traits>
 
@@ -69,6 +71,7 @@ Status BasicRedistributedPseudoInverseAllocator<Scalar>::DoAllocate(const Effect
   pass_inverse_weight_ = problem.inverse_weight;
   Eigen::VectorXd& u = solution->u;
   const int max_passes = options_.max_passes > 0 ? options_.max_passes : static_cast<int>(n);
+  const double epsilon = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
 
   // eq. 37, cached across cycles: B and W⁻¹ are those of the last call when the actuators' id is.
   if (problem.actuators_id == 0 || problem.actuators_id != first_pass_id_) {
@@ -90,12 +93,27 @@ Status BasicRedistributedPseudoInverseAllocator<Scalar>::DoAllocate(const Effect
     internal::GemvAccumulate(problem.B.data(), problem.axes(), n, u.data(), -1.0, residual_.data(),
                              /*finite_matrix=*/true);
     internal::AddFaultWeightedStep(*pass, residual_, u);
+    // An actuator that reaches its bound to within the step's rounding (ShorteningRounding of
+    // the pass's B⁺, of its range, |u_p| and the largest step, as ShortenIntoBox) is fixed
+    // there: a boundary demand puts some exactly on a bound, and which side rounding lands them
+    // on changed with the actuators' order — fixed in one, free in the other, a different
+    // redistribution (float, the paper AUV with a stuck rudder: τ_achieved 0.62 apart).
+    const double rounding = internal::ShorteningRounding(epsilon, pass->error_growth());
+    double largest_step = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (pass_inverse_weight_[j] != 0.0) largest_step = std::max(largest_step, std::abs(u[j] - problem.preferred[j]));
+    }
     int newly_fixed = 0;
     for (Eigen::Index j = 0; j < n; ++j) {
       if (pass_inverse_weight_[j] == 0.0) continue;
-      if (u[j] > problem.upper[j] || u[j] < problem.lower[j]) {
-        u[j] = u[j] > problem.upper[j] ? problem.upper[j] : problem.lower[j];
-        pass_inverse_weight_[j] = 0.0;  // fixed at the bound it crossed
+      const double slack =
+          rounding * (problem.upper[j] - problem.lower[j] + std::abs(problem.preferred[j]) + largest_step);
+      const bool at_upper = u[j] >= problem.upper[j] - slack, at_lower = u[j] <= problem.lower[j] + slack;
+      if (at_upper || at_lower) {
+        // Both (a range within the slack): the bound it crossed, else the nearer.
+        const bool upper = at_upper && (!at_lower || u[j] - problem.upper[j] >= problem.lower[j] - u[j]);
+        u[j] = upper ? problem.upper[j] : problem.lower[j];
+        pass_inverse_weight_[j] = 0.0;  // fixed at the bound it reached
         ++newly_fixed;
       }
     }

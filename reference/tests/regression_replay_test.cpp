@@ -368,6 +368,28 @@ TEST(RegressionReplay, PseudoInversesMeetAVertexDemandInEveryActuatorOrder) {
   }
 }
 
+// A boundary demand on the paper AUV with a stuck rudder, in two actuator orders: the
+// redistributed pseudo-inverse's second pass puts an actuator exactly on its bound, and rounding
+// landed it outside in one order (fixed) and inside in the other (free, a third pass): float
+// τ_achieved 0.62 apart (data/regressions/redistributed_f32_boundary_demand_fixes_by_actuator_order.json).
+TEST(RegressionReplay, RedistributedPseudoInverseFixesTheSameActuatorsInEveryOrder) {
+  std::vector<Problem> problems;
+  ASSERT_TRUE(LoadKeptNamed("redistributed_f32_boundary_demand_fixes_by_actuator_order.json", 2, &problems));
+  EffectiveProblemBuilder faulted;
+  faulted.Build(problems[0]);
+  for (const char* name : {"redistributed-pseudo-inverse", "redistributed-pseudo-inverse-f32"}) {
+    const RegisteredAllocator* entry = AllAllocators().Find(name);
+    ASSERT_NE(entry, nullptr) << name;
+    Solution original, permuted;
+    entry->create()->allocate(problems[0], &original);
+    entry->create()->allocate(problems[1], &permuted);
+    EXPECT_EQ(original.iterations, permuted.iterations) << name;
+    EXPECT_LE((original.tau_achieved - permuted.tau_achieved).lpNorm<Eigen::Infinity>(),
+              std::max(1e-9, 1024.0 * entry->traits.epsilon) * faulted.effective().force_scale)
+        << name << ": " << original.message() << " / " << permuted.message();
+  }
+}
+
 TEST(RegressionReplay, MinNormAndSlsSolversAgreeOnEveryKeptCase) {
   ExpectClassAgrees({ProblemClass::kMinNorm, ProblemClass::kSls});
 }

@@ -39,6 +39,8 @@ class FaultWeightedPseudoInverse<double> {
   // (internal::AddFaultWeightedStep, src/fault_weighted_step.h), as before the template.
   const Eigen::MatrixXd& matrix() const { return pseudo_inverse_.matrix(); }
   int rank() const { return pseudo_inverse_.rank(); }
+  // B⁺r is accurate to about ε·error_growth() relative (κ² of B W^-1/2: the normal equations).
+  double error_growth() const { return pseudo_inverse_.error_growth(); }
 
  private:
   WeightedPseudoInverse pseudo_inverse_;
@@ -59,6 +61,8 @@ class FaultWeightedPseudoInverse<float> {
   // normalised system, the step converted back.
   void AddStep(const Eigen::VectorXd& residual, Eigen::VectorXd& u);
   int rank() const { return pseudo_inverse_.rank(); }
+  // B⁺r is accurate to about ε_f·error_growth() relative (κ or κ², by the method).
+  double error_growth() const { return pseudo_inverse_.error_growth(); }
   double threshold() const { return pseudo_inverse_.threshold(); }  // δ on singular values in use
 
  private:
