@@ -29,6 +29,9 @@ TEST(WeightedPseudoInverse, EqualsEquation37ForFullRank) {
     pseudo_inverse.Update(B, inverse_weight);
     const double condition = ConditionNumber(B * inverse_weight.cwiseSqrt().asDiagonal());
     EXPECT_EQ(pseudo_inverse.rank(), m);
+    // error_growth() is κ(B W^-1/2)²: what B⁺ is accurate to, relative to ε (the pseudo-inverse
+    // allocators' rounding slack, ShorteningRounding).
+    EXPECT_NEAR(pseudo_inverse.error_growth(), condition * condition, 1e-8 * condition * condition) << "seed " << seed;
     EXPECT_LE((pseudo_inverse.matrix() - expected).norm(),
               16.0 * m * kEpsilon * condition * condition * expected.norm())
         << "seed " << seed << ", κ = " << condition;
@@ -39,21 +42,8 @@ TEST(WeightedPseudoInverse, EqualsEquation37ForFullRank) {
   }
 }
 
-// error_growth() is κ(B W^-1/2)² over the kept directions: what its B⁺ is accurate to, relative
-// to ε (the pseudo-inverse allocators' rounding slack, ShorteningRounding).
-TEST(WeightedPseudoInverse, ErrorGrowthIsTheSquaredConditionOfTheKeptPart) {
-  for (unsigned seed = 0; seed < 20; ++seed) {
-    Rng rng(seed);
-    const int m = UniformInt(rng, 2, 6);
-    const int n = UniformInt(rng, m, 12);
-    const Eigen::MatrixXd B = RandomMatrix(rng, m, n);
-    const Eigen::VectorXd inverse_weight = RandomVector(rng, n, 0.05, 2.0);
-    WeightedPseudoInverse pseudo_inverse;
-    pseudo_inverse.Update(B, inverse_weight);
-    const double condition = ConditionNumber(B * inverse_weight.cwiseSqrt().asDiagonal());
-    EXPECT_NEAR(pseudo_inverse.error_growth(), condition * condition, 1e-8 * condition * condition) << "seed " << seed;
-  }
-  // A direction below the rank tolerance is dropped and does not count.
+// error_growth() counts only the kept directions: one below the rank tolerance is dropped.
+TEST(WeightedPseudoInverse, ErrorGrowthLeavesOutADroppedDirection) {
   Eigen::MatrixXd B(2, 2);
   B << 1.0, 0.0, 0.0, 1e-8;
   WeightedPseudoInverse pseudo_inverse;
