@@ -53,7 +53,7 @@ double ShortenIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u, doubl
     if (!(x[j] > upper[j] || x[j] < lower[j])) continue;  // slack ≥ 0: neither test can pass
     const double start = std::clamp(preferred[j], lower[j], upper[j]);
     const double step = x[j] - start;
-    const double slack = rounding * (upper[j] - lower[j] + std::abs(start) + largest_step);
+    const double slack = RoundingSlack(rounding, lower[j], upper[j], start, largest_step);
     if (x[j] > upper[j] + slack) alpha = std::min(alpha, (upper[j] - start) / step);
     if (x[j] < lower[j] - slack) alpha = std::min(alpha, (lower[j] - start) / step);
   }

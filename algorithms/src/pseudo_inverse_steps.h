@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "ftalloc/demand_met.h"
 #include "ftalloc/problem.h"
@@ -31,6 +32,13 @@ double ShortenIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u, doubl
 // 1e-12, and never beyond 1 % of the range (a real overshoot — τ beyond the box — is shortened
 // along τ, eq. 38's alternative).
 double ShorteningRounding(double epsilon, double error_growth);
+
+// How far past a bound an entry may land by rounding alone: `rounding` of its range, |start| and
+// the largest step of any entry (B⁺τ's rounding is normwise). ShortenIntoBox and the
+// redistribution's saturation test.
+inline double RoundingSlack(double rounding, double lower, double upper, double start, double largest_step) {
+  return rounding * (upper - lower + std::abs(start) + largest_step);
+}
 
 // Sets the message "step shortened to <α, %.4g> of the pseudo-inverse's" without printf.
 void SetShortenedMessage(double alpha, Solution* solution);

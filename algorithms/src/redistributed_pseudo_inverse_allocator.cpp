@@ -107,7 +107,7 @@ Status BasicRedistributedPseudoInverseAllocator<Scalar>::DoAllocate(const Effect
     for (Eigen::Index j = 0; j < n; ++j) {
       if (pass_inverse_weight_[j] == 0.0) continue;
       const double slack =
-          rounding * (problem.upper[j] - problem.lower[j] + std::abs(problem.preferred[j]) + largest_step);
+          internal::RoundingSlack(rounding, problem.lower[j], problem.upper[j], problem.preferred[j], largest_step);
       const bool at_upper = u[j] >= problem.upper[j] - slack, at_lower = u[j] <= problem.lower[j] + slack;
       if (at_upper || at_lower) {
         // Both (a range within the slack): the bound it crossed, else the nearer.
