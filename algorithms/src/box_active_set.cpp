@@ -69,6 +69,8 @@ void BasicBoxActiveSet<Scalar>::Resize(int axes, int actuators) {
   factor_d_.resize(actuators);
   factor_c_.resize(axes);
   factor_free_.resize(actuators);
+  factor_cache_.Clear();
+  factor_problem_set_ = false;
   factor_valid_ = false;
 }
 
@@ -76,13 +78,12 @@ template <typename Scalar>
 bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& tau, const Vector& lower,
                                    const Vector& upper, const Vector& preferred, const Vector& d,
                                    const Vector& c, const Vector& u,
-                                   const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
+                                   const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, bool equality) {
   const Eigen::Index n = B.cols();
-  const bool equality = c.maxCoeff() == 0.0;  // MIN-NORM: S may be singular
-  // S depends only on B, d, c and the free set: refactor only when one of them changed
-  // (a warm start on a fixed B re-solves with the factor it has).
-  bool same_factor = factor_valid_ && internal::SameBytes(factor_B_, B) && internal::SameBytes(factor_d_, d) &&
-                     internal::SameBytes(factor_c_, c);
+  // S depends only on B, d, c and the free set: refactor only when the free set changed (Solve()
+  // has compared B, d and c with what the factor was built from; a warm start on a fixed B
+  // re-solves with the factor it has).
+  bool same_factor = factor_valid_;
   for (Eigen::Index j = 0; j < n && same_factor; ++j) {
     same_factor = factor_free_[j] == (state[j] == BoundState::kFree);
   }
@@ -101,12 +102,33 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
   bool primal = !equality && free_count <= B.rows();
   bool primal_ill_conditioned = false;  // factored, but the Schur form may do better
   if (same_factor) primal = factor_primal_;  // the system the kept factor is of
+  std::uint64_t free_set = 0;  // bit j: actuator j free (WlsFactorCache's key)
+  bool cacheable = false;
   if (!same_factor) {
-    for (Eigen::Index j = 0; j < n; ++j) factor_free_[j] = state[j] == BoundState::kFree;
-    factor_B_ = B;
-    factor_d_ = d;
-    factor_c_ = c;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      factor_free_[j] = state[j] == BoundState::kFree;
+      if (factor_free_[j] && j < 64) free_set |= std::uint64_t{1} << j;
+    }
     factor_valid_ = false;
+    // WLS: this free set's factor may be kept from earlier (WlsFactorCache).
+    cacheable = !equality && options_.cache_factors && WlsFactorCache<Scalar>::IsCacheable(n);
+    const typename WlsFactorCache<Scalar>::Factor* kept = cacheable ? factor_cache_.Find(free_set) : nullptr;
+    if (kept != nullptr) {
+      primal = kept->primal;
+      if (primal) {
+        primal_llt_ = kept->cholesky;
+      } else {
+        llt_ = kept->cholesky;
+      }
+      factor_primal_ = primal;
+      schur_by_qr_ = false;
+      refine_ = kept->refine;
+      rank_ = kept->rank;
+      cancellation_gain_ = kept->cancellation_gain;
+      factor_valid_ = true;
+    }
+  }
+  if (!factor_valid_) {
     ++factorizations_;
     if (primal) {
       primal_.resize(free_count, free_count);
@@ -177,6 +199,17 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
         rank_ = column_qr_.Factor(B, d, factor_free_, options_.equality_rank_tolerance, &c);
       }
     }
+    // Kept for the next time this free set comes up (not the QR of S's square root: rare, and
+    // column_qr_ is shared with MIN-NORM).
+    if (cacheable && !schur_by_qr_) {
+      typename WlsFactorCache<Scalar>::Factor& slot = factor_cache_.Add();
+      slot.free_set = free_set;
+      slot.primal = primal;
+      slot.cholesky = primal ? primal_llt_ : llt_;
+      slot.refine = refine_;
+      slot.rank = rank_;
+      slot.cancellation_gain = cancellation_gain_;
+    }
     factor_valid_ = true;
   }
   candidate_ = u;
@@ -206,7 +239,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     lambda_ = residual_.cwiseQuotient(c);
     lambda_source_ = LambdaSource::kFormedFromU;
     lambda_at_candidate_ = true;
-    return candidate_.allFinite() && lambda_.allFinite();
+    return internal::AllFinite(candidate_) && internal::AllFinite(lambda_);
   }
   // r = τ − B_X u_X − B_F u_p,F
   residual_ = tau;
@@ -227,13 +260,13 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     for (Eigen::Index j = 0; j < n; ++j) {
       if (state[j] == BoundState::kFree) candidate_[j] += preferred[j];
     }
-    if (equality) return candidate_.allFinite() && lambda_.allFinite();
+    if (equality) return internal::AllFinite(candidate_) && internal::AllFinite(lambda_);
     residual_ = tau;
     internal::SubtractProduct(B, candidate_, residual_.data());
     lambda_ = residual_.cwiseQuotient(c);
     lambda_source_ = LambdaSource::kFormedFromU;
     lambda_at_candidate_ = true;
-    return candidate_.allFinite() && lambda_.allFinite();
+    return internal::AllFinite(candidate_) && internal::AllFinite(lambda_);
   }
   lambda_source_ = LambdaSource::kSolved;
   lambda_ = residual_;
@@ -269,7 +302,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     }
   }
   if (options_.refine_free_commands) RefineFreeCommands(B, tau, lower, upper, preferred, d, c, state);
-  return candidate_.allFinite() && lambda_.allFinite();
+  return internal::AllFinite(candidate_) && internal::AllFinite(lambda_);
 }
 
 // u_F = u_p,F + D_F⁻¹B_Fᵀλ sums terms of size d_j|b_j|ᵀ|λ|; when τ is far out of reach (λ =
@@ -432,26 +465,34 @@ bool BasicBoxActiveSet<Scalar>::EffortUnresolved(const Matrix& B, const Vector& 
                                                  const Vector& u,
                                                  const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
   // A screen over all actuators at once, from bounds that need no per-column work: |B_ij| ≤ β,
-  // so the rounding of τ − Bu is at most 4ε(‖τ‖∞ + β‖u‖₁), ‖b_j‖ ≤ √m β and |b_j|ᵀ|Γ| ≤ β Σ 1/c.
-  Scalar mobility = 0.0;  // max d_j / (ū_j − u̲_j) over the actuators that can move
-  for (Eigen::Index j = 0; j < B.cols(); ++j) {
-    if (state[j] != BoundState::kPinned && Mobile(d[j])) mobility = std::max(mobility, d[j] / (upper[j] - lower[j]));
-  }
-  const Scalar largest_entry = B.cwiseAbs().maxCoeff();
-  const Scalar rounding_bound = 4 * std::numeric_limits<Scalar>::epsilon() *
-                                (tau.template lpNorm<Eigen::Infinity>() + largest_entry * u.template lpNorm<1>());
+  // so the rounding of τ − Bu is at most 4ε(‖τ‖∞ + β‖u‖₁), ‖b_j‖ ≤ √m β and |b_j|ᵀ|Γ| ≤ β Σ 1/c
+  // (β, Σ 1/c and 1/min c are the problem's: screen_ holds them, computed when it changed).
+  Scalar tau_size = 0, u_size = 0;  // ‖τ‖∞, ‖u‖₁
+  for (Eigen::Index i = 0; i < tau.size(); ++i) tau_size = std::max(tau_size, std::abs(tau[i]));
+  for (Eigen::Index j = 0; j < u.size(); ++j) u_size += std::abs(u[j]);
+  const Scalar rounding_bound =
+      4 * std::numeric_limits<Scalar>::epsilon() * (tau_size + screen_.largest_entry * u_size);
   const Scalar noise_bound =
       lambda_source_ == LambdaSource::kFormedFromU
-          ? largest_entry * rounding_bound * c.cwiseInverse().sum()
-          : SolvedMultiplierNoiseThrough(Scalar(1) / c.minCoeff(), B, c, -1, rounding_bound) *
-                std::sqrt(static_cast<Scalar>(B.rows())) * largest_entry;
-  if (!(noise_bound * mobility > options_.effort_resolution)) return false;
+          ? screen_.largest_entry * rounding_bound * screen_.demand_weight_sum
+          : SolvedMultiplierNoiseThrough(screen_.largest_demand_weight, B, c, -1, rounding_bound) *
+                std::sqrt(static_cast<Scalar>(B.rows())) * screen_.largest_entry;
+  // Some actuator that can move would move by more than effort_resolution of its range:
+  // noise_bound·d_j > effort_resolution·(ū_j − u̲_j) — at most the largest d_j over the
+  // smallest range (this Solve()'s), so mostly none need be looked at.
+  if (!(noise_bound * screen_.largest_inverse_weight > options_.effort_resolution * smallest_range_)) return false;
+  bool any_mobile = false;
+  for (Eigen::Index j = 0; j < B.cols() && !any_mobile; ++j) {
+    any_mobile = state[j] != BoundState::kPinned && Mobile(d[j]) &&
+                 noise_bound * d[j] > options_.effort_resolution * (upper[j] - lower[j]);
+  }
+  if (!any_mobile) return false;
   const Scalar rounding = DemandRounding(B, tau, c, u);
   // S ⪰ Γ⁻¹ = diag(c), so ‖S⁻¹b_j‖ ≤ ‖b_j‖ / min c: a bound that spares most actuators the solve
   // (SolvedMultiplierNoise is linear in ‖S⁻¹b_j‖ and ‖b_j‖: its value at ‖b_j‖ = 1 scales).
   const bool solved = lambda_source_ != LambdaSource::kFormedFromU;
   const Scalar unit_bound =
-      solved ? SolvedMultiplierNoiseThrough(Scalar(1) / c.minCoeff(), B, c, -1, rounding) : Scalar(0);
+      solved ? SolvedMultiplierNoiseThrough(screen_.largest_demand_weight, B, c, -1, rounding) : Scalar(0);
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
     if (state[j] == BoundState::kPinned || !Mobile(d[j])) continue;
     // A free actuator's command is as accurate as the subproblem's solve: λ's rounding reaches it
@@ -616,7 +657,25 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
     if (state[j] == BoundState::kAtUpper) u[j] = upper[j];
     u[j] = std::clamp(u[j], lower[j], upper[j]);
   }
-  const bool equality = c.maxCoeff() == 0.0;
+  const bool equality = c.maxCoeff() == 0.0;  // MIN-NORM: S may be singular
+  // Every factor kept — the current one, and WLS's per free set (factor_cache_) — is of the B,
+  // d and c it was built from: forgotten when they change. MIN-NORM (the effort polish among
+  // others) leaves the WLS factors kept; RestoreWlsFactor() returns to them.
+  if (!(factor_problem_set_ && internal::SameBytes(factor_B_, B) && internal::SameBytes(factor_d_, d) &&
+        internal::SameBytes(factor_c_, c))) {
+    factor_problem_set_ = true;
+    factor_B_ = B;
+    factor_d_ = d;
+    factor_c_ = c;
+    factor_valid_ = false;
+    if (!equality) {
+      factor_cache_.Clear();
+      screen_.largest_entry = B.cwiseAbs().maxCoeff();
+      screen_.demand_weight_sum = c.cwiseInverse().sum();
+      screen_.largest_demand_weight = Scalar(1) / c.minCoeff();
+      screen_.largest_inverse_weight = d.maxCoeff();
+    }
+  }
   const int max_iterations = options_.max_iterations > 0 ? options_.max_iterations : static_cast<int>(4 * n + 20);
   *iterations = 0;
   if (!equality) polish_changes_ = -1;
@@ -641,6 +700,12 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
   int seen_count = 0;
   bool cycling = resume_cycling_;
   resume_cycling_ = false;
+  // A cold WLS start (every actuator free): the first subproblem is the unconstrained optimum,
+  // and the actuators it puts beyond their bounds are held there all at once (see below).
+  bool guess_working_set = options_.hold_violators_at_start && !equality && released < 0 && !cycling;
+  for (Eigen::Index j = 0; j < n && guess_working_set; ++j) {
+    guess_working_set = state[j] == BoundState::kFree || state[j] == BoundState::kPinned;
+  }
   while (true) {
     last_released_ = released;
     last_released_from_upper_ = released_from_upper;
@@ -657,7 +722,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       seen[seen_count++ % kCycleMemory] = fingerprint;
     }
     last_cycled_ = cycling;
-    if (!SolveSubproblem(B, tau, lower, upper, preferred, d, c, u, state)) return Status::kNumericalFailure;
+    if (!SolveSubproblem(B, tau, lower, upper, preferred, d, c, u, state, equality)) return Status::kNumericalFailure;
     // The largest step towards the subproblem's minimiser that stays in the box (eq. 47).
     // Anti-cycling: the actuator released last cannot block at the bound it left. With LICQ, releasing a bound whose
     // multiplier is negative moves it inward; if its minimiser lies outward instead, that is
@@ -689,6 +754,33 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
         blocking_at_upper = false;
       }
     }
+    if (blocking >= 0 && guess_working_set) {
+      // The cold start's working-set guess: every actuator whose unconstrained minimiser lies
+      // beyond a bound (by more than the block test's slack) is held at that bound, the others
+      // moved to their minimiser clamped into the box. WLS has no constraint but the box, so
+      // that point is feasible and the primal method goes on from it as from any other; it is
+      // done once per Solve(), so the method's descent (and so its termination) is untouched.
+      // Where the unconstrained optimum violates k bounds, stepping to the first one blocking
+      // each time takes k subproblems to get there; this takes one.
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (state[j] != BoundState::kFree) continue;
+        const Scalar range = upper[j] - lower[j];
+        if (candidate_[j] > upper[j] + options_.bound_tolerance * range) {
+          u[j] = upper[j];
+          state[j] = BoundState::kAtUpper;
+          ++*iterations;
+        } else if (candidate_[j] < lower[j] - options_.bound_tolerance * range) {
+          u[j] = lower[j];
+          state[j] = BoundState::kAtLower;
+          ++*iterations;
+        } else {
+          u[j] = std::clamp(candidate_[j], lower[j], upper[j]);
+        }
+      }
+      guess_working_set = false;
+      continue;
+    }
+    guess_working_set = false;
     if (blocking >= 0) {
       if (*iterations >= max_iterations) {
         return StoppedWithoutMultipliers();  // not computed for this iterate

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstring>
 
 #include "ftalloc/problem.h"
@@ -18,6 +19,15 @@ template <typename A, typename B>
 bool SameBytes(const A& a, const B& b) {
   return a.rows() == b.rows() && a.cols() == b.cols() &&
          std::memcmp(a.data(), b.data(), sizeof(typename A::Scalar) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+// Whether every entry of v is finite: std::isfinite in a plain loop (Eigen's allFinite() forms
+// v − v and reduces it, several times the instructions at these sizes).
+template <typename Vector>
+inline bool AllFinite(const Vector& v) {
+  bool finite = true;
+  for (Eigen::Index i = 0; i < v.size(); ++i) finite &= std::isfinite(v[i]);
+  return finite;
 }
 
 // r ← r − B·x (B column-major m×n; columns with x_j = 0 skipped). In the scalar of B. r is

@@ -12,6 +12,7 @@
 #include "ftalloc/scalar_types.h"
 #include "ftalloc/small_cholesky.h"
 #include "ftalloc/status.h"
+#include "ftalloc/wls_factor_cache.h"
 
 namespace ftalloc {
 
@@ -69,6 +70,14 @@ struct BoxActiveSetOptions {
   // (τ far out of reach) cancels more than 2¹⁶ of their range (RefineFreeCommands). SLS's
   // stage 1 turns it off: its answer only sets τ*, which the closest-attainable polish makes exact.
   bool refine_free_commands = true;
+  // WLS: keep the factors of the subproblems met while B, d and c stay the same, per free set
+  // (WlsFactorCache), so that a free set met again — in this Solve() or a later one, cold or
+  // warm — is not factored again. The answers are the same bits either way.
+  bool cache_factors = true;
+  // WLS from a cold start (every actuator free): after the first subproblem, the unconstrained
+  // optimum, hold every actuator it puts beyond a bound at that bound at once, instead of
+  // stepping to the first bound met and holding that one (see Solve()).
+  bool hold_violators_at_start = true;
 };
 
 // The defaults above are double's. Those that are multiples of rounding are re-derived for
@@ -174,7 +183,7 @@ class BasicBoxActiveSet {
     resume_released_from_upper_ = from_upper;
     resume_cycling_ = cycled;
   }
-  long factorizations() const { return factorizations_; }  // times S was built and factored
+  long factorizations() const { return factorizations_; }  // times S was built and factored (not found kept)
   // WLS: the working-set changes of the effort polish the last Solve() kept (not in its
   // *iterations, which count the WLS method's), or −1 when none was run or kept. When one was
   // kept, Solve()'s u and state are the polished answer and these the WLS method's own, where a
@@ -183,14 +192,19 @@ class BasicBoxActiveSet {
   int polish_changes() const { return polish_changes_; }
   const Vector& unpolished_u() const { return polish_start_u_; }
   const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& unpolished_state() const { return polish_start_state_; }
-  void ForgetFactor() { factor_valid_ = false; }
+  void ForgetFactor() {
+    factor_valid_ = false;
+    factor_cache_.Clear();
+  }
+  // WLS: the factors kept (cache_factors), for tests.
+  int kept_factors() const { return factor_cache_.size(); }
   void set_max_iterations(int max_iterations) { options_.max_iterations = max_iterations; }
 
  private:
   // Fills candidate_ (u with the subproblem's minimiser on F) and lambda_. False if S failed.
   bool SolveSubproblem(const Matrix& B, const Vector& tau, const Vector& lower, const Vector& upper,
                        const Vector& preferred, const Vector& d, const Vector& c, const Vector& u,
-                       const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
+                       const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, bool equality);
   // WLS by S's Cholesky factor: one Newton step on the free commands where forming them from a
   // huge λ cancelled too much (see the .cpp).
   void RefineFreeCommands(const Matrix& B, const Vector& tau, const Vector& lower, const Vector& upper,
@@ -275,7 +289,17 @@ class BasicBoxActiveSet {
   Vector factor_d_;
   AxisVector factor_c_;
   Eigen::Matrix<bool, Eigen::Dynamic, 1> factor_free_;
+  // WLS: what EffortUnresolved()'s screen needs of the problem (B, c), set with factor_B_.
+  struct EffortScreen {
+    Scalar largest_entry = 0;          // max |B_ij|
+    Scalar demand_weight_sum = 0;      // Σ 1/c_i
+    Scalar largest_demand_weight = 0;  // 1 / min c_i
+    Scalar largest_inverse_weight = 0; // max d_j
+  };
+  EffortScreen screen_;
+  bool factor_problem_set_ = false;  // factor_B_, factor_d_, factor_c_ hold a problem
   bool factor_valid_ = false;
+  WlsFactorCache<Scalar> factor_cache_;  // WLS factors of earlier free sets of the same B, d, c
   bool factor_primal_ = false;   // the kept factor is of the |F|×|F| primal system
   bool schur_by_qr_ = false;     // WLS: S kept as the QR of its square root (column_qr_)
   bool refine_ = false;          // S's condition estimate exceeds refine_condition
