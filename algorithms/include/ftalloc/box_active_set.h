@@ -103,6 +103,12 @@ struct BoxActiveSetOptions {
 //    would correct (both ε_f·d_j|b_j|ᵀ|λ|), and with it on active-set-wls-f32 cycled to
 //    max-iterations (data/regressions/wls_f32_newton_refinement_cycles.json); float's answer to
 //    a huge λ is the effort polish.
+//  - hold_violators_at_start off: a bound the guess holds that the optimum does not has a
+//    negative multiplier float's noise (the 1024 ε_f above) can hide, and the method then stops
+//    there — exact in the one-bound-at-a-time method, best-effort 4e3 N off τ with it on a
+//    duplicated column at γ = 1e6 (soak, seed 20261215,
+//    data/regressions/wls_f32_cold_guess_holds_a_bound_its_noise_cannot_release.json). The
+//    one-bound-at-a-time method holds only the bounds its path meets.
 template <typename Scalar>
 BoxActiveSetOptions BoxActiveSetOptionsFor() {
   BoxActiveSetOptions options;
@@ -118,6 +124,7 @@ BoxActiveSetOptions BoxActiveSetOptionsFor() {
     options.refine_condition = 128;
     options.effort_resolution = 1024 * epsilon;
     options.refine_free_commands = false;
+    options.hold_violators_at_start = false;
   }
   return options;
 }
