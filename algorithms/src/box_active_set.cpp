@@ -202,8 +202,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     // Kept for the next time this free set comes up (not the QR of S's square root: rare, and
     // column_qr_ is shared with MIN-NORM).
     if (cacheable && !schur_by_qr_) {
-      typename WlsFactorCache<Scalar>::Factor& slot = factor_cache_.Add();
-      slot.free_set = free_set;
+      typename WlsFactorCache<Scalar>::Factor& slot = factor_cache_.Add(free_set);
       slot.primal = primal;
       slot.cholesky = primal ? primal_llt_ : llt_;
       slot.refine = refine_;

@@ -9,7 +9,7 @@
 // bit; only the work goes. The owner (BasicBoxActiveSet::Solve()) forgets every factor when B,
 // d or c change.
 //
-// Capacity and storage are fixed (kCapacity entries of m×m ≤ 6×6): no heap use after Resize().
+// Capacity and storage are fixed (kCapacity entries of m×m ≤ 6×6, inside the object): no heap use.
 // Replacement is first-in first-out, which is deterministic and, for the handful of free sets
 // a trajectory visits, as good as least-recently-used. The free set is a 64-bit mask, so
 // problems with more than 64 actuators are not cached (IsCacheable()).
@@ -29,12 +29,11 @@ class WlsFactorCache {
  public:
   using AxisMatrix = typename ScalarTypes<Scalar>::AxisMatrix;
 
-  static constexpr int kCapacity = 32;
+  static constexpr int kCapacity = 64;
   static constexpr int kMaxActuators = 64;
 
   // One factored subproblem, with what the active set derived from the factor.
   struct Factor {
-    std::uint64_t free_set = 0;      // bit j: actuator j free
     bool primal = false;             // of H_FF, else of S
     bool refine = false;             // S's condition estimate exceeds refine_condition
     int rank = 0;
@@ -50,25 +49,28 @@ class WlsFactorCache {
     next_ = 0;
   }
 
-  // The factor of free set `free_set`, or nullptr.
+  // The factor of free set `free_set` (bit j: actuator j free), or nullptr. The keys are
+  // scanned apart from the factors: a miss reads 512 bytes, not every factor.
   const Factor* Find(std::uint64_t free_set) const {
     for (int k = 0; k < count_; ++k) {
-      if (factors_[k].free_set == free_set) return &factors_[k];
+      if (free_sets_[k] == free_set) return &factors_[k];
     }
     return nullptr;
   }
 
-  // The slot for a new factor (the oldest one's once full); the caller fills it.
-  Factor& Add() {
-    Factor& slot = factors_[next_];
+  // The slot for free set `free_set`'s new factor (the oldest one's once full); the caller fills it.
+  Factor& Add(std::uint64_t free_set) {
+    const int slot = next_;
     next_ = (next_ + 1) % kCapacity;
     if (count_ < kCapacity) ++count_;
-    return slot;
+    free_sets_[slot] = free_set;
+    return factors_[slot];
   }
 
   int size() const { return count_; }
 
  private:
+  std::array<std::uint64_t, kCapacity> free_sets_{};
   std::array<Factor, kCapacity> factors_{};
   int count_ = 0, next_ = 0;
 };
