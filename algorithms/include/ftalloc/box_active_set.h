@@ -306,7 +306,6 @@ class BasicBoxActiveSet {
   EffortScreen screen_;
   bool factor_problem_set_ = false;  // factor_B_, factor_d_, factor_c_ hold a problem
   bool factor_valid_ = false;
-  WlsFactorCache<Scalar> factor_cache_;  // WLS factors of earlier free sets of the same B, d, c
   bool factor_primal_ = false;   // the kept factor is of the |F|×|F| primal system
   bool schur_by_qr_ = false;     // WLS: S kept as the QR of its square root (column_qr_)
   bool refine_ = false;          // S's condition estimate exceeds refine_condition
@@ -328,6 +327,9 @@ class BasicBoxActiveSet {
   Eigen::Index last_released_ = -1, resume_released_ = -1;
   bool last_released_from_upper_ = false, resume_released_from_upper_ = false;
   bool last_cycled_ = false, resume_cycling_ = false;
+  // WLS factors of earlier free sets of the same B, d, c (≈20 KB in double): last, so that the
+  // members every solve touches stay together.
+  WlsFactorCache<Scalar> factor_cache_;
 };
 
 extern template class BasicBoxActiveSet<double>;
