@@ -40,16 +40,21 @@ ColdAnswer SolveCold(bool hold_violators, const Eigen::MatrixXd& B, const Eigen:
 }
 
 // Decoupled actuators (B diagonal) each asked for more than it has: the unconstrained optimum
-// violates every upper bound, and so does the optimum. One bound at a time takes a subproblem
-// per actuator; holding them together, two in all.
+// violates every upper bound, and so does the optimum.
+struct Overreached {
+  Eigen::MatrixXd B = Eigen::Vector4d(1, 2, 3, 4).asDiagonal();
+  Eigen::VectorXd tau = Eigen::Vector4d(10, 10, 10, 10);
+  Eigen::VectorXd lower = -Eigen::VectorXd::Ones(4), upper = Eigen::VectorXd::Ones(4);
+  Eigen::VectorXd preferred = Eigen::VectorXd::Zero(4), d = Eigen::VectorXd::Ones(4);
+  Eigen::VectorXd c = Eigen::VectorXd::Constant(4, 1e-3);
+};
+
+// One bound at a time takes a subproblem per actuator; holding them together, two in all.
 TEST(WlsColdStart, HoldsEveryViolatorOfTheUnconstrainedOptimumInOneChange) {
-  const Eigen::MatrixXd B = Eigen::Vector4d(1, 2, 3, 4).asDiagonal();
-  const Eigen::VectorXd tau = Eigen::Vector4d(10, 10, 10, 10);
-  const Eigen::VectorXd lower = -Eigen::VectorXd::Ones(4), upper = Eigen::VectorXd::Ones(4);
-  const Eigen::VectorXd preferred = Eigen::VectorXd::Zero(4), d = Eigen::VectorXd::Ones(4);
-  const Eigen::VectorXd c = Eigen::VectorXd::Constant(4, 1e-3);
-  const ColdAnswer together = SolveCold(true, B, tau, lower, upper, preferred, d, c);
-  const ColdAnswer one_by_one = SolveCold(false, B, tau, lower, upper, preferred, d, c);
+  const Overreached p;
+  const ColdAnswer together = SolveCold(true, p.B, p.tau, p.lower, p.upper, p.preferred, p.d, p.c);
+  const ColdAnswer one_by_one = SolveCold(false, p.B, p.tau, p.lower, p.upper, p.preferred, p.d, p.c);
+  const Eigen::VectorXd& upper = p.upper;
   ASSERT_EQ(together.status, Status::kExact);
   ASSERT_EQ(one_by_one.status, Status::kExact);
   EXPECT_EQ(together.u, upper);
@@ -96,20 +101,16 @@ TEST(WlsColdStart, ReachesTheAnswerOfTheOneBoundAtATimeMethod) {
 
 // A warm start (some actuator already held) is left to the method: the guess is for cold starts.
 TEST(WlsColdStart, AWarmStartIsNotGuessed) {
-  const Eigen::MatrixXd B = Eigen::Vector4d(1, 2, 3, 4).asDiagonal();
-  const Eigen::VectorXd tau = Eigen::Vector4d(10, 10, 10, 10);
-  const Eigen::VectorXd lower = -Eigen::VectorXd::Ones(4), upper = Eigen::VectorXd::Ones(4);
-  const Eigen::VectorXd preferred = Eigen::VectorXd::Zero(4), d = Eigen::VectorXd::Ones(4);
-  const Eigen::VectorXd c = Eigen::VectorXd::Constant(4, 1e-3);
+  const Overreached p;
   BoxActiveSet solver(ColdStart(true));
   solver.Resize(4, 4);
-  Eigen::VectorXd u = preferred;
+  Eigen::VectorXd u = p.preferred;
   u[0] = 1.0;
   States state = States::Constant(4, BoundState::kFree);
   state[0] = BoundState::kAtUpper;
   int iterations = 0;
-  ASSERT_EQ(solver.Solve(B, tau, lower, upper, preferred, d, c, u, state, &iterations), Status::kExact);
-  EXPECT_EQ(u, upper);
+  ASSERT_EQ(solver.Solve(p.B, p.tau, p.lower, p.upper, p.preferred, p.d, p.c, u, state, &iterations), Status::kExact);
+  EXPECT_EQ(u, p.upper);
   EXPECT_EQ(iterations, 3);
   EXPECT_EQ(solver.factorizations(), 4);  // one bound at a time: 3 changes, 4 subproblems
 }
