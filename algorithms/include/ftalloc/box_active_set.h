@@ -76,7 +76,8 @@ struct BoxActiveSetOptions {
   bool cache_factors = true;
   // WLS from a cold start (every actuator free): after the first subproblem, the unconstrained
   // optimum, hold every actuator it puts beyond a bound at that bound at once, instead of
-  // stepping to the first bound met and holding that one (see Solve()).
+  // stepping to the first bound met and holding that one (see Solve()). Off in float (see
+  // BoxActiveSetOptionsFor below).
   bool hold_violators_at_start = true;
 };
 
