@@ -7,6 +7,7 @@
 
 #include "ftalloc/validation.h"
 #include "product_kernels.h"
+#include "small_kernels.h"
 
 namespace ftalloc {
 
@@ -78,9 +79,7 @@ Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept 
     solution->AppendInteger(effective.first_rate_pinned);
     solution->AppendText("): at the nearest bound");
   }
-  bool finite = true;  // u.allFinite(), without Eigen's reduction machinery
-  for (Eigen::Index j = 0; j < n; ++j) finite = finite && std::isfinite(u[j]);
-  if (!finite) {
+  if (!internal::AllFinite(solution->u)) {
     // Never hand out NaN: fall back to u_p clamped into the faulted box, and say so.
     for (Eigen::Index j = 0; j < effective.free.size(); ++j) {
       solution->u[j] = effective.free[j] ? std::clamp(effective.preferred[j], effective.lower[j], effective.upper[j])

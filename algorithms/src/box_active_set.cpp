@@ -409,7 +409,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSchurMultiplier(const Matrix& B, const Vect
   internal::CholeskySolveInPlace(llt_.matrixLLT(), lambda_.data());
   lambda_source_ = LambdaSource::kSolved;
   lambda_at_candidate_ = false;
-  return lambda_.allFinite();
+  return internal::AllFinite(lambda_);
 }
 
 // The held actuator whose multiplier is the most negative beyond its rounding, or −1. Two
