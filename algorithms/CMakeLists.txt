@@ -29,6 +29,7 @@ add_library(ftalloc_algorithms
   src/validation.cpp
   src/weighted_pseudo_inverse.cpp
   src/weighted_pseudo_inverse_allocator.cpp
+  src/wls_weights.cpp
 )
 add_library(ftalloc::algorithms ALIAS ftalloc_algorithms)
 set_target_properties(ftalloc_algorithms PROPERTIES EXPORT_NAME algorithms OUTPUT_NAME ftalloc_algorithms

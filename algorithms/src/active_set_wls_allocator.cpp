@@ -42,19 +42,15 @@ template <>
 Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
   const int m = problem.axes(), n = problem.actuators();
   solver_.Resize(m, n);
-  inverse_actuator_weight_.resize(n);
-  inverse_demand_weight_.resize(m);
-  // WLS/2 = ½(u−u_p)ᵀW_u²(u−u_p) + ½(Bu−τ)ᵀγW_v²(Bu−τ): d = 1/W_u² (with eq. 32's fault
-  // weights, in the overflow-free inverse form), c = 1/(γ W_v²).
-  inverse_actuator_weight_ = problem.inverse_weight.cwiseAbs2();
-  inverse_demand_weight_ = (problem.gamma * problem.demand_weight.cwiseAbs2()).cwiseInverse();
+  weights_.Update(problem);  // d = 1/W_u², c = 1/(γ W_v²), unless the problem's are unchanged
   const bool resume = warm_start_ == WarmStart::kWarm && has_start_ && u_.size() == n;
   if (!resume) {
     u_ = problem.preferred;
     state_.setConstant(n, BoundState::kFree);
   }
+  solver_.NameNextProblem(weights_.key());
   Status status = solver_.Solve(problem.B, problem.tau, problem.lower, problem.upper, problem.preferred,
-                                inverse_actuator_weight_, inverse_demand_weight_, u_, state_, &solution->iterations);
+                                weights_.d(), weights_.c(), u_, state_, &solution->iterations);
   if (status == Status::kNumericalFailure) {
     has_start_ = false;  // do not resume from a broken iterate
     solver_.ForgetFactor();
@@ -68,15 +64,15 @@ Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& pr
     u_ = solver_.unpolished_u();
     state_ = solver_.unpolished_state();
   }
-  internal::CopyMultipliers(solver_.demand_multiplier(), solver_.bound_multiplier(), inverse_actuator_weight_, problem,
-                            solution);
+  internal::CopyMultipliers(solver_.demand_multiplier(), solver_.bound_multiplier(), weights_.d(), problem, solution);
   if (status == Status::kMaxIterations) {
     solution->SetMessage("stopped after %d working-set changes", solution->iterations);
     return status;
   }
   internal::NoteEffortPolish(solver_, solution);
-  return DemandMet(problem, solution->u, options_.demand_tolerance) ? Status::kExact
-                                                                              : Status::kBestEffort;
+  // The solver's τ − Bu at this u (kExact), not B·u formed again.
+  return DemandMissMet(problem, solver_.demand_residual().data(), options_.demand_tolerance) ? Status::kExact
+                                                                                                : Status::kBestEffort;
 }
 
 template class BasicActiveSetWlsAllocator<double>;

@@ -10,13 +10,9 @@ template <>
 Status BasicActiveSetWlsAllocator<float>::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
   const int m = problem.axes(), n = problem.actuators();
   solver_.Resize(m, n);
-  inverse_actuator_weight_.resize(n);
-  inverse_demand_weight_.resize(m);
-  // As in double: d = 1/W_u² (eq. 32's fault weights, inverse form), c = 1/(γ W_v²).
-  inverse_actuator_weight_ = problem.inverse_weight.cwiseAbs2();
-  inverse_demand_weight_ = (problem.gamma * problem.demand_weight.cwiseAbs2()).cwiseInverse();
-  if (!boundary_.Load(problem.B, problem.tau, problem.lower, problem.upper, problem.preferred,
-                      inverse_actuator_weight_, &inverse_demand_weight_, problem.demand_weight, solution)) {
+  weights_.Update(problem);  // as in double: d = 1/W_u², c = 1/(γ W_v²)
+  if (!boundary_.Load(problem.B, problem.tau, problem.lower, problem.upper, problem.preferred, weights_.d(),
+                      &weights_.c(), problem.demand_weight, solution)) {
     // Beyond float: u_p clamped into the box, warm-start state untouched.
     solution->u = problem.preferred.cwiseMax(problem.lower).cwiseMin(problem.upper);
     return Status::kNumericalFailure;
@@ -46,7 +42,7 @@ Status BasicActiveSetWlsAllocator<float>::DoAllocate(const EffectiveProblem& pro
   }
   boundary_.Multipliers(solver_.demand_multiplier(), solver_.bound_multiplier(), 1.0, demand_multiplier_,
                         bound_multiplier_);
-  internal::CopyMultipliers(demand_multiplier_, bound_multiplier_, inverse_actuator_weight_, problem, solution);
+  internal::CopyMultipliers(demand_multiplier_, bound_multiplier_, weights_.d(), problem, solution);
   if (status == Status::kMaxIterations) {
     solution->SetMessage("stopped after %d working-set changes", solution->iterations);
     return status;

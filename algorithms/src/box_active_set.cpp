@@ -391,13 +391,13 @@ bool BasicBoxActiveSet<Scalar>::SolveSchurMultiplier(const Matrix& B, const Vect
                                                      const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
   schur_.setZero();
   schur_.diagonal() = c;
-  residual_ = tau;
+  projected_ = tau;  // r (residual_ keeps τ − Bu, the demand miss, should this fail)
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
     const bool free = state[j] == BoundState::kFree;
     if (free) AddSymmetricRankOne(schur_, B.data() + j * B.rows(), d[j]);
     const Scalar at = free ? preferred[j] : u[j];
     if (at != 0.0) {
-      for (Eigen::Index i = 0; i < B.rows(); ++i) residual_[i] -= B(i, j) * at;
+      for (Eigen::Index i = 0; i < B.rows(); ++i) projected_[i] -= B(i, j) * at;
     }
   }
   llt_.compute(schur_);
@@ -405,7 +405,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSchurMultiplier(const Matrix& B, const Vect
   // Unrefined, so only where one solve is accurate (the Schur path's refinement criterion).
   const auto diagonal = llt_.matrixLLT().diagonal().cwiseAbs();
   if (diagonal.maxCoeff() > std::sqrt(options_.refine_condition) * diagonal.minCoeff()) return false;
-  lambda_ = residual_;
+  lambda_ = projected_;
   internal::CholeskySolveInPlace(llt_.matrixLLT(), lambda_.data());
   lambda_source_ = LambdaSource::kSolved;
   lambda_at_candidate_ = false;
@@ -531,6 +531,7 @@ template <typename Scalar>
 void BasicBoxActiveSet<Scalar>::KeepWlsFactor() {
   kept_factor_valid_ = factor_valid_ && !schur_by_qr_;
   kept_factor_c_ = factor_c_;
+  kept_factor_problem_key_ = factor_problem_key_;
   kept_factor_free_ = factor_free_;
   kept_factor_primal_ = factor_primal_;
   kept_refine_ = refine_;
@@ -541,6 +542,7 @@ template <typename Scalar>
 void BasicBoxActiveSet<Scalar>::RestoreWlsFactor() {
   factor_valid_ = kept_factor_valid_;
   factor_c_ = kept_factor_c_;
+  factor_problem_key_ = kept_factor_problem_key_;
   factor_free_ = kept_factor_free_;
   factor_primal_ = kept_factor_primal_;
   schur_by_qr_ = false;
@@ -660,8 +662,11 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
   // Every factor kept — the current one, and WLS's per free set (factor_cache_) — is of the B,
   // d and c it was built from: forgotten when they change. MIN-NORM (the effort polish among
   // others) leaves the WLS factors kept; RestoreWlsFactor() returns to them.
-  if (!(factor_problem_set_ && internal::SameBytes(factor_B_, B) && internal::SameBytes(factor_d_, d) &&
-        internal::SameBytes(factor_c_, c))) {
+  const std::uint64_t problem_key = next_problem_key_;
+  next_problem_key_ = 0;
+  const bool named_same = problem_key != 0 && problem_key == factor_problem_key_ && factor_problem_set_;
+  if (!named_same && !(factor_problem_set_ && internal::SameBytes(factor_B_, B) && internal::SameBytes(factor_d_, d) &&
+                       internal::SameBytes(factor_c_, c))) {
     factor_problem_set_ = true;
     factor_B_ = B;
     factor_d_ = d;
@@ -675,6 +680,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       screen_.largest_inverse_weight = d.maxCoeff();
     }
   }
+  factor_problem_key_ = problem_key;
   const int max_iterations = options_.max_iterations > 0 ? options_.max_iterations : static_cast<int>(4 * n + 20);
   *iterations = 0;
   if (!equality) polish_changes_ = -1;

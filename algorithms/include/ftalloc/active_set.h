@@ -10,6 +10,7 @@
 #include "ftalloc/float_boundary.h"
 #include "ftalloc/sls_solver.h"
 #include "ftalloc/weighted_pseudo_inverse.h"
+#include "ftalloc/wls_weights.h"
 
 namespace ftalloc {
 
@@ -67,8 +68,7 @@ class BasicActiveSetWlsAllocator final : public Allocator {
   WarmStart warm_start_;
   ActiveSetWlsOptions options_;
   BasicBoxActiveSet<Scalar> solver_;
-  Eigen::VectorXd inverse_actuator_weight_;  // n, d = (ω/w_u)²: D = W_u² with fault weights
-  Eigen::VectorXd inverse_demand_weight_;    // m, c = 1/(γ w_v²)
+  WlsWeights weights_;                       // d = (ω/w_u)², c = 1/(γ w_v²)
   Eigen::VectorXd u_;                        // the iterate, kept between calls when warm
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> state_;
   bool has_start_ = false;

@@ -170,6 +170,15 @@ class BasicBoxActiveSet {
                Vector& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations);
 
   const AxisVector& demand_multiplier() const { return lambda_; }        // λ, m
+  // WLS, after a Solve() that returned kExact: τ − Bu at the returned u, the residual λ = Γ(τ −
+  // Bu) was formed from (or that RecoverMultipliers() formed it from) — the demand miss, so
+  // that a caller need not form Bu again.
+  const AxisVector& demand_residual() const { return residual_; }
+  // The caller's name for the B, d and c of the next Solve() (WLS callers whose problem stays
+  // the same across cycles): a non-zero key equal to the one given with the problem the
+  // factors were built from promises the same bytes, and the comparison is skipped; 0 (the
+  // default, and after each Solve()) compares them.
+  void NameNextProblem(std::uint64_t key) { next_problem_key_ = key; }
   const Vector& bound_multiplier() const { return gradient_; }  // g, n (0 where free)
   int subproblem_rank() const { return rank_; }
   // MIN-NORM only (after a Solve() that returned kExact): removes from `direction` its
@@ -306,6 +315,9 @@ class BasicBoxActiveSet {
   };
   EffortScreen screen_;
   bool factor_problem_set_ = false;  // factor_B_, factor_d_, factor_c_ hold a problem
+  std::uint64_t factor_problem_key_ = 0;  // the caller's name for it (NameNextProblem), 0: none
+  std::uint64_t next_problem_key_ = 0;
+  std::uint64_t kept_factor_problem_key_ = 0;  // factor_problem_key_ across the polish
   bool factor_valid_ = false;
   bool factor_primal_ = false;   // the kept factor is of the |F|×|F| primal system
   bool schur_by_qr_ = false;     // WLS: S kept as the QR of its square root (column_qr_)

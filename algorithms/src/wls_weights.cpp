@@ -1,0 +1,22 @@
+#include "ftalloc/wls_weights.h"
+
+#include "small_kernels.h"
+
+namespace ftalloc {
+
+void WlsWeights::Update(const EffectiveProblem& problem) {
+  const bool same = problem.actuators_id != 0 && problem.actuators_id == actuators_id_ &&
+                    problem.gamma == gamma_ && internal::SameBytes(problem.demand_weight, demand_weight_);
+  if (same) return;
+  actuators_id_ = 0;  // until both are formed (a resize may throw)
+  // WLS/2 = ½(u−u_p)ᵀW_u²(u−u_p) + ½(Bu−τ)ᵀγW_v²(Bu−τ): d = 1/W_u², c = 1/(γ W_v²).
+  d_ = problem.inverse_weight.cwiseAbs2();
+  c_ = (problem.gamma * problem.demand_weight.cwiseAbs2()).cwiseInverse();
+  demand_weight_ = problem.demand_weight;
+  gamma_ = problem.gamma;
+  actuators_id_ = problem.actuators_id;
+  ++formed_;
+  key_ = actuators_id_ == 0 ? 0 : formed_;
+}
+
+}  // namespace ftalloc
