@@ -83,9 +83,18 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
   // S depends only on B, d, c and the free set: refactor only when the free set changed (Solve()
   // has compared B, d and c with what the factor was built from; a warm start on a fixed B
   // re-solves with the factor it has).
+  // One pass over the working set: whether the factor is of this free set, the free set as a
+  // mask (bit j: actuator j free; WlsFactorCache's key) and the mobile free actuators.
   bool same_factor = factor_valid_;
-  for (Eigen::Index j = 0; j < n && same_factor; ++j) {
-    same_factor = factor_free_[j] == (state[j] == BoundState::kFree);
+  std::uint64_t free_set = 0;
+  Eigen::Index free_count = 0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const bool free = state[j] == BoundState::kFree;
+    same_factor &= factor_free_[j] == free;
+    if (free && j < 64) free_set |= std::uint64_t{1} << j;
+    if (!free || !Mobile(d[j])) continue;
+    if (free_count < kMaxAxes) free_index_[free_count] = static_cast<int>(j);
+    ++free_count;
   }
   // Few free actuators (|F| ≤ m): the primal |F|×|F| system (D_F + B_FᵀΓB_F) u_F = D_F u_p,F +
   // B_FᵀΓ(τ − B_X u_X) is the smaller one, and better conditioned when τ is far out of reach
@@ -93,22 +102,12 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
   // F counts the mobile free actuators only: an immobile one (inverse weight below the smallest
   // normal number: f ≲ 0.0014, or 0.011 in float) is a constant at u_p in either form, and
   // left in S it would make S singular where Γ⁻¹ is tiny, as it is in float.
-  Eigen::Index free_count = 0;
-  for (Eigen::Index j = 0; j < n; ++j) {
-    if (state[j] != BoundState::kFree || !Mobile(d[j])) continue;
-    if (free_count < kMaxAxes) free_index_[free_count] = static_cast<int>(j);
-    ++free_count;
-  }
   bool primal = !equality && free_count <= B.rows();
   bool primal_ill_conditioned = false;  // factored, but the Schur form may do better
   if (same_factor) primal = factor_primal_;  // the system the kept factor is of
-  std::uint64_t free_set = 0;  // bit j: actuator j free (WlsFactorCache's key)
   bool cacheable = false;
   if (!same_factor) {
-    for (Eigen::Index j = 0; j < n; ++j) {
-      factor_free_[j] = state[j] == BoundState::kFree;
-      if (factor_free_[j] && j < 64) free_set |= std::uint64_t{1} << j;
-    }
+    for (Eigen::Index j = 0; j < n; ++j) factor_free_[j] = state[j] == BoundState::kFree;
     factor_valid_ = false;
     // WLS: this free set's factor may be kept from earlier (WlsFactorCache).
     cacheable = !equality && options_.cache_factors && WlsFactorCache<Scalar>::IsCacheable(n);
@@ -223,7 +222,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       if (free) candidate_[j] = preferred[j];
       const Scalar at = candidate_[j];
       if (at != 0.0) {
-        for (Eigen::Index i = 0; i < B.rows(); ++i) residual_[i] -= B(i, j) * at;
+        internal::SubtractColumn(B, j, at, residual_.data());
       }
     }
     projected_ = residual_.cwiseQuotient(c);  // Γ r_X
@@ -245,7 +244,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
   for (Eigen::Index j = 0; j < n; ++j) {
     const Scalar at = state[j] == BoundState::kFree ? preferred[j] : u[j];
     if (at == 0.0) continue;
-    for (Eigen::Index i = 0; i < B.rows(); ++i) residual_[i] -= B(i, j) * at;
+    internal::SubtractColumn(B, j, at, residual_.data());
   }
   if (equality || schur_by_qr_) {
     // u_F = u_p,F + the column QR's minimum-norm step: MIN-NORM's, which produces r (λ from the
@@ -359,6 +358,7 @@ void BasicBoxActiveSet<Scalar>::HeldMultipliers(const Matrix& B, const Vector& p
                                                 const Vector& u,
                                                 const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state,
                                                 bool* any_negative) {
+  bool negative = false;
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
     multiplier_scale_[j] = 0.0;
     if (state[j] == BoundState::kFree) {
@@ -370,15 +370,17 @@ void BasicBoxActiveSet<Scalar>::HeldMultipliers(const Matrix& B, const Vector& p
     Scalar g;
     Scalar scale = std::abs(pull);
     if (Mobile(d[j])) {
-      g = offset / d[j] - pull;
-      if (std::isfinite(offset / d[j])) scale += std::abs(offset / d[j]);
+      const Scalar effort = offset / d[j];  // D_j(u_j − u_p,j)
+      g = effort - pull;
+      if (std::abs(effort) <= std::numeric_limits<Scalar>::max()) scale += std::abs(effort);  // finite
     } else {
       g = offset == 0.0 ? -pull : std::copysign(std::numeric_limits<Scalar>::infinity(), offset);
     }
     multiplier_scale_[j] = scale;
     gradient_[j] = g;
-    *any_negative = *any_negative || Multiplier(state[j], g) < 0.0;
+    negative |= Multiplier(state[j], g) < 0.0;
   }
+  *any_negative = *any_negative || negative;
 }
 
 // λ = S⁻¹r with S = Γ⁻¹ + B_F D_F B_Fᵀ and r = τ − B_X u_X − B_F u_p,F: by Woodbury the same λ
@@ -397,7 +399,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSchurMultiplier(const Matrix& B, const Vect
     if (free) AddSymmetricRankOne(schur_, B.data() + j * B.rows(), d[j]);
     const Scalar at = free ? preferred[j] : u[j];
     if (at != 0.0) {
-      for (Eigen::Index i = 0; i < B.rows(); ++i) projected_[i] -= B(i, j) * at;
+      internal::SubtractColumn(B, j, at, projected_.data());
     }
   }
   llt_.compute(schur_);

@@ -13,9 +13,10 @@ namespace {
 template <typename Miss>
 bool WeightedMissWithin(const EffectiveProblem& problem, Miss miss, double tolerance) {
   const double* demand_weight = problem.demand_weight.data();
+  const Eigen::Index m = problem.B.rows();
   double largest_weight = demand_weight[0];  // maxCoeff(): weights are validated finite
   double worst = 0.0;
-  for (Eigen::Index i = 0; i < problem.B.rows(); ++i) {
+  for (Eigen::Index i = 0; i < m; ++i) {
     largest_weight = std::max(largest_weight, demand_weight[i]);
     worst = std::max(worst, demand_weight[i] * std::abs(miss(i)));
   }

@@ -145,14 +145,21 @@ void EffectiveProblemBuilder::UpdateDemand(const Problem& p) {
   // Written out (m ≤ 6): Eigen's expression machinery costs more than the arithmetic here.
   EffectiveProblem& e = effective_;
   const Eigen::Index m = e.tau.size();
+  const double* tau = p.tau.data();
+  const double* stuck_force = stuck_force_.data();
+  double* effective_tau = e.tau.data();
   double largest = 0.0;  // ‖τ‖∞ (validated finite: the order of the maximum does not matter)
   for (Eigen::Index i = 0; i < m; ++i) {
-    e.tau[i] = p.tau[i] - stuck_force_[i];
-    largest = std::max(largest, std::abs(p.tau[i]));
+    effective_tau[i] = tau[i] - stuck_force[i];
+    largest = std::max(largest, std::abs(tau[i]));
   }
   e.gamma = p.gamma;
-  const bool weighted = p.demand_weight.size() == m;
-  for (Eigen::Index i = 0; i < m; ++i) e.demand_weight[i] = weighted ? p.demand_weight[i] : 1.0;
+  double* demand_weight = e.demand_weight.data();
+  if (p.demand_weight.size() == m) {
+    for (Eigen::Index i = 0; i < m; ++i) demand_weight[i] = p.demand_weight[i];
+  } else {
+    for (Eigen::Index i = 0; i < m; ++i) demand_weight[i] = 1.0;
+  }
   e.force_scale = largest + actuator_scale_;
   ApplyRateBox(p);
 }

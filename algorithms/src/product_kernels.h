@@ -15,6 +15,8 @@
 
 #include <Eigen/Core>
 
+#include "ftalloc/static_size.h"
+
 namespace ftalloc::internal {
 
 namespace product_detail {
@@ -26,14 +28,15 @@ void AccumulateShort(const double* A, Eigen::Index cols, const double* x, double
   const Eigen::Index block_cols = cols < 128 ? cols : 16;  // m ≤ 6: Eigen's stride test picks 16
   for (Eigen::Index j2 = 0; j2 < cols; j2 += block_cols) {
     const Eigen::Index jend = j2 + block_cols < cols ? j2 + block_cols : cols;
-    double c[M];
-    for (int i = 0; i < M; ++i) c[i] = 0.0;
-    for (Eigen::Index j = j2; j < jend; ++j) {
-      const double* column = A + j * M;
-      const double xj = x[j];
-      for (int i = 0; i < M; ++i) c[i] += column[i] * xj;
-    }
-    for (int i = 0; i < M; ++i) res[i] = c[i] * alpha + res[i];
+    ForEachAxis(std::integral_constant<int, M>{}, [&](auto... i) {  // unrolled over the rows
+      double c[M] = {};
+      for (Eigen::Index j = j2; j < jend; ++j) {
+        const double* column = A + j * M;
+        const double xj = x[j];
+        ((c[i] += column[i] * xj), ...);
+      }
+      ((res[i] = c[i] * alpha + res[i]), ...);
+    });
   }
 }
 
@@ -42,7 +45,7 @@ template <int N>
 void AccumulateNarrow(const double* A, Eigen::Index rows, const double* x, double alpha, double* res) {
   for (Eigen::Index i = 0; i < rows; ++i) {
     double c = 0.0;
-    for (int j = 0; j < N; ++j) c += A[j * rows + i] * x[j];
+    ForEachAxis(std::integral_constant<int, N>{}, [&](auto... j) { ((c += A[j * rows + i] * x[j]), ...); });
     res[i] = c * alpha + res[i];
   }
 }
@@ -122,14 +125,15 @@ inline double RowDot(const Eigen::MatrixXd& A, Eigen::Index i, const double* x) 
 namespace product_detail {
 template <int M>
 void RowDotsShort(const double* A, Eigen::Index cols, const double* x, double* out) {
-  double c[M];
-  for (int i = 0; i < M; ++i) c[i] = A[i] * x[0];
-  for (Eigen::Index j = 1; j < cols; ++j) {
-    const double* column = A + j * M;
-    const double xj = x[j];
-    for (int i = 0; i < M; ++i) c[i] += column[i] * xj;
-  }
-  for (int i = 0; i < M; ++i) out[i] = c[i];
+  ForEachAxis(std::integral_constant<int, M>{}, [&](auto... i) {  // unrolled over the rows
+    double c[M] = {(A[i] * x[0])...};
+    for (Eigen::Index j = 1; j < cols; ++j) {
+      const double* column = A + j * M;
+      const double xj = x[j];
+      ((c[i] += column[i] * xj), ...);
+    }
+    ((out[i] = c[i]), ...);
+  });
 }
 }  // namespace product_detail
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ftalloc::internal {
 
@@ -168,9 +169,12 @@ void CopyMultipliers(const AxisVector& demand_multiplier, const Eigen::VectorXd&
   const double* weight = inverse_actuator_weight.data();
   const double* g = bound_multiplier.data();
   double* out = solution->bound_multiplier.data();
-  for (Eigen::Index j = 0; j < problem.actuators(); ++j) {
-    const bool immobile = lower[j] == upper[j] || weight[j] == 0.0;
-    out[j] = immobile || !std::isfinite(g[j]) ? 0.0 : g[j];
+  const Eigen::Index n = problem.actuators();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    // Non-short-circuit (&): one branch-free select per actuator. |g| ≤ max() is isfinite(g).
+    const bool reported = (lower[j] != upper[j]) & (weight[j] != 0.0) &
+                          (std::abs(g[j]) <= std::numeric_limits<double>::max());
+    out[j] = reported ? g[j] : 0.0;
   }
 }
 

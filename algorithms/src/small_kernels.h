@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
+#include <utility>
 
 #include "ftalloc/problem.h"
 #include "ftalloc/static_size.h"
@@ -36,23 +38,55 @@ template <typename Scalar>
 inline void SubtractProduct(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B,
                             const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& x, Scalar* __restrict r) {
   WithStaticSize(B.rows(), [&](auto m) {
-    for (Eigen::Index j = 0; j < B.cols(); ++j) {
-      const Scalar xj = x[j];
-      if (xj == Scalar(0)) continue;
-      const Scalar* column = B.data() + j * m;
-      for (Eigen::Index i = 0; i < m; ++i) r[i] -= column[i] * xj;
+    if constexpr (std::is_integral_v<decltype(m)>) {  // a run-time m (beyond kMaxAxes)
+      for (Eigen::Index j = 0; j < B.cols(); ++j) {
+        const Scalar xj = x[j];
+        if (xj == Scalar(0)) continue;
+        const Scalar* column = B.data() + j * m;
+        for (Eigen::Index i = 0; i < m; ++i) r[i] -= column[i] * xj;
+      }
+    } else {  // r held in registers across the columns (the same operations, in the same order)
+      ForEachAxis(m, [&](auto... i) {
+        Scalar sum[] = {r[i]...};
+        const Scalar* column = B.data();
+        const Eigen::Index n = B.cols();
+        for (Eigen::Index j = 0; j < n; ++j, column += m) {
+          const Scalar xj = x[j];
+          if (xj == Scalar(0)) continue;
+          ((sum[i] -= column[i] * xj), ...);
+        }
+        ((r[i] = sum[i]), ...);
+      });
     }
   });
 }
 
 // b_jᵀv for column j of B and an m-vector v.
 template <typename Scalar>
-inline Scalar ColumnDot(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B, Eigen::Index j, const Scalar* v) {
+[[gnu::always_inline]] inline Scalar ColumnDot(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B, Eigen::Index j, const Scalar* v) {
   return WithStaticSize(B.rows(), [&](auto m) {
     const Scalar* column = B.data() + j * m;
     Scalar sum = Scalar(0);
-    for (Eigen::Index i = 0; i < m; ++i) sum += column[i] * v[i];
+    if constexpr (std::is_integral_v<decltype(m)>) {
+      for (Eigen::Index i = 0; i < m; ++i) sum += column[i] * v[i];
+    } else {
+      ForEachAxis(m, [&](auto... i) { ((sum += column[i] * v[i]), ...); });
+    }
     return sum;
+  });
+}
+
+// r ← r − b_j·x_j for column j of B (r not part of B).
+template <typename Scalar>
+[[gnu::always_inline]] inline void SubtractColumn(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B, Eigen::Index j, Scalar xj,
+                           Scalar* __restrict r) {
+  WithStaticSize(B.rows(), [&](auto m) {
+    const Scalar* column = B.data() + j * m;
+    if constexpr (std::is_integral_v<decltype(m)>) {
+      for (Eigen::Index i = 0; i < m; ++i) r[i] -= column[i] * xj;
+    } else {
+      ForEachAxis(m, [&](auto... i) { ((r[i] -= column[i] * xj), ...); });
+    }
   });
 }
 
@@ -63,15 +97,35 @@ inline void CholeskySolveInPlace(const MatrixType& factor, typename MatrixType::
   const Scalar* L = factor.data();
   const Eigen::Index stride = factor.outerStride();
   WithStaticSize(factor.rows(), [&](auto k) {
-    for (Eigen::Index i = 0; i < k; ++i) {  // L y = x
-      Scalar sum = x[i];
-      for (Eigen::Index p = 0; p < i; ++p) sum -= L[i + p * stride] * x[p];
-      x[i] = sum / L[i + i * stride];
-    }
-    for (Eigen::Index i = k - 1; i >= 0; --i) {  // Lᵀ z = y
-      Scalar sum = x[i];
-      for (Eigen::Index p = i + 1; p < k; ++p) sum -= L[p + i * stride] * x[p];
-      x[i] = sum / L[i + i * stride];
+    if constexpr (std::is_integral_v<decltype(k)>) {
+      for (Eigen::Index i = 0; i < k; ++i) {  // L y = x
+        Scalar sum = x[i];
+        for (Eigen::Index p = 0; p < i; ++p) sum -= L[i + p * stride] * x[p];
+        x[i] = sum / L[i + i * stride];
+      }
+      for (Eigen::Index i = k - 1; i >= 0; --i) {  // Lᵀ z = y
+        Scalar sum = x[i];
+        for (Eigen::Index p = i + 1; p < k; ++p) sum -= L[p + i * stride] * x[p];
+        x[i] = sum / L[i + i * stride];
+      }
+    } else {  // the same two loops, unrolled
+      constexpr int K = decltype(k)::value;
+      const auto forward_row = [&](auto row) {  // L y = x, row I = 0, 1, …
+        constexpr int I = decltype(row)::value;
+        Scalar sum = x[I];
+        ForEachAxis(row, [&](auto... p) { ((sum -= L[I + p * stride] * x[p]), ...); });
+        x[I] = sum / L[I + I * stride];
+      };
+      const auto backward_row = [&](auto from_last) {  // Lᵀ z = y, row R = K − 1, K − 2, …
+        constexpr int R = K - 1 - decltype(from_last)::value;
+        Scalar sum = x[R];
+        ForEachAxis(from_last, [&](auto... q) { ((sum -= L[(R + 1 + q) + R * stride] * x[R + 1 + q]), ...); });
+        x[R] = sum / L[R + R * stride];
+      };
+      ForEachAxis(k, [&](auto... i) {
+        (forward_row(i), ...);
+        (backward_row(i), ...);
+      });
     }
   });
 }

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <type_traits>
 
 #include "ftalloc/static_size.h"
 
@@ -25,9 +26,20 @@ inline void AddSymmetricRankOne(MatrixType& S, const typename MatrixType::Scalar
   Scalar* __restrict s = S.data();  // v is not part of S: the compiler may pair the updates
   const Eigen::Index stride = S.outerStride();
   internal::WithStaticSize(S.rows(), [&](auto k) {
-    for (Eigen::Index j = 0; j < k; ++j) {
-      const Scalar scaled = alpha * v[j];
-      for (Eigen::Index i = j; i < k; ++i) s[i + j * stride] += scaled * v[i];
+    if constexpr (std::is_integral_v<decltype(k)>) {
+      for (Eigen::Index j = 0; j < k; ++j) {
+        const Scalar scaled = alpha * v[j];
+        for (Eigen::Index i = j; i < k; ++i) s[i + j * stride] += scaled * v[i];
+      }
+    } else {  // the same loops, unrolled (internal::ForEachAxis)
+      constexpr int K = decltype(k)::value;
+      const auto update_column = [&](auto column) {  // j = column: S(i, j) += (α v_j) v_i, i ≥ j
+        constexpr int J = decltype(column)::value;
+        const Scalar scaled = alpha * v[J];
+        internal::ForEachAxis(std::integral_constant<int, K - J>{},
+                              [&](auto... q) { ((s[(J + q) + J * stride] += scaled * v[J + q]), ...); });
+      };
+      internal::ForEachAxis(k, [&](auto... j) { (update_column(j), ...); });
     }
   });
 }

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <type_traits>
+#include <utility>
 
 #include "ftalloc/problem.h"
 
@@ -29,6 +30,18 @@ template <typename F>
     case 6: return f(std::integral_constant<int, 6>{});
     default: return f(k);
   }
+}
+
+// f(integral_constant<int, 0>{}, …, integral_constant<int, M − 1>{}): a loop of M trips at a
+// compile-time M, written as a fold over the pack — ((sum += a[i] * b[i]), ...) — is unrolled
+// completely, in the loop's order. GCC at -O2 keeps an M-trip loop as a loop (for M = 6 and
+// double, three packet trips with a counter and the accumulators on the stack), and ignores an
+// unroll pragma inside these lambdas. Same operations, same order: the same bits.
+template <int M, typename F>
+[[gnu::always_inline]] inline decltype(auto) ForEachAxis(std::integral_constant<int, M>, F&& f) {
+  return [&]<int... I>(std::integer_sequence<int, I...>) -> decltype(auto) {
+    return f(std::integral_constant<int, I>{}...);
+  }(std::make_integer_sequence<int, M>{});
 }
 
 }  // namespace ftalloc::internal
