@@ -133,7 +133,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       primal_.resize(free_count, free_count);
       for (Eigen::Index a = 0; a < free_count; ++a) {
         for (Eigen::Index b = 0; b <= a; ++b) {
-          primal_(a, b) = (B.col(free_index_[a]).array() * B.col(free_index_[b]).array() / c.array()).sum();
+          primal_(a, b) = internal::WeightedColumnDot(B, free_index_[a], free_index_[b], c.data());  // b_aᵀΓb_b
         }
         primal_(a, a) += 1.0 / d[free_index_[a]];
       }

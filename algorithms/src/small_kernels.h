@@ -76,6 +76,24 @@ template <typename Scalar>
   });
 }
 
+// Σ_i B(i, j)·B(i, k) / c_i for columns j and k of B: b_jᵀΓb_k with Γ = diag(1/c), summed from
+// the first axis (H_FF's entries).
+template <typename Scalar>
+[[gnu::always_inline]] inline Scalar WeightedColumnDot(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B,
+                                                       Eigen::Index j, Eigen::Index k, const Scalar* c) {
+  return WithStaticSize(B.rows(), [&](auto m) {
+    const Scalar* left = B.data() + j * m;
+    const Scalar* right = B.data() + k * m;
+    Scalar sum = Scalar(0);
+    if constexpr (std::is_integral_v<decltype(m)>) {
+      for (Eigen::Index i = 0; i < m; ++i) sum += left[i] * right[i] / c[i];
+    } else {
+      ForEachAxis(m, [&](auto... i) { ((sum += left[i] * right[i] / c[i]), ...); });
+    }
+    return sum;
+  });
+}
+
 // r ← r − b_j·x_j for column j of B (r not part of B).
 template <typename Scalar>
 [[gnu::always_inline]] inline void SubtractColumn(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B, Eigen::Index j, Scalar xj,

@@ -200,5 +200,35 @@ TEST(WlsFactorCache, MinNormKeepsNoFactor) {
   EXPECT_EQ(solver.kept_factors(), 0);
 }
 
+// The container itself: a kept factor is found under its own free set only; a set of two
+// entries keeps the newest two of the free sets hashed to it; Clear() forgets all.
+TEST(WlsFactorCache, FindsWhatWasAddedAndForgetsOnClear) {
+  WlsFactorCache<double> cache;
+  EXPECT_EQ(cache.Find(0b1011), nullptr);
+  for (std::uint64_t free_set = 1; free_set <= 20; ++free_set) cache.Add(free_set).rank = static_cast<int>(free_set);
+  int found = 0;
+  for (std::uint64_t free_set = 1; free_set <= 20; ++free_set) {
+    const WlsFactorCache<double>::Factor* kept = cache.Find(free_set);
+    if (kept == nullptr) continue;
+    ++found;
+    EXPECT_EQ(kept->rank, static_cast<int>(free_set)) << "another free set's factor";
+  }
+  EXPECT_EQ(found, cache.size());
+  EXPECT_GE(found, 14);  // 20 keys over 32 sets of two: only a set hit three times loses one
+  EXPECT_EQ(cache.Find(21), nullptr);
+  // Many keys: at most two per set are kept, the newest ones, and size() never passes 64.
+  for (std::uint64_t free_set = 100; free_set < 400; ++free_set) cache.Add(free_set).rank = static_cast<int>(free_set);
+  EXPECT_LE(cache.size(), WlsFactorCache<double>::kCapacity);
+  EXPECT_NE(cache.Find(399), nullptr);  // the newest of its set
+  EXPECT_NE(cache.Find(398), nullptr);
+  cache.Clear();
+  EXPECT_EQ(cache.size(), 0);
+  for (std::uint64_t free_set = 1; free_set < 400; ++free_set) EXPECT_EQ(cache.Find(free_set), nullptr);
+  cache.Add(7).rank = 70;
+  ASSERT_NE(cache.Find(7), nullptr);
+  EXPECT_EQ(cache.Find(7)->rank, 70);
+  EXPECT_EQ(cache.size(), 1);
+}
+
 }  // namespace
 }  // namespace ftalloc

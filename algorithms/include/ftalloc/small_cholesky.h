@@ -69,26 +69,57 @@ class SmallCholesky {
     Scalar* a = factor_.data();
     const Eigen::Index stride = factor_.outerStride();
     return internal::WithStaticSize(factor_.rows(), [&](auto size) {
-      for (Eigen::Index k = 0; k < size; ++k) {
-        Scalar x = a[k + k * stride];
-        if (k > 0) {
-          Scalar squares = a[k] * a[k];
-          for (Eigen::Index p = 1; p < k; ++p) squares += a[k + p * stride] * a[k + p * stride];
-          x -= squares;
-        }
-        if (x <= Scalar(0)) return false;
-        x = std::sqrt(x);
-        a[k + k * stride] = x;
-        for (Eigen::Index i = k + 1; i < size; ++i) {
+      if constexpr (std::is_integral_v<decltype(size)>) {
+        for (Eigen::Index k = 0; k < size; ++k) {
+          Scalar x = a[k + k * stride];
           if (k > 0) {
-            Scalar sum = Scalar(0);
-            for (Eigen::Index p = 0; p < k; ++p) sum += a[i + p * stride] * a[k + p * stride];
-            a[i + k * stride] -= sum;
+            Scalar squares = a[k] * a[k];
+            for (Eigen::Index p = 1; p < k; ++p) squares += a[k + p * stride] * a[k + p * stride];
+            x -= squares;
           }
-          a[i + k * stride] /= x;
+          if (x <= Scalar(0)) return false;
+          x = std::sqrt(x);
+          a[k + k * stride] = x;
+          for (Eigen::Index i = k + 1; i < size; ++i) {
+            if (k > 0) {
+              Scalar sum = Scalar(0);
+              for (Eigen::Index p = 0; p < k; ++p) sum += a[i + p * stride] * a[k + p * stride];
+              a[i + k * stride] -= sum;
+            }
+            a[i + k * stride] /= x;
+          }
         }
+        return true;
+      } else {  // the same loops, unrolled (internal::ForEachAxis); && stops at a failed pivot
+        constexpr int kSize = decltype(size)::value;
+        const auto factor_column = [&](auto column) -> bool {
+          constexpr int K = decltype(column)::value;
+          Scalar x = a[K + K * stride];
+          if constexpr (K > 0) {
+            Scalar squares = a[K] * a[K];
+            internal::ForEachAxis(std::integral_constant<int, K - 1>{}, [&](auto... q) {
+              ((squares += a[K + (q + 1) * stride] * a[K + (q + 1) * stride]), ...);
+            });
+            x -= squares;
+          }
+          if (x <= Scalar(0)) return false;
+          x = std::sqrt(x);
+          a[K + K * stride] = x;
+          const auto below = [&](auto offset) {  // row i = K + 1 + offset
+            const Eigen::Index i = K + 1 + decltype(offset)::value;
+            if constexpr (K > 0) {
+              Scalar sum = Scalar(0);
+              internal::ForEachAxis(std::integral_constant<int, K>{},
+                                    [&](auto... p) { ((sum += a[i + p * stride] * a[K + p * stride]), ...); });
+              a[i + K * stride] -= sum;
+            }
+            a[i + K * stride] /= x;
+          };
+          internal::ForEachAxis(std::integral_constant<int, kSize - 1 - K>{}, [&](auto... r) { (below(r), ...); });
+          return true;
+        };
+        return internal::ForEachAxis(size, [&](auto... k) { return (factor_column(k) && ...); });
       }
-      return true;
     });
   }
 

@@ -10,9 +10,13 @@
 // d or c change.
 //
 // Capacity and storage are fixed (kCapacity entries of m×m ≤ 6×6, inside the object): no heap use.
-// Replacement is first-in first-out, which is deterministic and, for the handful of free sets
-// a trajectory visits, as good as least-recently-used. The free set is a 64-bit mask, so
-// problems with more than 64 actuators are not cached (IsCacheable()).
+// It is two-way set-associative: a free set's mask, hashed, picks one of kSets sets of two
+// entries, and a new factor replaces the older of the two — so a lookup compares two keys, not
+// up to 64 (a linear scan of them cost a cold (6,8) solve ~390 instructions). Deterministic;
+// for the few dozen free sets a vehicle's demands visit, about as good as first-in first-out
+// over all 64. Clear() is a new generation (entries of an older one are empty), not 64 writes.
+// The free set is a 64-bit mask, so problems with more than 64 actuators are not cached
+// (IsCacheable()).
 #pragma once
 
 #include <Eigen/Core>
@@ -30,6 +34,8 @@ class WlsFactorCache {
   using AxisMatrix = typename ScalarTypes<Scalar>::AxisMatrix;
 
   static constexpr int kCapacity = 64;
+  static constexpr int kWays = 2;
+  static constexpr int kSets = kCapacity / kWays;
   static constexpr int kMaxActuators = 64;
 
   // One factored subproblem, with what the active set derived from the factor.
@@ -46,33 +52,51 @@ class WlsFactorCache {
   // Forgets every factor: the owner calls it whenever B, d or c change (compared bit for bit).
   void Clear() {
     count_ = 0;
-    next_ = 0;
+    if (++generation_ != 0) return;
+    generation_of_.fill(0);  // wrapped after 2³² clears: 0 is "never filled", start again at 1
+    generation_ = 1;
   }
 
-  // The factor of free set `free_set` (bit j: actuator j free), or nullptr. The keys are
-  // scanned apart from the factors: a miss reads 512 bytes, not every factor.
+  // The factor of free set `free_set` (bit j: actuator j free), or nullptr.
   const Factor* Find(std::uint64_t free_set) const {
-    for (int k = 0; k < count_; ++k) {
-      if (free_sets_[k] == free_set) return &factors_[k];
+    const int first = kWays * Set(free_set);
+    for (int entry = first; entry < first + kWays; ++entry) {
+      if (generation_of_[entry] == generation_ && free_sets_[entry] == free_set) return &factors_[entry];
     }
     return nullptr;
   }
 
-  // The slot for free set `free_set`'s new factor (the oldest one's once full); the caller fills it.
+  // The entry for free set `free_set`'s new factor (an empty one of its set, else the older of
+  // the two); the caller fills it. `free_set` must not be kept already (Find() missed it).
   Factor& Add(std::uint64_t free_set) {
-    const int slot = next_;
-    next_ = (next_ + 1) % kCapacity;
-    if (count_ < kCapacity) ++count_;
-    free_sets_[slot] = free_set;
-    return factors_[slot];
+    const int set = Set(free_set);
+    int way = older_way_[set];
+    for (int w = kWays - 1; w >= 0; --w) {
+      if (generation_of_[kWays * set + w] != generation_) way = w;  // an empty one first
+    }
+    const int entry = kWays * set + way;
+    if (generation_of_[entry] != generation_) ++count_;
+    older_way_[set] = static_cast<std::uint8_t>((way + 1) % kWays);
+    free_sets_[entry] = free_set;
+    generation_of_[entry] = generation_;
+    return factors_[entry];
   }
 
-  int size() const { return count_; }
+  int size() const { return count_; }  // entries of this generation
 
  private:
+  // Fibonacci hashing of the mask onto the kSets = 32 sets (its top 5 bits).
+  static int Set(std::uint64_t free_set) {
+    static_assert(kSets == 32, "Set() takes the top 5 bits of the product");
+    return static_cast<int>((free_set * 0x9E3779B97F4A7C15ull) >> 59);
+  }
+
   std::array<std::uint64_t, kCapacity> free_sets_{};
+  std::array<std::uint32_t, kCapacity> generation_of_{};  // 0: never filled
+  std::array<std::uint8_t, kSets> older_way_{};
+  std::uint32_t generation_ = 1;
+  int count_ = 0;
   std::array<Factor, kCapacity> factors_{};
-  int count_ = 0, next_ = 0;
 };
 
 }  // namespace ftalloc
