@@ -215,16 +215,13 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
   if (primal) {
     // r_X = τ − B_X u_X (X: the held actuators and the immobile free ones, at u_p);
     // u_F = H_FF⁻¹ (D_F u_p,F + B_FᵀΓ r_X); λ = Γ(τ − B u).
-    residual_ = tau;
     for (Eigen::Index j = 0; j < n; ++j) {
-      const bool free = state[j] == BoundState::kFree;
-      if (free && Mobile(d[j])) continue;
-      if (free) candidate_[j] = preferred[j];
-      const Scalar at = candidate_[j];
-      if (at != 0.0) {
-        internal::SubtractColumn(B, j, at, residual_.data());
-      }
+      if (state[j] == BoundState::kFree && !Mobile(d[j])) candidate_[j] = preferred[j];
     }
+    residual_ = tau;
+    internal::SubtractProductOf(
+        B, [&](Eigen::Index j) { return state[j] == BoundState::kFree && Mobile(d[j]) ? Scalar(0) : candidate_[j]; },
+        residual_.data());
     projected_ = residual_.cwiseQuotient(c);  // Γ r_X
     primal_rhs_.resize(free_count);
     for (Eigen::Index a = 0; a < free_count; ++a) {
@@ -241,11 +238,8 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
   }
   // r = τ − B_X u_X − B_F u_p,F
   residual_ = tau;
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const Scalar at = state[j] == BoundState::kFree ? preferred[j] : u[j];
-    if (at == 0.0) continue;
-    internal::SubtractColumn(B, j, at, residual_.data());
-  }
+  internal::SubtractProductOf(
+      B, [&](Eigen::Index j) { return state[j] == BoundState::kFree ? preferred[j] : u[j]; }, residual_.data());
   if (equality || schur_by_qr_) {
     // u_F = u_p,F + the column QR's minimum-norm step: MIN-NORM's, which produces r (λ from the
     // same factors); WLS's, D_F^-½ z_F from S's square root, after which λ = Γ(τ − Bu) is formed
@@ -393,15 +387,12 @@ bool BasicBoxActiveSet<Scalar>::SolveSchurMultiplier(const Matrix& B, const Vect
                                                      const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
   schur_.setZero();
   schur_.diagonal() = c;
-  projected_ = tau;  // r (residual_ keeps τ − Bu, the demand miss, should this fail)
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
-    const bool free = state[j] == BoundState::kFree;
-    if (free) AddSymmetricRankOne(schur_, B.data() + j * B.rows(), d[j]);
-    const Scalar at = free ? preferred[j] : u[j];
-    if (at != 0.0) {
-      internal::SubtractColumn(B, j, at, projected_.data());
-    }
+    if (state[j] == BoundState::kFree) AddSymmetricRankOne(schur_, B.data() + j * B.rows(), d[j]);
   }
+  projected_ = tau;  // r (residual_ keeps τ − Bu, the demand miss, should this fail)
+  internal::SubtractProductOf(
+      B, [&](Eigen::Index j) { return state[j] == BoundState::kFree ? preferred[j] : u[j]; }, projected_.data());
   llt_.compute(schur_);
   if (llt_.info() != Eigen::Success) return false;
   // Unrefined, so only where one solve is accurate (the Schur path's refinement criterion).

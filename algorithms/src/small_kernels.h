@@ -32,26 +32,27 @@ inline bool AllFinite(const Vector& v) {
   return finite;
 }
 
-// r ← r − B·x (B column-major m×n; columns with x_j = 0 skipped). In the scalar of B. r is
-// not part of B or x.
-template <typename Scalar>
-inline void SubtractProduct(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B,
-                            const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& x, Scalar* __restrict r) {
+// r ← r − Σ_j b_j·x_j over the columns of B in order, x_j = coefficient(j) (columns with x_j = 0
+// skipped), r not part of B. In the scalar of B. At a compile-time m, r is held in registers
+// across the columns (a store and a load of r per column would chain the columns through memory).
+template <typename Scalar, typename Coefficient>
+[[gnu::always_inline]] inline void SubtractProductOf(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B,
+                                                     Coefficient coefficient, Scalar* __restrict r) {
   WithStaticSize(B.rows(), [&](auto m) {
+    const Eigen::Index n = B.cols();
     if constexpr (std::is_integral_v<decltype(m)>) {  // a run-time m (beyond kMaxAxes)
-      for (Eigen::Index j = 0; j < B.cols(); ++j) {
-        const Scalar xj = x[j];
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const Scalar xj = coefficient(j);
         if (xj == Scalar(0)) continue;
         const Scalar* column = B.data() + j * m;
         for (Eigen::Index i = 0; i < m; ++i) r[i] -= column[i] * xj;
       }
-    } else {  // r held in registers across the columns (the same operations, in the same order)
+    } else {  // the same operations, in the same order
       ForEachAxis(m, [&](auto... i) {
         Scalar sum[] = {r[i]...};
         const Scalar* column = B.data();
-        const Eigen::Index n = B.cols();
         for (Eigen::Index j = 0; j < n; ++j, column += m) {
-          const Scalar xj = x[j];
+          const Scalar xj = coefficient(j);
           if (xj == Scalar(0)) continue;
           ((sum[i] -= column[i] * xj), ...);
         }
@@ -59,6 +60,14 @@ inline void SubtractProduct(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::D
       });
     }
   });
+}
+
+// r ← r − B·x (columns with x_j = 0 skipped).
+template <typename Scalar>
+inline void SubtractProduct(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B,
+                            const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& x, Scalar* __restrict r) {
+  const Scalar* values = x.data();
+  SubtractProductOf(B, [values](Eigen::Index j) { return values[j]; }, r);
 }
 
 // b_jᵀv for column j of B and an m-vector v.
@@ -91,20 +100,6 @@ template <typename Scalar>
       ForEachAxis(m, [&](auto... i) { ((sum += left[i] * right[i] / c[i]), ...); });
     }
     return sum;
-  });
-}
-
-// r ← r − b_j·x_j for column j of B (r not part of B).
-template <typename Scalar>
-[[gnu::always_inline]] inline void SubtractColumn(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B, Eigen::Index j, Scalar xj,
-                           Scalar* __restrict r) {
-  WithStaticSize(B.rows(), [&](auto m) {
-    const Scalar* column = B.data() + j * m;
-    if constexpr (std::is_integral_v<decltype(m)>) {
-      for (Eigen::Index i = 0; i < m; ++i) r[i] -= column[i] * xj;
-    } else {
-      ForEachAxis(m, [&](auto... i) { ((r[i] -= column[i] * xj), ...); });
-    }
   });
 }
 
