@@ -23,13 +23,22 @@ bool SameBytes(const A& a, const B& b) {
          std::memcmp(a.data(), b.data(), sizeof(typename A::Scalar) * static_cast<std::size_t>(a.size())) == 0;
 }
 
-// Whether every entry of v is finite: std::isfinite in a plain loop (Eigen's allFinite() forms
-// v − v and reduces it, several times the instructions at these sizes).
+// Whether every entry of v is finite. x·0 is ±0 for a finite x and NaN for ±∞ or NaN, so the
+// sum of the x·0 is 0 exactly when every x is finite: a multiply and an add per entry, in two
+// independent sums (a packed pair), where std::isfinite costs a compare and flag logic each
+// (Eigen's allFinite() forms v − v and reduces it, several times more at these sizes).
 template <typename Vector>
 inline bool AllFinite(const Vector& v) {
-  bool finite = true;
-  for (Eigen::Index i = 0; i < v.size(); ++i) finite &= std::isfinite(v[i]);
-  return finite;
+  using Scalar = typename Vector::Scalar;
+  const Eigen::Index n = v.size();
+  Scalar even = Scalar(0), odd = Scalar(0);
+  Eigen::Index i = 0;
+  for (; i + 1 < n; i += 2) {
+    even += v[i] * Scalar(0);
+    odd += v[i + 1] * Scalar(0);
+  }
+  if (i < n) even += v[i] * Scalar(0);
+  return even + odd == Scalar(0);
 }
 
 // r ← r − Σ_j b_j·x_j over the columns of B in order, x_j = coefficient(j) (columns with x_j = 0
