@@ -114,11 +114,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     const typename WlsFactorCache<Scalar>::Factor* kept = cacheable ? factor_cache_.Find(free_set) : nullptr;
     if (kept != nullptr) {
       primal = kept->primal;
-      if (primal) {
-        primal_llt_ = kept->cholesky;
-      } else {
-        llt_ = kept->cholesky;
-      }
+      factor_ = &kept->cholesky;  // used where it is kept: not copied
       factor_primal_ = primal;
       schur_by_qr_ = false;
       refine_ = kept->refine;
@@ -203,11 +199,12 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     if (cacheable && !schur_by_qr_) {
       typename WlsFactorCache<Scalar>::Factor& slot = factor_cache_.Add(free_set);
       slot.primal = primal;
-      slot.cholesky = primal ? primal_llt_ : llt_;
+      slot.cholesky = primal ? primal_llt_ : llt_;  // a copy: factor_ stays on the solver's own
       slot.refine = refine_;
       slot.rank = rank_;
       slot.cancellation_gain = cancellation_gain_;
     }
+    factor_ = primal ? &primal_llt_ : &llt_;
     factor_valid_ = true;
   }
   candidate_ = u;
@@ -227,7 +224,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     for (Eigen::Index a = 0; a < free_count; ++a) {
       primal_rhs_[a] = preferred[free_index_[a]] / d[free_index_[a]] + internal::ColumnDot(B, free_index_[a], projected_.data());
     }
-    internal::CholeskySolveInPlace(primal_llt_.matrixLLT(), primal_rhs_.data());
+    internal::CholeskySolveInPlace(factor_->matrixLLT(), primal_rhs_.data());
     for (Eigen::Index a = 0; a < free_count; ++a) candidate_[free_index_[a]] = primal_rhs_[a];
     residual_ = tau;
     internal::SubtractProduct(B, candidate_, residual_.data());
@@ -262,7 +259,8 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
   }
   lambda_source_ = LambdaSource::kSolved;
   lambda_ = residual_;
-  internal::CholeskySolveInPlace(llt_.matrixLLT(), lambda_.data());
+  lambda_factor_ = factor_;
+  internal::CholeskySolveInPlace(factor_->matrixLLT(), lambda_.data());
   for (Eigen::Index j = 0; j < n; ++j) {
     if (state[j] == BoundState::kFree) {
       candidate_[j] = preferred[j] + (Mobile(d[j]) ? d[j] * internal::ColumnDot(B, j, lambda_.data()) : Scalar(0));
@@ -279,7 +277,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       projected_ = tau;
       internal::SubtractProduct(B, candidate_, projected_.data());
       projected_ -= c.cwiseProduct(lambda_);
-      internal::CholeskySolveInPlace(llt_.matrixLLT(), projected_.data());
+      internal::CholeskySolveInPlace(factor_->matrixLLT(), projected_.data());
       lambda_ += projected_;
       for (Eigen::Index j = 0; j < n; ++j) {
         if (state[j] == BoundState::kFree && Mobile(d[j])) {
@@ -340,7 +338,7 @@ void BasicBoxActiveSet<Scalar>::RefineFreeCommands(const Matrix& B, const Vector
     const Scalar* column = B.data() + j * m;
     for (Eigen::Index i = 0; i < m; ++i) residual_[i] += newton_[j] * column[i];
   }
-  internal::CholeskySolveInPlace(llt_.matrixLLT(), residual_.data());  // S⁻¹B_F D_F⁻¹ g_F
+  internal::CholeskySolveInPlace(factor_->matrixLLT(), residual_.data());  // S⁻¹B_F D_F⁻¹ g_F
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
     if (state[j] != BoundState::kFree || !Mobile(d[j])) continue;
     candidate_[j] -= newton_[j] - d[j] * internal::ColumnDot(B, j, residual_.data());
@@ -379,8 +377,8 @@ void BasicBoxActiveSet<Scalar>::HeldMultipliers(const Matrix& B, const Vector& p
 
 // λ = S⁻¹r with S = Γ⁻¹ + B_F D_F B_Fᵀ and r = τ − B_X u_X − B_F u_p,F: by Woodbury the same λ
 // as Γ(τ − Bu) at the subproblem's minimiser, without the cancellation in τ − Bu. Leaves S's
-// Cholesky factor in llt_ (free on the primal path, whose factor is primal_llt_; the next
-// change of the free set refactors). False when Cholesky fails (S numerically singular).
+// Cholesky factor in llt_ (free on the primal path, whose factor is factor_: primal_llt_ or
+// a kept one; the next change of the free set refactors). False when Cholesky fails (S numerically singular).
 template <typename Scalar>
 bool BasicBoxActiveSet<Scalar>::SolveSchurMultiplier(const Matrix& B, const Vector& tau, const Vector& preferred,
                                                      const Vector& d, const Vector& c, const Vector& u,
@@ -399,6 +397,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSchurMultiplier(const Matrix& B, const Vect
   const auto diagonal = llt_.matrixLLT().diagonal().cwiseAbs();
   if (diagonal.maxCoeff() > std::sqrt(options_.refine_condition) * diagonal.minCoeff()) return false;
   lambda_ = projected_;
+  lambda_factor_ = &llt_;
   internal::CholeskySolveInPlace(llt_.matrixLLT(), lambda_.data());
   lambda_source_ = LambdaSource::kSolved;
   lambda_at_candidate_ = false;
@@ -523,6 +522,7 @@ bool BasicBoxActiveSet<Scalar>::MovedBeyondResolution(const Vector& to, const Ve
 template <typename Scalar>
 void BasicBoxActiveSet<Scalar>::KeepWlsFactor() {
   kept_factor_valid_ = factor_valid_ && !schur_by_qr_;
+  kept_factor_ = factor_;
   kept_factor_c_ = factor_c_;
   kept_factor_problem_key_ = factor_problem_key_;
   kept_factor_free_ = factor_free_;
@@ -534,6 +534,7 @@ void BasicBoxActiveSet<Scalar>::KeepWlsFactor() {
 template <typename Scalar>
 void BasicBoxActiveSet<Scalar>::RestoreWlsFactor() {
   factor_valid_ = kept_factor_valid_;
+  factor_ = kept_factor_;
   factor_c_ = kept_factor_c_;
   factor_problem_key_ = kept_factor_problem_key_;
   factor_free_ = kept_factor_free_;
@@ -582,7 +583,7 @@ template <typename Scalar>
 Scalar BasicBoxActiveSet<Scalar>::SolvedMultiplierNoise(const Matrix& B, const Vector& c, Eigen::Index j,
                                                         Scalar residual_rounding) {
   noise_direction_ = B.col(j);
-  internal::CholeskySolveInPlace(llt_.matrixLLT(), noise_direction_.data());
+  internal::CholeskySolveInPlace(lambda_factor_->matrixLLT(), noise_direction_.data());
   return SolvedMultiplierNoiseThrough(noise_direction_.norm(), B, c, j, residual_rounding);
 }
 

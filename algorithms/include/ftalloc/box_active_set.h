@@ -155,6 +155,9 @@ class BasicBoxActiveSet {
   using AxisMatrix = typename ScalarTypes<Scalar>::AxisMatrix;
 
   explicit BasicBoxActiveSet(BoxActiveSetOptions options = BoxActiveSetOptionsFor<Scalar>()) : options_(options) {}
+  // Not copied or moved: factor_ points into the solver's own storage.
+  BasicBoxActiveSet(const BasicBoxActiveSet&) = delete;
+  BasicBoxActiveSet& operator=(const BasicBoxActiveSet&) = delete;
 
   // Sizes the workspace; Solve() allocates nothing afterwards.
   void Resize(int axes, int actuators);
@@ -294,6 +297,15 @@ class BasicBoxActiveSet {
   int kept_rank_ = 0;
   AxisMatrix primal_;                     // |F|×|F|, H_FF = D_F + B_FᵀΓB_F when |F| ≤ m
   SmallCholesky<AxisMatrix> primal_llt_;
+  // WLS: the Cholesky factor of the current subproblem's system (S or H_FF), where it is:
+  // llt_, primal_llt_ or an entry of factor_cache_ (used in place, not copied out). Valid while
+  // factor_valid_ and not schur_by_qr_. A kept entry is replaced only when a new free set is
+  // factored, which first points factor_ at the solver's own factor.
+  const SmallCholesky<AxisMatrix>* factor_ = nullptr;
+  const SmallCholesky<AxisMatrix>* kept_factor_ = nullptr;  // factor_ across the polish
+  // The factor of the S that λ was last solved from (kSolved, kRefined): factor_ on the Schur
+  // path, llt_ after SolveSchurMultiplier().
+  const SmallCholesky<AxisMatrix>* lambda_factor_ = nullptr;
   AxisVector primal_rhs_;                 // |F|
   Eigen::Matrix<int, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxAxes, 1> free_index_{kMaxAxes};
   Vector candidate_;             // n
