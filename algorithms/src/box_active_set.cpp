@@ -224,7 +224,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     for (Eigen::Index a = 0; a < free_count; ++a) {
       primal_rhs_[a] = preferred[free_index_[a]] / d[free_index_[a]] + internal::ColumnDot(B, free_index_[a], projected_.data());
     }
-    internal::CholeskySolveInPlace(factor_->matrixLLT(), primal_rhs_.data());
+    internal::CholeskySolveInPlace(*factor_, primal_rhs_.data());
     for (Eigen::Index a = 0; a < free_count; ++a) candidate_[free_index_[a]] = primal_rhs_[a];
     residual_ = tau;
     internal::SubtractProduct(B, candidate_, residual_.data());
@@ -260,7 +260,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
   lambda_source_ = LambdaSource::kSolved;
   lambda_ = residual_;
   lambda_factor_ = factor_;
-  internal::CholeskySolveInPlace(factor_->matrixLLT(), lambda_.data());
+  internal::CholeskySolveInPlace(*factor_, lambda_.data());
   for (Eigen::Index j = 0; j < n; ++j) {
     if (state[j] == BoundState::kFree) {
       candidate_[j] = preferred[j] + (Mobile(d[j]) ? d[j] * internal::ColumnDot(B, j, lambda_.data()) : Scalar(0));
@@ -277,7 +277,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       projected_ = tau;
       internal::SubtractProduct(B, candidate_, projected_.data());
       projected_ -= c.cwiseProduct(lambda_);
-      internal::CholeskySolveInPlace(factor_->matrixLLT(), projected_.data());
+      internal::CholeskySolveInPlace(*factor_, projected_.data());
       lambda_ += projected_;
       for (Eigen::Index j = 0; j < n; ++j) {
         if (state[j] == BoundState::kFree && Mobile(d[j])) {
@@ -338,7 +338,7 @@ void BasicBoxActiveSet<Scalar>::RefineFreeCommands(const Matrix& B, const Vector
     const Scalar* column = B.data() + j * m;
     for (Eigen::Index i = 0; i < m; ++i) residual_[i] += newton_[j] * column[i];
   }
-  internal::CholeskySolveInPlace(factor_->matrixLLT(), residual_.data());  // S⁻¹B_F D_F⁻¹ g_F
+  internal::CholeskySolveInPlace(*factor_, residual_.data());  // S⁻¹B_F D_F⁻¹ g_F
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
     if (state[j] != BoundState::kFree || !Mobile(d[j])) continue;
     candidate_[j] -= newton_[j] - d[j] * internal::ColumnDot(B, j, residual_.data());
@@ -398,7 +398,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSchurMultiplier(const Matrix& B, const Vect
   if (diagonal.maxCoeff() > std::sqrt(options_.refine_condition) * diagonal.minCoeff()) return false;
   lambda_ = projected_;
   lambda_factor_ = &llt_;
-  internal::CholeskySolveInPlace(llt_.matrixLLT(), lambda_.data());
+  internal::CholeskySolveInPlace(llt_, lambda_.data());
   lambda_source_ = LambdaSource::kSolved;
   lambda_at_candidate_ = false;
   return internal::AllFinite(lambda_);
@@ -583,7 +583,7 @@ template <typename Scalar>
 Scalar BasicBoxActiveSet<Scalar>::SolvedMultiplierNoise(const Matrix& B, const Vector& c, Eigen::Index j,
                                                         Scalar residual_rounding) {
   noise_direction_ = B.col(j);
-  internal::CholeskySolveInPlace(lambda_factor_->matrixLLT(), noise_direction_.data());
+  internal::CholeskySolveInPlace(*lambda_factor_, noise_direction_.data());
   return SolvedMultiplierNoiseThrough(noise_direction_.norm(), B, c, j, residual_rounding);
 }
 

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "ftalloc/problem.h"
+#include "ftalloc/small_cholesky.h"
 #include "ftalloc/static_size.h"
 
 namespace ftalloc::internal {
@@ -112,37 +113,57 @@ template <typename Scalar>
   });
 }
 
-// x ← (L Lᵀ)⁻¹ x, with L the lower triangle of `factor` (SmallCholesky::matrixLLT() or Eigen::LLT::matrixLLT()), k×k, any scalar.
+// x ← (L Lᵀ)⁻¹ x for the factor L Lᵀ of `cholesky` (SmallCholesky after a successful
+// compute()), k×k, any scalar: forward then backward substitution, each row's sum from the
+// first term, then (double) times 1/l_ii or (float) divided by l_ii. In double the k
+// reciprocals are formed first, independent of x and of each other, so they overlap: dividing
+// would put 2k long-latency divisions one after another on the solve's critical path (cold
+// (5,8) p50 1.13 → 1.05 of factor+solve). Float keeps the division: with the rounded
+// reciprocal its answers on BlueROV2's symmetric thrusters took more working-set changes
+// (+1.4…+2.6 % mean iterations on six vehicle sets of the gate; double's were unchanged).
 template <typename MatrixType>
-inline void CholeskySolveInPlace(const MatrixType& factor, typename MatrixType::Scalar* x) {
+inline void CholeskySolveInPlace(const SmallCholesky<MatrixType>& cholesky, typename MatrixType::Scalar* x) {
   using Scalar = typename MatrixType::Scalar;
-  const Scalar* L = factor.data();
-  const Eigen::Index stride = factor.outerStride();
-  WithStaticSize(factor.rows(), [&](auto k) {
+  constexpr bool kReciprocal = std::is_same_v<Scalar, double>;
+  const Scalar* L = cholesky.matrixLLT().data();
+  const Eigen::Index stride = cholesky.matrixLLT().outerStride();
+  WithStaticSize(cholesky.matrixLLT().rows(), [&](auto k) {
     if constexpr (std::is_integral_v<decltype(k)>) {
+      const auto finish = [&](Eigen::Index i, Scalar sum) {  // (beyond kMaxAxes: not time-critical)
+        return kReciprocal ? sum * (Scalar(1) / L[i + i * stride]) : sum / L[i + i * stride];
+      };
       for (Eigen::Index i = 0; i < k; ++i) {  // L y = x
         Scalar sum = x[i];
         for (Eigen::Index p = 0; p < i; ++p) sum -= L[i + p * stride] * x[p];
-        x[i] = sum / L[i + i * stride];
+        x[i] = finish(i, sum);
       }
       for (Eigen::Index i = k - 1; i >= 0; --i) {  // Lᵀ z = y
         Scalar sum = x[i];
         for (Eigen::Index p = i + 1; p < k; ++p) sum -= L[p + i * stride] * x[p];
-        x[i] = sum / L[i + i * stride];
+        x[i] = finish(i, sum);
       }
     } else {  // the same two loops, unrolled
       constexpr int K = decltype(k)::value;
+      Scalar inverse[K];
+      if constexpr (kReciprocal) ForEachAxis(k, [&](auto... i) { ((inverse[i] = Scalar(1) / L[i + i * stride]), ...); });
+      const auto finish = [&](auto i, Scalar sum) {
+        if constexpr (kReciprocal) {
+          return sum * inverse[i];
+        } else {
+          return sum / L[i + i * stride];
+        }
+      };
       const auto forward_row = [&](auto row) {  // L y = x, row I = 0, 1, …
         constexpr int I = decltype(row)::value;
         Scalar sum = x[I];
         ForEachAxis(row, [&](auto... p) { ((sum -= L[I + p * stride] * x[p]), ...); });
-        x[I] = sum / L[I + I * stride];
+        x[I] = finish(row, sum);
       };
       const auto backward_row = [&](auto from_last) {  // Lᵀ z = y, row R = K − 1, K − 2, …
         constexpr int R = K - 1 - decltype(from_last)::value;
         Scalar sum = x[R];
         ForEachAxis(from_last, [&](auto... q) { ((sum -= L[(R + 1 + q) + R * stride] * x[R + 1 + q]), ...); });
-        x[R] = sum / L[R + R * stride];
+        x[R] = finish(std::integral_constant<int, R>{}, sum);
       };
       ForEachAxis(k, [&](auto... i) {
         (forward_row(i), ...);

@@ -4,6 +4,7 @@
 // Eigen's `A * x` bit for bit; AllFinite() sees every non-finite entry wherever it is.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -56,17 +57,45 @@ double PlainColumnDot(const Eigen::MatrixXd& B, Eigen::Index j, const double* v)
   for (Eigen::Index i = 0; i < B.rows(); ++i) sum += B(i, j) * v[i];
   return sum;
 }
+// (In double the solve multiplies by 1/l_ii rather than dividing by l_ii.)
 void PlainCholeskySolve(const Eigen::MatrixXd& L, double* x) {
   const Eigen::Index k = L.rows();
   for (Eigen::Index i = 0; i < k; ++i) {
     double sum = x[i];
     for (Eigen::Index p = 0; p < i; ++p) sum -= L(i, p) * x[p];
-    x[i] = sum / L(i, i);
+    x[i] = sum * (1.0 / L(i, i));
   }
   for (Eigen::Index i = k - 1; i >= 0; --i) {
     double sum = x[i];
     for (Eigen::Index p = i + 1; p < k; ++p) sum -= L(p, i) * x[p];
-    x[i] = sum / L(i, i);
+    x[i] = sum * (1.0 / L(i, i));
+  }
+}
+
+// Float divides by l_ii (see CholeskySolveInPlace): the plain loops so.
+TEST(SmallKernels, FloatCholeskySolveDividesAsThePlainLoopsDo) {
+  test::Rng rng(32);
+  using FloatMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxAxes, kMaxAxes>;
+  for (int m = 1; m <= kMaxAxes; ++m) {
+    const Eigen::MatrixXd root = test::RandomMatrix(rng, m, m);
+    const FloatMatrix spd = (root * root.transpose() + Eigen::MatrixXd::Identity(m, m)).cast<float>();
+    SmallCholesky<FloatMatrix> cholesky;
+    ASSERT_EQ(cholesky.compute(spd).info(), Eigen::Success);
+    const Eigen::VectorXf start = test::RandomVector(rng, m, -1, 1).cast<float>();
+    Eigen::VectorXf solved = start, plain = start;
+    CholeskySolveInPlace(cholesky, solved.data());
+    const FloatMatrix& L = cholesky.matrixLLT();
+    for (int i = 0; i < m; ++i) {
+      float sum = plain[i];
+      for (int p = 0; p < i; ++p) sum -= L(i, p) * plain[p];
+      plain[i] = sum / L(i, i);
+    }
+    for (int i = m - 1; i >= 0; --i) {
+      float sum = plain[i];
+      for (int p = i + 1; p < m; ++p) sum -= L(p, i) * plain[p];
+      plain[i] = sum / L(i, i);
+    }
+    EXPECT_TRUE(SameBits(solved, plain)) << "m " << m;
   }
 }
 
@@ -98,20 +127,27 @@ TEST(SmallKernels, UnrolledKernelsGiveThePlainLoopsBitsAtEverySize) {
         EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << where << " column " << j;
       }
 
-      // L: the factor of a positive definite m×m matrix, in a matrix of kMaxAxes capacity as
-      // the active sets keep it (m ≤ 6), else a plain one.
+      // The factor of a positive definite m×m matrix, of kMaxAxes capacity as the active sets
+      // keep it (m ≤ 6), else a plain one; and what it solves, against the plain loops.
       const Eigen::MatrixXd root = test::RandomMatrix(rng, m, m);
       const Eigen::MatrixXd spd = root * root.transpose() + Eigen::MatrixXd::Identity(m, m);
-      const Eigen::MatrixXd L = spd.llt().matrixL();
       Eigen::VectorXd solved = start, solved_plain = start;
+      Eigen::MatrixXd L;
       if (m <= kMaxAxes) {
-        const AxisMatrix factor = L;
-        CholeskySolveInPlace(factor, solved.data());
+        SmallCholesky<AxisMatrix> cholesky;
+        ASSERT_EQ(cholesky.compute(spd).info(), Eigen::Success);
+        CholeskySolveInPlace(cholesky, solved.data());
+        L = cholesky.matrixLLT().triangularView<Eigen::Lower>();
       } else {
-        CholeskySolveInPlace(L, solved.data());
+        SmallCholesky<Eigen::MatrixXd> cholesky;
+        ASSERT_EQ(cholesky.compute(spd).info(), Eigen::Success);
+        CholeskySolveInPlace(cholesky, solved.data());
+        L = cholesky.matrixLLT().triangularView<Eigen::Lower>();
       }
       PlainCholeskySolve(L, solved_plain.data());
       EXPECT_TRUE(SameBits(solved, solved_plain)) << where;
+      // and it solves: ‖spd·x − start‖ at rounding
+      EXPECT_LE((spd * solved - start).lpNorm<Eigen::Infinity>(), 1e-12 * spd.norm() * solved.norm() + 1e-14) << where;
 
       Eigen::VectorXd product(m), eigen_product(m);
       Gemv(B, x, product);
