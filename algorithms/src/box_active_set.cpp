@@ -219,7 +219,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     internal::SubtractProductOf(
         B, [&](Eigen::Index j) { return state[j] == BoundState::kFree && Mobile(d[j]) ? Scalar(0) : candidate_[j]; },
         residual_.data());
-    projected_ = residual_.cwiseQuotient(c);  // Γ r_X
+    ApplyDemandWeight(residual_, c, projected_);  // Γ r_X
     primal_rhs_.resize(free_count);
     for (Eigen::Index a = 0; a < free_count; ++a) {
       primal_rhs_[a] = preferred[free_index_[a]] / d[free_index_[a]] + internal::ColumnDot(B, free_index_[a], projected_.data());
@@ -228,7 +228,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     for (Eigen::Index a = 0; a < free_count; ++a) candidate_[free_index_[a]] = primal_rhs_[a];
     residual_ = tau;
     internal::SubtractProduct(B, candidate_, residual_.data());
-    lambda_ = residual_.cwiseQuotient(c);
+    ApplyDemandWeight(residual_, c, lambda_);
     lambda_source_ = LambdaSource::kFormedFromU;
     lambda_at_candidate_ = true;
     return internal::AllFinite(candidate_) && internal::AllFinite(lambda_);
@@ -252,7 +252,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     if (equality) return internal::AllFinite(candidate_) && internal::AllFinite(lambda_);
     residual_ = tau;
     internal::SubtractProduct(B, candidate_, residual_.data());
-    lambda_ = residual_.cwiseQuotient(c);
+    ApplyDemandWeight(residual_, c, lambda_);
     lambda_source_ = LambdaSource::kFormedFromU;
     lambda_at_candidate_ = true;
     return internal::AllFinite(candidate_) && internal::AllFinite(lambda_);
@@ -329,7 +329,7 @@ void BasicBoxActiveSet<Scalar>::RefineFreeCommands(const Matrix& B, const Vector
   // Γ(τ − Bu) at the current u, then D_F⁻¹g_F = (u_F − u_p,F) − D_F⁻¹B_FᵀΓ(τ − Bu).
   projected_ = tau;
   internal::SubtractProduct(B, candidate_, projected_.data());
-  projected_.array() /= c.array();
+  ApplyDemandWeight(projected_, c, projected_);
   residual_.setZero();  // B_F D_F⁻¹ g_F
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
     newton_[j] = 0.0;
@@ -616,7 +616,7 @@ void BasicBoxActiveSet<Scalar>::RecoverMultipliers(const Matrix& B, const Vector
   // (up to γ|B|²) into λ; then g = D(u − u_p) − Bᵀλ.
   residual_ = tau;
   internal::SubtractProduct(B, u, residual_.data());
-  lambda_ = residual_.cwiseQuotient(c);
+  ApplyDemandWeight(residual_, c, lambda_);
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
     if (state[j] == BoundState::kFree) {
       gradient_[j] = 0.0;
@@ -672,6 +672,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       screen_.demand_weight_sum = c.cwiseInverse().sum();
       screen_.largest_demand_weight = Scalar(1) / c.minCoeff();
       screen_.largest_inverse_weight = d.maxCoeff();
+      demand_weight_ = c.cwiseInverse();  // Γ
     }
   }
   factor_problem_key_ = problem_key;

@@ -236,6 +236,16 @@ class BasicBoxActiveSet {
     gradient_.setZero();
     return Status::kMaxIterations;
   }
+  // out = Γ r (Γ = diag(1/c), WLS): in double, r times the Γ formed once per problem
+  // (demand_weight_), a multiply where a division would sit on the subproblem's critical path;
+  // in float, r divided by c (float keeps its divisions: see internal::CholeskySolveInPlace).
+  void ApplyDemandWeight(const AxisVector& r, const Vector& c, AxisVector& out) const {
+    if constexpr (std::is_same_v<Scalar, double>) {
+      out = r.cwiseProduct(demand_weight_);
+    } else {
+      out = r.cwiseQuotient(c);
+    }
+  }
   // WLS only: λ and g recomputed from the final u.
   void RecoverMultipliers(const Matrix& B, const Vector& tau, const Vector& preferred,
                           const Vector& d, const Vector& c, const Vector& u,
@@ -326,6 +336,7 @@ class BasicBoxActiveSet {
     Scalar largest_inverse_weight = 0; // max d_j
   };
   EffortScreen screen_;
+  AxisVector demand_weight_;  // WLS: Γ = 1/c, formed with screen_ (double's ApplyDemandWeight)
   bool factor_problem_set_ = false;  // factor_B_, factor_d_, factor_c_ hold a problem
   std::uint64_t factor_problem_key_ = 0;  // the caller's name for it (NameNextProblem), 0: none
   std::uint64_t next_problem_key_ = 0;
