@@ -10,17 +10,13 @@
 #include <string>
 
 #include "product_kernels.h"
-#include "random_problems.h"
+#include "wls_test_problems.h"
 #include "small_kernels.h"
 
 namespace ftalloc::internal {
 namespace {
 
-template <typename A, typename B>
-bool SameBits(const A& a, const B& b) {
-  return a.size() == b.size() &&
-         std::memcmp(a.data(), b.data(), sizeof(typename A::Scalar) * static_cast<std::size_t>(a.size())) == 0;
-}
+using test::SameBits;
 
 TEST(SmallKernels, AllFiniteFindsEveryNonFiniteEntryAtEveryPosition) {
   const double specials[] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),

@@ -7,58 +7,17 @@
 //    status test need not form Bu again.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <string>
 
 #include "ftalloc/box_active_set.h"
 #include "ftalloc/effective_problem_builder.h"
 #include "ftalloc/wls_weights.h"
-#include "random_problems.h"
+#include "wls_test_problems.h"
 
 namespace ftalloc {
 namespace {
 
-template <typename Scalar>
-using MatrixOf = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-template <typename Scalar>
-using VectorOf = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-using States = Eigen::Matrix<BoundState, Eigen::Dynamic, 1>;
-
-template <typename A, typename B>
-bool SameBits(const A& a, const B& b) {
-  return a.size() == b.size() &&
-         std::memcmp(a.data(), b.data(), sizeof(typename A::Scalar) * static_cast<std::size_t>(a.size())) == 0;
-}
-
-// A WLS problem in the active set's form. `twins`: column 1 a near copy of column 0 (the
-// primal path's ill-conditioned systems, where λ is also solved from S and that can fail).
-template <typename Scalar>
-struct WlsProblem {
-  MatrixOf<Scalar> B;
-  VectorOf<Scalar> lower, upper, preferred, d, c;
-};
-
-template <typename Scalar>
-WlsProblem<Scalar> RandomWls(test::Rng& rng, int m, int n, double gamma, bool twins) {
-  WlsProblem<Scalar> p;
-  Eigen::MatrixXd B = test::RandomMatrix(rng, m, n);
-  if (twins) B.col(1) = B.col(0) * (1.0 + 1e-9);
-  p.B = B.cast<Scalar>();
-  p.lower = VectorOf<Scalar>::Constant(n, Scalar(-1));
-  p.upper = VectorOf<Scalar>::Constant(n, Scalar(1));
-  p.preferred = test::RandomVector(rng, n, -0.2, 0.2).cast<Scalar>();
-  p.d = test::RandomVector(rng, n, 0.5, 2.0).cwiseAbs2().cwiseInverse().cast<Scalar>();
-  p.c = (gamma * test::RandomVector(rng, m, 0.5, 2.0).cwiseAbs2()).cwiseInverse().cast<Scalar>();
-  return p;
-}
-
-// τ = B u*, u* ∈ s·U[−1, 1]ⁿ with s from 0.5 (attainable) to 4 (far out of reach).
-template <typename Scalar>
-VectorOf<Scalar> RandomDemand(test::Rng& rng, const WlsProblem<Scalar>& p) {
-  const double reach = test::Uniform(rng, 0.5, 4.0);
-  return (p.B.template cast<double>() * test::RandomVector(rng, static_cast<int>(p.B.cols()), -reach, reach))
-      .template cast<Scalar>();
-}
+using namespace test;  // the WLS problems, demands and SameBits of wls_test_problems.h
 
 // After every kExact solve, cold and warm, demand_residual() is τ − Bu to the rounding of
 // forming it, 8ε(‖τ‖∞ + Σ_j ‖b_j‖∞|u_j|); a residual left from an intermediate system (r =
@@ -76,7 +35,7 @@ void ExpectResidualIsTheMiss(unsigned seed) {
   for (const auto& size : sizes) {
     for (double gamma : {1e3, 1e6, 1e8}) {
       for (bool twins : {false, true}) {
-        const WlsProblem<Scalar> p = RandomWls<Scalar>(rng, size[0], size[1], gamma, twins && size[1] >= 2);
+        const WlsProblem<Scalar> p = RandomWls<Scalar>(rng, size[0], size[1], gamma, twins);
         BasicBoxActiveSet<Scalar> solver;
         solver.Resize(size[0], size[1]);
         VectorOf<Scalar> warm_u = p.preferred;

@@ -3,44 +3,13 @@
 // cold and warm, in double and float — and a change of B, d or c forgets them.
 #include <gtest/gtest.h>
 
-#include <cstring>
-
 #include "ftalloc/box_active_set.h"
-#include "random_problems.h"
+#include "wls_test_problems.h"
 
 namespace ftalloc {
 namespace {
 
-template <typename Scalar>
-using MatrixOf = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-template <typename Scalar>
-using VectorOf = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-using States = Eigen::Matrix<BoundState, Eigen::Dynamic, 1>;
-
-template <typename A, typename B>
-bool SameBits(const A& a, const B& b) {
-  return a.size() == b.size() &&
-         std::memcmp(a.data(), b.data(), sizeof(typename A::Scalar) * static_cast<std::size_t>(a.size())) == 0;
-}
-
-// A WLS problem in the active set's form: d = 1/w_u², c = 1/(γ w_v²), weights in [0.5, 2].
-template <typename Scalar>
-struct WlsProblem {
-  MatrixOf<Scalar> B;
-  VectorOf<Scalar> lower, upper, preferred, d, c;
-};
-
-template <typename Scalar>
-WlsProblem<Scalar> RandomWls(test::Rng& rng, int m, int n, double gamma) {
-  WlsProblem<Scalar> p;
-  p.B = test::RandomMatrix(rng, m, n).cast<Scalar>();
-  p.lower = VectorOf<Scalar>::Constant(n, Scalar(-1));
-  p.upper = VectorOf<Scalar>::Constant(n, Scalar(1));
-  p.preferred = test::RandomVector(rng, n, -0.2, 0.2).cast<Scalar>();
-  p.d = test::RandomVector(rng, n, 0.5, 2.0).cwiseAbs2().cwiseInverse().cast<Scalar>();
-  p.c = (gamma * test::RandomVector(rng, m, 0.5, 2.0).cwiseAbs2()).cwiseInverse().cast<Scalar>();
-  return p;
-}
+using namespace test;  // the WLS problems, demands and SameBits of wls_test_problems.h
 
 // One solver with kept factors, one without, run side by side from the same starts.
 template <typename Scalar>
@@ -80,14 +49,6 @@ struct SideBySide {
     ASSERT_EQ(kept.polish_changes(), plain.polish_changes()) << where;
   }
 };
-
-// Demands τ = B u* around and beyond the attainable set: u* ∈ s·U[−1, 1]ⁿ, s from 0.5 to 4.
-template <typename Scalar>
-VectorOf<Scalar> RandomDemand(test::Rng& rng, const WlsProblem<Scalar>& p) {
-  const double reach = test::Uniform(rng, 0.5, 4.0);
-  return (p.B.template cast<double>() * test::RandomVector(rng, static_cast<int>(p.B.cols()), -reach, reach))
-      .template cast<Scalar>();
-}
 
 template <typename Scalar>
 void ExpectColdAndWarmAnswersUnchanged(unsigned seed) {
