@@ -58,7 +58,7 @@ void BasicBoxActiveSet<Scalar>::Resize(int axes, int actuators) {
   polish_start_u_.resize(actuators);
   polish_start_state_.resize(actuators);
   kept_factor_c_.resize(axes);
-  kept_factor_free_.resize(actuators);
+  kept_factor_free_.setConstant(actuators, false);
   candidate_.resize(actuators);
   newton_.resize(actuators);
   column_size_.resize(actuators);
@@ -68,7 +68,7 @@ void BasicBoxActiveSet<Scalar>::Resize(int axes, int actuators) {
   factor_B_.resize(axes, actuators);
   factor_d_.resize(actuators);
   factor_c_.resize(axes);
-  factor_free_.resize(actuators);
+  factor_free_.setConstant(actuators, false);  // read by SolveSubproblem's pass even before a factor exists
   factor_cache_.Clear();
   factor_problem_set_ = false;
   factor_valid_ = false;
