@@ -67,6 +67,7 @@ void BasicBoxActiveSet<Scalar>::Resize(int axes, int actuators) {
   column_qr_.Resize(axes, actuators);
   factor_B_.resize(axes, actuators);
   factor_d_.resize(actuators);
+  actuator_weight_.resize(actuators);
   factor_c_.resize(axes);
   factor_free_.setConstant(actuators, false);  // read by SolveSubproblem's pass even before a factor exists
   factor_cache_.Clear();
@@ -88,11 +89,14 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
   bool same_factor = factor_valid_;
   std::uint64_t free_set = 0;
   Eigen::Index free_count = 0;
+  bool immobile_free = false;  // some free actuator is immobile (a constant at u_p)
   for (Eigen::Index j = 0; j < n; ++j) {
     const bool free = state[j] == BoundState::kFree;
     same_factor &= factor_free_[j] == free;
-    if (free && j < 64) free_set |= std::uint64_t{1} << j;
-    if (!free || !Mobile(d[j])) continue;
+    if (j < 64) free_set |= std::uint64_t{free} << j;
+    const bool mobile = Mobile(d[j]);
+    immobile_free |= free & !mobile;
+    if (!free || !mobile) continue;
     if (free_count < kMaxAxes) free_index_[free_count] = static_cast<int>(j);
     ++free_count;
   }
@@ -131,7 +135,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
         for (Eigen::Index b = 0; b <= a; ++b) {
           primal_(a, b) = internal::WeightedColumnDot(B, free_index_[a], free_index_[b], c.data());  // b_aᵀΓb_b
         }
-        primal_(a, a) += 1.0 / d[free_index_[a]];
+        primal_(a, a) += Effort(Scalar(1), d, free_index_[a]);  // D_a
       }
       primal_llt_.compute(primal_);
       // Numerically indefinite (D_F ≪ B_FᵀΓB_F with B_F rank-deficient): the Schur form below.
@@ -212,7 +216,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
   if (primal) {
     // r_X = τ − B_X u_X (X: the held actuators and the immobile free ones, at u_p);
     // u_F = H_FF⁻¹ (D_F u_p,F + B_FᵀΓ r_X); λ = Γ(τ − B u).
-    for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index j = 0; j < n && immobile_free; ++j) {
       if (state[j] == BoundState::kFree && !Mobile(d[j])) candidate_[j] = preferred[j];
     }
     residual_ = tau;
@@ -222,7 +226,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     ApplyDemandWeight(residual_, c, projected_);  // Γ r_X
     primal_rhs_.resize(free_count);
     for (Eigen::Index a = 0; a < free_count; ++a) {
-      primal_rhs_[a] = preferred[free_index_[a]] / d[free_index_[a]] + internal::ColumnDot(B, free_index_[a], projected_.data());
+      primal_rhs_[a] = Effort(preferred[free_index_[a]], d, free_index_[a]) + internal::ColumnDot(B, free_index_[a], projected_.data());
     }
     internal::CholeskySolveInPlace(*factor_, primal_rhs_.data());
     for (Eigen::Index a = 0; a < free_count; ++a) candidate_[free_index_[a]] = primal_rhs_[a];
@@ -362,7 +366,7 @@ void BasicBoxActiveSet<Scalar>::HeldMultipliers(const Matrix& B, const Vector& p
     Scalar g;
     Scalar scale = std::abs(pull);
     if (Mobile(d[j])) {
-      const Scalar effort = offset / d[j];  // D_j(u_j − u_p,j)
+      const Scalar effort = Effort(offset, d, j);  // D_j(u_j − u_p,j)
       g = effort - pull;
       if (std::abs(effort) <= std::numeric_limits<Scalar>::max()) scale += std::abs(effort);  // finite
     } else {
@@ -625,7 +629,7 @@ void BasicBoxActiveSet<Scalar>::RecoverMultipliers(const Matrix& B, const Vector
     const Scalar pull = internal::ColumnDot(B, j, lambda_.data());
     const Scalar offset = u[j] - preferred[j];
     if (Mobile(d[j])) {
-      gradient_[j] = offset / d[j] - pull;
+      gradient_[j] = Effort(offset, d, j) - pull;
     } else {
       gradient_[j] = offset == 0.0 ? -pull : std::copysign(std::numeric_limits<Scalar>::infinity(), offset);
     }
@@ -639,6 +643,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
                            Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations) {
   const Eigen::Index n = B.cols();
   smallest_range_ = std::numeric_limits<Scalar>::infinity();
+  bool none_held = true;  // every actuator free or pinned: a cold start (see guess_working_set)
   // Project the start onto the (possibly new) bounds: a stale warm start stays usable.
   for (Eigen::Index j = 0; j < n; ++j) {
     if (lower[j] == upper[j]) {
@@ -651,6 +656,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
     if (state[j] == BoundState::kAtLower) u[j] = lower[j];
     if (state[j] == BoundState::kAtUpper) u[j] = upper[j];
     u[j] = std::clamp(u[j], lower[j], upper[j]);
+    none_held = none_held && state[j] == BoundState::kFree;
   }
   const bool equality = c.maxCoeff() == 0.0;  // MIN-NORM: S may be singular
   // Every factor kept — the current one, and WLS's per free set (factor_cache_) — is of the B,
@@ -673,6 +679,9 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       screen_.largest_demand_weight = Scalar(1) / c.minCoeff();
       screen_.largest_inverse_weight = d.maxCoeff();
       demand_weight_ = c.cwiseInverse();  // Γ
+    }
+    if constexpr (std::is_same_v<Scalar, double>) {
+      for (Eigen::Index j = 0; j < n; ++j) actuator_weight_[j] = Mobile(d[j]) ? Scalar(1) / d[j] : Scalar(0);  // D
     }
   }
   factor_problem_key_ = problem_key;
@@ -702,10 +711,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
   resume_cycling_ = false;
   // A cold WLS start (every actuator free): the first subproblem is the unconstrained optimum,
   // and the actuators it puts beyond their bounds are held there all at once (see below).
-  bool guess_working_set = options_.hold_violators_at_start && !equality && released < 0 && !cycling;
-  for (Eigen::Index j = 0; j < n && guess_working_set; ++j) {
-    guess_working_set = state[j] == BoundState::kFree || state[j] == BoundState::kPinned;
-  }
+  bool guess_working_set = options_.hold_violators_at_start && !equality && released < 0 && !cycling && none_held;
   while (true) {
     last_released_ = released;
     last_released_from_upper_ = released_from_upper;
@@ -735,9 +741,11 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
     Scalar step = 1.0;
     Eigen::Index blocking = -1;
     bool blocking_at_upper = false;
+    bool clamped = false;  // some free minimiser lies outside the box (clamped onto it if none blocks)
     for (Eigen::Index j = 0; j < n; ++j) {
       if (state[j] != BoundState::kFree) continue;
       const Scalar target = candidate_[j];
+      clamped |= (target < lower[j]) | (target > upper[j]);
       const Scalar range = upper[j] - lower[j];
       const bool left_upper = j == released && released_from_upper, left_lower = j == released && !released_from_upper;
       const Scalar upper_slack =
@@ -794,11 +802,8 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       ++*iterations;
       continue;
     }
-    bool clamped = false;  // some free minimiser lay outside the box (clamped onto it)
     for (Eigen::Index j = 0; j < n; ++j) {
-      if (state[j] != BoundState::kFree) continue;
-      clamped = clamped || candidate_[j] < lower[j] || candidate_[j] > upper[j];
-      u[j] = std::clamp(candidate_[j], lower[j], upper[j]);
+      if (state[j] == BoundState::kFree) u[j] = std::clamp(candidate_[j], lower[j], upper[j]);
     }
     const Eigen::Index released_at_step = released;
     released = -1;

@@ -40,6 +40,23 @@ void AccumulateShort(const double* A, Eigen::Index cols, const double* x, double
   }
 }
 
+// res = A x with M ≤ kMaxAxes rows and fewer than 128 columns (one block): Eigen's res = 0, then
+// res_i = c_i·1 + res_i, is c_i + 0 — formed in registers and stored once. Zeroing res in memory
+// first (a memset) and loading it back as packets stalled store-to-load forwarding at odd m:
+// τ_achieved's product had cost 30 ns of a 240 ns WLS cycle at m = 5.
+template <int M>
+void AssignShort(const double* A, Eigen::Index cols, const double* x, double* res) {
+  ForEachAxis(std::integral_constant<int, M>{}, [&](auto... i) {  // unrolled over the rows
+    double c[M] = {};
+    for (Eigen::Index j = 0; j < cols; ++j) {
+      const double* column = A + j * M;
+      const double xj = x[j];
+      ((c[i] += column[i] * xj), ...);
+    }
+    ((res[i] = c[i] + 0.0), ...);
+  });
+}
+
 // A with N ≤ kMaxAxes columns (B⁺: n×m, fewer than 128): rows outer, the N-term sum unrolled.
 template <int N>
 void AccumulateNarrow(const double* A, Eigen::Index rows, const double* x, double alpha, double* res) {
@@ -106,8 +123,20 @@ inline void GemvAccumulate(const double* A, Eigen::Index rows, Eigen::Index cols
   }
 }
 
-// res ← A x (`res.noalias() = A * x`).
+// res ← A x (`res.noalias() = A * x`). B's shapes (2…6 rows, fewer than 128 columns) take
+// AssignShort, whose +0 start gives a zero x the same +0 rows as the shortcut below.
 inline void Gemv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& res, bool finite_matrix = false) {
+  using namespace product_detail;
+  if (A.cols() < 128) {
+    switch (A.rows()) {
+      case 2: return AssignShort<2>(A.data(), A.cols(), x.data(), res.data());
+      case 3: return AssignShort<3>(A.data(), A.cols(), x.data(), res.data());
+      case 4: return AssignShort<4>(A.data(), A.cols(), x.data(), res.data());
+      case 5: return AssignShort<5>(A.data(), A.cols(), x.data(), res.data());
+      case 6: return AssignShort<6>(A.data(), A.cols(), x.data(), res.data());
+      default: break;
+    }
+  }
   for (Eigen::Index i = 0; i < A.rows(); ++i) res[i] = 0.0;
   GemvAccumulate(A.data(), A.rows(), A.cols(), x.data(), 1.0, res.data(), finite_matrix);
 }

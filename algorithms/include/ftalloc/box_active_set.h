@@ -246,6 +246,17 @@ class BasicBoxActiveSet {
       out = r.cwiseQuotient(c);
     }
   }
+  // D_j·x = x/d_j (D = W_u², d its inverse): in double, x times D_j formed with the problem
+  // (the divisions, one per held actuator in each multiplier pass and per free one in the
+  // primal right-hand side, had been the cycle's longest-latency operations); float divides,
+  // as ApplyDemandWeight does, for the same reason.
+  Scalar Effort(Scalar x, const Vector& d, Eigen::Index j) const {
+    if constexpr (std::is_same_v<Scalar, double>) {
+      return x * actuator_weight_[j];
+    } else {
+      return x / d[j];
+    }
+  }
   // WLS only: λ and g recomputed from the final u.
   void RecoverMultipliers(const Matrix& B, const Vector& tau, const Vector& preferred,
                           const Vector& d, const Vector& c, const Vector& u,
@@ -337,6 +348,7 @@ class BasicBoxActiveSet {
   };
   EffortScreen screen_;
   AxisVector demand_weight_;  // WLS: Γ = 1/c, formed with screen_ (double's ApplyDemandWeight)
+  Vector actuator_weight_;     // D = 1/d of the mobile actuators (0 for the others), double's Effort()
   bool factor_problem_set_ = false;  // factor_B_, factor_d_, factor_c_ hold a problem
   std::uint64_t factor_problem_key_ = 0;  // the caller's name for it (NameNextProblem), 0: none
   std::uint64_t next_problem_key_ = 0;
