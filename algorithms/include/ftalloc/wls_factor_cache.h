@@ -12,9 +12,12 @@
 // Capacity and storage are fixed (kCapacity entries of m×m ≤ 6×6, inside the object): no heap use.
 // It is two-way set-associative: a free set's mask, hashed, picks one of kSets sets of two
 // entries, and a new factor replaces the older of the two — so a lookup compares two keys, not
-// up to 64 (a linear scan of them cost a cold (6,8) solve ~390 instructions). Deterministic;
-// for the few dozen free sets a vehicle's demands visit, about as good as first-in first-out
-// over all 64. Clear() is a new generation (entries of an older one are empty), not 64 writes.
+// up to kCapacity (a linear scan of 64 cost a cold (6,8) solve ~390 instructions).
+// Deterministic. 256 entries (about 89 KB in double, 50 KB in float): random demands on a fixed
+// (6,8) B end on 115 different free sets (and pass through others); with 64 entries a cold
+// solve still factored 0.59 times on its second pass over 512 of them, with 256 0.018 times
+// (bench/README.md, 2026-12-22 "third"). Clear() is a new generation (entries of an older one
+// are empty), not kCapacity writes.
 // The free set is a 64-bit mask, so problems with more than 64 actuators are not cached
 // (IsCacheable()).
 #pragma once
@@ -33,7 +36,7 @@ class WlsFactorCache {
  public:
   using AxisMatrix = typename ScalarTypes<Scalar>::AxisMatrix;
 
-  static constexpr int kCapacity = 64;
+  static constexpr int kCapacity = 256;
   static constexpr int kWays = 2;
   static constexpr int kSets = kCapacity / kWays;
   static constexpr int kMaxActuators = 64;
@@ -87,8 +90,8 @@ class WlsFactorCache {
  private:
   // Fibonacci hashing of the mask onto the kSets = 32 sets (its top 5 bits).
   static int Set(std::uint64_t free_set) {
-    static_assert(kSets == 32, "Set() takes the top 5 bits of the product");
-    return static_cast<int>((free_set * 0x9E3779B97F4A7C15ull) >> 59);
+    static_assert(kSets == 128, "Set() takes the top 7 bits of the product");
+    return static_cast<int>((free_set * 0x9E3779B97F4A7C15ull) >> 57);
   }
 
   std::array<std::uint64_t, kCapacity> free_sets_{};
