@@ -124,6 +124,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       refine_ = kept->refine;
       rank_ = kept->rank;
       cancellation_gain_ = kept->cancellation_gain;
+      schur_diagonal_max_ = kept->schur_diagonal_max;
       factor_valid_ = true;
     }
   }
@@ -177,6 +178,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       // S = Γ⁻¹ + B_F D_F B_Fᵀ is positive definite, but when Γ⁻¹ is below the rounding of a
       // rank-deficient B_F D_F B_Fᵀ (huge γ or inverse weights, float) Cholesky can fail, and
       // where it succeeds one solve is accurate only to ε·cond(S).
+      schur_diagonal_max_ = schur_.diagonal().maxCoeff();
       llt_.compute(schur_);
       const bool schur_factored = llt_.info() == Eigen::Success;
       // (max L_ii / min L_ii)² ≤ cond(S): a cheap lower estimate, within a small factor for m ≤ 6.
@@ -207,6 +209,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       slot.refine = refine_;
       slot.rank = rank_;
       slot.cancellation_gain = cancellation_gain_;
+      slot.schur_diagonal_max = schur_diagonal_max_;
     }
     factor_ = primal ? &primal_llt_ : &llt_;
     factor_valid_ = true;
@@ -264,6 +267,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
   lambda_source_ = LambdaSource::kSolved;
   lambda_ = residual_;
   lambda_factor_ = factor_;
+  lambda_schur_diagonal_max_ = schur_diagonal_max_;
   internal::CholeskySolveInPlace(*factor_, lambda_.data());
   for (Eigen::Index j = 0; j < n; ++j) {
     if (state[j] == BoundState::kFree) {
@@ -402,6 +406,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSchurMultiplier(const Matrix& B, const Vect
   if (diagonal.maxCoeff() > std::sqrt(options_.refine_condition) * diagonal.minCoeff()) return false;
   lambda_ = projected_;
   lambda_factor_ = &llt_;
+  lambda_schur_diagonal_max_ = schur_.diagonal().maxCoeff();
   internal::CholeskySolveInPlace(llt_, lambda_.data());
   lambda_source_ = LambdaSource::kSolved;
   lambda_at_candidate_ = false;
@@ -533,6 +538,7 @@ void BasicBoxActiveSet<Scalar>::KeepWlsFactor() {
   kept_factor_primal_ = factor_primal_;
   kept_refine_ = refine_;
   kept_rank_ = rank_;
+  kept_schur_diagonal_max_ = schur_diagonal_max_;
 }
 
 template <typename Scalar>
@@ -546,6 +552,7 @@ void BasicBoxActiveSet<Scalar>::RestoreWlsFactor() {
   schur_by_qr_ = false;
   refine_ = kept_refine_;
   rank_ = kept_rank_;
+  schur_diagonal_max_ = kept_schur_diagonal_max_;
 }
 
 // MIN-NORM on τ' = Bû from the WLS answer û and its working set (polish_effort): û is feasible
@@ -604,7 +611,9 @@ Scalar BasicBoxActiveSet<Scalar>::SolvedMultiplierNoiseThrough(Scalar inverse_co
     return inverse_column_norm * (std::sqrt(m) * residual_rounding + 4 * epsilon * penalty) +
            4 * epsilon * lambda_norm * (j >= 0 ? B.col(j).norm() : Scalar(1));
   }
-  const Scalar schur_norm = m * schur_.diagonal().maxCoeff();
+  // ‖S‖ ≤ m·max S_ii of the S λ was solved with (schur_ itself may hold another: a factor found
+  // in factor_cache_ is used without assembling S again).
+  const Scalar schur_norm = m * lambda_schur_diagonal_max_;
   return inverse_column_norm * (std::sqrt(m) * residual_rounding + 4 * m * epsilon * schur_norm * lambda_norm);
 }
 

@@ -327,6 +327,9 @@ class BasicBoxActiveSet {
   // The factor of the S that λ was last solved from (kSolved, kRefined): factor_ on the Schur
   // path, llt_ after SolveSchurMultiplier().
   const SmallCholesky<AxisMatrix>* lambda_factor_ = nullptr;
+  Scalar schur_diagonal_max_ = 0;         // max_i S_ii of the S factor_ is of (Schur path)
+  Scalar lambda_schur_diagonal_max_ = 0;  // the same of the S λ was solved with (its noise bound)
+  Scalar kept_schur_diagonal_max_ = 0;    // schur_diagonal_max_ across the polish
   AxisVector primal_rhs_;                 // |F|
   Eigen::Matrix<int, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxAxes, 1> free_index_{kMaxAxes};
   Vector candidate_;             // n

@@ -47,6 +47,7 @@ class WlsFactorCache {
     bool refine = false;             // S's condition estimate exceeds refine_condition
     int rank = 0;
     Scalar cancellation_gain = 0;    // max over F of d_j‖b_j‖₁ (S only)
+    Scalar schur_diagonal_max = 0;   // max_i S_ii (S only: its norm bound, m·max S_ii)
     SmallCholesky<AxisMatrix> cholesky;
   };
 
