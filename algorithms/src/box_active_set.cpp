@@ -45,8 +45,8 @@ std::uint64_t WorkingSetFingerprint(const Eigen::Matrix<BoundState, Eigen::Dynam
 }  // namespace
 
 template <typename Scalar>
-void BasicBoxActiveSet<Scalar>::Resize(int axes, int actuators) {
-  if (schur_.rows() == axes && candidate_.size() == actuators) return;
+void BasicBoxActiveSet<Scalar>::ResizeWorkspace(int axes, int actuators) {
+  root_axes_ = std::sqrt(static_cast<Scalar>(axes));
   schur_.resize(axes, axes);
   primal_.resize(axes, axes);
   primal_rhs_.resize(axes);
@@ -467,16 +467,31 @@ bool BasicBoxActiveSet<Scalar>::EffortUnresolved(const Matrix& B, const Vector& 
   // A screen over all actuators at once, from bounds that need no per-column work: |B_ij| ≤ β,
   // so the rounding of τ − Bu is at most 4ε(‖τ‖∞ + β‖u‖₁), ‖b_j‖ ≤ √m β and |b_j|ᵀ|Γ| ≤ β Σ 1/c
   // (β, Σ 1/c and 1/min c are the problem's: screen_ holds them, computed when it changed).
-  Scalar tau_size = 0, u_size = 0;  // ‖τ‖∞, ‖u‖₁
+  // ‖u‖₁ is bounded by the box's size (box_size_, formed with the projection at the start) and
+  // ‖λ‖₂ by ‖λ‖₁: a looser screen only sends more solves to the exact test below, which does
+  // not read it, and these are known early (the screen had been the cycle's last dependency
+  // chain: a sum over u, then two square roots).
+  Scalar tau_size = 0;  // ‖τ‖∞
   for (Eigen::Index i = 0; i < tau.size(); ++i) tau_size = std::max(tau_size, std::abs(tau[i]));
-  for (Eigen::Index j = 0; j < u.size(); ++j) u_size += std::abs(u[j]);
-  const Scalar rounding_bound =
-      4 * std::numeric_limits<Scalar>::epsilon() * (tau_size + screen_.largest_entry * u_size);
-  const Scalar noise_bound =
-      lambda_source_ == LambdaSource::kFormedFromU
-          ? screen_.largest_entry * rounding_bound * screen_.demand_weight_sum
-          : SolvedMultiplierNoiseThrough(screen_.largest_demand_weight, B, c, -1, rounding_bound) *
-                std::sqrt(static_cast<Scalar>(B.rows())) * screen_.largest_entry;
+  const Scalar epsilon = std::numeric_limits<Scalar>::epsilon();
+  const Scalar rounding_bound = 4 * epsilon * (tau_size + screen_.largest_entry * box_size_);
+  Scalar noise_bound = screen_.largest_entry * rounding_bound * screen_.demand_weight_sum;
+  if (lambda_source_ != LambdaSource::kFormedFromU) {
+    // SolvedMultiplierNoiseThrough(1/min c, …) · √m β with ‖λ‖₂ ≤ ‖λ‖₁ and ‖Γ⁻¹λ‖₂ ≤ ‖Γ⁻¹λ‖₁.
+    const Scalar m = static_cast<Scalar>(B.rows());
+    Scalar lambda_sum = 0, penalty_sum = 0;
+    for (Eigen::Index i = 0; i < B.rows(); ++i) {
+      lambda_sum += std::abs(lambda_[i]);
+      penalty_sum += std::abs(c[i] * lambda_[i]);
+    }
+    const Scalar through =
+        lambda_source_ == LambdaSource::kRefined
+            ? screen_.largest_demand_weight * (root_axes_ * rounding_bound + 4 * epsilon * penalty_sum) +
+                  4 * epsilon * lambda_sum
+            : screen_.largest_demand_weight *
+                  (root_axes_ * rounding_bound + 4 * m * epsilon * (m * lambda_schur_diagonal_max_) * lambda_sum);
+    noise_bound = through * root_axes_ * screen_.largest_entry;
+  }
   // Some actuator that can move would move by more than effort_resolution of its range:
   // noise_bound·d_j > effort_resolution·(ū_j − u̲_j) — at most the largest d_j over the
   // smallest range (this Solve()'s), so mostly none need be looked at.
@@ -653,8 +668,10 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
   const Eigen::Index n = B.cols();
   smallest_range_ = std::numeric_limits<Scalar>::infinity();
   bool none_held = true;  // every actuator free or pinned: a cold start (see guess_working_set)
+  Scalar box_size = 0;    // Σ_j max(|u̲_j|, |ū_j|) ≥ ‖u‖₁ for every u in the box
   // Project the start onto the (possibly new) bounds: a stale warm start stays usable.
   for (Eigen::Index j = 0; j < n; ++j) {
+    box_size += std::max(std::abs(lower[j]), std::abs(upper[j]));
     if (lower[j] == upper[j]) {
       state[j] = BoundState::kPinned;
       u[j] = lower[j];
@@ -667,6 +684,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
     u[j] = std::clamp(u[j], lower[j], upper[j]);
     none_held = none_held && state[j] == BoundState::kFree;
   }
+  box_size_ = box_size;
   const bool equality = c.maxCoeff() == 0.0;  // MIN-NORM: S may be singular
   // Every factor kept — the current one, and WLS's per free set (factor_cache_) — is of the B,
   // d and c it was built from: forgotten when they change. MIN-NORM (the effort polish among

@@ -160,7 +160,9 @@ class BasicBoxActiveSet {
   BasicBoxActiveSet& operator=(const BasicBoxActiveSet&) = delete;
 
   // Sizes the workspace; Solve() allocates nothing afterwards.
-  void Resize(int axes, int actuators);
+  void Resize(int axes, int actuators) {
+    if (schur_.rows() != axes || candidate_.size() != actuators) ResizeWorkspace(axes, actuators);
+  }
 
   // Runs the method from `u` (clamped into the box first) and the working set `state` (entries
   // kAtLower/kAtUpper are held at their bound; kPinned is recomputed: exactly the actuators
@@ -246,6 +248,7 @@ class BasicBoxActiveSet {
       out = r.cwiseQuotient(c);
     }
   }
+  void ResizeWorkspace(int axes, int actuators);  // Resize() when the sizes change
   // D_j·x = x/d_j (D = W_u², d its inverse): in double, x times D_j formed with the problem
   // (the divisions, one per held actuator in each multiplier pass and per free one in the
   // primal right-hand side, had been the cycle's longest-latency operations); float divides,
@@ -372,6 +375,8 @@ class BasicBoxActiveSet {
   static constexpr int kCancellationBits = 16;  // RefineFreeCommands: d_j|b_j|ᵀ|λ| > 2¹⁶ range_j
   Scalar cancellation_gain_ = 0;  // max over the factored F of d_j‖b_j‖₁ (the Schur factor's)
   Scalar smallest_range_ = 0;     // min over the actuators not pinned of ū_j − u̲_j (this Solve())
+  Scalar box_size_ = 0;           // Σ_j max(|u̲_j|, |ū_j|), a bound on ‖u‖₁ (this Solve())
+  Scalar root_axes_ = 0;          // √m (Resize())
   int rank_ = 0;
   int polish_changes_ = -1;
   long factorizations_ = 0;
