@@ -2,11 +2,14 @@
 
 #include <cmath>
 
+#include "small_kernels.h"
+
 namespace ftalloc {
 namespace {
 
 // Each check writes the reason into the solution's message and returns false.
 bool CheckFinite(const Eigen::VectorXd& v, const char* field, Solution* s) {
+  if (internal::AllFinite(v)) return true;  // the per-cycle case: one branch, not one per entry
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     if (!std::isfinite(v[i])) {
       s->SetMessage("%s[%ld] = %g: not a finite number", field, static_cast<long>(i), v[i]);
