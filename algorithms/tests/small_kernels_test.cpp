@@ -149,6 +149,12 @@ TEST(SmallKernels, UnrolledKernelsGiveThePlainLoopsBitsAtEverySize) {
       Gemv(B, x, product);
       eigen_product.noalias() = B * x;
       EXPECT_TRUE(SameBits(product, eigen_product)) << where;
+      // A zero x (u_p = 0, a command at rest): +0 rows, as Eigen's, from the register-held sums.
+      const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+      product.setConstant(7.0);  // not read: Gemv assigns
+      Gemv(B, zero, product, /*finite_matrix=*/true);
+      eigen_product.noalias() = B * zero;
+      EXPECT_TRUE(SameBits(product, eigen_product)) << where << " (x = 0)";
       double rows[kMaxAxes + 2];
       RowDots(B, x.data(), rows);
       for (int i = 0; i < m; ++i) {
