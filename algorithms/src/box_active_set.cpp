@@ -24,14 +24,6 @@ Scalar Multiplier(BoundState state, Scalar g) {
   return state == BoundState::kAtLower ? g : state == BoundState::kAtUpper ? -g : Scalar(0);
 }
 
-// ‖τ‖∞ + Σ_j ‖b_j‖∞ |u_j|: the size of the terms of τ − Bu, which its rounding is a multiple of.
-template <typename Matrix, typename Vector>
-typename Vector::Scalar TermsOfResidual(const Matrix& B, const Vector& tau, const Vector& u) {
-  typename Vector::Scalar terms = tau.template lpNorm<Eigen::Infinity>();
-  for (Eigen::Index j = 0; j < B.cols(); ++j) terms += B.col(j).template lpNorm<Eigen::Infinity>() * std::abs(u[j]);
-  return terms;
-}
-
 // A 64-bit fingerprint of a working set (FNV-1a over the actuators' states).
 std::uint64_t WorkingSetFingerprint(const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
   std::uint64_t hash = 14695981039346656037ull;
@@ -68,6 +60,7 @@ void BasicBoxActiveSet<Scalar>::ResizeWorkspace(int axes, int actuators) {
   factor_B_.resize(axes, actuators);
   factor_d_.resize(actuators);
   actuator_weight_.resize(actuators);
+  column_size_max_.resize(actuators);
   factor_c_.resize(axes);
   factor_free_.setConstant(actuators, false);  // read by SolveSubproblem's pass even before a factor exists
   factor_cache_.Clear();
@@ -428,7 +421,7 @@ Eigen::Index BasicBoxActiveSet<Scalar>::MostNegativeMultiplier(const Matrix& B, 
                                                               const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state,
                                                               bool equality) {
   const Eigen::Index n = B.cols();
-  const Scalar rounding = equality ? Scalar(0) : DemandRounding(B, tau, c, u);
+  const Scalar rounding = equality ? Scalar(0) : DemandRounding(tau, u);
   Scalar most_negative = 0.0;
   Eigen::Index release = -1;
   for (Eigen::Index j = 0; j < n; ++j) {
@@ -443,10 +436,19 @@ Eigen::Index BasicBoxActiveSet<Scalar>::MostNegativeMultiplier(const Matrix& B, 
   return release;
 }
 
+// ‖τ‖∞ + Σ_j ‖b_j‖∞ |u_j|: the size of the terms of τ − Bu, which its rounding is a multiple of
+// (‖b_j‖∞ formed with the problem: column_size_max_).
 template <typename Scalar>
-Scalar BasicBoxActiveSet<Scalar>::DemandRounding(const Matrix& B, const Vector& tau, const Vector& c, const Vector& u) {
-  const Scalar rounding = 4 * std::numeric_limits<Scalar>::epsilon() * TermsOfResidual(B, tau, u);
-  lambda_noise_ = c.cwiseInverse() * rounding;
+Scalar BasicBoxActiveSet<Scalar>::TermsOfResidual(const Vector& tau, const Vector& u) const {
+  Scalar terms = tau.template lpNorm<Eigen::Infinity>();
+  for (Eigen::Index j = 0; j < u.size(); ++j) terms += column_size_max_[j] * std::abs(u[j]);
+  return terms;
+}
+
+template <typename Scalar>
+Scalar BasicBoxActiveSet<Scalar>::DemandRounding(const Vector& tau, const Vector& u) {
+  const Scalar rounding = 4 * std::numeric_limits<Scalar>::epsilon() * TermsOfResidual(tau, u);
+  lambda_noise_ = demand_weight_ * rounding;  // Γ·rounding (Γ = 1/c, formed with the problem)
   return rounding;
 }
 
@@ -502,7 +504,7 @@ bool BasicBoxActiveSet<Scalar>::EffortUnresolved(const Matrix& B, const Vector& 
                  noise_bound * d[j] > options_.effort_resolution * (upper[j] - lower[j]);
   }
   if (!any_mobile) return false;
-  const Scalar rounding = DemandRounding(B, tau, c, u);
+  const Scalar rounding = DemandRounding(tau, u);
   // S ⪰ Γ⁻¹ = diag(c), so ‖S⁻¹b_j‖ ≤ ‖b_j‖ / min c: a bound that spares most actuators the solve
   // (SolvedMultiplierNoise is linear in ‖S⁻¹b_j‖ and ‖b_j‖: its value at ‖b_j‖ = 1 scales).
   const bool solved = lambda_source_ != LambdaSource::kFormedFromU;
@@ -588,7 +590,7 @@ Status BasicBoxActiveSet<Scalar>::PolishEffort(const Matrix& B, const Vector& lo
   // Kept only within the rounding of B u itself, n ε(‖τ'‖∞ + Σ‖b_j‖∞|u_j|) (with a margin of 8
   // for the QR solve behind u).
   const Scalar rounding =
-      8 * static_cast<Scalar>(B.cols()) * std::numeric_limits<Scalar>::epsilon() * TermsOfResidual(B, polish_tau_, u);
+      8 * static_cast<Scalar>(B.cols()) * std::numeric_limits<Scalar>::epsilon() * TermsOfResidual(polish_tau_, u);
   residual_ = polish_tau_;
   internal::SubtractProduct(B, u, residual_.data());
   return residual_.template lpNorm<Eigen::Infinity>() <= rounding ? Status::kExact : Status::kBestEffort;
@@ -710,6 +712,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
     if constexpr (std::is_same_v<Scalar, double>) {
       for (Eigen::Index j = 0; j < n; ++j) actuator_weight_[j] = Mobile(d[j]) ? Scalar(1) / d[j] : Scalar(0);  // D
     }
+    for (Eigen::Index j = 0; j < n; ++j) column_size_max_[j] = B.col(j).template lpNorm<Eigen::Infinity>();
   }
   factor_problem_key_ = problem_key;
   const int max_iterations = options_.max_iterations > 0 ? options_.max_iterations : static_cast<int>(4 * n + 20);
@@ -841,7 +844,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       // multipliers, g_j ≈ −γ b_jᵀe): b⊥ᵀe > 0 at u̲, < 0 at ū, b⊥ the column outside the free
       // range. None: the caller sees the miss.
       const AxisVector& miss = column_qr_.inconsistency();
-      const Scalar reach = TermsOfResidual(B, tau, u);
+      const Scalar reach = TermsOfResidual(tau, u);
       if (miss.template lpNorm<Eigen::Infinity>() > options_.inconsistency_tolerance * reach) {
         const Scalar miss_norm = miss.norm();
         Eigen::Index release = -1;

@@ -285,7 +285,8 @@ class BasicBoxActiveSet {
   // from DemandRounding() (lambda_noise_ set by it).
   Scalar MultiplierNoise(const Matrix& B, const Vector& c, Eigen::Index j, Scalar rounding);
   // 4ε(‖τ‖∞ + Σ‖b_j‖∞|u_j|), the rounding of τ − Bu per axis; sets lambda_noise_ = Γ × it.
-  Scalar DemandRounding(const Matrix& B, const Vector& tau, const Vector& c, const Vector& u);
+  Scalar DemandRounding(const Vector& tau, const Vector& u);
+  Scalar TermsOfResidual(const Vector& tau, const Vector& u) const;
   // WLS at a KKT point: whether λ's rounding leaves the effort along B's null space unresolved
   // (effort_resolution; see the .cpp).
   bool EffortUnresolved(const Matrix& B, const Vector& tau, const Vector& lower, const Vector& upper,
@@ -355,6 +356,7 @@ class BasicBoxActiveSet {
   EffortScreen screen_;
   AxisVector demand_weight_;  // WLS: Γ = 1/c, formed with screen_ (double's ApplyDemandWeight)
   Vector actuator_weight_;     // D = 1/d of the mobile actuators (0 for the others), double's Effort()
+  Vector column_size_max_;     // ‖b_j‖∞, formed with the problem (TermsOfResidual())
   bool factor_problem_set_ = false;  // factor_B_, factor_d_, factor_c_ hold a problem
   std::uint64_t factor_problem_key_ = 0;  // the caller's name for it (NameNextProblem), 0: none
   std::uint64_t next_problem_key_ = 0;
