@@ -55,7 +55,7 @@ void ExpectColdAndWarmAnswersUnchanged(unsigned seed) {
   test::Rng rng(seed);
   const int sizes[][2] = {{5, 8}, {6, 8}, {3, 10}, {6, 32}, {2, 19}, {1, 3}};
   for (const auto& size : sizes) {
-    for (double gamma : {1e3, 1e6}) {
+    for (double gamma : {1e3, 1e6, 1e8}) {
       const WlsProblem<Scalar> p = RandomWls<Scalar>(rng, size[0], size[1], gamma);
       std::string name = "(";  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on "(" + string
       name += std::to_string(size[0]) + "," + std::to_string(size[1]) + ") γ " + std::to_string(gamma) + " seed " +
