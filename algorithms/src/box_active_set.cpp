@@ -479,20 +479,16 @@ bool BasicBoxActiveSet<Scalar>::EffortUnresolved(const Matrix& B, const Vector& 
   const Scalar rounding_bound = 4 * epsilon * (tau_size + screen_.largest_entry * box_size_);
   Scalar noise_bound = screen_.largest_entry * rounding_bound * screen_.demand_weight_sum;
   if (lambda_source_ != LambdaSource::kFormedFromU) {
-    // SolvedMultiplierNoiseThrough(1/min c, …) · √m β with ‖λ‖₂ ≤ ‖λ‖₁ and ‖Γ⁻¹λ‖₂ ≤ ‖Γ⁻¹λ‖₁.
-    const Scalar m = static_cast<Scalar>(B.rows());
+    // SolvedMultiplierNoiseThrough(1/min c, …) · √m β for a unit column, with ‖λ‖₂ ≤ ‖λ‖₁ and
+    // ‖Γ⁻¹λ‖₂ ≤ ‖Γ⁻¹λ‖₁.
     Scalar lambda_sum = 0, penalty_sum = 0;
     for (Eigen::Index i = 0; i < B.rows(); ++i) {
       lambda_sum += std::abs(lambda_[i]);
       penalty_sum += std::abs(c[i] * lambda_[i]);
     }
-    const Scalar through =
-        lambda_source_ == LambdaSource::kRefined
-            ? screen_.largest_demand_weight * (root_axes_ * rounding_bound + 4 * epsilon * penalty_sum) +
-                  4 * epsilon * lambda_sum
-            : screen_.largest_demand_weight *
-                  (root_axes_ * rounding_bound + 4 * m * epsilon * (m * lambda_schur_diagonal_max_) * lambda_sum);
-    noise_bound = through * root_axes_ * screen_.largest_entry;
+    noise_bound = SolvedMultiplierNoiseFrom(screen_.largest_demand_weight, Scalar(1), lambda_sum, penalty_sum,
+                                            rounding_bound) *
+                  root_axes_ * screen_.largest_entry;
   }
   // Some actuator that can move would move by more than effort_resolution of its range:
   // noise_bound·d_j > effort_resolution·(ū_j − u̲_j) — at most the largest d_j over the
@@ -620,18 +616,29 @@ template <typename Scalar>
 Scalar BasicBoxActiveSet<Scalar>::SolvedMultiplierNoiseThrough(Scalar inverse_column_norm, const Matrix& B,
                                                                const Vector& c, Eigen::Index j,
                                                                Scalar residual_rounding) const {
-  const Scalar m = static_cast<Scalar>(B.rows());
-  const Scalar epsilon = std::numeric_limits<Scalar>::epsilon();
+  const bool refined = lambda_source_ == LambdaSource::kRefined;
   const Scalar lambda_norm = lambda_.norm();
+  const Scalar penalty = refined ? c.cwiseProduct(lambda_).norm() : Scalar(0);
+  const Scalar column_norm = refined && j >= 0 ? B.col(j).norm() : Scalar(1);
+  return SolvedMultiplierNoiseFrom(inverse_column_norm, column_norm, lambda_norm, penalty, residual_rounding);
+}
+
+// The same from the norms (or bounds on them): ‖b_j‖₂, ‖λ‖₂ and ‖Γ⁻¹λ‖₂ (the last two read
+// only as the λ's source needs them).
+template <typename Scalar>
+Scalar BasicBoxActiveSet<Scalar>::SolvedMultiplierNoiseFrom(Scalar inverse_column_norm, Scalar column_norm,
+                                                            Scalar lambda_norm, Scalar penalty_norm,
+                                                            Scalar residual_rounding) const {
+  const Scalar m = static_cast<Scalar>(lambda_.size());
+  const Scalar epsilon = std::numeric_limits<Scalar>::epsilon();
   if (lambda_source_ == LambdaSource::kRefined) {
-    const Scalar penalty = c.cwiseProduct(lambda_).norm();
-    return inverse_column_norm * (std::sqrt(m) * residual_rounding + 4 * epsilon * penalty) +
-           4 * epsilon * lambda_norm * (j >= 0 ? B.col(j).norm() : Scalar(1));
+    return inverse_column_norm * (root_axes_ * residual_rounding + 4 * epsilon * penalty_norm) +
+           4 * epsilon * lambda_norm * column_norm;
   }
   // ‖S‖ ≤ m·max S_ii of the S λ was solved with (schur_ itself may hold another: a factor found
   // in factor_cache_ is used without assembling S again).
   const Scalar schur_norm = m * lambda_schur_diagonal_max_;
-  return inverse_column_norm * (std::sqrt(m) * residual_rounding + 4 * m * epsilon * schur_norm * lambda_norm);
+  return inverse_column_norm * (root_axes_ * residual_rounding + 4 * m * epsilon * schur_norm * lambda_norm);
 }
 
 template <typename Scalar>
@@ -704,10 +711,10 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
     if (!equality) {
       factor_cache_.Clear();
       screen_.largest_entry = B.cwiseAbs().maxCoeff();
-      screen_.demand_weight_sum = c.cwiseInverse().sum();
+      demand_weight_ = c.cwiseInverse();  // Γ
+      screen_.demand_weight_sum = demand_weight_.sum();
       screen_.largest_demand_weight = Scalar(1) / c.minCoeff();
       screen_.largest_inverse_weight = d.maxCoeff();
-      demand_weight_ = c.cwiseInverse();  // Γ
     }
     if constexpr (std::is_same_v<Scalar, double>) {
       for (Eigen::Index j = 0; j < n; ++j) actuator_weight_[j] = Mobile(d[j]) ? Scalar(1) / d[j] : Scalar(0);  // D

@@ -144,7 +144,7 @@ inline void CholeskySolveInPlace(const SmallCholesky<MatrixType>& cholesky, type
       }
     } else {  // the same two loops, unrolled
       constexpr int K = decltype(k)::value;
-      Scalar inverse[K];
+      Scalar inverse[kReciprocal ? K : 1];  // float divides: no reciprocals
       if constexpr (kReciprocal) ForEachAxis(k, [&](auto... i) { ((inverse[i] = Scalar(1) / L[i + i * stride]), ...); });
       const auto finish = [&](auto i, Scalar sum) {
         if constexpr (kReciprocal) {

@@ -281,6 +281,8 @@ class BasicBoxActiveSet {
   Scalar SolvedMultiplierNoise(const Matrix& B, const Vector& c, Eigen::Index j, Scalar residual_rounding);
   Scalar SolvedMultiplierNoiseThrough(Scalar inverse_column_norm, const Matrix& B, const Vector& c, Eigen::Index j,
                                       Scalar residual_rounding) const;
+  Scalar SolvedMultiplierNoiseFrom(Scalar inverse_column_norm, Scalar column_norm, Scalar lambda_norm,
+                                   Scalar penalty_norm, Scalar residual_rounding) const;
   // WLS: the rounding in b_jᵀλ for held actuator j, whichever way λ was obtained; `rounding`
   // from DemandRounding() (lambda_noise_ set by it).
   Scalar MultiplierNoise(const Matrix& B, const Vector& c, Eigen::Index j, Scalar rounding);
