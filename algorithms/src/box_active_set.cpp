@@ -425,7 +425,7 @@ Eigen::Index BasicBoxActiveSet<Scalar>::MostNegativeMultiplier(const Matrix& B, 
   Scalar most_negative = 0.0;
   Eigen::Index release = -1;
   for (Eigen::Index j = 0; j < n; ++j) {
-    if (state[j] != BoundState::kAtLower && state[j] != BoundState::kAtUpper) continue;
+    if ((state[j] != BoundState::kAtLower && state[j] != BoundState::kAtUpper) || j == barred_release_) continue;
     Scalar multiplier = Multiplier(state[j], gradient_[j]) + options_.multiplier_tolerance * multiplier_scale_[j];
     if (!equality && multiplier < most_negative) multiplier += MultiplierNoise(B, c, j, rounding);  // beyond the noise only
     if (multiplier < most_negative) {
@@ -694,6 +694,7 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
     none_held = none_held && state[j] == BoundState::kFree;
   }
   box_size_ = box_size;
+  barred_release_ = -1;
   const bool equality = c.maxCoeff() == 0.0;  // MIN-NORM: S may be singular
   // Every factor kept — the current one, and WLS's per free set (factor_cache_) — is of the B,
   // d and c it was built from: forgotten when they change. MIN-NORM (the effort polish among
@@ -813,11 +814,11 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
         if (candidate_[j] > upper[j] + options_.bound_tolerance * range) {
           u[j] = upper[j];
           state[j] = BoundState::kAtUpper;
-          ++*iterations;
+            ++*iterations;
         } else if (candidate_[j] < lower[j] - options_.bound_tolerance * range) {
           u[j] = lower[j];
           state[j] = BoundState::kAtLower;
-          ++*iterations;
+            ++*iterations;
         } else {
           u[j] = std::clamp(candidate_[j], lower[j], upper[j]);
         }
@@ -912,15 +913,19 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
     if (release < 0 && clamped && !cycling) {
       bool held = false;
       for (Eigen::Index j = 0; j < n; ++j) {
-        if (state[j] != BoundState::kFree || j == released_at_step || !Mobile(d[j])) continue;
-        const Scalar slack = options_.bound_tolerance * (upper[j] - lower[j]);
-        if (u[j] == upper[j] && candidate_[j] > upper[j] + slack) {
-          state[j] = BoundState::kAtUpper;
-          held = true;
-        } else if (u[j] == lower[j] && candidate_[j] < lower[j] - slack) {
-          state[j] = BoundState::kAtLower;
-          held = true;
-        }
+        if (state[j] != BoundState::kFree || !Mobile(d[j])) continue;
+        // The one released last moves outward by rounding only; beyond the zero-step slack its
+        // multiplier's sign was wrong: held again, and not released again in this Solve().
+        const bool released_last = j == released_at_step;
+        if (released_last && equality) continue;  // MIN-NORM's anti-cycling rule keeps it free
+        const Scalar slack = (released_last ? options_.zero_step_tolerance : options_.bound_tolerance) *
+                             (upper[j] - lower[j]);
+        const bool beyond_upper = u[j] == upper[j] && candidate_[j] > upper[j] + slack;
+        const bool beyond_lower = u[j] == lower[j] && candidate_[j] < lower[j] - slack;
+        if (!beyond_upper && !beyond_lower) continue;
+        state[j] = beyond_upper ? BoundState::kAtUpper : BoundState::kAtLower;
+        held = true;
+        if (released_last) barred_release_ = j;
       }
       if (held) {
         if (*iterations >= max_iterations) {

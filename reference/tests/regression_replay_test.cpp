@@ -15,28 +15,10 @@
 #include "ftalloc/reference/json_reader.h"
 #include "ftalloc/reference/problem_json.h"
 #include "float_tolerance.h"
+#include "kept_cases.h"
 
 namespace ftalloc::reference {
 namespace {
-
-std::vector<std::string> RegressionFiles() {
-  std::vector<std::string> files;
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(FTALLOC_DATA_DIR) + "/regressions")) {
-    if (entry.path().extension() == ".json") files.push_back(entry.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-// A kept file's JSON and its problems.
-::testing::AssertionResult LoadKept(const std::string& file, nlohmann::json* value, std::vector<Problem>* problems) {
-  bool was_array = false;
-  std::string error;
-  if (LoadJsonFile(file, value, &error) && ParseProblems(*value, problems, &was_array, &error)) {
-    return ::testing::AssertionSuccess();
-  }
-  return ::testing::AssertionFailure() << file << ": " << error;
-}
 
 // The problems of data/regressions/<name>, which must hold `count` of them.
 ::testing::AssertionResult LoadKeptNamed(const std::string& name, std::size_t count, std::vector<Problem>* problems) {

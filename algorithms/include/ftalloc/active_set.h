@@ -7,6 +7,7 @@
 
 #include "ftalloc/allocator.h"
 #include "ftalloc/box_active_set.h"
+#include "ftalloc/repeated_problem.h"
 #include "ftalloc/float_boundary.h"
 #include "ftalloc/sls_solver.h"
 #include "ftalloc/weighted_pseudo_inverse.h"
@@ -71,6 +72,7 @@ class BasicActiveSetWlsAllocator final : public Allocator {
   WlsWeights weights_;                       // d = (ω/w_u)², c = 1/(γ w_v²)
   Eigen::VectorXd u_;                        // the iterate, kept between calls when warm
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> state_;
+  RepeatedProblem repeated_;  // float: the working set is resumed only for the same problem
   bool has_start_ = false;
   // Scalar = float only: the normalised problem, the float iterate and the multipliers in double.
   FloatBoundary boundary_;
@@ -124,6 +126,7 @@ class BasicActiveSetSlsAllocator final : public Allocator {
   BasicSlsSolver<Scalar> solver_;
   Eigen::VectorXd u_;
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> state_;
+  RepeatedProblem repeated_;  // float: the working set is resumed only for the same problem
   bool has_start_ = false;
   // Scalar = float only: the normalised problem, the float iterate and the multipliers in double.
   FloatBoundary boundary_;

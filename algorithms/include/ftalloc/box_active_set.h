@@ -383,6 +383,9 @@ class BasicBoxActiveSet {
   Scalar root_axes_ = 0;          // √m (Resize())
   int rank_ = 0;
   int polish_changes_ = -1;
+  // An actuator whose release moved it outward beyond rounding: held again and not released
+  // again in this Solve() (its multiplier's sign was wrong; −1: none).
+  Eigen::Index barred_release_ = -1;
   long factorizations_ = 0;
   Eigen::Index last_released_ = -1, resume_released_ = -1;
   bool last_released_from_upper_ = false, resume_released_from_upper_ = false;
