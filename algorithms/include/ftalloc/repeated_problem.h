@@ -33,7 +33,7 @@ class RepeatedProblem {
  private:
   template <typename A, typename B>
   static bool Same(const A& a, const B& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+    return a.size() == b.size() && (a.size() == 0 || std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0);
   }
   bool has_last_ = false;
   std::uint64_t actuators_id_ = 0;
