@@ -277,11 +277,7 @@ bool ParseScenario(const json& value, const std::string& directory, const Regist
       !OptionalNumber(value, "fault_time", path, &c.fault_time, error)) {
     return false;
   }
-  if (!Positive(c.duration, path + ".duration", error) ||
-      !Positive(c.integration_step, path + ".integration_step", error) ||
-      !Positive(c.control_period, path + ".control_period", error)) {
-    return false;
-  }
+  if (int substeps = 0; !CheckTiming(c, &substeps, error)) return *error = path + "." + *error, false;
   if (seed < 0 || seed != static_cast<double>(static_cast<std::uint64_t>(seed))) {
     return *error = path + ".seed: must be a non-negative integer", false;
   }

@@ -1,6 +1,7 @@
 #include "ftalloc/reference/simulator.h"
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <random>
 
@@ -10,22 +11,50 @@ namespace {
 // The plant's integrated state: the AUV's 10 states followed by the actuators' (n or δ).
 using PlantState = Eigen::VectorXd;
 
+std::string Number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
 bool CheckConfig(const SimulationConfig& c, int* substeps, std::string* error) {
-  if (!(c.duration > 0)) return *error = "duration: must be > 0 s", false;
-  if (!(c.integration_step > 0)) return *error = "integration_step: must be > 0 s", false;
-  if (!(c.control_period >= c.integration_step)) {
-    return *error = "control_period: must be ≥ integration_step", false;
-  }
-  const double ratio = c.control_period / c.integration_step;
-  *substeps = static_cast<int>(std::lround(ratio));
-  if (std::abs(ratio - *substeps) > 1e-9 * ratio) {
-    return *error = "control_period: must be an integer multiple of integration_step", false;
-  }
+  if (!CheckTiming(c, substeps, error)) return false;
   if (!(c.hydrodynamics_scale > 0)) return *error = "plant.hydrodynamics_scale: must be > 0", false;
   if (!c.initial.allFinite()) return *error = "initial: must be finite", false;
   if ((c.measurement_noise.array() < 0).any()) return *error = "measurement_noise: must be ≥ 0", false;
   return true;
 }
+
+}  // namespace
+
+bool CheckTiming(const SimulationConfig& c, int* substeps, std::string* error) {
+  if (!(c.duration > 0 && c.duration <= kMaxDuration)) {
+    return *error = "duration: " + Number(c.duration) + " s is not in (0, " + Number(kMaxDuration) + "] s", false;
+  }
+  if (!(c.integration_step >= kMinIntegrationStep && c.integration_step <= kMaxIntegrationStep)) {
+    return *error = "integration_step: " + Number(c.integration_step) + " s is not in [" +
+                    Number(kMinIntegrationStep) + ", " + Number(kMaxIntegrationStep) + "] s", false;
+  }
+  if (!(c.control_period >= c.integration_step && c.control_period <= c.duration)) {
+    return *error = "control_period: " + Number(c.control_period) + " s is not in [integration_step, duration]", false;
+  }
+  if (c.duration / c.control_period > kMaxControlCycles) {
+    return *error = "control_period: duration / control_period = " + Number(c.duration / c.control_period) +
+                    " control cycles, more than " + Number(kMaxControlCycles), false;
+  }
+  if (c.duration / c.integration_step > kMaxIntegrationSteps) {
+    return *error = "integration_step: duration / integration_step = " + Number(c.duration / c.integration_step) +
+                    " steps, more than " + Number(kMaxIntegrationSteps), false;
+  }
+  const double ratio = c.control_period / c.integration_step;  // ≤ kMaxIntegrationSteps: fits an int
+  *substeps = static_cast<int>(std::lround(ratio));
+  if (std::abs(ratio - *substeps) > 1e-9 * ratio) {
+    return *error = "control_period: must be an integer multiple of integration_step", false;
+  }
+  return true;
+}
+
+namespace {
 
 bool AtOrBeyondBound(double command, double lower, double upper) {
   const double margin = 1e-9 * (upper - lower);

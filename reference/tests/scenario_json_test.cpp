@@ -77,5 +77,41 @@ TEST(ScenarioJson, ErrorsNameTheField) {
   EXPECT_NE(ErrorOf(j).find("scenario.runs"), std::string::npos);
 }
 
+// The limits of simulator.h bound a run's memory and time; each violation names its field.
+TEST(ScenarioJson, TimingOutsideItsLimitsIsRefusedNamingTheField) {
+  struct Case {
+    double duration, integration_step, control_period;
+    const char* expected;
+  };
+  const Case cases[] = {
+      {1e308, 0.01, 0.05, "scenario.duration"},
+      {1e20, 0.01, 0.05, "scenario.duration"},
+      {kMaxDuration * 1.01, 0.01, 0.05, "scenario.duration"},
+      {0.0, 0.01, 0.05, "scenario.duration"},
+      {20, 5e-324, 0.05, "scenario.integration_step"},
+      {20, kMinIntegrationStep / 2, 0.05, "scenario.integration_step"},
+      {20, 2.0, 2.0, "scenario.integration_step"},
+      {20, 0.01, 0.005, "scenario.control_period"},
+      {20, 0.01, 40, "scenario.control_period"},
+      {kMaxDuration, 0.01, 0.01, "scenario.control_period"},        // 1e7 control cycles
+      {kMaxDuration, kMinIntegrationStep, 1.0, "scenario.integration_step"},  // 1e11 steps
+  };
+  for (const Case& c : cases) {
+    nlohmann::json j = Minimal();
+    j["duration"] = c.duration;
+    j["integration_step"] = c.integration_step;
+    j["control_period"] = c.control_period;
+    const std::string error = ErrorOf(j);
+    EXPECT_NE(error.find(c.expected), std::string::npos) << c.duration << " " << c.integration_step << " → " << error;
+  }
+  nlohmann::json longest = Minimal();
+  longest["duration"] = kMaxDuration;
+  longest["integration_step"] = 0.01;
+  longest["control_period"] = kMaxDuration / kMaxControlCycles;
+  Scenario s;
+  std::string error;
+  EXPECT_TRUE(ParseScenario(longest, ".", AllAllocators(), &s, &error)) << error;
+}
+
 }  // namespace
 }  // namespace ftalloc::reference

@@ -143,9 +143,8 @@ TEST(Simulator, LogsEveryCycleWithThePlantsTrueEffectiveness) {
 }
 
 TEST(Simulator, RejectsAControlPeriodThatIsNotAMultipleOfTheStep) {
-  nlohmann::json j = ShortScenario();
-  j["control_period"] = 0.055;
-  const Scenario s = Load(j);
+  Scenario s = Load(ShortScenario());
+  s.config.control_period = 0.055;  // the parser refuses it too: Simulate checks on its own
   nlohmann::json details;
   std::string error;
   auto controller = MakeController("sliding-mode", &details, &error);

@@ -19,6 +19,14 @@
 
 namespace ftalloc::reference {
 
+// The timing a run accepts. A run keeps one record per control cycle (≈ 0.6 kB) and takes one
+// RK4 step per integration step, so these bound its memory (≈ 120 MB) and its time.
+constexpr double kMaxDuration = 1e5;                // s
+constexpr double kMinIntegrationStep = 1e-6;        // s
+constexpr double kMaxIntegrationStep = 1.0;         // s
+constexpr double kMaxControlCycles = 2e5;           // duration / control_period
+constexpr double kMaxIntegrationSteps = 1e7;        // duration / integration_step
+
 struct SimulationConfig {
   double duration = 300.0;          // s
   double integration_step = 0.01;   // s, RK4 step h of the plant
@@ -83,6 +91,11 @@ struct SimulationResult {
 
 // Called after each cycle with the fraction done; may be empty.
 using ProgressCallback = std::function<void(double fraction)>;
+
+// duration ∈ (0, kMaxDuration], integration_step ∈ [kMinIntegrationStep, kMaxIntegrationStep],
+// control_period ∈ [integration_step, duration] and an integer multiple of it, and the cycle and
+// step counts within their limits. False with *error = "<field>: <reason>"; *substeps = h's per period.
+bool CheckTiming(const SimulationConfig& config, int* substeps, std::string* error);
 
 // Runs the closed loop. The vehicle must have axes [X Y Z M N]. Returns false with *error on bad
 // configuration; a diverging plant (non-finite state) stops the run with an error too.
