@@ -1,13 +1,65 @@
 #include "ftalloc/reference/json_reader.h"
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
+#include <vector>
 
 namespace ftalloc::reference {
 namespace {
 
 std::string TypeName(const nlohmann::json& value) { return value.type_name(); }
+
+struct DuplicateKey {
+  std::string path;
+};
+
+// nlohmann keeps the last of two equal keys; this parser callback refuses the second instead,
+// naming it by its path ("problems[2].tau").
+class DuplicateKeyCheck {
+ public:
+  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::key: {
+        Frame& object = frames_.back();
+        object.key = parsed.get<std::string>();
+        if (!object.keys.insert(object.key).second) throw DuplicateKey{ChildPath()};
+        break;
+      }
+      case Event::object_start:
+      case Event::array_start:
+        frames_.push_back({event == Event::object_start, frames_.empty() ? "" : ChildPath()});
+        break;
+      case Event::object_end:
+      case Event::array_end:
+        frames_.pop_back();
+        break;
+      case Event::value:
+        if (!frames_.empty()) ChildPath();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object = false;
+    std::string path;
+    std::set<std::string> keys;
+    std::string key;       // the current key of an object
+    std::size_t next = 0;  // the next index of an array
+  };
+  // The path of the value that starts now in the innermost container (an array counts it).
+  std::string ChildPath() {
+    Frame& parent = frames_.back();
+    if (parent.object) return parent.path.empty() ? parent.key : parent.path + "." + parent.key;
+    return parent.path + "[" + std::to_string(parent.next++) + "]";
+  }
+  std::vector<Frame> frames_;
+};
 
 }  // namespace
 
@@ -72,7 +124,10 @@ bool ReadString(const nlohmann::json& value, const std::string& path, std::strin
 bool ParseJsonText(const std::string& text, const std::string& source_name, nlohmann::json* out,
                    std::string* error) {
   try {
-    *out = nlohmann::json::parse(text);
+    *out = nlohmann::json::parse(text, DuplicateKeyCheck());
+  } catch (const DuplicateKey& duplicate) {
+    *error = source_name + ": " + duplicate.path + ": key given twice in one object";
+    return false;
   } catch (const nlohmann::json::exception& e) {
     // parse_error, and out_of_range for a number beyond double ("1e999", found by
     // fuzz/json_loaders_fuzzer: it escaped and terminated the program).
@@ -87,6 +142,11 @@ bool LoadJsonFile(const std::string& path, nlohmann::json* out, std::string* err
   if (path == "-") {
     text << std::cin.rdbuf();
   } else {
+    std::error_code fs_error;
+    if (std::filesystem::is_directory(path, fs_error)) {
+      *error = path + ": is a directory, not a JSON file";
+      return false;
+    }
     std::ifstream file(path);
     if (!file) {
       *error = path + ": cannot open";

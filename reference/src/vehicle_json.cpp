@@ -156,6 +156,10 @@ bool ParseVehicle(const json& value, const std::string& path, Vehicle* out, std:
       *error = axis_path + ": \"" + name + "\" is not one of X, Y, Z, K, M, N";
       return false;
     }
+    if (std::find(v.axes.begin(), v.axes.end(), *axis) != v.axes.end()) {
+      *error = axis_path + ": \"" + name + "\" given twice (each axis is one row of B)";
+      return false;
+    }
     v.axes.push_back(*axis);
   }
   if (value.contains("nominal_speed") &&
@@ -186,6 +190,11 @@ bool ParseVehicle(const json& value, const std::string& path, Vehicle* out, std:
       if (!ParseFaultCase(value["fault_cases"][i], path + ".fault_cases[" + std::to_string(i) + "]", v,
                           &fault, error))
         return false;
+      const auto same_name = [&](const FaultCase& f) { return f.name == fault.name; };
+      if (std::any_of(v.fault_cases.begin(), v.fault_cases.end(), same_name)) {
+        *error = path + ".fault_cases[" + std::to_string(i) + "].name: \"" + fault.name + "\" used twice";
+        return false;
+      }
       v.fault_cases.push_back(std::move(fault));
     }
   }

@@ -122,6 +122,26 @@ INSTANTIATE_TEST_SUITE_P(
         Corruption{"misspelled field", "/actuator_weight", "[1, 1, 1]", "problems[1].actuator_weight"}),
     [](const auto& info) { return "Case" + std::to_string(info.index); });
 
+// nlohmann alone keeps the last of two equal keys; the reader refuses the second, by its path.
+TEST(ProblemJson, AKeyGivenTwiceInOneObjectIsRefusedNamingItsPath) {
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"tau": [1], "tau": [2]})", "tau: key given twice"},
+      {R"([{"a": 1}, {"b": {"c": [0, {"d": 1, "d": 2}]}}])", "[1].b.c[1].d: key given twice"},
+      {R"({"a": [[], {}, {"x": 1}], "b": {"x": 1, "y": {"x": 2}, "x": 3}})", "b.x: key given twice"},
+  };
+  for (const auto& [text, expected] : cases) {
+    nlohmann::json value;
+    std::string error;
+    EXPECT_FALSE(ParseJsonText(text, "f.json", &value, &error)) << text;
+    EXPECT_NE(error.find(std::string("f.json: ") + expected), std::string::npos) << text << " → " << error;
+  }
+  nlohmann::json value;
+  std::string error;
+  EXPECT_TRUE(ParseJsonText(R"({"x": 1, "y": {"x": 2}, "z": [{"x": 3}, {"x": 4}]})", "f.json", &value, &error))
+      << error;
+  EXPECT_EQ(value["z"][1]["x"], 4);
+}
+
 TEST(ProblemJson, MalformedTextSaysWhere) {
   nlohmann::json j;
   std::string error;
