@@ -10,6 +10,8 @@
 
 #include "commands.h"
 #include "ftalloc/reference/campaign.h"
+#include "ftalloc/reference/campaign_merge.h"
+#include "ftalloc/reference/output_file.h"
 #include "progress_bar.h"
 #include "vehicle_arguments.h"
 
@@ -28,6 +30,7 @@ struct CampaignArguments {
   std::string merge_output;
   std::vector<std::string> merge_inputs;
   bool allow_incomplete = false;
+  reference::CampaignMergeOptions merge;
 };
 
 bool ParseShard(const std::string& text, int* index, int* count) {
@@ -154,80 +157,29 @@ int RunCampaign(CampaignArguments& arguments) {
 }
 
 int RunMerge(const CampaignArguments& arguments) {
-  nlohmann::json identity, shards = nlohmann::json::array();
-  std::map<std::pair<std::int64_t, std::string>, nlohmann::json> records;
-  std::int64_t duplicates = 0;
-  for (const std::string& input : arguments.merge_inputs) {
-    reference::CampaignFile file;
-    std::string error;
-    if (!reference::ReadCampaignFile(input, &file, &error)) {
-      std::cerr << "ftalloc campaign merge: " << error << '\n';
-      return kExitInvalidInput;
-    }
-    if (identity.is_null()) {
-      identity = file.header["campaign"];
-    } else if (file.header["campaign"].dump() != identity.dump()) {
-      std::cerr << "ftalloc campaign merge: " << input << " belongs to a different campaign than "
-                << arguments.merge_inputs.front()
-                << " (the headers' seed, cases, allocators, fault model or vehicles differ)\n";
-      return kExitInvalidInput;
-    }
-    nlohmann::json shard = file.header["shard"];
-    shard["file"] = input;
-    shard["records"] = file.records.size();
-    shards.push_back(shard);
-    duplicates += file.duplicates;
-    for (auto& [key, record] : file.records) {
-      if (!records.emplace(key, std::move(record)).second) ++duplicates;
-    }
-  }
-  const std::vector<std::string> allocators = identity["allocators"].get<std::vector<std::string>>();
-  std::map<std::string, std::size_t> allocator_order;
-  for (std::size_t a = 0; a < allocators.size(); ++a) allocator_order[allocators[a]] = a;
-  std::vector<const nlohmann::json*> sorted;
-  for (const auto& [key, record] : records) sorted.push_back(&record);
-  std::sort(sorted.begin(), sorted.end(), [&](const nlohmann::json* a, const nlohmann::json* b) {
-    const auto ka = (*a)["case"].get<std::int64_t>(), kb = (*b)["case"].get<std::int64_t>();
-    if (ka != kb) return ka < kb;
-    return allocator_order[(*a)["allocator"]] < allocator_order[(*b)["allocator"]];
-  });
-  const std::string temporary = arguments.merge_output + ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    nlohmann::json header = reference::CampaignHeader(identity, 0, 1);
-    header["shard"] = {{"index", 0}, {"count", 1}, {"merged_from", shards}};
-    out << header.dump() << '\n';
-    for (const nlohmann::json* record : sorted) out << record->dump() << '\n';
-    if (!out) {
-      std::cerr << "ftalloc campaign merge: OUT: cannot write " << arguments.merge_output << '\n';
-      return kExitInvalidInput;
-    }
-  }
-  std::error_code fs_error;
-  std::filesystem::rename(temporary, arguments.merge_output, fs_error);
-  if (fs_error) {
-    std::cerr << "ftalloc campaign merge: OUT: cannot write " << arguments.merge_output << ": " << fs_error.message()
-              << '\n';
+  reference::MergedCampaign merged;
+  std::string error;
+  if (!reference::MergeCampaignFiles(arguments.merge_inputs, arguments.merge, &merged, &error)) {
+    std::cerr << "ftalloc campaign merge: " << error << '\n';
     return kExitInvalidInput;
   }
-  const std::int64_t expected = identity["cases"].get<std::int64_t>() * static_cast<std::int64_t>(allocators.size());
-  std::vector<nlohmann::json> all;
-  for (const nlohmann::json* record : sorted) all.push_back(*record);
+  reference::OutputFile out(arguments.merge_output);
+  out.stream() << merged.header.dump() << '\n';
+  for (const nlohmann::json& record : merged.records) out.stream() << record.dump() << '\n';
+  if (!out.Commit(&error)) {
+    std::cerr << "ftalloc campaign merge: OUT: " << error << '\n';
+    return kExitInternalFailure;
+  }
+  const auto allocators = merged.header["campaign"]["allocators"].get<std::vector<std::string>>();
   std::cout << "merged " << arguments.merge_inputs.size() << " file(s) into " << arguments.merge_output << ": "
-            << all.size() << " of " << expected << " record(s), " << duplicates << " duplicate(s) dropped\n"
-            << reference::CampaignSummary(all, allocators);
-  if (static_cast<std::int64_t>(all.size()) < expected) {
-    std::int64_t first_missing = -1;
-    for (std::int64_t k = 0; k < identity["cases"].get<std::int64_t>() && first_missing < 0; ++k) {
-      for (const std::string& name : allocators) {
-        if (records.count({k, name}) == 0) {
-          first_missing = k;
-          break;
-        }
-      }
-    }
-    std::cerr << "ftalloc campaign merge: incomplete: " << expected - static_cast<std::int64_t>(all.size())
-              << " record(s) missing, the first in case " << first_missing << " (a shard not run or not finished)\n";
+            << merged.records.size() << " of " << merged.expected_records << " record(s), " << merged.duplicates
+            << " duplicate(s) dropped" << (merged.header["mixed_provenance"].get<bool>() ? ", mixed provenance" : "")
+            << '\n'
+            << reference::CampaignSummary(merged.records, allocators);
+  if (!merged.complete()) {
+    std::cerr << "ftalloc campaign merge: incomplete: " << merged.header["missing_records"] << " record(s) missing, the first in case "
+              << merged.header["first_missing_case"] << " (a shard not run or not finished); " << arguments.merge_output
+              << "'s header says \"complete\": false\n";
     return arguments.allow_incomplete ? kExitOk : kExitInternalFailure;
   }
   return kExitOk;
@@ -274,12 +226,19 @@ void AddCampaignCommand(CLI::App& app, int* exit_code) {
 
   CLI::App* merge = campaign->add_subcommand(
       "merge",
-      "Combine shard files of one campaign into OUT: checks that their headers record the same campaign,\n"
-      "drops duplicates, sorts by case and allocator, prints status counts and error percentiles per\n"
-      "allocator. Exit 2 on a bad or foreign file, 1 when records are missing (unless --allow-incomplete).");
+      "Combine shard files of one campaign into OUT: checks that their headers record the same campaign\n"
+      "and the same ftalloc version and commit, drops identical duplicates, refuses two different records\n"
+      "of one case and allocator, sorts by case and allocator, prints status counts and error percentiles\n"
+      "per allocator. OUT's header records every shard's provenance and whether the merge is complete.\n"
+      "Exit 2 on a bad or foreign file, mixed provenance or a conflict; 1 when records are missing (unless\n"
+      "--allow-incomplete) or OUT cannot be written.");
   merge->add_option("OUT", arguments->merge_output, "Merged JSON Lines file")->required();
   merge->add_option("IN", arguments->merge_inputs, "Shard files")->required()->check(CLI::ExistingFile);
-  merge->add_flag("--allow-incomplete", arguments->allow_incomplete, "Exit 0 even when records are missing");
+  merge->add_flag("--allow-incomplete", arguments->allow_incomplete,
+                  "Exit 0 even when records are missing (OUT's header still says \"complete\": false)");
+  merge->add_flag("--allow-mixed-provenance", arguments->merge.allow_mixed_provenance,
+                  "Merge shards written by another ftalloc version or commit (each shard's provenance is kept\n"
+                  "in OUT's header)");
   merge->callback([arguments, exit_code] { *exit_code = RunMerge(*arguments); });
   campaign->callback([arguments, exit_code, merge] {
     if (merge->parsed()) return;

@@ -18,10 +18,12 @@ add_library(ftalloc_reference
   src/ts_fuzzy_controller.cpp
   src/build_info.cpp
   src/campaign.cpp
+  src/campaign_merge.cpp
   src/comparison.cpp
   src/demand_sets.cpp
   src/fault_margins.cpp
   src/json_reader.cpp
+  src/output_file.cpp
   src/paper_claims.cpp
   src/problem_json.cpp
   src/recommendation.cpp

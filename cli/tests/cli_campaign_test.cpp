@@ -2,6 +2,7 @@
 // foreign files and bad arguments are refused with the argument named.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <map>
 #include <sstream>
 
@@ -170,6 +171,89 @@ TEST(CliCampaign, MergeRefusesShardsOfDifferentCampaignsAndFlagsMissingRecords) 
   EXPECT_EQ(partial.exit_code, 1);
   EXPECT_NE(partial.err.find("incomplete"), std::string::npos) << partial.err;
   EXPECT_EQ(Ftalloc("campaign merge --allow-incomplete " + TempPath("partial.jsonl") + " " + other).exit_code, 0);
+}
+
+// A copy of `path` with `edit` applied to its line `index` (0: the header).
+std::string EditedCopy(const std::string& path, const std::string& name, std::size_t index,
+                       const std::function<void(nlohmann::json&)>& edit) {
+  std::istringstream lines(ReadAll(path));
+  std::string line, text;
+  for (std::size_t i = 0; std::getline(lines, line); ++i) {
+    if (i == index) {
+      nlohmann::json value = nlohmann::json::parse(line);
+      edit(value);
+      line = value.dump();
+    }
+    text += line + "\n";
+  }
+  const std::string copy = TempPath(name);
+  WriteAll(copy, text);
+  return copy;
+}
+
+std::string Shard(int index, int count) {
+  const std::string path = TempPath("build_shard" + std::to_string(index) + ".jsonl");
+  std::remove(path.c_str());
+  const CommandRun run = Ftalloc(kCampaign + " --shard " + std::to_string(index) + "/" + std::to_string(count) +
+                                 " --output " + path);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  return path;
+}
+
+TEST(CliCampaign, MergeRefusesShardsOfAnotherBuildUnlessAskedAndThenRecordsEach) {
+  const std::string foreign = EditedCopy(Shard(1, 2), "foreign.jsonl", 0, [](nlohmann::json& header) {
+    header["provenance"]["git_commit"] = "0123abc";
+    header["provenance"]["ftalloc_version"] = "0.0.1";
+  });
+  const std::string inputs = " " + Shard(0, 2) + " " + foreign;
+  const CommandRun refused = Ftalloc("campaign merge " + TempPath("mixed_build.jsonl") + inputs);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("ftalloc 0.0.1, commit 0123abc"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("--allow-mixed-provenance"), std::string::npos) << refused.err;
+  EXPECT_FALSE(std::ifstream(TempPath("mixed_build.jsonl")).good());
+
+  const CommandRun allowed =
+      Ftalloc("campaign merge --allow-mixed-provenance " + TempPath("mixed_build.jsonl") + inputs);
+  ASSERT_EQ(allowed.exit_code, 0) << allowed.err;
+  const nlohmann::json header = Read(TempPath("mixed_build.jsonl")).header;
+  EXPECT_TRUE(header["mixed_provenance"].get<bool>());
+  EXPECT_TRUE(header["complete"].get<bool>());
+  ASSERT_EQ(header["shard"]["merged_from"].size(), 2u);
+  EXPECT_EQ(header["shard"]["merged_from"][1]["provenance"]["git_commit"], "0123abc");
+  EXPECT_EQ(header["shard"]["merged_from"][0]["provenance"]["git_commit"], header["provenance"]["git_commit"]);
+}
+
+TEST(CliCampaign, MergeRefusesTwoDifferentRecordsOfOneCaseAndAllocatorNamingThem) {
+  const nlohmann::json first = Read(Unsharded()).records.front();
+  const std::string changed = EditedCopy(Unsharded(), "conflict.jsonl", 1, [](nlohmann::json& record) {
+    record["effort"] = record["effort"].is_number() ? record["effort"].get<double>() * 2 + 1 : 1.0;
+  });
+  const CommandRun run = Ftalloc("campaign merge " + TempPath("conflict_out.jsonl") + " " + Unsharded() + " " + changed);
+  EXPECT_EQ(run.exit_code, 2);
+  const std::string named = "case " + std::to_string(first["case"].get<int>()) + ", allocator " +
+                            first["allocator"].get<std::string>();
+  EXPECT_NE(run.err.find(named), std::string::npos) << run.err;
+
+  const std::string timed_again = EditedCopy(Unsharded(), "latency_only.jsonl", 1, [](nlohmann::json& record) {
+    record["latency_us"] = 12345.0;  // measured: a repeat that differs only here is the same record
+  });
+  const CommandRun same = Ftalloc("campaign merge " + TempPath("same_out.jsonl") + " " + Unsharded() + " " + timed_again);
+  EXPECT_EQ(same.exit_code, 0) << same.err;
+  EXPECT_NE(same.out.find("72 duplicate(s) dropped"), std::string::npos) << same.out;
+}
+
+TEST(CliCampaign, IncompleteMergeSaysSoInItsHeader) {
+  const std::string out = TempPath("incomplete.jsonl");
+  const CommandRun run = Ftalloc("campaign merge --allow-incomplete " + out + " " + Shard(1, 3));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json header = Read(out).header;
+  EXPECT_FALSE(header["complete"].get<bool>());
+  EXPECT_EQ(header["missing_records"], 16 * 3);
+  EXPECT_EQ(header["first_missing_case"], 0);
+  const CommandRun whole = Ftalloc("campaign merge " + TempPath("whole.jsonl") + " " + Unsharded());
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  EXPECT_TRUE(Read(TempPath("whole.jsonl")).header["complete"].get<bool>());
+  EXPECT_EQ(Read(TempPath("whole.jsonl")).header["missing_records"], 0);
 }
 
 TEST(CliCampaign, BadArgumentsExitTwoNamingTheArgument) {

@@ -9,6 +9,7 @@
 
 #include "ftalloc/effective_problem_builder.h"
 #include "ftalloc/reference/build_info.h"
+#include "ftalloc/reference/campaign_merge.h"
 #include "ftalloc/reference/demand_sets.h"
 #include "ftalloc/reference/json_reader.h"
 #include "ftalloc/reference/percentile.h"
@@ -183,13 +184,16 @@ bool ReadCampaignFile(const std::string& path, CampaignFile* out, std::string* e
     ++line_number;
     const std::size_t next = complete ? newline + 1 : text.size();
     const bool last = next >= text.size();
-    nlohmann::json value = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
-    if (value.is_discarded() || !complete) {
+    nlohmann::json value;
+    std::string reason;
+    const std::string where = path + ":" + std::to_string(line_number);
+    const bool parsed = ParseJsonText(line, where, &value, &reason);
+    if (!parsed || !complete) {
       if (last) {  // an interrupted write: dropped, and a resumed run cuts it off
         out->truncated_last_line = true;
         break;
       }
-      *error = path + ":" + std::to_string(line_number) + ": not a JSON record";
+      *error = where + ": not a JSON record" + (parsed ? "" : " (" + reason + ")");
       return false;
     }
     if (line_number == 1) {
@@ -205,7 +209,13 @@ bool ReadCampaignFile(const std::string& path, CampaignFile* out, std::string* e
         return false;
       }
       auto key = std::make_pair(value["case"].get<std::int64_t>(), value["allocator"].get<std::string>());
-      if (!out->records.emplace(std::move(key), std::move(value)).second) ++out->duplicates;
+      const auto [it, inserted] = out->records.emplace(key, value);
+      if (!inserted && !SameCampaignRecord(it->second, value)) {
+        *error = path + ":" + std::to_string(line_number) + ": case " + std::to_string(key.first) + ", allocator " +
+                 key.second + ": a second record that differs from the first";
+        return false;
+      }
+      if (!inserted) ++out->duplicates;
     }
     out->complete_bytes = next;
     begin = next;

@@ -125,5 +125,24 @@ TEST(CampaignFile, RejectsACorruptMiddleLineAndAMissingHeader) {
   EXPECT_NE(error.find("header"), std::string::npos) << error;
 }
 
+// A repeat that differs only in the measured latency is the same record; any other difference
+// is a conflict, named by line, case and allocator.
+TEST(CampaignFile, DropsIdenticalRepeatsAndRefusesADifferentOne) {
+  const std::string header = R"({"type":"header","campaign":{"seed":1}})";
+  const std::string record = R"({"type":"case","case":3,"allocator":"x","status":"exact","latency_us":1.0})";
+  const std::string timed_again = R"({"type":"case","case":3,"allocator":"x","status":"exact","latency_us":7.0})";
+  const std::string differs = R"({"type":"case","case":3,"allocator":"x","status":"best-effort","latency_us":1.0})";
+  CampaignFile file;
+  std::string error;
+  ASSERT_TRUE(ReadCampaignFile(TempFile("repeat.jsonl", header + "\n" + record + "\n" + timed_again + "\n"), &file,
+                               &error))
+      << error;
+  EXPECT_EQ(file.records.size(), 1u);
+  EXPECT_EQ(file.duplicates, 1);
+  EXPECT_FALSE(ReadCampaignFile(TempFile("conflict.jsonl", header + "\n" + record + "\n" + differs + "\n"), &file,
+                                &error));
+  EXPECT_NE(error.find(":3: case 3, allocator x: a second record that differs"), std::string::npos) << error;
+}
+
 }  // namespace
 }  // namespace ftalloc::reference

@@ -1,0 +1,36 @@
+// Merging the shard files of one campaign into one result set that cannot mix: shards of
+// another campaign, of another build (unless asked) or with conflicting records are refused,
+// and a merge with records missing says so in its header.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace ftalloc::reference {
+
+struct CampaignMergeOptions {
+  // Accept shards whose headers record another ftalloc_version or git_commit.
+  bool allow_mixed_provenance = false;
+};
+
+struct MergedCampaign {
+  // CampaignHeader(identity, 0, 1) plus "shard.merged_from": [{index, count, file, records,
+  // provenance}] (every shard's provenance), "mixed_provenance", "complete", "missing_records"
+  // and "first_missing_case" (-1 when complete).
+  nlohmann::json header;
+  std::vector<nlohmann::json> records;  // by case, then in the campaign's allocator order
+  std::int64_t expected_records = 0;    // cases × allocators
+  std::int64_t duplicates = 0;          // identical repeats dropped
+  bool complete() const { return static_cast<std::int64_t>(records.size()) == expected_records; }
+};
+
+// False with *error naming the file (and the case and allocator of a conflict).
+bool MergeCampaignFiles(const std::vector<std::string>& inputs, const CampaignMergeOptions& options,
+                        MergedCampaign* out, std::string* error);
+
+// Two records of one (case, allocator) agree: equal but for the measured latency_us.
+bool SameCampaignRecord(const nlohmann::json& a, const nlohmann::json& b);
+
+}  // namespace ftalloc::reference
