@@ -1,9 +1,9 @@
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
 #include "ftalloc/reference/accuracy_study.h"
+#include "ftalloc/reference/output_file.h"
 #include "vehicle_arguments.h"
 
 namespace ftalloc::cli {
@@ -30,15 +30,16 @@ int RunAccuracy(const AccuracyArguments& arguments) {
   }
   std::cout << reference::AccuracyTable(rows);
   if (!arguments.json_file.empty()) {
-    std::ofstream file(arguments.json_file);
-    file << reference::AccuracyToJson(rows, arguments.options).dump(2) << '\n';
-    if (!file) return std::cerr << "ftalloc accuracy: --json: cannot write " << arguments.json_file << '\n', kExitInternalFailure;
+    if (!reference::WriteOutputFile(arguments.json_file, reference::AccuracyToJson(rows, arguments.options).dump(2) + '\n',
+                                    &error)) {
+      return std::cerr << "ftalloc accuracy: --json: " << error << '\n', kExitInternalFailure;
+    }
     std::cout << "wrote " << arguments.json_file << '\n';
   }
   if (!arguments.csv_file.empty()) {
-    std::ofstream file(arguments.csv_file);
-    reference::WriteAccuracyCsv(rows, file);
-    if (!file) return std::cerr << "ftalloc accuracy: --csv: cannot write " << arguments.csv_file << '\n', kExitInternalFailure;
+    reference::OutputFile file(arguments.csv_file);
+    reference::WriteAccuracyCsv(rows, file.stream());
+    if (!file.Commit(&error)) return std::cerr << "ftalloc accuracy: --csv: " << error << '\n', kExitInternalFailure;
     std::cout << "wrote " << arguments.csv_file << '\n';
   }
   return kExitOk;

@@ -1,9 +1,9 @@
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
 #include "ftalloc/reference/comparison.h"
+#include "ftalloc/reference/output_file.h"
 #include "ftalloc/reference/vehicle_json.h"
 
 namespace ftalloc::cli {
@@ -16,12 +16,6 @@ struct CompareOptions {
   std::string fault_model = "effectiveness-aware";
   reference::ComparisonOptions comparison;
 };
-
-bool WriteFile(const std::string& path, const std::string& content) {
-  std::ofstream file(path);
-  file << content;
-  return static_cast<bool>(file);
-}
 
 int RunCompare(CompareOptions& options) {
   std::vector<reference::Vehicle> vehicles;
@@ -55,15 +49,16 @@ int RunCompare(CompareOptions& options) {
   }
   std::cout << reference::ComparisonSummaryTable(rows);
   if (!options.json_file.empty()) {
-    if (!WriteFile(options.json_file, reference::ComparisonToJson(rows, options.comparison, vehicles).dump(2))) {
-      std::cerr << "ftalloc compare: --json: cannot write " << options.json_file << '\n';
+    if (!reference::WriteOutputFile(options.json_file,
+                                    reference::ComparisonToJson(rows, options.comparison, vehicles).dump(2), &error)) {
+      std::cerr << "ftalloc compare: --json: " << error << '\n';
       return kExitInternalFailure;
     }
     std::cout << "wrote " << options.json_file << '\n';
   }
   if (!options.csv_file.empty()) {
-    if (!WriteFile(options.csv_file, reference::ComparisonToCsv(rows))) {
-      std::cerr << "ftalloc compare: --csv: cannot write " << options.csv_file << '\n';
+    if (!reference::WriteOutputFile(options.csv_file, reference::ComparisonToCsv(rows), &error)) {
+      std::cerr << "ftalloc compare: --csv: " << error << '\n';
       return kExitInternalFailure;
     }
     std::cout << "wrote " << options.csv_file << '\n';

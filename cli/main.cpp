@@ -1,9 +1,30 @@
 // ftalloc: fault-tolerant control allocation from the command line.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <exception>
 #include <iostream>
 
 #include "commands.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+// A closed descriptor 1 would be reused by the next file opened, which would then receive the
+// standard output: refuse to start instead.
+bool StandardOutputOpen() { return fcntl(STDOUT_FILENO, F_GETFD) != -1 || errno != EBADF; }
+
+// Output lost to a full disk or a closed pipe shows only when the buffers are flushed.
+bool StandardOutputWritten() {
+  std::cout.flush();
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  return flushed && std::cout.good() && std::ferror(stdout) == 0;
+}
+
+int Run(int argc, char** argv) {
   ftalloc::cli::RegisterAllAllocators();
   CLI::App app{
       "ftalloc — fault-tolerant control allocation: turns a demanded force/moment τ into actuator\n"
@@ -24,6 +45,28 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // prints help or the parse error
     return code == 0 ? 0 : ftalloc::cli::kExitInvalidInput;
+  }
+  return exit_code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (!StandardOutputOpen()) {
+    std::fprintf(stderr, "ftalloc: cannot write standard output: it is closed\n");
+    return ftalloc::cli::kExitInternalFailure;
+  }
+  int exit_code = ftalloc::cli::kExitOk;
+  try {
+    exit_code = Run(argc, argv);
+  } catch (const std::exception& e) {  // the last line of defence: a bug, but never an abort
+    std::fprintf(stderr, "ftalloc: internal error: %s\n", e.what());
+    exit_code = ftalloc::cli::kExitInternalFailure;
+  }
+  if (!StandardOutputWritten()) {
+    std::fprintf(stderr, "ftalloc: cannot write standard output: %s\n",
+                 errno != 0 ? std::strerror(errno) : "write failed");
+    if (exit_code == ftalloc::cli::kExitOk) exit_code = ftalloc::cli::kExitInternalFailure;
   }
   return exit_code;
 }

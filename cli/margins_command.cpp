@@ -1,9 +1,9 @@
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
 #include "ftalloc/reference/fault_margins.h"
+#include "ftalloc/reference/output_file.h"
 #include "vehicle_arguments.h"
 
 namespace ftalloc::cli {
@@ -34,10 +34,10 @@ int RunMargins(const MarginsArguments& arguments) {
   }
   std::cout << reference::MarginsTable(margins);
   if (!arguments.json_file.empty()) {
-    std::ofstream file(arguments.json_file);
-    file << reference::MarginsToJson(margins, arguments.margins).dump(2) << '\n';
-    if (!file) {
-      std::cerr << "ftalloc margins: --json: cannot write " << arguments.json_file << '\n';
+    std::string error;
+    if (!reference::WriteOutputFile(arguments.json_file, reference::MarginsToJson(margins, arguments.margins).dump(2) + '\n',
+                                    &error)) {
+      std::cerr << "ftalloc margins: --json: " << error << '\n';
       return kExitInternalFailure;
     }
     std::cout << "wrote " << arguments.json_file << '\n';

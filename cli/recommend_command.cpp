@@ -1,8 +1,8 @@
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
+#include "ftalloc/reference/output_file.h"
 #include "ftalloc/reference/recommendation.h"
 #include "ftalloc/reference/vehicle_json.h"
 
@@ -37,10 +37,10 @@ int RunRecommend(RecommendArguments& arguments) {
   }
   std::cout << reference::RecommendationTable(recommendation, arguments.recommend);
   if (!arguments.json_file.empty()) {
-    std::ofstream file(arguments.json_file);
-    file << reference::RecommendationToJson(recommendation, arguments.recommend).dump(2) << '\n';
-    if (!file) {
-      std::cerr << "ftalloc recommend: --json: cannot write " << arguments.json_file << '\n';
+    if (!reference::WriteOutputFile(arguments.json_file,
+                                    reference::RecommendationToJson(recommendation, arguments.recommend).dump(2) + '\n',
+                                    &error)) {
+      std::cerr << "ftalloc recommend: --json: " << error << '\n';
       return kExitInternalFailure;
     }
     std::cout << "wrote " << arguments.json_file << '\n';

@@ -8,12 +8,12 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
 #include "ftalloc/reference/build_info.h"
+#include "ftalloc/reference/output_file.h"
 #include "report_producers.h"
 #include "vehicle_arguments.h"
 
@@ -141,10 +141,9 @@ int RunReport(ReportArguments& a) {
     manifest["files"]["bench"] = "bench.json";
     manifest["options"]["bench_json"] = a.bench_json;
   }
-  {
-    std::ofstream file(fs::path(a.out) / "report_inputs.json");
-    file << manifest.dump(2) << '\n';
-    if (!file) return Internal("--out: cannot write " + (fs::path(a.out) / "report_inputs.json").string());
+  if (std::string error;
+      !reference::WriteOutputFile((fs::path(a.out) / "report_inputs.json").string(), manifest.dump(2) + '\n', &error)) {
+    return Internal("--out: " + error);
   }
   std::fprintf(stderr, "ftalloc report: drawing the page with %s\n", a.generator.c_str());
   const int code = RunProcess({a.python, a.generator, a.out});

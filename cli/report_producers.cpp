@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -13,6 +12,7 @@
 #include "ftalloc/reference/build_info.h"
 #include "ftalloc/reference/comparison.h"
 #include "ftalloc/reference/fault_margins.h"
+#include "ftalloc/reference/output_file.h"
 #include "ftalloc/reference/paper_claims.h"
 #include "ftalloc/reference/recommendation.h"
 #include "ftalloc/reference/scenario_runner.h"
@@ -24,18 +24,11 @@ namespace fs = std::filesystem;
 
 ProducerResult Fail(int code, std::string error) { return {false, code, std::move(error)}; }
 
-// Writes `content` to out/name via name.partial and a rename, so a reader never sees half a file.
 ProducerResult WriteResult(const std::string& out, const std::string& name, const std::string& content) {
-  const fs::path file = fs::path(out) / name;
-  const fs::path partial = file.string() + ".partial";
-  {
-    std::ofstream stream(partial);
-    stream << content;
-    if (!stream) return Fail(kExitInternalFailure, "--out: cannot write " + partial.string());
+  std::string error;
+  if (!reference::WriteOutputFile((fs::path(out) / name).string(), content, &error)) {
+    return Fail(kExitInternalFailure, "--out: " + error);
   }
-  std::error_code ec;
-  fs::rename(partial, file, ec);
-  if (ec) return Fail(kExitInternalFailure, "--out: cannot rename " + partial.string() + ": " + ec.message());
   return {};
 }
 

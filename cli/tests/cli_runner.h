@@ -57,6 +57,20 @@ inline CommandRun FtallocWithInput(const std::string& arguments, const std::stri
   return RunFtalloc("", arguments, in);
 }
 
+// `ftalloc <arguments>` with its standard output redirected by the shell (">/dev/full", ">&-");
+// standard error is captured. `prefix` runs first in the same shell (e.g. "ulimit -f 64;").
+inline CommandRun FtallocWithStdout(const std::string& arguments, const std::string& redirection,
+                                    const std::string& prefix = "") {
+  const std::string err = TempPath("stderr");
+  const std::string command = prefix + " " + std::string(FTALLOC_BINARY) + " " + arguments + " </dev/null " +
+                              redirection + " 2>" + err;
+  const int status = std::system(command.c_str());
+  CommandRun run;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.err = ReadAll(err);
+  return run;
+}
+
 inline std::string Vehicle(const std::string& name) {
   return std::string(FTALLOC_DATA_DIR) + "/vehicles/" + name + ".json";
 }

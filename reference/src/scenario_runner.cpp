@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <map>
 
 #include "ftalloc/reference/build_info.h"
+#include "ftalloc/reference/output_file.h"
 #include "ftalloc/reference/sliding_mode_controller.h"
 #include "ftalloc/reference/ts_fuzzy_controller.h"
 
@@ -90,9 +90,9 @@ bool RunAll(const Scenario& scenario, const Registry& registry, const std::strin
     if (!output_directory.empty() && write_csv) {
       outcome.csv_file = (std::filesystem::path(output_directory) /
                           (FileSafe(scenario.name) + "." + FileSafe(run.name) + ".csv")).string();
-      std::ofstream csv(outcome.csv_file);
-      WriteCsv(result, scenario.vehicle, csv);
-      if (!csv) return *error = "--out: cannot write " + outcome.csv_file, false;
+      OutputFile csv(outcome.csv_file);
+      WriteCsv(result, scenario.vehicle, csv.stream());
+      if (!csv.Commit(error)) return *error = "--out: " + *error, false;
     }
     nlohmann::json entry = RunToJson(run);
     entry["metrics"] = ToJson(outcome.metrics);
@@ -111,9 +111,7 @@ bool RunAll(const Scenario& scenario, const Registry& registry, const std::strin
              {"runs", runs}};
   if (!output_directory.empty()) {
     const std::string file = (std::filesystem::path(output_directory) / (FileSafe(scenario.name) + ".metrics.json")).string();
-    std::ofstream out(file);
-    out << report->dump(2) << '\n';
-    if (!out) return *error = "--out: cannot write " + file, false;
+    if (!WriteOutputFile(file, report->dump(2) + '\n', error)) return *error = "--out: " + *error, false;
   }
   return true;
 }
