@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "option_checks.h"
 #include "ftalloc/reference/accuracy_study.h"
 #include "ftalloc/reference/output_file.h"
 #include "vehicle_arguments.h"
@@ -73,7 +74,8 @@ void AddAccuracyCommand(CLI::App& app, int* exit_code) {
   accuracy->add_option("--actuators", arguments->options.actuators, "n of the conditioned 6xn families")
       ->capture_default_str()
       ->check(CLI::Range(6, 256));
-  accuracy->add_option("--seed", arguments->options.seed, "Seed of the cases")->capture_default_str();
+  accuracy->add_option("--seed", arguments->options.seed, "Seed of the cases")->capture_default_str()
+      ->check(kSeed);
   accuracy->add_option("--json", arguments->json_file, "Write every row, with provenance, to this JSON file");
   accuracy->add_option("--csv", arguments->csv_file, "Write every row to this CSV file");
   accuracy->callback([arguments, exit_code] { *exit_code = RunAccuracy(*arguments); });

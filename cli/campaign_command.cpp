@@ -9,6 +9,7 @@
 #include <set>
 
 #include "commands.h"
+#include "option_checks.h"
 #include "ftalloc/reference/campaign.h"
 #include "ftalloc/reference/campaign_merge.h"
 #include "ftalloc/reference/output_file.h"
@@ -210,7 +211,8 @@ void AddCampaignCommand(CLI::App& app, int* exit_code) {
   campaign->add_option("--cases", arguments->campaign.cases, "Number of cases of the whole campaign")
       ->capture_default_str()
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 40));
-  campaign->add_option("--seed", arguments->campaign.seed, "Seed of the campaign")->capture_default_str();
+  campaign->add_option("--seed", arguments->campaign.seed, "Seed of the campaign")->capture_default_str()
+      ->check(kSeed);
   campaign->add_option("--fault-probability", arguments->campaign.fault_probability,
                        "Probability that an actuator is faulted in a case")
       ->capture_default_str()

@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "option_checks.h"
 #include "ftalloc/reference/comparison.h"
 #include "ftalloc/reference/output_file.h"
 #include "ftalloc/reference/vehicle_json.h"
@@ -91,7 +92,8 @@ void AddCompareCommand(CLI::App& app, int* exit_code) {
   compare->add_option("--demands", options->comparison.demands_per_set, "Demands per set")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  compare->add_option("--seed", options->comparison.seed, "Seed of the demand sets")->capture_default_str();
+  compare->add_option("--seed", options->comparison.seed, "Seed of the demand sets")->capture_default_str()
+      ->check(kSeed);
   compare->add_option("--fault-model", options->fault_model, "effectiveness-aware or weight-only")
       ->capture_default_str();
   compare->add_option("--json", options->json_file, "Write every row, with provenance, to this JSON file");

@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "option_checks.h"
 #include "ftalloc/reference/fault_margins.h"
 #include "ftalloc/reference/output_file.h"
 #include "vehicle_arguments.h"
@@ -64,7 +65,8 @@ void AddMarginsCommand(CLI::App& app, int* exit_code) {
   margins->add_option("--demands", arguments->margins.demands_per_set, "Demands per healthy demand set")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  margins->add_option("--seed", arguments->margins.seed, "Seed of the demand sets")->capture_default_str();
+  margins->add_option("--seed", arguments->margins.seed, "Seed of the demand sets")->capture_default_str()
+      ->check(kSeed);
   margins->add_option("--json", arguments->json_file, "Write the margins, with provenance, to this JSON file");
   margins->callback([arguments, exit_code] { *exit_code = RunMargins(*arguments); });
 }

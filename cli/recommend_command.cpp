@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "option_checks.h"
 #include "ftalloc/reference/output_file.h"
 #include "ftalloc/reference/recommendation.h"
 #include "ftalloc/reference/vehicle_json.h"
@@ -62,17 +63,18 @@ void AddRecommendCommand(CLI::App& app, int* exit_code) {
   recommend->add_option("--latency-budget-us", arguments->recommend.latency_budget_us,
                         "Largest p99 latency of one allocate() allowed, µs")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveFinite);
   recommend->add_option("--faults", arguments->recommend.fault_cases,
-                        "Fault cases to assess, by name in the vehicle file or 'healthy' (comma-separated;\n"
-                        "default: healthy and all)")
-      ->delimiter(',');
+                        "A fault case to assess, by its name in the vehicle file or 'healthy'; repeat the flag for\n"
+                        "more (one name each, taken whole: names may contain commas; default: healthy and all)")
+      ->allow_extra_args(false);
   recommend->add_option("--allocators", arguments->recommend.allocators, "Allocators to rank (default: all)")
       ->delimiter(',');
   recommend->add_option("--demands", arguments->recommend.demands_per_set, "Demands per fault case and kind")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  recommend->add_option("--seed", arguments->recommend.seed, "Seed of the demand sets")->capture_default_str();
+  recommend->add_option("--seed", arguments->recommend.seed, "Seed of the demand sets")->capture_default_str()
+      ->check(kSeed);
   recommend->add_option("--fault-model", arguments->fault_model, "effectiveness-aware or weight-only")
       ->capture_default_str();
   recommend->add_option("--json", arguments->json_file, "Write the ranking, with provenance, to this JSON file");

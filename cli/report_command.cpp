@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "option_checks.h"
 #include "ftalloc/reference/build_info.h"
 #include "ftalloc/reference/output_file.h"
 #include "report_producers.h"
@@ -197,10 +198,10 @@ void AddReportCommand(CLI::App& app, int* exit_code, int argc, char** argv) {
                      "accuracy: seeds per conditioned family and demands per vehicle case")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
-  report->add_option("--seed", a->inputs.seed, "Seed of every demand set")->capture_default_str();
+  report->add_option("--seed", a->inputs.seed, "Seed of every demand set")->capture_default_str()->check(kSeed);
   report->add_option("--latency-budget-us", a->inputs.latency_budget_us, "recommend: p99 latency budget, µs")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveFinite);
   report->add_option("--bench-json", a->bench_json,
                      "A bench/allocator_latency JSON run (e.g. --ftalloc_mode=short --benchmark_out=F): its\n"
                      "latency percentiles and tables go into the page (default: none; compare's timings)");

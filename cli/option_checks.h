@@ -1,0 +1,36 @@
+// Validators for the options several commands share, stricter than CLI11's: CLI11 reads "-1"
+// into a std::uint64_t as 2⁶⁴ − 1 and lets "nan" through CLI::PositiveNumber.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+namespace ftalloc::cli {
+
+// A seed: decimal digits only, at most 2⁶⁴ − 1.
+inline const CLI::Validator kSeed(
+    [](std::string& text) -> std::string {
+      const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+      errno = 0;
+      if (digits) std::strtoull(text.c_str(), nullptr, 10);
+      if (!digits || errno == ERANGE) return "'" + text + "' is not an integer in [0, 18446744073709551615]";
+      return {};
+    },
+    "UINT64");
+
+// A number > 0 and finite (rejects nan and inf, which compare false with every bound).
+inline const CLI::Validator kPositiveFinite(
+    [](std::string& text) -> std::string {
+      char* end = nullptr;
+      const double value = std::strtod(text.c_str(), &end);
+      if (end == text.c_str() || *end != '\0' || !std::isfinite(value) || !(value > 0)) {
+        return "'" + text + "' is not a finite number > 0";
+      }
+      return {};
+    },
+    "POSITIVE");
+
+}  // namespace ftalloc::cli
