@@ -3,6 +3,7 @@
 # FTALLOC_SOAK_SEED or a random seed (property_main.cpp). A failing case, shrunk, is written to
 # $FTALLOC_REGRESSION_DIR (default ${CMAKE_CURRENT_BINARY_DIR}/counterexamples) as a
 # regression file (counterexample.h); scripts/keep-counterexample.sh moves it to data/regressions.
+# scripts/soak.sh is the soak job: a fresh seed per run, recorded in its log (README, "Soak").
 # 300 in release (about 11 s for the three suites); the asan preset sets 100 (Debug + ASan runs
 # the same code 10-30x slower).
 set(FTALLOC_PROPERTY_CASES 300 CACHE STRING "rapidcheck cases per property in ctest")
