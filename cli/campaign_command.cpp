@@ -92,6 +92,14 @@ int RunCampaign(CampaignArguments& arguments) {
                    "--shard differ from its header); delete it or choose another --output\n";
       return kExitInvalidInput;
     }
+    const nlohmann::json build = reference::CampaignBuild(reference::CampaignHeader(identity, 0, 1));
+    if (reference::CampaignBuild(existing.header) != build) {
+      std::cerr << "ftalloc campaign: --output: " << path << " was written by "
+                << reference::DescribeCampaignBuild(reference::CampaignBuild(existing.header)) << ", this is "
+                << reference::DescribeCampaignBuild(build)
+                << ": resuming would mix two builds' records; delete it or choose another --output\n";
+      return kExitInvalidInput;
+    }
     if (existing.truncated_last_line) {
       std::filesystem::resize_file(path, existing.complete_bytes, fs_error);
       if (fs_error) {

@@ -223,6 +223,17 @@ TEST(CliCampaign, MergeRefusesShardsOfAnotherBuildUnlessAskedAndThenRecordsEach)
   EXPECT_EQ(header["shard"]["merged_from"][0]["provenance"]["git_commit"], header["provenance"]["git_commit"]);
 }
 
+TEST(CliCampaign, RefusesToResumeAFileWrittenByAnotherBuild) {
+  const std::string foreign = EditedCopy(Shard(0, 4), "foreign_resume.jsonl", 0, [](nlohmann::json& header) {
+    header["provenance"]["git_commit"] = "0123abc";
+  });
+  const std::string before = ReadAll(foreign);
+  const CommandRun run = Ftalloc(kCampaign + " --shard 0/4 --output " + foreign);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("commit 0123abc"), std::string::npos) << run.err;
+  EXPECT_EQ(ReadAll(foreign), before);
+}
+
 TEST(CliCampaign, MergeRefusesTwoDifferentRecordsOfOneCaseAndAllocatorNamingThem) {
   const nlohmann::json first = Read(Unsharded()).records.front();
   const std::string changed = EditedCopy(Unsharded(), "conflict.jsonl", 1, [](nlohmann::json& record) {

@@ -38,7 +38,7 @@ TEST(CliRecommend, RanksEveryAllocatorWithReasons) {
 TEST(CliRecommend, LatencyBudgetAndFaultSelection) {
   const CommandRun run = Ftalloc("recommend --vehicle " + Vehicle("paper_auv") +
                                  " --demands 3 --latency-budget-us 0.0001 --allocators active-set-sls,pseudo-inverse"
-                                 " --faults 'healthy,stern-port failed'");
+                                 " --faults healthy --faults 'stern-port failed'");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("2 fault case(s)"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("EXCLUDED: p99 latency"), std::string::npos) << run.out;

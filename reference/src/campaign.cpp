@@ -209,7 +209,7 @@ bool ReadCampaignFile(const std::string& path, CampaignFile* out, std::string* e
         return false;
       }
       auto key = std::make_pair(value["case"].get<std::int64_t>(), value["allocator"].get<std::string>());
-      const auto [it, inserted] = out->records.emplace(key, value);
+      const auto [it, inserted] = out->records.try_emplace(key, std::move(value));  // moves only when inserted
       if (!inserted && !SameCampaignRecord(it->second, value)) {
         *error = path + ":" + std::to_string(line_number) + ": case " + std::to_string(key.first) + ", allocator " +
                  key.second + ": a second record that differs from the first";

@@ -10,17 +10,6 @@ namespace {
 
 using RecordKey = std::pair<std::int64_t, std::string>;
 
-// What must agree between shards for their records to be one result set.
-nlohmann::json Build(const nlohmann::json& header) {
-  const nlohmann::json& provenance = header.contains("provenance") ? header["provenance"] : nlohmann::json::object();
-  return {{"ftalloc_version", provenance.value("ftalloc_version", "")},
-          {"git_commit", provenance.value("git_commit", "")}};
-}
-
-std::string Describe(const nlohmann::json& build) {
-  return "ftalloc " + build["ftalloc_version"].get<std::string>() + ", commit " + build["git_commit"].get<std::string>();
-}
-
 std::string Conflict(const std::string& file, const RecordKey& key, const std::string& other) {
   return file + ": case " + std::to_string(key.first) + ", allocator " + key.second +
          ": its record differs from the one in " + other + " (shards of different runs?)";
@@ -53,6 +42,20 @@ std::vector<nlohmann::json> Sorted(std::map<RecordKey, nlohmann::json>& records,
 
 }  // namespace
 
+nlohmann::json CampaignBuild(const nlohmann::json& header) {
+  const nlohmann::json provenance = header.contains("provenance") && header["provenance"].is_object()
+                                        ? header["provenance"]
+                                        : nlohmann::json::object();
+  const auto text = [&](const char* key) {
+    return provenance.contains(key) && provenance[key].is_string() ? provenance[key].get<std::string>() : "unknown";
+  };
+  return {{"ftalloc_version", text("ftalloc_version")}, {"git_commit", text("git_commit")}};
+}
+
+std::string DescribeCampaignBuild(const nlohmann::json& build) {
+  return "ftalloc " + build["ftalloc_version"].get<std::string>() + ", commit " + build["git_commit"].get<std::string>();
+}
+
 bool SameCampaignRecord(const nlohmann::json& a, const nlohmann::json& b) {
   nlohmann::json x = a, y = b;
   x.erase("latency_us");
@@ -70,7 +73,7 @@ bool MergeCampaignFiles(const std::vector<std::string>& inputs, const CampaignMe
   for (const std::string& input : inputs) {
     CampaignFile file;
     if (!ReadCampaignFile(input, &file, error)) return false;
-    const nlohmann::json build = Build(file.header);
+    const nlohmann::json build = CampaignBuild(file.header);
     if (identity.is_null()) {
       identity = file.header["campaign"];
       first_build = build;
@@ -80,8 +83,8 @@ bool MergeCampaignFiles(const std::vector<std::string>& inputs, const CampaignMe
       return false;
     } else if (build != first_build) {
       if (!options.allow_mixed_provenance) {
-        *error = input + " was written by " + Describe(build) + ", " + inputs.front() + " by " +
-                 Describe(first_build) + " (--allow-mixed-provenance merges them, recording both)";
+        *error = input + " was written by " + DescribeCampaignBuild(build) + ", " + inputs.front() + " by " +
+                 DescribeCampaignBuild(first_build) + " (--allow-mixed-provenance merges them, recording both)";
         return false;
       }
       mixed = true;
@@ -100,7 +103,7 @@ bool MergeCampaignFiles(const std::vector<std::string>& inputs, const CampaignMe
                  ": not a record of the campaign its header describes";
         return false;
       }
-      const auto [it, inserted] = records.emplace(key, std::move(record));
+      const auto [it, inserted] = records.try_emplace(key, std::move(record));  // moves only when inserted
       if (inserted) {
         record_file[key] = input;
       } else if (!SameCampaignRecord(it->second, record)) {

@@ -30,6 +30,11 @@ struct MergedCampaign {
 bool MergeCampaignFiles(const std::vector<std::string>& inputs, const CampaignMergeOptions& options,
                         MergedCampaign* out, std::string* error);
 
+// {"ftalloc_version", "git_commit"} of a campaign file's header: what must agree for two files'
+// records to mix (a merge, or a run resuming a file).
+nlohmann::json CampaignBuild(const nlohmann::json& header);
+std::string DescribeCampaignBuild(const nlohmann::json& build);  // "ftalloc 0.1.0, commit 4f92d71…"
+
 // Two records of one (case, allocator) agree: equal but for the measured latency_us.
 bool SameCampaignRecord(const nlohmann::json& a, const nlohmann::json& b);
 
