@@ -26,7 +26,8 @@ cmake --build --preset "$preset" --target conformance_properties exact_propertie
 status=0
 FTALLOC_SOAK_CASES=$cases FTALLOC_SOAK_SEED=$seed FTALLOC_REGRESSION_DIR=$counterexamples \
   ctest --preset "$preset" -R "$suites" >>"$log" 2>&1 || status=$?
-tail -n 3 "$log" | sed 's/^/soak: /'
+grep -E 'tests passed|Total Test time' "$log" | sed 's/^/soak: /'
+sed -n '/The following tests FAILED/,/Errors while running/p' "$log" | sed 's/^/soak: /'
 if [ -d "$counterexamples" ]; then
   echo "soak: falsified; shrunk cases (seed $seed recorded in each):"
   ls "$counterexamples" | sed 's/^/  /'
