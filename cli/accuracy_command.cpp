@@ -1,9 +1,10 @@
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
+#include "option_checks.h"
 #include "ftalloc/reference/accuracy_study.h"
+#include "ftalloc/reference/output_file.h"
 #include "vehicle_arguments.h"
 
 namespace ftalloc::cli {
@@ -30,15 +31,16 @@ int RunAccuracy(const AccuracyArguments& arguments) {
   }
   std::cout << reference::AccuracyTable(rows);
   if (!arguments.json_file.empty()) {
-    std::ofstream file(arguments.json_file);
-    file << reference::AccuracyToJson(rows, arguments.options).dump(2) << '\n';
-    if (!file) return std::cerr << "ftalloc accuracy: --json: cannot write " << arguments.json_file << '\n', kExitInternalFailure;
+    if (!reference::WriteOutputFile(arguments.json_file, reference::AccuracyToJson(rows, arguments.options).dump(2) + '\n',
+                                    &error)) {
+      return std::cerr << "ftalloc accuracy: --json: " << error << '\n', kExitInternalFailure;
+    }
     std::cout << "wrote " << arguments.json_file << '\n';
   }
   if (!arguments.csv_file.empty()) {
-    std::ofstream file(arguments.csv_file);
-    reference::WriteAccuracyCsv(rows, file);
-    if (!file) return std::cerr << "ftalloc accuracy: --csv: cannot write " << arguments.csv_file << '\n', kExitInternalFailure;
+    reference::OutputFile file(arguments.csv_file);
+    reference::WriteAccuracyCsv(rows, file.stream());
+    if (!file.Commit(&error)) return std::cerr << "ftalloc accuracy: --csv: " << error << '\n', kExitInternalFailure;
     std::cout << "wrote " << arguments.csv_file << '\n';
   }
   return kExitOk;
@@ -72,7 +74,8 @@ void AddAccuracyCommand(CLI::App& app, int* exit_code) {
   accuracy->add_option("--actuators", arguments->options.actuators, "n of the conditioned 6xn families")
       ->capture_default_str()
       ->check(CLI::Range(6, 256));
-  accuracy->add_option("--seed", arguments->options.seed, "Seed of the cases")->capture_default_str();
+  accuracy->add_option("--seed", arguments->options.seed, "Seed of the cases")->capture_default_str()
+      ->check(kSeed);
   accuracy->add_option("--json", arguments->json_file, "Write every row, with provenance, to this JSON file");
   accuracy->add_option("--csv", arguments->csv_file, "Write every row to this CSV file");
   accuracy->callback([arguments, exit_code] { *exit_code = RunAccuracy(*arguments); });

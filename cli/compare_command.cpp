@@ -1,9 +1,10 @@
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
+#include "option_checks.h"
 #include "ftalloc/reference/comparison.h"
+#include "ftalloc/reference/output_file.h"
 #include "ftalloc/reference/vehicle_json.h"
 
 namespace ftalloc::cli {
@@ -16,12 +17,6 @@ struct CompareOptions {
   std::string fault_model = "effectiveness-aware";
   reference::ComparisonOptions comparison;
 };
-
-bool WriteFile(const std::string& path, const std::string& content) {
-  std::ofstream file(path);
-  file << content;
-  return static_cast<bool>(file);
-}
 
 int RunCompare(CompareOptions& options) {
   std::vector<reference::Vehicle> vehicles;
@@ -55,15 +50,16 @@ int RunCompare(CompareOptions& options) {
   }
   std::cout << reference::ComparisonSummaryTable(rows);
   if (!options.json_file.empty()) {
-    if (!WriteFile(options.json_file, reference::ComparisonToJson(rows, options.comparison, vehicles).dump(2))) {
-      std::cerr << "ftalloc compare: --json: cannot write " << options.json_file << '\n';
+    if (!reference::WriteOutputFile(options.json_file,
+                                    reference::ComparisonToJson(rows, options.comparison, vehicles).dump(2), &error)) {
+      std::cerr << "ftalloc compare: --json: " << error << '\n';
       return kExitInternalFailure;
     }
     std::cout << "wrote " << options.json_file << '\n';
   }
   if (!options.csv_file.empty()) {
-    if (!WriteFile(options.csv_file, reference::ComparisonToCsv(rows))) {
-      std::cerr << "ftalloc compare: --csv: cannot write " << options.csv_file << '\n';
+    if (!reference::WriteOutputFile(options.csv_file, reference::ComparisonToCsv(rows), &error)) {
+      std::cerr << "ftalloc compare: --csv: " << error << '\n';
       return kExitInternalFailure;
     }
     std::cout << "wrote " << options.csv_file << '\n';
@@ -96,7 +92,8 @@ void AddCompareCommand(CLI::App& app, int* exit_code) {
   compare->add_option("--demands", options->comparison.demands_per_set, "Demands per set")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  compare->add_option("--seed", options->comparison.seed, "Seed of the demand sets")->capture_default_str();
+  compare->add_option("--seed", options->comparison.seed, "Seed of the demand sets")->capture_default_str()
+      ->check(kSeed);
   compare->add_option("--fault-model", options->fault_model, "effectiveness-aware or weight-only")
       ->capture_default_str();
   compare->add_option("--json", options->json_file, "Write every row, with provenance, to this JSON file");

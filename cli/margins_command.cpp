@@ -1,9 +1,10 @@
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
+#include "option_checks.h"
 #include "ftalloc/reference/fault_margins.h"
+#include "ftalloc/reference/output_file.h"
 #include "vehicle_arguments.h"
 
 namespace ftalloc::cli {
@@ -34,10 +35,10 @@ int RunMargins(const MarginsArguments& arguments) {
   }
   std::cout << reference::MarginsTable(margins);
   if (!arguments.json_file.empty()) {
-    std::ofstream file(arguments.json_file);
-    file << reference::MarginsToJson(margins, arguments.margins).dump(2) << '\n';
-    if (!file) {
-      std::cerr << "ftalloc margins: --json: cannot write " << arguments.json_file << '\n';
+    std::string error;
+    if (!reference::WriteOutputFile(arguments.json_file, reference::MarginsToJson(margins, arguments.margins).dump(2) + '\n',
+                                    &error)) {
+      std::cerr << "ftalloc margins: --json: " << error << '\n';
       return kExitInternalFailure;
     }
     std::cout << "wrote " << arguments.json_file << '\n';
@@ -64,7 +65,8 @@ void AddMarginsCommand(CLI::App& app, int* exit_code) {
   margins->add_option("--demands", arguments->margins.demands_per_set, "Demands per healthy demand set")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  margins->add_option("--seed", arguments->margins.seed, "Seed of the demand sets")->capture_default_str();
+  margins->add_option("--seed", arguments->margins.seed, "Seed of the demand sets")->capture_default_str()
+      ->check(kSeed);
   margins->add_option("--json", arguments->json_file, "Write the margins, with provenance, to this JSON file");
   margins->callback([arguments, exit_code] { *exit_code = RunMargins(*arguments); });
 }

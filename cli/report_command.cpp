@@ -8,12 +8,13 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
+#include "option_checks.h"
 #include "ftalloc/reference/build_info.h"
+#include "ftalloc/reference/output_file.h"
 #include "report_producers.h"
 #include "vehicle_arguments.h"
 
@@ -141,10 +142,9 @@ int RunReport(ReportArguments& a) {
     manifest["files"]["bench"] = "bench.json";
     manifest["options"]["bench_json"] = a.bench_json;
   }
-  {
-    std::ofstream file(fs::path(a.out) / "report_inputs.json");
-    file << manifest.dump(2) << '\n';
-    if (!file) return Internal("--out: cannot write " + (fs::path(a.out) / "report_inputs.json").string());
+  if (std::string error;
+      !reference::WriteOutputFile((fs::path(a.out) / "report_inputs.json").string(), manifest.dump(2) + '\n', &error)) {
+    return Internal("--out: " + error);
   }
   std::fprintf(stderr, "ftalloc report: drawing the page with %s\n", a.generator.c_str());
   const int code = RunProcess({a.python, a.generator, a.out});
@@ -198,10 +198,10 @@ void AddReportCommand(CLI::App& app, int* exit_code, int argc, char** argv) {
                      "accuracy: seeds per conditioned family and demands per vehicle case")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
-  report->add_option("--seed", a->inputs.seed, "Seed of every demand set")->capture_default_str();
+  report->add_option("--seed", a->inputs.seed, "Seed of every demand set")->capture_default_str()->check(kSeed);
   report->add_option("--latency-budget-us", a->inputs.latency_budget_us, "recommend: p99 latency budget, µs")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(kPositiveFinite);
   report->add_option("--bench-json", a->bench_json,
                      "A bench/allocator_latency JSON run (e.g. --ftalloc_mode=short --benchmark_out=F): its\n"
                      "latency percentiles and tables go into the page (default: none; compare's timings)");
