@@ -1,6 +1,6 @@
 // main() of the property suites. ctest runs each property with RC_PARAMS="max_success=
 // FTALLOC_PROPERTY_CASES seed=20261213" (proptests/CMakeLists.txt). Soak mode:
-//   FTALLOC_SOAK_CASES=100000 [FTALLOC_SOAK_SEED=…] ctest --preset release -R '^(Conformance|Exact|Metamorphic)'
+//   FTALLOC_SOAK_CASES=100000 [FTALLOC_SOAK_SEED=…] ctest --preset release -R '^(Conformance|Exact|Metamorphic|WarmStart|FloatTwins)'
 // replaces that with max_success=FTALLOC_SOAK_CASES and the given seed (a fresh random one
 // otherwise; rapidcheck prints it as "Using configuration: seed=…").
 #include <gtest/gtest.h>

@@ -15,7 +15,7 @@ out_dir=${FTALLOC_SOAK_DIR:-soak}
 mkdir -p "$out_dir"
 log="$out_dir/$stamp-seed$seed.log"
 counterexamples="$PWD/$out_dir/$stamp-seed$seed.counterexamples"
-suites='^(Conformance|Exact|Metamorphic)'
+suites='^(Conformance|Exact|Metamorphic|WarmStart|FloatTwins)'
 {
   echo "# ftalloc soak: seed=$seed cases=$cases preset=$preset utc=$stamp host=$(hostname)"
   echo "# commit: $(git rev-parse HEAD 2>/dev/null || echo unknown)$(git diff --quiet 2>/dev/null || echo ' (with local changes)')"
