@@ -33,4 +33,15 @@ inline ::testing::AssertionResult LoadKept(const std::string& file, nlohmann::js
   return ::testing::AssertionFailure() << file << ": " << error;
 }
 
+// Calls visit(file, value, problems) for every kept file, in name order.
+template <typename Visit>
+void ForEachKeptFile(Visit visit) {
+  for (const std::string& file : RegressionFiles()) {
+    nlohmann::json value;
+    std::vector<Problem> problems;
+    ASSERT_TRUE(LoadKept(file, &value, &problems));
+    visit(file, value, problems);
+  }
+}
+
 }  // namespace ftalloc::reference

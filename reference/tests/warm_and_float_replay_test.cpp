@@ -58,10 +58,7 @@ void ExpectSequenceAgrees(const std::string& file, const std::vector<Problem>& p
 }
 
 TEST(WarmAndFloatReplay, EveryWarmAllocatorAnswersEveryKeptSequenceAsAFreshInstance) {
-  for (const std::string& file : RegressionFiles()) {
-    nlohmann::json value;
-    std::vector<Problem> problems;
-    ASSERT_TRUE(LoadKept(file, &value, &problems));
+  ForEachKeptFile([](const std::string& file, const nlohmann::json& value, const std::vector<Problem>& problems) {
     const std::vector<std::string> open = OpenAllocatorsOf(value);
     for (const RegisteredAllocator& entry : AllAllocators().entries()) {
       if (!entry.traits.warm_start) continue;
@@ -71,14 +68,11 @@ TEST(WarmAndFloatReplay, EveryWarmAllocatorAnswersEveryKeptSequenceAsAFreshInsta
       }
       ExpectSequenceAgrees(file, problems, entry, entry, false);
     }
-  }
+  });
 }
 
 TEST(WarmAndFloatReplay, EveryExactFloatAllocatorAnswersEveryKeptCaseAsItsDoubleTwin) {
-  for (const std::string& file : RegressionFiles()) {
-    nlohmann::json value;
-    std::vector<Problem> problems;
-    ASSERT_TRUE(LoadKept(file, &value, &problems));
+  ForEachKeptFile([](const std::string& file, const nlohmann::json& value, const std::vector<Problem>& problems) {
     const std::vector<std::string> open = OpenAllocatorsOf(value);
     for (const RegisteredAllocator& entry : AllAllocators().entries()) {
       const RegisteredAllocator* twin = DoubleTwinOf(entry.name);
@@ -91,7 +85,7 @@ TEST(WarmAndFloatReplay, EveryExactFloatAllocatorAnswersEveryKeptCaseAsItsDouble
       }
       ExpectSequenceAgrees(file, problems, entry, *twin, true);
     }
-  }
+  });
 }
 
 }  // namespace
