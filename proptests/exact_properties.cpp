@@ -730,7 +730,22 @@ FTALLOC_PROPERTY(ExactAllocators, WarmStartEqualsColdStartOnGeneratedSequences) 
         RC_ASSERT(std::abs(effort(w.u, true) + p.gamma * miss(w.u) - effort(c.u, true) - p.gamma * miss(c.u)) <= 1e-9 * scale);
       } else {
         RC_ASSERT(std::abs(miss(w.u) - miss(c.u)) <= 1e-9 * miss_scale);
-        if (warm_status == Status::kExact) RC_ASSERT(std::abs(effort(w.u, false) - effort(c.u, false)) <= 1e-9 * (effort(far, false) + 1e-300));
+        if (warm_status == Status::kExact) {
+          // Each exact answer meets τ to rounding, not to the same bits: their τ_achieved differ
+          // by Δτ = B(w − c), which moves the least effort by λᵀΔτ (∂effort*/∂τ = λ, the reported
+          // multiplier) — above the fixed 1e-9 of the scale at cond 1e7–1e8.
+          const Eigen::VectorXd apart = (model * (w.u - c.u)).cwiseAbs();
+          double demand_floor = 0.0;
+          for (const Solution* s : {&w, &c}) {
+            if (s->demand_multiplier.size() == p.axes()) {
+              demand_floor = std::max(demand_floor, s->demand_multiplier.cwiseAbs().dot(apart));
+            }
+          }
+          RC_LOG() << "effort " << effort(w.u, false) << " / " << effort(c.u, false) << ", λᵀΔτ floor " << demand_floor
+                   << "\n";
+          RC_ASSERT(std::abs(effort(w.u, false) - effort(c.u, false)) <=
+                    1e-9 * (effort(far, false) + 1e-300) + demand_floor);
+        }
       }
     }
   }
