@@ -14,6 +14,7 @@
 #include "ftalloc/effective_problem_builder.h"
 #include "ftalloc/reference/all_allocators.h"
 #include "ftalloc/reference/problem_json.h"
+#include "ftalloc/reference/solve_metrics.h"
 #include "generators.h"
 
 namespace ftalloc::proptest {
@@ -44,8 +45,11 @@ CaseClasses Classify(const Problem& p) {
   return c;
 }
 
+// Mixed units included: a row of B 1e12 times another must not excuse a miss on it.
 FTALLOC_PROPERTY(Conformance, EveryAllocatorIsFiniteWithinBoundsAndHonestAboutItsStatus) {
-  const GeneratedProblem g = GenerateProblem();
+  GeneratorLimits limits;
+  limits.mixed_units = true;
+  const GeneratedProblem g = GenerateProblem(limits);
   const Problem& p = g.problem;
   Keep(p);
   RC_LOG() << g.origin << ", " << ToString(g.demand) << " demand\n";
@@ -64,6 +68,9 @@ FTALLOC_PROPERTY(Conformance, EveryAllocatorIsFiniteWithinBoundsAndHonestAboutIt
   EffectiveProblemBuilder builder;
   builder.Build(p);
   const EffectiveProblem& e = builder.effective();
+  const Eigen::VectorXd axis_scale = AxisForceScale(p);
+  const Eigen::MatrixXd free_B = test::FreeB(p);
+  const Eigen::VectorXd weight = p.demand_weight.size() == 0 ? Eigen::VectorXd::Ones(p.axes()) : p.demand_weight;
   for (const RegisteredAllocator& entry : reference::AllAllocators().entries()) {
     auto allocator = entry.create();
     Solution s;
@@ -81,17 +88,50 @@ FTALLOC_PROPERTY(Conformance, EveryAllocatorIsFiniteWithinBoundsAndHonestAboutIt
       }
     }
     // τ_achieved is what u produces under the fault model, B_model u (the test support's
-    // independent ModelB), to rounding: 1e-12 of the force the box can reach.
+    // independent ModelB), to rounding: 1e-12 of the force the box can reach on each axis.
     const Eigen::VectorXd produced = test::ModelB(p) * s.u;
-    RC_ASSERT((produced - s.tau_achieved).lpNorm<Eigen::Infinity>() <= 1e-12 * e.force_scale);
-    // The status agrees with the achieved τ: exact ⇒ ‖Bu − τ‖∞ within 2× the allocator's
-    // declared tolerance (demand_tolerance · force_scale, weighted by W_v as DemandMet does);
-    // best-effort ⇒ outside half of it.
-    const Eigen::VectorXd weight = p.demand_weight.size() == 0 ? Eigen::VectorXd::Ones(p.axes()) : p.demand_weight;
-    const double miss = weight.cwiseProduct(produced - p.tau).lpNorm<Eigen::Infinity>();
-    const double tolerance = entry.traits.demand_tolerance * e.force_scale * weight.maxCoeff();
-    if (status == Status::kExact) RC_ASSERT(miss <= 2.0 * tolerance);
-    if (status == Status::kBestEffort) RC_ASSERT(miss > 0.5 * tolerance);
+    RC_ASSERT(((produced - s.tau_achieved).cwiseAbs().array() <= 1e-12 * axis_scale.array()).all());
+    // The status agrees with the achieved τ on every axis i: exact ⇒ w_v,i|(Bu − τ)_i| within
+    // 2× the allocator's declared tolerance (demand_tolerance · axis_force_scale_i · max w_v,
+    // as DemandMet); best-effort ⇒ some axis outside half of it.
+    const Eigen::ArrayXd miss = weight.cwiseProduct(produced - p.tau).cwiseAbs().array();
+    const Eigen::ArrayXd allowed = entry.traits.demand_tolerance * weight.maxCoeff() * axis_scale.array();
+    const double worst = (miss == 0.0).select(0.0, miss / allowed).maxCoeff();  // 0 of 0: met
+    RC_LOG() << "  worst miss / tolerance " << worst << "\n";
+    if (status == Status::kExact) RC_ASSERT(worst <= 2.0);
+    if (status == Status::kBestEffort) RC_ASSERT(worst > 0.5);
+    // Flagged unreachable only when no free actuator acts on the axis at all.
+    for (int i = 0; i < std::min(p.axes(), 64); ++i) {
+      if ((s.unreachable_axes >> i) & 1u) RC_ASSERT((free_B.row(i).array() == 0.0).all());
+    }
+  }
+}
+
+// The excess recommend and compare rank by (reference::RelativeExcess) is finite and at most 2
+// on every family, mixed units and vanishing demands (τ = 0, 1e-300 τ) included: |(B u)_i| is
+// at most axis i's reach, so a miss measured on the demand plus the vehicle's reach is ≤ 2.
+FTALLOC_PROPERTY(Conformance, RankingExcessIsFiniteOnEveryFamilyAndDemand) {
+  GeneratorLimits limits;
+  limits.mixed_units = true;
+  const GeneratedProblem g = GenerateProblem(limits);
+  const Problem& p = g.problem;
+  RC_PRE(!AllFailed(p));
+  Keep(p);
+  const double demand = p.tau.lpNorm<Eigen::Infinity>();
+  RC_LOG() << g.origin << ", " << ToString(g.demand) << " demand, ‖τ‖∞ " << demand << "\n";
+  RC_CLASSIFY(demand == 0.0, "zero demand");
+  RC_CLASSIFY(demand > 0.0 && demand < 1e-250, "demand below 1e-250");
+  RC_CLASSIFY(g.family == MatrixFamily::kMixedUnits, "mixed units");
+  EffectiveProblemBuilder faulted;
+  faulted.Build(p);
+  for (const RegisteredAllocator& entry : reference::AllAllocators().entries()) {
+    Solution s;
+    entry.create()->allocate(p, &s);
+    if (!s.IsUsable()) continue;
+    const double excess = reference::RelativeExcess(p, faulted.effective(), s.tau_achieved, 0.0);
+    RC_LOG() << entry.name << ": " << ToString(s.status) << ", excess " << excess << "\n";
+    RC_ASSERT(std::isfinite(excess));
+    RC_ASSERT(excess <= 2.0 * (1.0 + 1e-12));
   }
 }
 

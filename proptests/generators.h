@@ -3,10 +3,13 @@
 // before its entries. Every draw is a `*rc::gen::...` pick inside the running property.
 //
 // Families (issue 4): B random dense, rank-deficient (rank r < m, exactly: copied rows),
-// ill-conditioned (U diag(σ) Vᵀ, condition 10^0 … 10^8), or a shipped vehicle's B; bounds
+// ill-conditioned (U diag(σ) Vᵀ, condition 10^0 … 10^8), a shipped vehicle's B, or — when
+// GeneratorLimits::mixed_units — mixed units (rows or columns of a dense or vehicle B scaled by
+// 10^k, k ∈ [−6, 12], or one entry ±10^k, k ∈ [6, 12]); bounds
 // symmetric, asymmetric, push-only (lower > 0), degenerate (lower = upper) or a mix; faults
 // none, one, several, an axis removed (every actuator acting on it failed), stuck; demands
-// attainable, on the boundary of the attainable set, or unattainable.
+// attainable, on the boundary of the attainable set, or unattainable, each in a sixth of the
+// cases shrunk to nothing (τ = 0, 10^-300 τ, 10^-12 τ).
 //
 // The demand is built from the Problem alone with the test support's independent fault model
 // (ModelB, AdjustedBounds in algorithms/tests/support/random_problems.h), never from the
@@ -27,7 +30,7 @@
 
 namespace ftalloc::proptest {
 
-enum class MatrixFamily { kDense, kRankDeficient, kIllConditioned, kVehicle };
+enum class MatrixFamily { kDense, kRankDeficient, kIllConditioned, kVehicle, kMixedUnits };
 enum class DemandKind { kAttainable, kBoundary, kUnattainable };
 
 inline const char* ToString(MatrixFamily family) {
@@ -36,6 +39,7 @@ inline const char* ToString(MatrixFamily family) {
     case MatrixFamily::kRankDeficient: return "rank-deficient";
     case MatrixFamily::kIllConditioned: return "ill-conditioned";
     case MatrixFamily::kVehicle: return "vehicle";
+    case MatrixFamily::kMixedUnits: return "mixed-units";
   }
   return "?";
 }
@@ -62,6 +66,9 @@ struct GeneratorLimits {
   bool faults = true;       // health records (failures, degradation, stuck, congestion)
   bool vehicles = true;     // the MatrixFamily::kVehicle family
   bool weights = true;      // actuator/demand weights, preferred commands, γ
+  // The MatrixFamily::kMixedUnits family: entries 1e-6…1e12 apart, which suites whose
+  // tolerances follow the global force scale cannot judge.
+  bool mixed_units = false;
 };
 
 // An integer in [low, high), uniform whatever rapidcheck's size (gen::inRange scales its range
@@ -204,6 +211,28 @@ inline void GenerateFaults(Problem& p) {
   }
 }
 
+// Mixed units on B (m×n): each row (an axis in N, kN or mN·m) or each column (a command in
+// other units) times 10^k, k ∈ [−6, 12], or one entry set to ±10^k, k ∈ [6, 12]. Returns what
+// was done, for the case's origin.
+inline std::string MixUnits(Eigen::MatrixXd& B) {
+  const int mode = Pick(0, 3);
+  if (mode == 2) {
+    const int i = Pick(0, static_cast<int>(B.rows())), j = Pick(0, static_cast<int>(B.cols()));
+    const int k = Pick(6, 13);
+    B(i, j) = (Pick(0, 2) == 0 ? 1.0 : -1.0) * std::pow(10.0, k);
+    return " entry (" + std::to_string(i) + "," + std::to_string(j) + ") 1e" + std::to_string(k);
+  }
+  std::string what = mode == 0 ? " rows 1e" : " columns 1e";
+  const Eigen::Index count = mode == 0 ? B.rows() : B.cols();
+  for (Eigen::Index k = 0; k < count; ++k) {
+    const int decade = Pick(-6, 13);
+    if (mode == 0) B.row(k) *= std::pow(10.0, decade);
+    if (mode == 1) B.col(k) *= std::pow(10.0, decade);
+    what += (k == 0 ? "" : ",") + std::to_string(decade);
+  }
+  return what;
+}
+
 }  // namespace internal
 
 // Sets p.tau for the requested kind. Attainable: τ = B_model u* with u* inside the faulted
@@ -211,7 +240,12 @@ inline void GenerateFaults(Problem& p) {
 // dᵀ B_model u over the box for a random direction d, so τ is on a face (often a vertex) of the
 // attainable set. Unattainable: that boundary τ pushed outwards along d, by 5 % to 100 % of the
 // force the box can reach.
-inline void GenerateDemand(Problem& p, DemandKind kind) {
+//
+// Then, in a sixth of the cases, τ ← c·τ with c ∈ {0, 1e-300, 1e-12}. c·τ is known attainable
+// when the point u₀ (mobile actuators at 0, immobile ones at their held command) is in the box
+// and produces exactly 0, and τ was attainable or c = 0; the kind returned says so, else it is
+// kUnattainable (not known attainable). Returns the kind of the demand set.
+inline DemandKind GenerateDemand(Problem& p, DemandKind kind) {
   const int m = p.axes(), n = p.actuators();
   const Eigen::MatrixXd model = test::ModelB(p);
   Eigen::VectorXd lower, upper;
@@ -238,6 +272,18 @@ inline void GenerateDemand(Problem& p, DemandKind kind) {
   if (kind == DemandKind::kUnattainable) {
     p.tau += Number(0.05, 1.0) * (reach + 1e-3) * direction / direction.norm();
   }
+  if (Pick(0, 6) != 0) return kind;
+  const double shrink = *rc::gen::element(0.0, 1e-300, 1e-12);
+  p.tau = shrink * p.tau;
+  Eigen::VectorXd origin(n);
+  bool inside = true;
+  for (int j = 0; j < n; ++j) {
+    origin[j] = Mobile(p, j) ? 0.0 : HeldCommand(p, j, lower, upper);
+    inside = inside && lower[j] <= origin[j] && origin[j] <= upper[j];
+  }
+  const bool origin_attains_zero = inside && ((model * origin).array() == 0.0).all();
+  const bool attainable = kind != DemandKind::kUnattainable || shrink == 0.0;
+  return origin_attains_zero && attainable ? DemandKind::kAttainable : DemandKind::kUnattainable;
 }
 
 // A whole problem: dimensions, family, B, bounds, faults, weights, then the demand.
@@ -247,13 +293,16 @@ inline GeneratedProblem GenerateProblem(const GeneratorLimits& limits = {}) {
   const auto& vehicles = internal::ShippedVehicles();
   const int families = limits.vehicles && !vehicles.empty() ? 4 : 3;
   g.family = static_cast<MatrixFamily>(Pick(0, families));
-  if (g.family == MatrixFamily::kVehicle) {
+  if (limits.mixed_units && Pick(0, 4) == 0) g.family = MatrixFamily::kMixedUnits;
+  const bool vehicle_base = g.family == MatrixFamily::kMixedUnits && limits.vehicles && !vehicles.empty() &&
+                            Pick(0, 2) == 0;
+  if (g.family == MatrixFamily::kVehicle || vehicle_base) {
     const reference::Vehicle& v = vehicles[static_cast<std::size_t>(Pick(0, static_cast<int>(vehicles.size())))];
     const double speed = v.nominal_speed * *rc::gen::element(1.0, 0.5, 2.0);
     p.B = v.Effectiveness(speed);
     p.lower = v.Lower();
     p.upper = v.Upper();
-    g.origin = "vehicle " + v.name;
+    g.origin = std::string(vehicle_base ? "mixed-units " : "") + "vehicle " + v.name;
     if (limits.faults && !v.fault_cases.empty() && Pick(0, 2) == 1) {
       const auto& fault_case = v.fault_cases[static_cast<std::size_t>(Pick(0, static_cast<int>(v.fault_cases.size())))];
       p.health = fault_case.health;
@@ -282,6 +331,7 @@ inline GeneratedProblem GenerateProblem(const GeneratorLimits& limits = {}) {
       p.B = internal::DenseMatrix(m, n);
     }
     p.B *= force_scale;
+    if (g.family == MatrixFamily::kMixedUnits) g.origin += internal::MixUnits(p.B);
     internal::GenerateBounds(n, command_scale, &p.lower, &p.upper);
     if (limits.faults) internal::GenerateFaults(p);
   }
@@ -302,8 +352,9 @@ inline GeneratedProblem GenerateProblem(const GeneratorLimits& limits = {}) {
     }
     p.gamma = *rc::gen::element(1e6, 1e3, 1e8);
   }
+  if (vehicle_base) g.origin += internal::MixUnits(p.B);
   g.demand = *rc::gen::element(DemandKind::kAttainable, DemandKind::kBoundary, DemandKind::kUnattainable);
-  GenerateDemand(p, g.demand);
+  g.demand = GenerateDemand(p, g.demand);
   return g;
 }
 
@@ -328,6 +379,17 @@ inline int MobileRank(const Problem& p) {
   const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(mobile).singularValues();
   if (sigma.size() == 0 || sigma[0] == 0.0) return 0;
   return static_cast<int>((sigma.array() > 1e-10 * sigma[0]).count());
+}
+
+// Per axis, |τ_i| + Σ_j |B_model,ij|·max(|u̲_j|, |ū_j|) over the fault-adjusted box (a removed
+// actuator at its fixed command): the most any command can produce on axis i, plus the demand.
+// EffectiveProblem::axis_force_scale's definition, computed here from the test support's model.
+inline Eigen::VectorXd AxisForceScale(const Problem& p) {
+  const Eigen::MatrixXd model = test::ModelB(p);
+  Eigen::VectorXd lower, upper;
+  test::AdjustedBounds(p, &lower, &upper);
+  const Eigen::VectorXd reach = lower.cwiseAbs().cwiseMax(upper.cwiseAbs());
+  return p.tau.cwiseAbs() + model.cwiseAbs() * reach;
 }
 
 }  // namespace ftalloc::proptest

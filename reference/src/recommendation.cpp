@@ -123,8 +123,8 @@ bool Recommend(const Vehicle& vehicle, const RecommendOptions& options, const Re
           a.attainable_exact += status == Status::kExact ? 1 : 0;
         }
         if (solution.IsUsable()) {
-          const double demand = std::max(DemandNorm(set.problem), 1e-300);
-          excess = std::max(0.0, AllocationError(set.problem, solution.tau_achieved) - set.least_error[d]) / demand;
+          faulted.UpdateDemand(set.problem);
+          excess = RelativeExcess(set.problem, faulted.effective(), solution.tau_achieved, set.least_error[d]);
           a.bound_violations += CountBoundViolations(faulted, solution.u);
         } else {
           ++a.unusable;

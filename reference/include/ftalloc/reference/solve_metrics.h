@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 
 #include "ftalloc/effective_problem_builder.h"
 #include "ftalloc/problem.h"
@@ -19,6 +20,15 @@ inline double AllocationError(const Problem& problem, const Eigen::VectorXd& tau
 inline double DemandNorm(const Problem& problem) {
   if (problem.demand_weight.size() == 0) return problem.tau.norm();
   return problem.demand_weight.cwiseProduct(problem.tau).norm();
+}
+
+// The excess recommend ranks by: how much more than `least` (the least attainable miss, in the
+// units of AllocationError) the answer misses, relative to the demand's scale max(‖W_v τ‖₂, 1e-300).
+// `faulted` was built from the problem with this τ.
+inline double RelativeExcess(const Problem& problem, const EffectiveProblem& /*faulted*/,
+                             const Eigen::VectorXd& tau_achieved, double least) {
+  const double excess = std::max(0.0, AllocationError(problem, tau_achieved) - least);
+  return excess / std::max(DemandNorm(problem), 1e-300);
 }
 
 // Commands outside the fault-adjusted bounds (no tolerance), or a removed actuator (failed or
