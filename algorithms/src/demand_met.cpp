@@ -9,18 +9,19 @@ namespace ftalloc {
 
 namespace {
 
-// max_i w_v,i·|miss_i| ≤ tolerance · force_scale · max_i w_v,i, with miss_i = miss(i).
+// w_v,i·|miss_i| ≤ tolerance · axis_force_scale_i · max_k w_v,k on every axis i: each axis
+// against its own reach, so that one large row cannot excuse a miss on a small one.
 template <typename Miss>
 bool WeightedMissWithin(const EffectiveProblem& problem, Miss miss, double tolerance) {
   const double* demand_weight = problem.demand_weight.data();
+  const double* axis_scale = problem.axis_force_scale.data();
   const Eigen::Index m = problem.B.rows();
   double largest_weight = demand_weight[0];  // maxCoeff(): weights are validated finite
-  double worst = 0.0;
-  for (Eigen::Index i = 0; i < m; ++i) {
-    largest_weight = std::max(largest_weight, demand_weight[i]);
-    worst = std::max(worst, demand_weight[i] * std::abs(miss(i)));
-  }
-  return worst <= tolerance * problem.force_scale * largest_weight;
+  for (Eigen::Index i = 1; i < m; ++i) largest_weight = std::max(largest_weight, demand_weight[i]);
+  const double allowed = tolerance * largest_weight;
+  bool met = true;  // non-short-circuit (&): one compare per axis, no branch
+  for (Eigen::Index i = 0; i < m; ++i) met &= demand_weight[i] * std::abs(miss(i)) <= allowed * axis_scale[i];
+  return met;
 }
 
 }  // namespace

@@ -39,6 +39,7 @@ void EffectiveProblemBuilder::Build(const Problem& p) {
   e.free.resize(n);
 
   stuck_force_.setZero(m);
+  axis_reach_.setZero(m);
   const ActuatorHealth healthy;
   const bool effectiveness_aware = p.fault_model == FaultModel::kEffectivenessAware;
   e.free_count = 0;
@@ -62,6 +63,7 @@ void EffectiveProblemBuilder::Build(const Problem& p) {
       position_lower_[j] = position_upper_[j] = 0.0;
       e.free[j] = false;
       actuator_scale += model_B_.col(j).lpNorm<Eigen::Infinity>() * std::abs(removed_command_[j]);
+      axis_reach_ += model_B_.col(j).cwiseAbs() * std::abs(removed_command_[j]);
       continue;
     }
     e.B.col(j) = model_B_.col(j);
@@ -72,17 +74,15 @@ void EffectiveProblemBuilder::Build(const Problem& p) {
     e.inverse_weight[j] = InverseFaultWeight(h.effectiveness) / user_weight;
     e.free[j] = true;
     ++e.free_count;
-    actuator_scale +=
-        model_B_.col(j).lpNorm<Eigen::Infinity>() * std::max(std::abs(lower), std::abs(upper));
+    const double reach = std::max(std::abs(lower), std::abs(upper));
+    actuator_scale += model_B_.col(j).lpNorm<Eigen::Infinity>() * reach;
+    axis_reach_ += model_B_.col(j).cwiseAbs() * reach;
   }
   actuator_scale_ = actuator_scale;
 
   e.unreachable_axes = 0;
-  const double largest = e.B.cwiseAbs().maxCoeff();
   for (Eigen::Index i = 0; i < std::min<Eigen::Index>(m, 64); ++i) {
-    if (e.B.row(i).cwiseAbs().maxCoeff() <= 1e-12 * largest) {
-      e.unreachable_axes |= std::uint64_t{1} << i;
-    }
+    if ((e.B.row(i).array() == 0.0).all()) e.unreachable_axes |= std::uint64_t{1} << i;
   }
 
   // Optional fields are kept filled in (u_p = 0, W_u = 1, healthy), so the copies keep their
@@ -149,9 +149,13 @@ void EffectiveProblemBuilder::UpdateDemand(const Problem& p) {
   const double* stuck_force = stuck_force_.data();
   double* effective_tau = e.tau.data();
   double largest = 0.0;  // ‖τ‖∞ (validated finite: the order of the maximum does not matter)
+  e.axis_force_scale.resize(m);
+  double* axis_scale = e.axis_force_scale.data();
+  const double* axis_reach = axis_reach_.data();
   for (Eigen::Index i = 0; i < m; ++i) {
     effective_tau[i] = tau[i] - stuck_force[i];
     largest = std::max(largest, std::abs(tau[i]));
+    axis_scale[i] = std::abs(tau[i]) + axis_reach[i];
   }
   e.gamma = p.gamma;
   double* demand_weight = e.demand_weight.data();

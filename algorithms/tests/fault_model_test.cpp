@@ -182,6 +182,32 @@ TEST(EffectiveProblemBuilder, MarksAxisUnreachableWhenAllItsActuatorsFailed) {
   EXPECT_EQ(Build(problem, &builder).unreachable_axes, 0b001u);
 }
 
+// A row 1e-24 of another's is still a row: reachable (issue 20: a relative 1e-12 test flagged
+// a BlueROV2's axes 1–5 unreachable beside B[0][0] = 1e12).
+TEST(EffectiveProblemBuilder, AxisOfATinyRowBesideAHugeEntryIsReachable) {
+  Problem problem = SmallProblem();
+  EffectiveProblemBuilder builder;
+  problem.B.row(1) *= 1e-12;
+  problem.B(0, 0) = 1e12;
+  EXPECT_EQ(Build(problem, &builder).unreachable_axes, 0u);
+}
+
+// Per axis: |τ_i| + Σ_j |B_ij|·max(|u̲_j|, |ū_j|), stuck actuators at their value.
+TEST(EffectiveProblemBuilder, AxisForceScaleIsEachAxisDemandPlusItsReach) {
+  Problem problem = SmallProblem();
+  problem.health[2] = {.effectiveness = 1.0, .range = 1.0, .stuck = 0.5};
+  EffectiveProblemBuilder builder;
+  const EffectiveProblem& e = Build(problem, &builder);
+  for (int i = 0; i < problem.axes(); ++i) {
+    double expected = std::abs(problem.tau[i]);
+    for (int j = 0; j < 4; ++j) {
+      const double reach = j == 2 ? 0.5 : std::max(std::abs(problem.lower[j]), std::abs(problem.upper[j]));
+      expected += std::abs(problem.B(i, j)) * reach;
+    }
+    EXPECT_NEAR(e.axis_force_scale[i], expected, 4 * kEpsilon * expected) << "axis " << i;
+  }
+}
+
 TEST(EffectiveProblemBuilder, ForceScaleIsDemandPlusLargestProducibleForce) {
   const Problem problem = SmallProblem();
   EffectiveProblemBuilder builder;

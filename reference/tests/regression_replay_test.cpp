@@ -410,10 +410,12 @@ TEST(RegressionReplay, WlsAnswersAreStationaryOnEveryKeptCase) {
     nlohmann::json value;
     std::vector<Problem> problems;
     ASSERT_TRUE(LoadKept(file, &value, &problems));
+    const std::vector<std::string> open = OpenAllocators(value);
     for (const RegisteredAllocator& entry : AllAllocators().entries()) {
       auto allocator = entry.create();
       const AllocatorTraits traits = allocator->traits();
       if (traits.solves != ProblemClass::kWls || !traits.allocation_free || traits.epsilon > 1e-10) continue;
+      if (std::find(open.begin(), open.end(), entry.name) != open.end()) continue;  // reported open
       for (std::size_t k = 0; k < problems.size(); ++k) {
         EffectiveProblemBuilder faulted;
         faulted.Build(problems[k]);

@@ -23,8 +23,9 @@ struct AllocatorTraits {
   ProblemClass solves = ProblemClass::kHeuristic;
   bool warm_start = false;       // keeps state between calls (reset() forgets it)
   bool allocation_free = false;  // no heap allocation after the first call with given sizes
-  // Status kExact means max_i w_v,i·|(Bu − τ)_i| ≤ demand_tolerance · force_scale · max w_v
-  // (EffectiveProblem::force_scale). WLS, with a finite γ, cannot do better than about 1/γ.
+  // Status kExact means w_v,i·|(Bu − τ)_i| ≤ demand_tolerance · axis_force_scale_i · max w_v
+  // on every axis i (EffectiveProblem::axis_force_scale). WLS, with a finite γ, cannot do
+  // better than about 1/γ.
   double demand_tolerance = 1e-9;
   // Machine epsilon of the scalar type the allocator computes in (float for the "-f32"
   // variants): tests scale their rounding tolerances by it.

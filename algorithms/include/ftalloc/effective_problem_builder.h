@@ -61,6 +61,7 @@ class EffectiveProblemBuilder {
   std::uint64_t actuator_generation_ = 0;
   AxisVector stuck_force_;     // m, Σ_stuck (model B)_j · stuck_j, taken out of τ
   double actuator_scale_ = 0;  // force_scale less ‖τ‖∞
+  AxisVector axis_reach_;      // m, axis_force_scale less |τ_i|
 };
 
 }  // namespace ftalloc

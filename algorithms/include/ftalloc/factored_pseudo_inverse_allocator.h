@@ -13,7 +13,7 @@
 
 namespace ftalloc {
 
-// Status exact needs max_i w_v,i|(Bu − τ)_i| ≤ tolerance · force_scale · max w_v, with
+// Status exact needs w_v,i|(Bu − τ)_i| ≤ tolerance · axis_force_scale_i · max w_v, with
 // tolerance = max(options.demand_tolerance, 1024 ε_Scalar): 1024 ε ≈ 5·m·n·ε at m = 6, n = 32,
 // Higham's γ_{mn} for the residual of a Householder least-squares solve with a margin of 5. In
 // double 1e-9 is larger; in float 1024 ε = 1.2e-4.

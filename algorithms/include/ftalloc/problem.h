@@ -68,8 +68,9 @@ struct EffectiveProblem {
   Eigen::Matrix<bool, Eigen::Dynamic, 1> free;  // n: may the allocator move it
   double gamma = 1e6;
   int free_count = 0;
-  // Bit i set: axis i has no free actuator acting on it (its row of B is zero), so any demand
-  // on it is unattainable. Axes beyond 64 are not tracked.
+  // Bit i set: axis i has no free actuator acting on it (its row of B is exactly zero, a test
+  // no other row's scale can move), so any demand on it is unattainable. Axes beyond 64 are
+  // not tracked.
   std::uint64_t unreachable_axes = 0;
   // Free actuators whose rate box misses their position box this cycle (pinned at the
   // position bound nearest the previous command); 0 without rate limits.
@@ -78,6 +79,9 @@ struct EffectiveProblem {
   // A magnitude for scale-aware tolerances on generalized force: ‖τ‖∞ + Σ_j ‖B_j‖∞·max|bound_j|
   // (the largest |Bu| any feasible u can produce, plus the demand), in the units of τ.
   double force_scale = 0.0;
+  // m: the same magnitude per axis, |τ_i| + Σ_j |B_ij|·max|bound_j| (stuck actuators at their
+  // value): what that axis's own terms can justify, whatever the scale of the other rows.
+  AxisVector axis_force_scale;
   // Unique per EffectiveProblemBuilder::Build() in the process; 0 for a problem made otherwise.
   // Two problems with the same non-zero id have the same B, inverse_weight, free, preferred and
   // actuator_weight, byte for byte (UpdateDemand() changes only τ, W_v, γ, the force scale and,

@@ -13,8 +13,8 @@ struct PseudoInverseOptions {
   // WeightedPseudoInverse.
   double rank_tolerance = 1e-10;
   // The demand counts as met (status exact) when
-  // max_i |(W_v(B u − τ))_i| ≤ demand_tolerance · force_scale · max_i w_v,i
-  // (EffectiveProblem::force_scale).
+  // |(W_v(B u − τ))_i| ≤ demand_tolerance · axis_force_scale_i · max_k w_v,k on every axis
+  // (EffectiveProblem::axis_force_scale).
   double demand_tolerance = 1e-9;
 };
 
