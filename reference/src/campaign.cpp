@@ -145,9 +145,8 @@ std::vector<nlohmann::json> CampaignRunner::Run(std::int64_t index, const std::v
         built = true;
       }
       const double error = AllocationError(problem, solution.tau_achieved);
-      const double demand = DemandNorm(problem);
       record["error"] = error;
-      record["relative_error"] = demand > 0.0 ? error / demand : error;
+      record["relative_error"] = RelativeExcess(problem, faulted.effective(), solution.tau_achieved, 0.0);
       record["effort"] = solution.u.norm();
       record["bound_violations"] = CountBoundViolations(faulted, solution.u);
       record["u"] = ToJson(solution.u);
@@ -255,7 +254,7 @@ std::string CampaignSummary(const std::vector<nlohmann::json>& records, const st
       out << line;
     }
   }
-  out << "err: ‖W_v(Bu−τ)‖/‖W_v τ‖ per record (usable statuses; unattainable demands are 3 × a boundary one,\n"
+  out << "err: ‖W_v(Bu−τ)‖/‖W_v(|τ|+r)‖ (r: each axis' reach) per record (usable statuses; unattainable demands are 3 × a boundary one,\n"
          "most of their miss is unavoidable: active-set-sls' is the least possible); other: max-iterations, invalid-input (e.g. every actuator\n"
          "failed) or numerical-failure; viol: commands outside the faulted bounds; p99_us: unpinned wall time\n"
          "of one allocate() on a fresh allocator (cold).\n";

@@ -27,8 +27,6 @@ ComparisonRow MeasureSet(const std::string& allocator_name, const RegisteredAllo
   Solution solution;
   std::vector<double> latency_us;
   double error_sum = 0.0, effort_sum = 0.0, iteration_sum = 0.0;
-  const Eigen::VectorXd demand_weight =
-      problem.demand_weight.size() > 0 ? problem.demand_weight : Eigen::VectorXd::Ones(problem.axes());
   for (const Eigen::VectorXd& tau : demands) {
     problem.tau = tau;
     const auto start = std::chrono::steady_clock::now();
@@ -38,9 +36,8 @@ ComparisonRow MeasureSet(const std::string& allocator_name, const RegisteredAllo
     ++row.solves;
     ++row.status_count[static_cast<int>(status)];
     if (!solution.IsUsable()) continue;
-    const double demand = demand_weight.cwiseProduct(tau).norm();
-    const double miss = demand_weight.cwiseProduct(solution.tau_achieved - tau).norm();
-    const double error = demand > 0.0 ? miss / demand : miss;
+    faulted.UpdateDemand(problem);
+    const double error = RelativeExcess(problem, faulted.effective(), solution.tau_achieved, 0.0);
     error_sum += error;
     row.max_error = std::max(row.max_error, error);
     effort_sum += solution.u.norm();
@@ -188,7 +185,7 @@ std::string ComparisonSummaryTable(const std::vector<ComparisonRow>& rows) {
                   t.max_iterations, t.p50_max, t.p99_max);
     out << line;
   }
-  out << "mean_err/max_err: ‖W_v(Bu−τ)‖/‖W_v τ‖ over all fault cases; viol: commands outside the faulted\n"
+  out << "mean_err/max_err: ‖W_v(Bu−τ)‖/‖W_v(|τ|+r)‖ (r: each axis' reach) over all fault cases; viol: commands outside the faulted\n"
          "bounds (must be 0); iter: most iterations of one solve; p50/p99: worst fault case, µs, unpinned.\n";
   return out.str();
 }

@@ -17,7 +17,7 @@ namespace {
 
 constexpr DemandKind kKinds[] = {DemandKind::kAttainable, DemandKind::kBoundary, DemandKind::kUnattainable};
 
-// 0: exact (excess ≤ 1e-6 of ‖W_v τ‖), 1: near (≤ 1e-3), 2: approximate.
+// 0: exact (excess ≤ 1e-6 of ‖W_v(|τ| + r)‖, MissScale), 1: near (≤ 1e-3), 2: approximate.
 int Tier(double excess) { return excess <= 1e-6 ? 0 : excess <= 1e-3 ? 1 : 2; }
 const char* TierName(int tier) { return tier == 0 ? "exact" : tier == 1 ? "near-exact" : "approximate"; }
 
@@ -154,7 +154,7 @@ bool Recommend(const Vehicle& vehicle, const RecommendOptions& options, const Re
     }
     if (healthy_count > 0) {
       a.reasons.push_back(std::string(TierName(Tier(a.healthy_excess_max))) + " when healthy: " +
-                          Format("worst excess error %.1e, mean %.1e of ‖W_v τ‖", a.healthy_excess_max,
+                          Format("worst excess error %.1e, mean %.1e of ‖W_v(|τ| + r)‖", a.healthy_excess_max,
                                  a.healthy_excess_mean));
     }
     if (fault_count > 0) {
@@ -224,7 +224,7 @@ std::string RecommendationTable(const Recommendation& r, const RecommendOptions&
     out << "  " << a.rank << ". " << a.allocator << (a.excluded ? "  EXCLUDED: " + a.exclusion : "") << '\n';
     for (const std::string& reason : a.reasons) out << "       - " << reason << '\n';
   }
-  out << "excess: worst miss ‖W_v(Bu−τ)‖ beyond the least attainable (active-set-sls), ÷ ‖W_v τ‖; exact ≤ 1e-6,\n"
+  out << "excess: worst miss ‖W_v(Bu−τ)‖ beyond the least attainable (active-set-sls), ÷ ‖W_v(|τ|+r)‖ (r: each axis' reach); exact ≤ 1e-6,\n"
          "near-exact ≤ 1e-3 (active-set-sls is the reference, 0 by construction; proptests check it against an\n"
          "independent oracle). Ranked by: within budget and bounds, healthy tier, fault tier, then p50 among the\n"
          "exact, mean excess then p50 among the others.\n"

@@ -140,7 +140,7 @@ def allocation_error(inputs, out_dir):
     bar = fig.add_axes((0.945, 0.25, 0.012, 0.5))
     fig.colorbar(image, cax=bar, label="log10 mean relative error (floor 1e-12)")
     caption = ("Allocation error by fault case: compare.json rows[].mean_error, the mean over each set of "
-               "‖W_v(Bu − τ)‖/‖W_v τ‖ (log10; 0 is a miss as large as the demand).")
+               "‖W_v(Bu − τ)‖/‖W_v(|τ| + r)‖ (r: each axis' reach; log10; 0 is a miss as large as demand plus reach).")
     return _save(fig, out_dir, "allocation_error.png"), caption
 
 

@@ -75,7 +75,7 @@ def error_table(inputs):
             row.append(number(cell["mean_error"], 2) if cell else "—")
         rows.append(row)
     return Table("allocation-error", "Allocation error by fault case",
-                 "compare.json: rows[].mean_error (mean over the set of ‖W_v(Bu − τ)‖/‖W_v τ‖)",
+                 "compare.json: rows[].mean_error (mean over the set of ‖W_v(Bu − τ)‖/‖W_v(|τ| + r)‖, r each axis' reach)",
                  ["vehicle", "fault case", "demands"] + allocators, rows,
                  f"{inputs.compare['options']['demands_per_set']} demands per set, seed "
                  f"{inputs.compare['options']['seed']}, fault model {inputs.compare['options']['fault_model']}. "

@@ -47,7 +47,7 @@ nlohmann::json CampaignHeader(const nlohmann::json& identity, int shard_index, i
 // Runs case `c` on every allocator of options.allocators (each created fresh per case, so no
 // warm-start state crosses cases) and returns one record per allocator:
 // {"type": "case", "case", "vehicle", "health", "demand_kind", "tau", "allocator", "status",
-//  "error" (‖W_v(Bu − τ)‖, units of τ), "relative_error" (÷ ‖W_v τ‖), "effort" (‖u‖₂),
+//  "error" (‖W_v(Bu − τ)‖, units of τ), "relative_error" (÷ ‖W_v(|τ| + r)‖, RelativeExcess), "effort" (‖u‖₂),
 //  "bound_violations", "iterations", "latency_us" (steady_clock around allocate(), unpinned), "u"}.
 // `skip(allocator)` true leaves that allocator out (already written).
 class CampaignRunner {

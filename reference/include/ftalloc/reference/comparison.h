@@ -27,7 +27,7 @@ struct ComparisonRow {
   std::string vehicle, fault_case, demand_kind, allocator;
   int solves = 0;
   std::array<int, 6> status_count{};  // indexed by static_cast<int>(Status)
-  // Allocation error ‖W_v(B u − τ)‖₂ / ‖W_v τ‖₂ (dimensionless; absolute when τ = 0).
+  // Allocation error ‖W_v(B u − τ)‖₂ / ‖W_v(|τ| + r)‖₂, r each axis' reach (RelativeExcess).
   double mean_error = 0.0, max_error = 0.0;
   double mean_effort = 0.0;  // ‖u‖₂ in the actuators' own units (N and rad mixed)
   // Commands outside the fault-adjusted bounds (no tolerance), or not at their stuck value.

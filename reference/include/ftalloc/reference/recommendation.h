@@ -27,8 +27,9 @@ struct AllocatorAssessment {
   int attainable_solves = 0, attainable_exact = 0;  // attainable + boundary demands, status exact
   int unusable = 0;                                   // invalid-input or numerical-failure
   int bound_violations = 0;
-  // Excess error: (‖W_v(Bu − τ)‖ − ‖W_v(Bu_sls − τ)‖)⁺ / ‖W_v τ‖, the miss beyond the least any
-  // allocator can achieve (active-set-sls' closest attainable τ; 0 for attainable τ). Unusable
+  // Excess error: (‖W_v(Bu − τ)‖ − ‖W_v(Bu_sls − τ)‖)⁺ / ‖W_v(|τ| + r)‖ (RelativeExcess), the
+  // miss beyond the least any allocator can achieve (active-set-sls' closest attainable τ; 0 for
+  // attainable τ). Unusable
   // solves count as 1. Healthy: the healthy case; faults: every selected fault case.
   double healthy_excess_max = 0.0, healthy_excess_mean = 0.0;
   double fault_excess_max = 0.0, fault_excess_mean = 0.0;

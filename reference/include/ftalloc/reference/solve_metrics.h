@@ -10,25 +10,27 @@
 
 namespace ftalloc::reference {
 
-// ‖W_v(τ_achieved − τ)‖₂ in the units of τ (W_v = I when the problem has no demand weights).
+// ‖W_v(τ_achieved − τ)‖₂ in the units of τ (W_v = I when the problem has no demand weights);
+// stableNorm: a miss of 1e308 is not squared into infinity.
 inline double AllocationError(const Problem& problem, const Eigen::VectorXd& tau_achieved) {
-  if (problem.demand_weight.size() == 0) return (tau_achieved - problem.tau).norm();
-  return problem.demand_weight.cwiseProduct(tau_achieved - problem.tau).norm();
+  if (problem.demand_weight.size() == 0) return (tau_achieved - problem.tau).stableNorm();
+  return problem.demand_weight.cwiseProduct(tau_achieved - problem.tau).stableNorm();
 }
 
-// ‖W_v τ‖₂, the scale AllocationError is divided by for a relative error.
-inline double DemandNorm(const Problem& problem) {
-  if (problem.demand_weight.size() == 0) return problem.tau.norm();
-  return problem.demand_weight.cwiseProduct(problem.tau).norm();
+// The scale a miss is judged on: ‖W_v s‖₂ with s_i = |τ_i| + the faulted box's reach on axis i
+// (EffectiveProblem::axis_force_scale), so ≥ max(‖W_v τ‖₂, ‖W_v reach‖₂): it vanishes only for
+// τ = 0 on a vehicle that can produce no force. `faulted` was built or updated for this τ.
+inline double MissScale(const EffectiveProblem& faulted) {
+  return faulted.demand_weight.cwiseProduct(faulted.axis_force_scale).stableNorm();
 }
 
-// The excess recommend ranks by: how much more than `least` (the least attainable miss, in the
-// units of AllocationError) the answer misses, relative to the demand's scale max(‖W_v τ‖₂, 1e-300).
-// `faulted` was built from the problem with this τ.
-inline double RelativeExcess(const Problem& problem, const EffectiveProblem& /*faulted*/,
+// What recommend and compare rank by: how much more than `least` (the least attainable miss,
+// in AllocationError's units; 0 for the plain miss) the answer misses, ÷ MissScale. In [0, 2]
+// for a command in its bounds (|(B u)_i| ≤ reach_i); 0 when there is no miss at all.
+inline double RelativeExcess(const Problem& problem, const EffectiveProblem& faulted,
                              const Eigen::VectorXd& tau_achieved, double least) {
   const double excess = std::max(0.0, AllocationError(problem, tau_achieved) - least);
-  return excess / std::max(DemandNorm(problem), 1e-300);
+  return excess == 0.0 ? 0.0 : excess / MissScale(faulted);
 }
 
 // Commands outside the fault-adjusted bounds (no tolerance), or a removed actuator (failed or
