@@ -2,10 +2,34 @@
 #include "effort_polish_note.h"
 #include "pseudo_inverse_steps.h"
 
+#include <cmath>
 #include <limits>
 #include <type_traits>
 
 namespace ftalloc {
+namespace {
+
+// γ(w_v,i τ_i)² at most DBL_MAX·2⁻⁵²: the WLS terms (λ = γW_v²(τ − Bu), its norms, the Schur
+// solve's growth) then stay finite. Axes beyond are clamped there in `tau` (a copy of τ): that
+// is still ~1e140 past any usual reach, where the WLS answer on that axis is saturated anyway.
+// Returns the first clamped axis, −1 if none (tau untouched).
+int ClampUnrepresentableDemand(const EffectiveProblem& problem, Eigen::VectorXd& tau) {
+  constexpr double kLargestTerm = std::numeric_limits<double>::max() * 0x1p-52;
+  const double* demand = problem.tau.data();
+  const double* weight = problem.demand_weight.data();
+  tau.resize(problem.tau.size());  // sized with the problem, so the rare path does not allocate
+  int first = -1;
+  for (Eigen::Index i = 0; i < problem.tau.size(); ++i) {
+    const double weighted = weight[i] * demand[i];
+    if (!(problem.gamma * weighted * weighted > kLargestTerm)) continue;
+    if (first < 0) tau = problem.tau;
+    first = first < 0 ? static_cast<int>(i) : first;
+    tau[i] = std::copysign(std::sqrt(kLargestTerm / problem.gamma) / weight[i], demand[i]);
+  }
+  return first;
+}
+
+}  // namespace
 
 template <typename Scalar>
 BasicActiveSetWlsAllocator<Scalar>::BasicActiveSetWlsAllocator(WarmStart warm_start, ActiveSetWlsOptions options)
@@ -49,7 +73,9 @@ Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& pr
     state_.setConstant(n, BoundState::kFree);
   }
   solver_.NameNextProblem(weights_.key());
-  Status status = solver_.Solve(problem.B, problem.tau, problem.lower, problem.upper, problem.preferred,
+  const int clamped_axis = ClampUnrepresentableDemand(problem, representable_tau_);
+  const Eigen::VectorXd& tau = clamped_axis < 0 ? problem.tau : representable_tau_;
+  Status status = solver_.Solve(problem.B, tau, problem.lower, problem.upper, problem.preferred,
                                 weights_.d(), weights_.c(), u_, state_, &solution->iterations);
   if (status == Status::kNumericalFailure) {
     has_start_ = false;  // do not resume from a broken iterate
@@ -70,6 +96,11 @@ Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& pr
     return status;
   }
   internal::NoteEffortPolish(solver_, solution);
+  if (clamped_axis >= 0) {
+    solution->AppendMessage("%stau[%d] clamped to %.3g: gamma (w_v tau)^2 overflows",
+                            solution->message().empty() ? "" : "; ", clamped_axis, representable_tau_[clamped_axis]);
+    return DemandMet(problem, solution->u, options_.demand_tolerance) ? Status::kExact : Status::kBestEffort;
+  }
   // The solver's τ − Bu at this u (kExact), not B·u formed again.
   return DemandMissMet(problem, solver_.demand_residual().data(), options_.demand_tolerance) ? Status::kExact
                                                                                                 : Status::kBestEffort;

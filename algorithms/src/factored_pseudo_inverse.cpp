@@ -137,7 +137,8 @@ void FactoredPseudoInverse<Scalar>::FactorSvd() {
   svd_.compute(small_, Eigen::ComputeFullU | Eigen::ComputeFullV);  // R = U Σ Vᵀ
   const auto& sigma = svd_.singularValues();                        // descending
   for (Eigen::Index i = 0; i < m; ++i) {
-    const bool kept = sigma[0] > Scalar(0) && static_cast<double>(sigma[i]) > threshold_ * static_cast<double>(sigma[0]);
+    const bool kept = sigma[0] > Scalar(0) && static_cast<double>(sigma[i]) > threshold_ * static_cast<double>(sigma[0]) &&
+                      Representable(static_cast<double>(sigma[i]));
     inverse_sigma_[i] = kept ? Scalar(1) / sigma[i] : Scalar(0);    // Σ⁺
     if (kept) {
       ++rank_;
@@ -157,7 +158,10 @@ void FactoredPseudoInverse<Scalar>::FactorCod() {
   internal::HouseholderQrInPlace(qr_, hcoeff_, permutation_.data());  // Aᵀ Π = Q R
   const double largest = std::abs(static_cast<double>(qr_(0, 0)));
   Eigen::Index k = 0;
-  while (k < m && largest > 0.0 && std::abs(static_cast<double>(qr_(k, k))) > threshold_ * largest) ++k;
+  while (k < m && largest > 0.0 && std::abs(static_cast<double>(qr_(k, k))) > threshold_ * largest &&
+         Representable(std::abs(static_cast<double>(qr_(k, k))))) {
+    ++k;
+  }
   rank_ = static_cast<int>(k);
   if (k > 0) error_growth_ = largest / std::abs(static_cast<double>(qr_(k - 1, k - 1)));
   for (Eigen::Index a = k; a < m; ++a) dropped_axes_ |= std::uint64_t{1} << permutation_[static_cast<std::size_t>(a)];
@@ -196,7 +200,8 @@ void FactoredPseudoInverse<Scalar>::FactorEigen() {
   const auto& eigenvalue = eigen_.eigenvalues();           // ascending
   const double largest = static_cast<double>(eigenvalue[m - 1]);
   for (Eigen::Index i = 0; i < m; ++i) {
-    const bool kept = largest > 0.0 && static_cast<double>(eigenvalue[i]) > threshold_ * threshold_ * largest;
+    const bool kept = largest > 0.0 && static_cast<double>(eigenvalue[i]) > threshold_ * threshold_ * largest &&
+                      Representable(std::sqrt(static_cast<double>(eigenvalue[i])));
     inverse_eigenvalue_[i] = kept ? Scalar(1) / eigenvalue[i] : Scalar(0);  // Λ⁺
     if (kept) {
       ++rank_;
@@ -221,7 +226,7 @@ void FactoredPseudoInverse<Scalar>::FactorCholesky() {
     Eigen::Index p = k;  // largest remaining diagonal of the Schur complement
     for (Eigen::Index i = k + 1; i < m; ++i)
       if (small_(i, i) > small_(p, p)) p = i;
-    if (!(static_cast<double>(small_(p, p)) > stop)) break;
+    if (!(static_cast<double>(small_(p, p)) > stop) || !Representable(std::sqrt(static_cast<double>(small_(p, p))))) break;
     if (p != k) {  // symmetric swap of axes k and p
       small_.row(k).swap(small_.row(p));
       small_.col(k).swap(small_.col(p));
@@ -362,7 +367,7 @@ void FactoredPseudoInverse<Scalar>::Apply(const Eigen::VectorXd& residual, Eigen
   const Eigen::Index m = A_.rows(), n = A_.cols();
   step.resize(n);
   const double magnitude = residual.cwiseAbs().maxCoeff() / scale_;  // ρ = ‖r/s‖∞
-  if (!acting_ || !(magnitude > 0.0)) {
+  if (!acting_ || rank_ == 0 || !(magnitude > 0.0)) {  // rank 0: B⁺ = 0 (ρ may be ∞)
     step.setZero();
     return;
   }

@@ -127,15 +127,10 @@ TEST_P(RankLoss, FewerActuatorsThanAxesMeetADemandInTheRangeOfB) {
 }
 
 // Every actuator nearly failed (f = 1e-300, effectiveness-aware, B ~ 1e-10): the model B is
-// subnormal, so a normal demand is far beyond what the box can reach. Found by the allocate
-// fuzzer (2026-12-13): the float32 boundary divided τ by the subnormal force unit, ∞·0 = NaN,
-// and active-set-wls-f32 answered numerical-failure. Plain "pseudo-inverse" (W = I keeps the
-// subnormal columns, and B⁺ ~ 1/σ overflowed) now drops the directions B⁺ cannot hold and
-// answers with rank 0. Open for "pseudo-inverse-f32" (in float the step's magnitude
-// ‖r‖∞/max|B| is already beyond DBL_MAX): it must still fall back safely — numerical-failure,
-// u_p clamped into the box, and say so.
+// subnormal, so a normal demand is far beyond what the box can reach. Every pseudo-inverse drops
+// the directions its B⁺ cannot hold (entries 1/(σ s) beyond the largest double) and answers
+// with rank 0; the others answer usably too.
 TEST_P(RankLoss, EveryActuatorNearlyFailedGivesAUsableAnswerInTheBox) {
-  const bool open_defect = GetParam() == "pseudo-inverse-f32";
   for (unsigned seed = 0; seed < 5; ++seed) {
     Rng rng(200 + seed);
     Problem problem = RandomProblem(rng, 3, 6);
@@ -144,13 +139,8 @@ TEST_P(RankLoss, EveryActuatorNearlyFailedGivesAUsableAnswerInTheBox) {
     for (ActuatorHealth& h : problem.health) h.effectiveness = 1e-300;
     problem.tau = RandomVector(rng, 3, -1.0, 1.0);
     Solution solution;
-    const Status status = allocator_->allocate(problem, &solution);
-    if (open_defect) {
-      EXPECT_EQ(status, Status::kNumericalFailure) << "seed " << seed << ": fixed? drop open_defect";
-      EXPECT_THAT(std::string(solution.message()), HasSubstr("non-finite command")) << "seed " << seed;
-    } else {
-      EXPECT_TRUE(solution.IsUsable()) << "seed " << seed << ": " << solution.message();
-    }
+    allocator_->allocate(problem, &solution);
+    EXPECT_TRUE(solution.IsUsable()) << "seed " << seed << ": " << solution.message();
     EXPECT_TRUE(solution.u.allFinite()) << "seed " << seed;
     EXPECT_TRUE(WithinBounds(solution.u, problem.lower, problem.upper)) << "seed " << seed;
   }

@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string_view>
 
@@ -82,6 +83,9 @@ class FactoredPseudoInverse {
   void FactorCholesky();
   void FactorEigen();
   void Precompute();
+  // Whether B⁺ can hold a direction of A of singular value σ: its entries there are up to
+  // 1/(σ s) each and kMaxAxes such add (WeightedPseudoInverse's rule). B all subnormal: not.
+  bool Representable(double sigma) const { return std::isfinite(kMaxAxes / (sigma * scale_)); }
   // kPrecomputed's Apply for m = M: step = magnitude · D·A⁺ r.
   template <int M>
   void PrecomputedStep(double magnitude, const SmallVector& r, Eigen::VectorXd& step) const;
