@@ -10,14 +10,13 @@ namespace ftalloc {
 namespace {
 
 // γ(w_v,i τ_i)² at most DBL_MAX·2⁻⁵²: the WLS terms (λ = γW_v²(τ − Bu), its norms, the Schur
-// solve's growth) then stay finite. Axes beyond are clamped there in `tau` (a copy of τ): that
-// is still ~1e140 past any usual reach, where the WLS answer on that axis is saturated anyway.
+// solve's growth) then stay finite. Axes beyond are clamped there in `tau` (a copy of τ, sized
+// m): that is still ~1e140 past any usual reach, where WLS saturates that axis anyway.
 // Returns the first clamped axis, −1 if none (tau untouched).
 int ClampUnrepresentableDemand(const EffectiveProblem& problem, Eigen::VectorXd& tau) {
   constexpr double kLargestTerm = std::numeric_limits<double>::max() * 0x1p-52;
   const double* demand = problem.tau.data();
   const double* weight = problem.demand_weight.data();
-  tau.resize(problem.tau.size());  // sized with the problem, so the rare path does not allocate
   int first = -1;
   for (Eigen::Index i = 0; i < problem.tau.size(); ++i) {
     const double weighted = weight[i] * demand[i];
@@ -66,6 +65,7 @@ template <>
 Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
   const int m = problem.axes(), n = problem.actuators();
   solver_.Resize(m, n);
+  representable_tau_.resize(m);  // no-op unless m changes: the retry below does not allocate
   weights_.Update(problem);  // d = 1/W_u², c = 1/(γ W_v²), unless the problem's are unchanged
   const bool resume = warm_start_ == WarmStart::kWarm && has_start_ && u_.size() == n;
   if (!resume) {
@@ -73,10 +73,24 @@ Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& pr
     state_.setConstant(n, BoundState::kFree);
   }
   solver_.NameNextProblem(weights_.key());
-  const int clamped_axis = ClampUnrepresentableDemand(problem, representable_tau_);
-  const Eigen::VectorXd& tau = clamped_axis < 0 ? problem.tau : representable_tau_;
-  Status status = solver_.Solve(problem.B, tau, problem.lower, problem.upper, problem.preferred,
-                                weights_.d(), weights_.c(), u_, state_, &solution->iterations);
+  // A demand whose WLS terms overflow (τ = 1e308) fails the solve: it is solved again, cold, on
+  // it clamped; the next call clamps first (a warm re-solve of it resumes), until one needs none.
+  int clamped_axis = demand_clamped_ ? ClampUnrepresentableDemand(problem, representable_tau_) : -1;
+  Status status = solver_.Solve(problem.B, clamped_axis >= 0 ? representable_tau_ : problem.tau, problem.lower,
+                                problem.upper, problem.preferred, weights_.d(), weights_.c(), u_, state_,
+                                &solution->iterations);
+  if (status == Status::kNumericalFailure && clamped_axis < 0) {
+    clamped_axis = ClampUnrepresentableDemand(problem, representable_tau_);
+    if (clamped_axis >= 0) {
+      solver_.ForgetFactor();
+      u_ = problem.preferred;
+      state_.setConstant(n, BoundState::kFree);
+      solver_.NameNextProblem(weights_.key());
+      status = solver_.Solve(problem.B, representable_tau_, problem.lower, problem.upper, problem.preferred,
+                             weights_.d(), weights_.c(), u_, state_, &solution->iterations);
+    }
+  }
+  demand_clamped_ = clamped_axis >= 0;
   if (status == Status::kNumericalFailure) {
     has_start_ = false;  // do not resume from a broken iterate
     solver_.ForgetFactor();

@@ -97,9 +97,10 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
     largest_range = std::max(largest_range, stage_one_d_[j]);
   }
   if (largest_range > 0.0) stage_one_d_ = (stage_one_d_ / largest_range).cwiseAbs2();
-  // ε_i = regularization · (B D₁⁻¹ Bᵀ)_ii, each axis against its own row: S's Jacobi-scaled
-  // condition stays below 1/regularization whatever the units of the other rows (a row 1e12
-  // times the rest no longer sets the penalty of all). A zero row takes the largest's.
+  // ε_i = regularization · max_k (B D₁⁻¹ Bᵀ)_kk · min(1, (B D₁⁻¹ Bᵀ)_ii / (kRowSpread · max)):
+  // the largest row's ε, except on a row more than kRowSpread below it, whose penalty follows
+  // its own diagonal (ε_i/diag_i = regularization/kRowSpread), so a row 1e12 times the rest
+  // no longer drowns the others. A zero row takes the largest's.
   Scalar largest_diagonal = 0.0;  // max_i (B D₁⁻¹ Bᵀ)_ii
   for (Eigen::Index i = 0; i < m; ++i) {
     stage_one_inverse_demand_weight_[i] = B.row(i).cwiseAbs2().dot(stage_one_d_);
@@ -107,11 +108,11 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   }
   if (!(largest_diagonal > 0.0)) largest_diagonal = 1.0;  // nothing can move: any ε will do
   const Scalar epsilon = options_.stage_one_regularization * largest_diagonal;  // max_i ε_i (PinFace)
+  constexpr Scalar kRowSpread = 1e-4;  // diagonals within 1e-4 (rows within 1e-2) share ε
   for (Eigen::Index i = 0; i < m; ++i) {
-    const Scalar diagonal = stage_one_inverse_demand_weight_[i] > 0.0 ? stage_one_inverse_demand_weight_[i]
-                                                                       : largest_diagonal;
-    stage_one_inverse_demand_weight_[i] =
-        options_.stage_one_regularization * diagonal / (demand_weight[i] * demand_weight[i]);
+    const Scalar diagonal = stage_one_inverse_demand_weight_[i];
+    const Scalar share = diagonal > 0.0 ? std::min(Scalar(1), diagonal / (kRowSpread * largest_diagonal)) : Scalar(1);
+    stage_one_inverse_demand_weight_[i] = epsilon * share / (demand_weight[i] * demand_weight[i]);
   }
   // A demand beyond kFarDemand × what the box can produce (reach) is unattainable by a margin
   // no double resolves (float: kFarDemand = 1e12): its closest attainable τ* depends only on where it points, to within
@@ -152,16 +153,7 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   // Stage 2: the exact MIN-NORM with Bu = τ* from stage 1's point and working set.
   target_.noalias() = B * u;
   const Scalar largest_weight = demand_weight.maxCoeff();
-  // Per axis i: w_i|miss_i| against attainable_tolerance · (|τ_i| + reach_i) · max w, as DemandMet.
-  bool near = true;
-  for (Eigen::Index i = 0; i < m; ++i) {
-    Scalar axis_scale = std::abs(tau[i]);
-    for (Eigen::Index j = 0; j < B.cols(); ++j) {
-      axis_scale += std::abs(B(i, j)) * std::max(std::abs(lower[j]), std::abs(upper[j]));
-    }
-    near = near && demand_weight[i] * std::abs(target_[i] - tau[i]) <=
-                       options_.attainable_tolerance * axis_scale * demand_weight.maxCoeff();
-  }
+  const Scalar miss = (demand_weight.array() * (target_ - tau).array().abs()).maxCoeff();
   // τ* = τ when stage 1 (nearly) met it, else the closest attainable B u₁: stage 2 then picks
   // the least D-norm command among those that produce τ* (SLS's second stage).
   // (Unless the last Solve() found this very τ unattainable by a hair with the same B and box —
@@ -169,7 +161,7 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   const bool known_unattainable = hair_unattainable_ && internal::SameBytes(hair_tau_, tau) &&
                                   internal::SameBytes(hair_B_, B) && internal::SameBytes(hair_lower_, lower) &&
                                   internal::SameBytes(hair_upper_, upper);
-  bool attainable = !known_unattainable && near;
+  bool attainable = !known_unattainable && miss <= options_.attainable_tolerance * force_scale * largest_weight;
   // Unattainable: τ* made exact (closest_attainable_polish.h). The penalty leaves B u₁ off the
   // closest attainable point by up to its regularisation along B's weak directions, by a
   // different amount from each start, and stage 2's answer moves by cond(B) times that; the

@@ -73,6 +73,7 @@ class BasicActiveSetWlsAllocator final : public Allocator {
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> state_;
   bool has_start_ = false;
   Eigen::VectorXd representable_tau_;        // τ, the axes whose γ(w_v τ)² overflows clamped
+  bool demand_clamped_ = false;              // the last call needed it: clamp first this time
   // Scalar = float only: the normalised problem, the float iterate and the multipliers in double.
   FloatBoundary boundary_;
   typename ScalarTypes<Scalar>::Vector scaled_u_;

@@ -39,10 +39,11 @@ namespace ftalloc {
 // ExactAllocators.SlsAnswersSatisfyBothStagesOptimalityWhenUnattainable).
 struct SlsOptions {
   BoxActiveSetOptions active_set;
-  // ε_i of stage 1, relative to axis i's diagonal entry of B D⁻¹ Bᵀ. It shifts τ* by about
-  // this fraction; 1e-12 keeps S's (Jacobi-scaled) condition number below 1e12.
+  // ε of stage 1, relative to the largest diagonal entry of B D⁻¹ Bᵀ (on a row whose entry is
+  // below 1e-4 of it, relative to its own, ×1e4). It shifts τ* by about this fraction; 1e-12
+  // keeps S's condition number below 1e12.
   double stage_one_regularization = 1e-12;
-  // If stage 1 misses τ by at most this (relative, per axis as demand_tolerance), stage 2 aims at τ
+  // If stage 1 misses τ by at most this (relative, as demand_tolerance), stage 2 aims at τ
   // itself rather than at B u₁, so that an attainable τ is met exactly.
   double attainable_tolerance = 1e-6;
   // Stage 2's answer is kept only if it meets τ to this (relative, as demand_tolerance).
