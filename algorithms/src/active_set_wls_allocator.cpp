@@ -2,10 +2,33 @@
 #include "effort_polish_note.h"
 #include "pseudo_inverse_steps.h"
 
+#include <cmath>
 #include <limits>
 #include <type_traits>
 
 namespace ftalloc {
+namespace {
+
+// γ(w_v,i τ_i)² at most DBL_MAX·2⁻⁵²: the WLS terms (λ = γW_v²(τ − Bu), its norms, the Schur
+// solve's growth) then stay finite. Axes beyond are clamped there in `tau` (a copy of τ, sized
+// m): that is still ~1e140 past any usual reach, where WLS saturates that axis anyway.
+// Returns the first clamped axis, −1 if none (tau untouched).
+int ClampUnrepresentableDemand(const EffectiveProblem& problem, Eigen::VectorXd& tau) {
+  constexpr double kLargestTerm = std::numeric_limits<double>::max() * 0x1p-52;
+  const double* demand = problem.tau.data();
+  const double* weight = problem.demand_weight.data();
+  int first = -1;
+  for (Eigen::Index i = 0; i < problem.tau.size(); ++i) {
+    const double weighted = weight[i] * demand[i];
+    if (!(problem.gamma * weighted * weighted > kLargestTerm)) continue;
+    if (first < 0) tau = problem.tau;
+    first = first < 0 ? static_cast<int>(i) : first;
+    tau[i] = std::copysign(std::sqrt(kLargestTerm / problem.gamma) / weight[i], demand[i]);
+  }
+  return first;
+}
+
+}  // namespace
 
 template <typename Scalar>
 BasicActiveSetWlsAllocator<Scalar>::BasicActiveSetWlsAllocator(WarmStart warm_start, ActiveSetWlsOptions options)
@@ -42,6 +65,7 @@ template <>
 Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
   const int m = problem.axes(), n = problem.actuators();
   solver_.Resize(m, n);
+  representable_tau_.resize(m);  // no-op unless m changes: the retry below does not allocate
   weights_.Update(problem);  // d = 1/W_u², c = 1/(γ W_v²), unless the problem's are unchanged
   const bool resume = warm_start_ == WarmStart::kWarm && has_start_ && u_.size() == n;
   if (!resume) {
@@ -49,8 +73,24 @@ Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& pr
     state_.setConstant(n, BoundState::kFree);
   }
   solver_.NameNextProblem(weights_.key());
-  Status status = solver_.Solve(problem.B, problem.tau, problem.lower, problem.upper, problem.preferred,
-                                weights_.d(), weights_.c(), u_, state_, &solution->iterations);
+  // A demand whose WLS terms overflow (τ = 1e308) fails the solve: it is solved again, cold, on
+  // it clamped; the next call clamps first (a warm re-solve of it resumes), until one needs none.
+  int clamped_axis = demand_clamped_ ? ClampUnrepresentableDemand(problem, representable_tau_) : -1;
+  Status status = solver_.Solve(problem.B, clamped_axis >= 0 ? representable_tau_ : problem.tau, problem.lower,
+                                problem.upper, problem.preferred, weights_.d(), weights_.c(), u_, state_,
+                                &solution->iterations);
+  if (status == Status::kNumericalFailure && clamped_axis < 0) {
+    clamped_axis = ClampUnrepresentableDemand(problem, representable_tau_);
+    if (clamped_axis >= 0) {
+      solver_.ForgetFactor();
+      u_ = problem.preferred;
+      state_.setConstant(n, BoundState::kFree);
+      solver_.NameNextProblem(weights_.key());
+      status = solver_.Solve(problem.B, representable_tau_, problem.lower, problem.upper, problem.preferred,
+                             weights_.d(), weights_.c(), u_, state_, &solution->iterations);
+    }
+  }
+  demand_clamped_ = clamped_axis >= 0;
   if (status == Status::kNumericalFailure) {
     has_start_ = false;  // do not resume from a broken iterate
     solver_.ForgetFactor();
@@ -70,6 +110,11 @@ Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& pr
     return status;
   }
   internal::NoteEffortPolish(solver_, solution);
+  if (clamped_axis >= 0) {
+    solution->AppendMessage("%stau[%d] clamped to %.3g: gamma (w_v tau)^2 overflows",
+                            solution->message().empty() ? "" : "; ", clamped_axis, representable_tau_[clamped_axis]);
+    return DemandMet(problem, solution->u, options_.demand_tolerance) ? Status::kExact : Status::kBestEffort;
+  }
   // The solver's τ − Bu at this u (kExact), not B·u formed again.
   return DemandMissMet(problem, solver_.demand_residual().data(), options_.demand_tolerance) ? Status::kExact
                                                                                                 : Status::kBestEffort;

@@ -97,14 +97,22 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
     largest_range = std::max(largest_range, stage_one_d_[j]);
   }
   if (largest_range > 0.0) stage_one_d_ = (stage_one_d_ / largest_range).cwiseAbs2();
+  // ε_i = regularization · max_k (B D₁⁻¹ Bᵀ)_kk · min(1, (B D₁⁻¹ Bᵀ)_ii / (kRowSpread · max)):
+  // the largest row's ε, except on a row more than kRowSpread below it, whose penalty follows
+  // its own diagonal (ε_i/diag_i = regularization/kRowSpread), so a row 1e12 times the rest
+  // no longer drowns the others. A zero row takes the largest's.
   Scalar largest_diagonal = 0.0;  // max_i (B D₁⁻¹ Bᵀ)_ii
   for (Eigen::Index i = 0; i < m; ++i) {
-    largest_diagonal = std::max(largest_diagonal, B.row(i).cwiseAbs2().dot(stage_one_d_));
+    stage_one_inverse_demand_weight_[i] = B.row(i).cwiseAbs2().dot(stage_one_d_);
+    largest_diagonal = std::max(largest_diagonal, stage_one_inverse_demand_weight_[i]);
   }
   if (!(largest_diagonal > 0.0)) largest_diagonal = 1.0;  // nothing can move: any ε will do
-  const Scalar epsilon = options_.stage_one_regularization * largest_diagonal;
+  const Scalar epsilon = options_.stage_one_regularization * largest_diagonal;  // max_i ε_i (PinFace)
+  constexpr Scalar kRowSpread = 1e-4;  // diagonals within 1e-4 (rows within 1e-2) share ε
   for (Eigen::Index i = 0; i < m; ++i) {
-    stage_one_inverse_demand_weight_[i] = epsilon / (demand_weight[i] * demand_weight[i]);
+    const Scalar diagonal = stage_one_inverse_demand_weight_[i];
+    const Scalar share = diagonal > 0.0 ? std::min(Scalar(1), diagonal / (kRowSpread * largest_diagonal)) : Scalar(1);
+    stage_one_inverse_demand_weight_[i] = epsilon * share / (demand_weight[i] * demand_weight[i]);
   }
   // A demand beyond kFarDemand × what the box can produce (reach) is unattainable by a margin
   // no double resolves (float: kFarDemand = 1e12): its closest attainable τ* depends only on where it points, to within

@@ -74,6 +74,8 @@ class BasicActiveSetWlsAllocator final : public Allocator {
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> state_;
   RepeatedProblem repeated_;  // float: the working set is resumed only for the same problem
   bool has_start_ = false;
+  Eigen::VectorXd representable_tau_;        // τ, the axes whose γ(w_v τ)² overflows clamped
+  bool demand_clamped_ = false;              // the last call needed it: clamp first this time
   // Scalar = float only: the normalised problem, the float iterate and the multipliers in double.
   FloatBoundary boundary_;
   typename ScalarTypes<Scalar>::Vector scaled_u_;
