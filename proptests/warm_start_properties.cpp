@@ -116,10 +116,8 @@ void FloatAnswersAsDouble(std::initializer_list<ProblemClass> classes) {
 FTALLOC_PROPERTY(FloatTwins, EveryFloatWlsAllocatorAnswersAsItsDoubleTwinWhereFloatResolvesTheProblem) {
   FloatAnswersAsDouble({ProblemClass::kWls});
 }
-// DISABLED_: on seed 20261213 after 182 cases (ill-conditioned 3x9, cond 1e3, an unattainable
-// demand) active-set-min-norm-f32's best-effort answer puts u_0 at 0.293 where double's is at
-// 0.814 (range 0.83), τ* 3.3e-5 of the force scale apart: the open defect of
-// data/regressions/min_norm_f32_best_effort_command_apart_from_double_seed_20261213.json.
+// DISABLED_ on an open defect: the float MIN-NORM/SLS best-effort command can lie far from
+// double's while τ* agrees (data/regressions/min_norm_f32_best_effort_command_apart_from_double_*).
 FTALLOC_PROPERTY(FloatTwins, DISABLED_EveryFloatMinNormAndSlsAllocatorAnswersAsItsDoubleTwinWhereFloatResolvesTheProblem) {
   FloatAnswersAsDouble({ProblemClass::kMinNorm, ProblemClass::kSls});
 }
