@@ -814,11 +814,11 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
         if (candidate_[j] > upper[j] + options_.bound_tolerance * range) {
           u[j] = upper[j];
           state[j] = BoundState::kAtUpper;
-            ++*iterations;
+          ++*iterations;
         } else if (candidate_[j] < lower[j] - options_.bound_tolerance * range) {
           u[j] = lower[j];
           state[j] = BoundState::kAtLower;
-            ++*iterations;
+          ++*iterations;
         } else {
           u[j] = std::clamp(candidate_[j], lower[j], upper[j]);
         }
@@ -904,9 +904,9 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
     // A free actuator the zero-step rule clamped onto its bound (minimiser beyond it by more
     // than bound_tolerance) leaves the others at the minimiser for its unclamped value, which
     // is not this iterate's: with no multiplier left to release, it is held there and the
-    // subproblem solved again (its multiplier then decides), unless it is the one released
-    // last (outward is rounding, the anti-cycling rule) or a cycle was seen (this Solve() or,
-    // resumed, the last). In float the rule's 1e-3 of the range had left a 1×3 WLS answer with
+    // subproblem solved again (its multiplier then decides), unless a cycle was seen (this
+    // Solve() or, resumed, the last). The one released last is held only beyond the zero-step
+    // slack (WLS; MIN-NORM's anti-cycling rule keeps it free). In float the rule's 1e-3 of the range had left a 1×3 WLS answer with
     // the wrong actuator on its bound: cold exact (miss 7.8e-5 of the scale) where double and
     // warm float answer best-effort (2.5e-4), the commands 7.7e-4 of a range apart (soak, seed
     // 20261215, data/regressions/wls_f32_zero_step_clamp_leaves_others_inconsistent.json).
