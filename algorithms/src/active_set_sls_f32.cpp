@@ -16,14 +16,15 @@ Status BasicActiveSetSlsAllocator<float>::DoAllocate(const EffectiveProblem& pro
     solution->u = problem.preferred.cwiseMax(problem.lower).cwiseMin(problem.upper);
     return Status::kNumericalFailure;  // beyond float; warm-start state untouched
   }
-  const bool resume = warm_start_ == WarmStart::kWarm && has_start_ && u_.size() == n;
-  // Stage 1's working set is resumed only for the same problem again, as in the float WLS
-  // allocator (active_set_wls_f32.cpp): resumed on a new demand, float's unresolved multipliers
-  // left an attainable vertex demand best-effort
-  // (data/regressions/warm_min_norm_f32_paper_auv_vertex_best_effort.json).
+  // Stage 1 resumes only the same problem again, as in the float WLS allocator
+  // (active_set_wls_f32.cpp): resumed on a new demand, float's unresolved multipliers left an
+  // attainable vertex demand best-effort (data/regressions/warm_min_norm_f32_paper_auv_vertex_best_effort.json).
   const bool same_problem = repeated_.SameAsLast(problem);
-  if (!resume) u_ = problem.preferred;
-  if (!resume || !same_problem) state_.setConstant(n, BoundState::kFree);
+  const bool resume = warm_start_ == WarmStart::kWarm && has_start_ && u_.size() == n && same_problem;
+  if (!resume) {
+    u_ = problem.preferred;
+    state_.setConstant(n, BoundState::kFree);
+  }
   boundary_.ToScaled(u_, scaled_u_);
   const Status status = solver_.Solve(boundary_.B(), boundary_.tau(), boundary_.lower(), boundary_.upper(),
                                       boundary_.preferred(), boundary_.d(), boundary_.demand_weight(),

@@ -17,15 +17,16 @@ Status BasicActiveSetWlsAllocator<float>::DoAllocate(const EffectiveProblem& pro
     solution->u = problem.preferred.cwiseMax(problem.lower).cwiseMin(problem.upper);
     return Status::kNumericalFailure;
   }
-  const bool resume = warm_start_ == WarmStart::kWarm && has_start_ && u_.size() == n;
-  // A warm start resumes the last answer's working set only for the same problem again; after
-  // any change, the iterate with every actuator free. The bounds a float answer holds include
-  // some whose multiplier's sign float's λ cannot resolve (Γ ε_f‖τ‖ at γ = 1e6 against the
-  // effort term); resumed held on a new problem, the method stopped on them: four BlueROV2
-  // verticals at their lower bound, a pure null-space move (data/regressions/warm_wls_f32_*).
+  // A float warm start resumes only the same problem again; after any change it starts as a
+  // cold one. Float leaves the effort split unresolved below Γ ε_f‖τ‖ (γ = 1e6: 250 against an
+  // effort term of 40), so the answer depends on where the iteration starts; resumed from the
+  // last answer it left four BlueROV2 verticals on a null-space move (data/regressions/warm_wls_f32_*).
   const bool same_problem = repeated_.SameAsLast(problem);
-  if (!resume) u_ = problem.preferred;
-  if (!resume || !same_problem) state_.setConstant(n, BoundState::kFree);
+  const bool resume = warm_start_ == WarmStart::kWarm && has_start_ && u_.size() == n && same_problem;
+  if (!resume) {
+    u_ = problem.preferred;
+    state_.setConstant(n, BoundState::kFree);
+  }
   boundary_.ToScaled(u_, scaled_u_);
   const Status status = solver_.Solve(boundary_.B(), boundary_.tau(), boundary_.lower(), boundary_.upper(),
                                       boundary_.preferred(), boundary_.d(), boundary_.c(), scaled_u_, state_,

@@ -51,7 +51,8 @@ ActiveSetWlsOptions ActiveSetWlsOptionsFor() {
 // bounds) and keeps the factor of S while B, weights and working set are unchanged.
 // Scalar = float ("active-set-wls-f32", "warm-active-set-wls-f32"): the problem is normalised
 // and converted by FloatBoundary, BoxActiveSet runs in float, u comes back clamped into the
-// double box; τ_achieved and the status are computed in double (active_set_wls_f32.cpp).
+// double box; τ_achieved and the status are computed in double (active_set_wls_f32.cpp). Its
+// warm start resumes only a repeated problem: after any change it starts as a cold one.
 template <typename Scalar>
 class BasicActiveSetWlsAllocator final : public Allocator {
  public:
@@ -72,7 +73,7 @@ class BasicActiveSetWlsAllocator final : public Allocator {
   WlsWeights weights_;                       // d = (ω/w_u)², c = 1/(γ w_v²)
   Eigen::VectorXd u_;                        // the iterate, kept between calls when warm
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> state_;
-  RepeatedProblem repeated_;  // float: the working set is resumed only for the same problem
+  RepeatedProblem repeated_;  // float: a warm start resumes only the same problem again
   bool has_start_ = false;
   Eigen::VectorXd representable_tau_;        // τ, the axes whose γ(w_v τ)² overflows clamped
   bool demand_clamped_ = false;              // the last call needed it: clamp first this time
@@ -107,7 +108,7 @@ ActiveSetSlsOptions ActiveSetSlsOptionsFor() {
 // attainable τ, then least weighted norm) with status best-effort. Registered three times:
 // "active-set-min-norm" and "warm-active-set-min-norm" (what it solves when τ is attainable)
 // and "active-set-sls". Scalar = float: the "-f32" names, through FloatBoundary as the WLS one
-// (active_set_sls_f32.cpp).
+// (active_set_sls_f32.cpp), whose warm start resumes only a repeated problem.
 template <typename Scalar>
 class BasicActiveSetSlsAllocator final : public Allocator {
  public:
@@ -128,7 +129,7 @@ class BasicActiveSetSlsAllocator final : public Allocator {
   BasicSlsSolver<Scalar> solver_;
   Eigen::VectorXd u_;
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> state_;
-  RepeatedProblem repeated_;  // float: the working set is resumed only for the same problem
+  RepeatedProblem repeated_;  // float: a warm start resumes only the same problem again
   bool has_start_ = false;
   // Scalar = float only: the normalised problem, the float iterate and the multipliers in double.
   FloatBoundary boundary_;
