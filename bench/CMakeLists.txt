@@ -29,6 +29,10 @@ target_link_libraries(allocator_instructions PRIVATE ftalloc_bench_support)
 add_executable(float_agreement float_agreement.cpp)
 target_link_libraries(float_agreement PRIVATE ftalloc_bench_support)
 
+# Every allocator's answers hashed bit for bit: a refactoring's proof of no change (bench/README.md).
+add_executable(answer_digest answer_digest.cpp)
+target_link_libraries(answer_digest PRIVATE ftalloc_bench_support CLI11::CLI11)
+
 # The control-loop mode: fixed-rate allocation pinned on one core, background load on another.
 add_executable(allocator_control_loop control_loop.cpp)
 target_link_libraries(allocator_control_loop PRIVATE ftalloc_bench_support)
@@ -44,6 +48,15 @@ if(FTALLOC_BUILD_TESTS AND NOT FTALLOC_SANITIZE)
   add_test(NAME bench.control_loop_smoke
     COMMAND ${FTALLOC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/control_loop_smoke.py
             $<TARGET_FILE:allocator_control_loop>)
+
+  # Every allocator's answers, bit for bit, against the recorded digest: a change of any answer
+  # fails here and names the (set, allocator); re-record with --out when the change is meant
+  # (bench/README.md, "Answer digest"). Release only: the answers are those of -O3.
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    add_test(NAME bench.answer_digest
+      COMMAND answer_digest --against ${PROJECT_SOURCE_DIR}/data/baselines/answer_digest.json)
+    set_tests_properties(bench.answer_digest PROPERTIES LABELS "digest" TIMEOUT 300)
+  endif()
 
   find_program(FTALLOC_VALGRIND valgrind)
   if(NOT CMAKE_BUILD_TYPE STREQUAL "Release")
