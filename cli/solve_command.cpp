@@ -67,6 +67,8 @@ void AddSolveCommand(CLI::App& app, int* exit_code) {
       "\"inf\" = unlimited) with previous_command (n) and cycle_time (s > 0), all three or none: the\n"
       "bounds become [lower, upper] intersected with previous_command +- rate_limit*cycle_time (the\n"
       "position box wins, at its bound nearest previous_command, when the two do not meet).\n"
+      "Weights: actuator_weights is W_u in ||W_u(u - u_p)||^2 for every allocator; a fault's\n"
+      "priority w = exp(1/f - 1) (eq. 32) multiplies it: effort weight W = W_u^2 diag(w).\n"
       "Output per problem: {\"allocator\", \"status\": exact|best-effort|max-iterations|invalid-input|\n"
       "numerical-failure, \"u\", \"tau_achieved\", \"iterations\", \"message\", \"rank\",\n"
       "\"unreachable_axes\"}, an array when the input is an array. A warm-starting allocator keeps\n"

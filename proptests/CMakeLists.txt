@@ -9,7 +9,7 @@
 set(FTALLOC_PROPERTY_CASES 300 CACHE STRING "rapidcheck cases per property in ctest")
 add_library(ftalloc_proptest_main OBJECT property_main.cpp)
 target_link_libraries(ftalloc_proptest_main PRIVATE GTest::gtest)
-foreach(suite conformance_properties exact_properties metamorphic_properties warm_start_properties)
+foreach(suite conformance_properties exact_properties metamorphic_properties warm_start_properties weight_properties)
   add_executable(${suite} ${suite}.cpp)
   target_link_libraries(${suite} PRIVATE ftalloc_proptest_main ftalloc::reference rapidcheck rapidcheck_gtest GTest::gtest)
   # random_problems.h: the test support's independent fault model (ModelB, AdjustedBounds).

@@ -20,75 +20,13 @@
 #include "float_tolerance.h"
 #include "generators.h"
 #include "oracle.h"
+#include "small_problems.h"
 
 namespace ftalloc::proptest {
 namespace {
 
-// A healthy problem small enough for the oracle (n ≤ 7: 2187 working sets), dimensions first;
-// B dense or, with `families`, also rank-deficient (rank m − 1, exactly) or ill-conditioned
-// (condition up to 1e8).
-oracle::OracleProblem GenerateSmallProblem(bool families) {
-  oracle::OracleProblem p;
-  const int m = *rc::gen::inRange(1, 5);  // dimensions: size-scaled
-  const int n = *rc::gen::inRange(m, 8);
-  switch (families ? Pick(0, 4) : 3) {
-    case 0:
-      p.B = internal::RankDeficientMatrix(m, n, m - 1);
-      break;
-    case 1: {
-      const int decades = Pick(0, 9);
-      Eigen::VectorXd sigma(m);
-      for (int i = 0; i < m; ++i) sigma[i] = std::pow(10.0, -decades * (m == 1 ? 0.0 : double(i) / (m - 1)));
-      p.B = internal::Orthonormal(m, m) * sigma.asDiagonal() * internal::Orthonormal(n, m).transpose();
-      break;
-    }
-    default: p.B = internal::DenseMatrix(m, n); break;
-  }
-  p.lower.resize(n);
-  p.upper.resize(n);
-  p.preferred = Eigen::VectorXd::Zero(n);
-  p.actuator_weight = Eigen::VectorXd::Ones(n);
-  p.demand_weight = Eigen::VectorXd::Ones(m);
-  for (int j = 0; j < n; ++j) {
-    p.lower[j] = -Number(0.0, 1.0);
-    p.upper[j] = Number(0.1, 1.5);
-    if (Pick(0, 4) == 0) p.lower[j] = Number(0.0, 0.5) * p.upper[j];  // push only
-  }
-  if (Pick(0, 2) == 1) {
-    for (int j = 0; j < n; ++j) p.actuator_weight[j] = Number(0.2, 5.0);
-    for (int i = 0; i < m; ++i) p.demand_weight[i] = Number(0.5, 2.0);
-  }
-  if (Pick(0, 2) == 1) {
-    for (int j = 0; j < n; ++j) p.preferred[j] = Number(-0.5, 0.5);
-  }
-  p.gamma = *rc::gen::element(1e2, 1e4, 1e6);
-  return p;
-}
-
-void SetDemand(oracle::OracleProblem& p, bool attainable) {
-  Eigen::VectorXd u(p.B.cols());
-  for (int j = 0; j < u.size(); ++j) u[j] = Number(p.lower[j], p.upper[j]);
-  p.tau = p.B * u;
-  if (!attainable) {
-    for (int i = 0; i < p.tau.size(); ++i) p.tau[i] = Number(-6.0, 6.0);
-  }
-}
-
-Problem ToProblem(const oracle::OracleProblem& p) {
-  Problem q;
-  q.B = p.B;
-  q.tau = p.tau;
-  q.lower = p.lower;
-  q.upper = p.upper;
-  q.preferred = p.preferred;
-  q.actuator_weight = p.actuator_weight;
-  q.demand_weight = p.demand_weight;
-  q.gamma = p.gamma;
-  return q;
-}
-
 double WlsObjective(const oracle::OracleProblem& p, const Eigen::VectorXd& u) {
-  return p.actuator_weight.cwiseProduct(u - p.preferred).squaredNorm() +
+  return EffortWeightInDouble(p).cwiseProduct((u - p.preferred).cwiseAbs2()).sum() +
          p.gamma * p.demand_weight.cwiseProduct(p.B * u - p.tau).squaredNorm();
 }
 
@@ -96,7 +34,7 @@ double WlsObjective(const oracle::OracleProblem& p, const Eigen::VectorXd& u) {
 // the cost of ignoring the demand.
 double WlsScale(const oracle::OracleProblem& p) {
   const Eigen::VectorXd reach = p.lower.cwiseAbs().cwiseMax(p.upper.cwiseAbs()) + p.preferred.cwiseAbs();
-  return p.actuator_weight.cwiseProduct(reach).squaredNorm() +
+  return EffortWeightInDouble(p).cwiseProduct(reach.cwiseAbs2()).sum() +
          p.gamma * p.demand_weight.cwiseProduct(p.tau).squaredNorm() + 1e-300;
 }
 
@@ -127,14 +65,14 @@ FTALLOC_PROPERTY(ExactAllocators, WlsReportsMultipliersThatSatisfyKkt) {
   auto allocator = reference::AllAllocators().Create("active-set-wls");
   Solution s;
   allocator->allocate(ToProblem(p), &s);
-  // g = W_u²(u − u_p) + γBᵀW_v²(Bu − τ) (half the WLS gradient), computed here from u alone.
-  const Eigen::VectorXd g = p.actuator_weight.cwiseAbs2().cwiseProduct(s.u - p.preferred) +
+  // g = W(u − u_p) + γBᵀW_v²(Bu − τ) (half the WLS gradient), computed here from u alone.
+  const Eigen::VectorXd g = EffortWeightInDouble(p).cwiseProduct(s.u - p.preferred) +
                             p.gamma * p.B.transpose() * p.demand_weight.cwiseAbs2().cwiseProduct(p.B * s.u - p.tau);
-  // Scale-aware, per actuator: g_j / H_jj (H_jj = w_u,j² + γ Σ_i w_v,i² b_ij², the curvature
+  // Scale-aware, per actuator: g_j / H_jj (H_jj = W_j + γ Σ_i w_v,i² b_ij², the curvature
   // along u_j) is the Newton correction to u_j, so |g_j| ≤ 1e-9 · H_jj · (ū_j − u̲_j) says u_j is
   // optimal to 1e-9 of its range. (The multipliers themselves are of size γ·|residual| and carry
   // the Schur complement's conditioning, up to γ|B|²; u does not.)
-  const Eigen::VectorXd curvature = p.actuator_weight.cwiseAbs2() +
+  const Eigen::VectorXd curvature = EffortWeightInDouble(p) +
                                     p.gamma * p.B.cwiseAbs2().transpose() * p.demand_weight.cwiseAbs2();
   bool saturated = false;
   for (int j = 0; j < s.u.size(); ++j) {
@@ -173,7 +111,7 @@ double MinNormRoundingFloor(const oracle::OracleProblem& p, const Eigen::VectorX
   oracle::LongVector z(k);
   for (Eigen::Index a = 0; a < k; ++a) {
     const Eigen::Index j = free[static_cast<std::size_t>(a)];
-    const long double root = std::sqrt(static_cast<long double>(p.actuator_weight[j]));
+    const long double root = std::sqrt(oracle::EffortWeight(p)[j]);
     A.col(a) = p.B.col(j).cast<long double>() / root;
     z[a] = root * (static_cast<long double>(u[j]) - static_cast<long double>(p.preferred[j]));
   }
@@ -195,13 +133,13 @@ void MinNormMatchesTheOracle(bool families) {
   RC_PRE(best.has_value());  // the oracle's consistency test can reject a nearly singular τ
   const Problem problem = ToProblem(p);
   const Eigen::VectorXd reach = p.lower.cwiseAbs().cwiseMax(p.upper.cwiseAbs()) + p.preferred.cwiseAbs();
-  const double scale = 0.5 * p.actuator_weight.cwiseProduct(reach.cwiseAbs2()).sum() + 1e-300;
+  const double scale = 0.5 * EffortWeightInDouble(p).cwiseProduct(reach.cwiseAbs2()).sum() + 1e-300;
   for (const char* name : {"active-set-min-norm", "warm-active-set-min-norm", "active-set-sls"}) {
     auto allocator = reference::AllAllocators().Create(name);
     Solution s;
     RC_ASSERT(allocator->allocate(problem, &s) == Status::kExact);
     RC_LOG() << name << ": " << s.iterations << " iterations, " << s.message() << "\n";
-    const double objective = 0.5 * p.actuator_weight.cwiseProduct((s.u - p.preferred).cwiseAbs2()).sum();
+    const double objective = 0.5 * EffortWeightInDouble(p).cwiseProduct((s.u - p.preferred).cwiseAbs2()).sum();
     RC_ASSERT(std::abs(objective - static_cast<double>(best->objective)) <= 1e-8 * scale + MinNormRoundingFloor(p, s.u));
   }
 }
@@ -222,7 +160,7 @@ TEST(Oracle, MinNormFindsTheOptimumWhoseFreeSubproblemHasCondition1e8) {
   p.lower = Eigen::Vector3d(0.0, 0.0, -0.081);
   p.upper = Eigen::Vector3d(0.17980000000000002, 0.1, 0.1);
   p.preferred = Eigen::Vector3d::Zero();
-  p.actuator_weight = Eigen::Vector3d(0.608, 0.2, 3.2527999999999997);
+  p.actuator_weight = Eigen::Vector3d(0.608, 0.2, 3.2527999999999997).cwiseSqrt();  // W = 0.608, 0.2, 3.2528
   p.demand_weight = Eigen::Vector2d::Ones();
   const auto best = oracle::SolveMinNorm(p);
   ASSERT_TRUE(best.has_value());
@@ -277,7 +215,7 @@ FTALLOC_PROPERTY(ExactAllocators, FloatMinNormSolversMatchTheOracleWithinFloatTo
   const auto best = oracle::SolveMinNorm(p);
   RC_PRE(best.has_value());
   const Eigen::VectorXd reach = p.lower.cwiseAbs().cwiseMax(p.upper.cwiseAbs()) + p.preferred.cwiseAbs();
-  const double scale = 0.5 * p.actuator_weight.cwiseProduct(reach.cwiseAbs2()).sum() + 1e-300;
+  const double scale = 0.5 * EffortWeightInDouble(p).cwiseProduct(reach.cwiseAbs2()).sum() + 1e-300;
   for (const char* name : {"active-set-min-norm-f32", "warm-active-set-min-norm-f32", "active-set-sls-f32"}) {
     const RegisteredAllocator* entry = reference::AllAllocators().Find(name);
     RC_ASSERT(entry != nullptr && entry->traits.epsilon == kFloatEpsilon);
@@ -286,7 +224,7 @@ FTALLOC_PROPERTY(ExactAllocators, FloatMinNormSolversMatchTheOracleWithinFloatTo
     RC_LOG() << name << ": " << ToString(status) << ", " << s.iterations << " iterations, kappa " << condition << ", "
              << s.message() << "\n";
     RC_ASSERT(status == Status::kExact);
-    const double objective = 0.5 * p.actuator_weight.cwiseProduct((s.u - p.preferred).cwiseAbs2()).sum();
+    const double objective = 0.5 * EffortWeightInDouble(p).cwiseProduct((s.u - p.preferred).cwiseAbs2()).sum();
     RC_ASSERT(std::abs(objective - static_cast<double>(best->objective)) <= 64.0 * condition * entry->traits.epsilon * scale);
   }
 }
@@ -333,18 +271,18 @@ void MinNormKkt(bool families) {
   // λ's own rounding (ε·κ relative) is larger than any tolerance below (not a KKT defect).
   Eigen::MatrixXd free_columns(p.B.rows(), static_cast<Eigen::Index>(free.size()));
   for (std::size_t a = 0; a < free.size(); ++a) {
-    free_columns.col(static_cast<Eigen::Index>(a)) = p.B.col(free[a]) / std::sqrt(p.actuator_weight[free[a]]);
+    free_columns.col(static_cast<Eigen::Index>(a)) = p.B.col(free[a]) / std::sqrt(EffortWeightInDouble(p)[free[a]]);
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(free_columns);
   RC_PRE(svd.singularValues().minCoeff() > 1e-6 * svd.singularValues().maxCoeff());
   RC_PRE(s.message().find("penalty-stage") == std::string_view::npos);
-  // KKT of MIN-NORM (DESIGN.md): g = W_u(u − u_p) − Bᵀλ = μ̲ − μ̄ with the reported λ,
+  // KKT of MIN-NORM (DESIGN.md): g = W(u − u_p) − Bᵀλ = μ̲ − μ̄ with the reported λ,
   // evaluated in long double so that the check adds no rounding of its own.
   const oracle::LongVector lambda = s.demand_multiplier.cast<long double>();
   const oracle::LongVector effort =
-      p.actuator_weight.cast<long double>().cwiseProduct(s.u.cast<long double>() - p.preferred.cast<long double>());
+      oracle::EffortWeight(p).cwiseProduct(s.u.cast<long double>() - p.preferred.cast<long double>());
   const Eigen::VectorXd g = (effort - p.B.cast<long double>().transpose() * lambda).cast<double>();
-  // Per actuator, as for WLS: g_j / w_u,j is the first-order correction to u_j: optimal to 1e-9
+  // Per actuator, as for WLS: g_j / W_j is the first-order correction to u_j: optimal to 1e-9
   // of its range, plus the floor that λ's representation in double sets. g_j is a difference of
   // terms of size w_j|u_j − u_p,j| + Σ_i |b_ij||λ_i|, and λ ~ 1/σ_min: even the exact (u, λ)
   // rounded to double leave g_j at up to ε of those terms, and forming Bᵀλ in double, as the
@@ -358,7 +296,7 @@ void MinNormKkt(bool families) {
   const double epsilon = std::numeric_limits<double>::epsilon();
   const Eigen::VectorXd terms = effort.cwiseAbs().cast<double>() + p.B.cwiseAbs().transpose() * s.demand_multiplier.cwiseAbs();
   for (int j = 0; j < s.u.size(); ++j) {
-    const double tolerance = 1e-9 * p.actuator_weight[j] * (p.upper[j] - p.lower[j]) +
+    const double tolerance = 1e-9 * EffortWeightInDouble(p)[j] * (p.upper[j] - p.lower[j]) +
                              2.0 * (p.B.rows() + 1) * epsilon * terms[j];
     const bool at_lower = s.u[j] == p.lower[j], at_upper = s.u[j] == p.upper[j];
     if (!at_lower && !at_upper) RC_ASSERT(std::abs(g[j]) <= tolerance);
@@ -453,7 +391,7 @@ FTALLOC_PROPERTY(ExactAllocators, WarmStartEqualsColdStartAlongATrajectory) {
 //    the command unit s_u (the QR's γ_mn through κ of the factored matrix). κ of the whole
 //    B W^-1/2 does not bound this: two nearly parallel free columns make ‖P‖ large on a B that
 //    is well conditioned (seed 2, 3: an SLS answer trades u_2 against a column 0.16 × it);
-//  - WLS commands: the objective is μ-strongly convex with Hessian H = W_u² + γ BᵀW_v²B, and a
+//  - WLS commands: the objective is μ-strongly convex with Hessian H = W + γ BᵀW_v²B, and a
 //    float answer's KKT residual is at most 1024 ε_f ‖H‖ s_u (s_u = the boundary's command unit,
 //    max |u̲|, |ū|, |u_p|), so each lies within 1024 ε_f κ(H) s_u of the optimum and
 //    |w − c|∞ ≤ 2·1024 ε_f κ(H) s_u. With γ = 1e6 κ(H) ≈ γ‖B‖²/w_u² puts that beyond the box
@@ -474,8 +412,8 @@ FTALLOC_PROPERTY(ExactAllocators, FloatWarmStartEqualsFloatColdStartAlongATrajec
   RC_CLASSIFY(!resolvable, "beyond float32: not compared");
   if (!resolvable) return;
   const double epsilon = reference::kFloatEpsilon;
-  // κ(H) of WLS's Hessian, H = W_u² + γ BᵀW_v²B (n×n).
-  const Eigen::MatrixXd hessian = Eigen::MatrixXd(p.actuator_weight.cwiseAbs2().asDiagonal()) +
+  // κ(H) of WLS's Hessian, H = W + γ BᵀW_v²B (n×n).
+  const Eigen::MatrixXd hessian = Eigen::MatrixXd(EffortWeightInDouble(p).asDiagonal()) +
                                   p.gamma * p.B.transpose() * p.demand_weight.cwiseAbs2().asDiagonal() * p.B;
   const Eigen::VectorXd curvature = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(hessian).eigenvalues();
   const double hessian_condition = curvature[n - 1] / curvature[0];
@@ -532,7 +470,7 @@ FTALLOC_PROPERTY(ExactAllocators, FloatWarmStartEqualsFloatColdStartAlongATrajec
           Eigen::MatrixXd A(p.B.rows(), free.size());
           Eigen::VectorXd root(free.size());
           for (std::size_t k = 0; k < free.size(); ++k) {
-            root[k] = std::sqrt(1.0 / p.actuator_weight[free[k]]);  // D = W_u⁻¹ (healthy)
+            root[k] = std::sqrt(1.0 / EffortWeightInDouble(p)[free[k]]);  // D = W⁻¹
             A.col(k) = p.B.col(free[k]) * root[k];
           }
           const Eigen::MatrixXd P = root.asDiagonal() * Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(A).pseudoInverse();
@@ -598,12 +536,12 @@ FTALLOC_PROPERTY(ExactAllocators, MinNormAndSlsMeetEveryAttainableDemandOnEveryF
 }
 
 // WLS stationarity from outside, in long double, on every generated family with faults: the
-// objective is ‖W(u − u_p)‖² + γ‖W_v(B u − τ)‖² over the fault-adjusted box, with B the
+// objective is (u − u_p)ᵀW(u − u_p) + γ‖W_v(B u − τ)‖² over the fault-adjusted box, with B the
 // model B with removed columns dropped, τ less the stuck actuators' force, and
-// W_j = w_u,j exp(1/f_j − 1) (eq. 32) — about 1e600 for f = 0.0014, representable in long
-// double, so a weight-immobile actuator must sit at u_p. g = W²(u − u_p) + γBᵀW_v²(Bu − τ)
+// W_j = w_u,j² exp(1/f_j − 1) (eq. 32) — about 1e300 for f = 0.0014, representable in long
+// double, so a weight-immobile actuator must sit at u_p. g = W(u − u_p) + γBᵀW_v²(Bu − τ)
 // (half the gradient); per actuator |g_j| ≤ 1e-9 H_jj (ū_j − u̲_j) inside, the right sign at a
-// bound, with H_jj = W_j² + γ Σ_i w_v,i² b_ij² the curvature along u_j (the WLS KKT property's
+// bound, with H_jj = W_j + γ Σ_i w_v,i² b_ij² the curvature along u_j (the WLS KKT property's
 // tolerance on small problems, DESIGN.md).
 void WlsIsStationary(bool weight_immobile_actuators) {
   GeneratedProblem g = GenerateProblem();
@@ -625,7 +563,7 @@ void WlsIsStationary(bool weight_immobile_actuators) {
   for (int j = 0; j < n; ++j) {
     const Long user = p.actuator_weight.size() == 0 ? 1.0L : Long(p.actuator_weight[j]);
     const Long f = test::HealthOf(p, j).effectiveness;
-    weight2[j] = test::IsRemoved(p, j) ? 0.0L : user * user * std::exp(2.0L * (1.0L / f - 1.0L));
+    weight2[j] = test::IsRemoved(p, j) ? 0.0L : user * user * std::exp(1.0L / f - 1.0L);
     preferred[j] = p.preferred.size() == 0 ? 0.0L : Long(p.preferred[j]);
   }
   for (const char* name : {"active-set-wls", "warm-active-set-wls"}) {
@@ -640,7 +578,7 @@ void WlsIsStationary(bool weight_immobile_actuators) {
       const Long pull = Long(p.gamma) * B.col(j).dot(residual);
       const Long curvature = weight2[j] + Long(p.gamma) * B.col(j).cwiseAbs2().dot(demand_weight2);
       const Long tolerance = 1e-9L * curvature * (Long(upper[j]) - Long(lower[j]));
-      if (std::isinf(weight2[j])) {  // infinite weight (f ≲ 1.8e-4): held at u_p
+      if (std::isinf(weight2[j])) {  // infinite weight (f ≲ 8.8e-5): held at u_p
         RC_ASSERT(s.u[j] == std::clamp(static_cast<double>(preferred[j]), lower[j], upper[j]));
         continue;
       }
@@ -663,8 +601,8 @@ FTALLOC_PROPERTY(ExactAllocators, WlsIsStationaryOnEveryFamilyWithWeightImmobile
 // Warm = cold along a sequence of generated demands (attainable, boundary, unattainable, in
 // random order) with B, bounds and faults fixed: the same status and, since the solutions are
 // compared where they are unique, the same objective — WLS's (strictly convex), and for
-// MIN-NORM the demand miss ‖W_v(Bu − τ)‖ and the effort ½Σ w_j (u_j − u_p,j)² with
-// w_j = w_u,j exp(1/f_j − 1) — to 1e-9 of their scale. (Commands themselves are compared on
+// MIN-NORM the demand miss ‖W_v(Bu − τ)‖ and the effort ½Σ W_j (u_j − u_p,j)² with
+// W_j = w_u,j² exp(1/f_j − 1) — to 1e-9 of their scale. (Commands themselves are compared on
 // the well-conditioned trajectory above; here ill-conditioning can make them differ.)
 // Enabled 2026-12-13 (7 seeds × 500 cases: 1..6, 20261213). Seed 3 failed: on a cond-1e6 2×21
 // B, a boundary demand (a vertex of the attainable set) after an unattainable one, warm and cold
@@ -707,9 +645,9 @@ FTALLOC_PROPERTY(ExactAllocators, WarmStartEqualsColdStartOnGeneratedSequences) 
         for (int j = 0; j < p.actuators(); ++j) {
           if (!Mobile(p, j)) continue;
           const long double user = p.actuator_weight.size() == 0 ? 1.0L : p.actuator_weight[j];
-          const long double w = user * std::exp(1.0L / test::HealthOf(p, j).effectiveness - 1.0L);
+          const long double w = user * user * std::exp(1.0L / test::HealthOf(p, j).effectiveness - 1.0L);
           const long double offset = u[j] - (p.preferred.size() == 0 ? 0.0 : p.preferred[j]);
-          sum += (squared ? w * w : 0.5L * w) * offset * offset;
+          sum += (squared ? w : 0.5L * w) * offset * offset;
         }
         return static_cast<double>(sum);
       };
@@ -754,7 +692,7 @@ FTALLOC_PROPERTY(ExactAllocators, WarmStartEqualsColdStartOnGeneratedSequences) 
 // SLS beyond the attainable set, certified without an oracle: u is SLS-optimal iff (1) Bu is
 // the closest attainable τ* — the gradient h = BᵀW_v²(Bu − τ) of the first stage is 0 where u_j
 // is inside, ≥ 0 at u̲, ≤ 0 at ū (the first stage is convex, so this is sufficient) — and (2) u
-// is MIN-NORM for τ*: W_u(u − u_p) − Bᵀλ = g with the reported λ, g ≥ 0 at u̲, ≤ 0 at ū, 0 inside.
+// is MIN-NORM for τ*: W(u − u_p) − Bᵀλ = g with the reported λ, g ≥ 0 at u̲, ≤ 0 at ū, 0 inside.
 // Half of the cases get twin actuators (a duplicated column, as the vehicles' paired fins and
 // thrusters), whose faces are degenerate: many commands produce τ*.
 FTALLOC_PROPERTY(ExactAllocators, SlsAnswersSatisfyBothStagesOptimalityWhenUnattainable) {
@@ -765,7 +703,8 @@ FTALLOC_PROPERTY(ExactAllocators, SlsAnswersSatisfyBothStagesOptimalityWhenUnatt
     const int copied = *rc::gen::inRange(0, n);
     p.B.conservativeResize(Eigen::NoChange, n + 1);
     p.B.col(n) = p.B.col(copied);
-    for (Eigen::VectorXd* v : {&p.lower, &p.upper, &p.preferred, &p.actuator_weight}) {
+    for (Eigen::VectorXd* v : {&p.lower, &p.upper, &p.preferred, &p.actuator_weight, &p.effectiveness}) {
+      if (v->size() == 0) continue;  // healthy: no effectiveness
       v->conservativeResize(n + 1);
       (*v)[n] = (*v)[copied];
     }
@@ -796,9 +735,10 @@ FTALLOC_PROPERTY(ExactAllocators, SlsAnswersSatisfyBothStagesOptimalityWhenUnatt
     }
     if (penalty) continue;  // its multipliers are the penalty stage's, approximate (SlsSolver)
     // (2) MIN-NORM for τ* with the reported multipliers, to 1e-9 of each actuator's range.
-    const Eigen::VectorXd g = p.actuator_weight.cwiseProduct(s.u - p.preferred) - p.B.transpose() * s.demand_multiplier;
+    const Eigen::VectorXd weight = EffortWeightInDouble(p);
+    const Eigen::VectorXd g = weight.cwiseProduct(s.u - p.preferred) - p.B.transpose() * s.demand_multiplier;
     for (int j = 0; j < s.u.size(); ++j) {
-      const double tolerance = 1e-9 * p.actuator_weight[j] * (p.upper[j] - p.lower[j]);
+      const double tolerance = 1e-9 * weight[j] * (p.upper[j] - p.lower[j]);
       const bool at_lower = s.u[j] == p.lower[j], at_upper = s.u[j] == p.upper[j];
       if (!at_lower && !at_upper) RC_ASSERT(std::abs(g[j]) <= tolerance);
       if (at_lower && !at_upper) RC_ASSERT(g[j] >= -tolerance);

@@ -84,14 +84,14 @@ inline double Number(double low, double high) {
 }
 
 // An actuator the exact allocators may move: not removed (failed or stuck) and of finite
-// priority weight. Its weight w_u·exp(1/f − 1) (eq. 32) exceeds 1e100 for f below ~0.0043
+// priority weight. Its effort weight w_u²·exp(1/f − 1) (eq. 32) exceeds 1e100 for f below ~0.0043
 // (f = 1e-300, 0.0014, 0.00144): using it costs more than any attainable saving, so the
 // demands below treat it as held at its preferred command, as the allocators do.
 inline bool Mobile(const Problem& p, int j) {
   if (test::IsRemoved(p, j)) return false;
   const double f = test::HealthOf(p, j).effectiveness;
   const double user = p.actuator_weight.size() == 0 ? 1.0 : p.actuator_weight[j];
-  return 1.0 / f - 1.0 + std::log(user) < 230.0;  // log(1e100) ≈ 230
+  return 1.0 / f - 1.0 + 2.0 * std::log(user) < 230.0;  // log(1e100) ≈ 230
 }
 
 // The command an immobile actuator holds: its stuck value, 0 for a failed one, else u_p; each

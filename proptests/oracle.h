@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <limits>
 #include <optional>
 
@@ -17,8 +18,20 @@ using LongVector = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
 struct OracleProblem {
   Eigen::MatrixXd B;
   Eigen::VectorXd tau, lower, upper, preferred, actuator_weight, demand_weight;
+  // n, each f ∈ (0, 1] of a weight-only fault (B unchanged, eq. 32's priority only); empty: healthy.
+  Eigen::VectorXd effectiveness;
   double gamma = 1e6;
 };
+
+// The effort weight of every problem class, from the formula: W_j = w_u,j² · exp(1/f_j − 1)
+// (eq. 32's fault priority multiplying the quadratic weight; 1 when healthy).
+inline LongVector EffortWeight(const OracleProblem& p) {
+  LongVector w = p.actuator_weight.cast<long double>().cwiseAbs2();
+  for (Eigen::Index j = 0; j < p.effectiveness.size(); ++j) {
+    w[j] *= std::exp(1.0L / static_cast<long double>(p.effectiveness[j]) - 1.0L);
+  }
+  return w;
+}
 
 struct OracleAnswer {
   Eigen::VectorXd u;
@@ -61,12 +74,12 @@ inline void HoldAtBounds(const OracleProblem& p, const std::vector<int>& state, 
   }
 }
 
-// WLS: min ‖W_u(u − u_p)‖² + γ‖W_v(Bu − τ)‖² over the box.
+// WLS: min (u − u_p)ᵀW(u − u_p) + γ‖W_v(Bu − τ)‖² over the box, W = EffortWeight(p).
 inline OracleAnswer SolveWls(const OracleProblem& p) {
   const int m = static_cast<int>(p.B.rows()), n = static_cast<int>(p.B.cols());
   const LongMatrix B = p.B.cast<long double>();
   const LongVector tau = p.tau.cast<long double>(), up = p.preferred.cast<long double>();
-  const LongVector wu2 = p.actuator_weight.cast<long double>().cwiseAbs2();
+  const LongVector w = EffortWeight(p);
   const LongVector gv2 = (static_cast<long double>(p.gamma) * p.demand_weight.cast<long double>().cwiseAbs2());
   OracleAnswer best;
   ForEachWorkingSet(n, [&](const std::vector<int>& state) {
@@ -75,14 +88,14 @@ inline OracleAnswer SolveWls(const OracleProblem& p) {
     HoldAtBounds(p, state, u, free);
     const int k = static_cast<int>(free.size());
     if (k > 0) {
-      // (W_F² + B_Fᵀ Γ B_F) u_F = W_F² u_p,F + B_Fᵀ Γ (τ − B_X u_X)
+      // (W_F + B_Fᵀ Γ B_F) u_F = W_F u_p,F + B_Fᵀ Γ (τ − B_X u_X)
       LongVector rest = tau - B * u;
       LongMatrix H(k, k);
       LongVector rhs(k);
       for (int a = 0; a < k; ++a) {
         for (int b = 0; b < k; ++b) H(a, b) = (B.col(free[a]).array() * gv2.array() * B.col(free[b]).array()).sum();
-        H(a, a) += wu2[free[a]];
-        rhs[a] = wu2[free[a]] * up[free[a]] + (B.col(free[a]).array() * gv2.array() * rest.array()).sum();
+        H(a, a) += w[free[a]];
+        rhs[a] = w[free[a]] * up[free[a]] + (B.col(free[a]).array() * gv2.array() * rest.array()).sum();
       }
       const LongVector x = RefinedSolve(H, rhs);
       for (int a = 0; a < k; ++a) {
@@ -92,7 +105,7 @@ inline OracleAnswer SolveWls(const OracleProblem& p) {
         u[j] = std::min<long double>(std::max<long double>(x[a], p.lower[j]), p.upper[j]);
       }
     }
-    const long double objective = (wu2.array() * (u - up).array().square()).sum() +
+    const long double objective = (w.array() * (u - up).array().square()).sum() +
                                   (gv2.array() * (B * u - tau).array().square()).sum();
     if (objective < best.objective) {
       best.objective = objective;
@@ -103,13 +116,13 @@ inline OracleAnswer SolveWls(const OracleProblem& p) {
   return best;
 }
 
-// MIN-NORM: min ½(u − u_p)ᵀW_u(u − u_p) s.t. Bu = τ and the box; nullopt when no working set
+// MIN-NORM: min ½(u − u_p)ᵀW(u − u_p) s.t. Bu = τ and the box, W = EffortWeight(p); nullopt when no working set
 // gives a feasible point (τ unattainable).
 inline std::optional<OracleAnswer> SolveMinNorm(const OracleProblem& p) {
   const int m = static_cast<int>(p.B.rows()), n = static_cast<int>(p.B.cols());
   const LongMatrix B = p.B.cast<long double>();
   const LongVector tau = p.tau.cast<long double>(), up = p.preferred.cast<long double>();
-  const LongVector wu = p.actuator_weight.cast<long double>();
+  const LongVector w = EffortWeight(p);
   const long double scale = p.tau.lpNorm<Eigen::Infinity>() + p.B.cwiseAbs().maxCoeff() *
                             std::max(p.lower.cwiseAbs().maxCoeff(), p.upper.cwiseAbs().maxCoeff()) * n;
   OracleAnswer best;
@@ -133,7 +146,7 @@ inline std::optional<OracleAnswer> SolveMinNorm(const OracleProblem& p) {
       LongVector r = rest;
       for (int a = 0; a < k; ++a) {
         const int j = free[a];
-        A.col(a) = B.col(j) / std::sqrt(wu[j]);
+        A.col(a) = B.col(j) / std::sqrt(w[j]);
         r -= B.col(j) * up[j];
       }
       const Eigen::JacobiSVD<LongMatrix> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -144,7 +157,7 @@ inline std::optional<OracleAnswer> SolveMinNorm(const OracleProblem& p) {
         z += svd.matrixV().col(i) * (svd.matrixU().col(i).dot(r) / sigma[i]);
       }
       LongVector x(k);
-      for (int a = 0; a < k; ++a) x[a] = up[free[a]] + z[a] / std::sqrt(wu[free[a]]);
+      for (int a = 0; a < k; ++a) x[a] = up[free[a]] + z[a] / std::sqrt(w[free[a]]);
       // The equality B_F u_F = τ − B_X u_X must hold to long-double rounding (ε ≈ 1e-19), on
       // its own scale: a looser test admits points off the feasible set by residual/σ_min —
       // 1e-3 of the range at cond 1e8.
@@ -163,7 +176,7 @@ inline std::optional<OracleAnswer> SolveMinNorm(const OracleProblem& p) {
       }
     }
     if ((B * u - tau).lpNorm<Eigen::Infinity>() > 1e-10L * scale) return;  // misses τ
-    const long double objective = 0.5L * (wu.array() * (u - up).array().square()).sum();
+    const long double objective = 0.5L * (w.array() * (u - up).array().square()).sum();
     if (objective < best.objective) {
       best.objective = objective;
       best.u = u.cast<double>();

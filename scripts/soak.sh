@@ -15,14 +15,14 @@ out_dir=${FTALLOC_SOAK_DIR:-soak}
 mkdir -p "$out_dir"
 log="$out_dir/$stamp-seed$seed.log"
 counterexamples="$PWD/$out_dir/$stamp-seed$seed.counterexamples"
-suites='^(Conformance|Exact|Metamorphic|WarmStart|FloatTwins)'
+suites='^(Conformance|Exact|Metamorphic|WarmStart|FloatTwins|Weights)'
 {
   echo "# ftalloc soak: seed=$seed cases=$cases preset=$preset utc=$stamp host=$(hostname)"
   echo "# commit: $(git rev-parse HEAD 2>/dev/null || echo unknown)$(git diff --quiet 2>/dev/null || echo ' (with local changes)')"
   echo "# reproduce: FTALLOC_SOAK_CASES=$cases FTALLOC_SOAK_SEED=$seed ctest --preset $preset -R '$suites'"
 } >"$log"
 echo "soak: seed $seed, $cases cases per property; log $log"
-cmake --build --preset "$preset" --target conformance_properties exact_properties metamorphic_properties >>"$log" 2>&1
+cmake --build --preset "$preset" --target conformance_properties exact_properties metamorphic_properties warm_start_properties weight_properties >>"$log" 2>&1
 status=0
 FTALLOC_SOAK_CASES=$cases FTALLOC_SOAK_SEED=$seed FTALLOC_REGRESSION_DIR=$counterexamples \
   ctest --preset "$preset" -R "$suites" >>"$log" 2>&1 || status=$?

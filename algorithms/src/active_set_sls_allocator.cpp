@@ -54,7 +54,7 @@ Status BasicActiveSetSlsAllocator<double>::DoAllocate(const EffectiveProblem& pr
     u_ = problem.preferred;
     state_.setConstant(n, BoundState::kFree);
   }
-  // MIN-NORM's D = W_u with eq. 32's fault weights: d = ω / w_u, the inverse weight of eq. 37.
+  // MIN-NORM's D = W = W_u²·diag(w) (eq. 32): d = ω/w_u², the inverse weight of eq. 37.
   Status status = solver_.Solve(problem.B, problem.tau, problem.lower, problem.upper, problem.preferred,
                                 problem.inverse_weight, problem.demand_weight, problem.force_scale, u_, state_,
                                 &solution->iterations, resume);

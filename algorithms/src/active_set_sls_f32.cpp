@@ -10,7 +10,7 @@ template <>
 Status BasicActiveSetSlsAllocator<float>::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
   const int m = problem.axes(), n = problem.actuators();
   solver_.Resize(m, n);
-  // MIN-NORM's D = W_u with eq. 32's fault weights: d = ω / w_u, the inverse weight of eq. 37.
+  // MIN-NORM's D = W = W_u²·diag(w) (eq. 32): d = ω/w_u², the inverse weight of eq. 37.
   if (!boundary_.Load(problem.B, problem.tau, problem.lower, problem.upper, problem.preferred,
                       problem.inverse_weight, nullptr, problem.demand_weight, solution)) {
     solution->u = problem.preferred.cwiseMax(problem.lower).cwiseMin(problem.upper);

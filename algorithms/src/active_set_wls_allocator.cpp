@@ -66,7 +66,7 @@ Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& pr
   const int m = problem.axes(), n = problem.actuators();
   solver_.Resize(m, n);
   representable_tau_.resize(m);  // no-op unless m changes: the retry below does not allocate
-  weights_.Update(problem);  // d = 1/W_u², c = 1/(γ W_v²), unless the problem's are unchanged
+  weights_.Update(problem);  // d = W⁻¹, c = 1/(γ W_v²), unless the problem's are unchanged
   const bool resume = warm_start_ == WarmStart::kWarm && has_start_ && u_.size() == n;
   if (!resume) {
     u_ = problem.preferred;

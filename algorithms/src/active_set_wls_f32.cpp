@@ -10,7 +10,7 @@ template <>
 Status BasicActiveSetWlsAllocator<float>::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
   const int m = problem.axes(), n = problem.actuators();
   solver_.Resize(m, n);
-  weights_.Update(problem);  // as in double: d = 1/W_u², c = 1/(γ W_v²)
+  weights_.Update(problem);  // as in double: d = W⁻¹, c = 1/(γ W_v²)
   if (!boundary_.Load(problem.B, problem.tau, problem.lower, problem.upper, problem.preferred, weights_.d(),
                       &weights_.c(), problem.demand_weight, solution)) {
     // Beyond float: u_p clamped into the box, warm-start state untouched.

@@ -70,8 +70,8 @@ void EffectiveProblemBuilder::Build(const Problem& p) {
     e.lower[j] = position_lower_[j] = lower;
     e.upper[j] = position_upper_[j] = upper;
     e.preferred[j] = p.preferred.size() == n ? p.preferred[j] : 0.0;
-    // W⁻¹ of eq. 37 with W = W_u·diag(w), w = exp(1/f − 1) (eq. 32): ω/w_u, never overflowing.
-    e.inverse_weight[j] = InverseFaultWeight(h.effectiveness) / user_weight;
+    // W⁻¹ of eq. 37 with W = W_u²·diag(w), w = exp(1/f − 1) (eq. 32): ω/w_u², never overflowing.
+    e.inverse_weight[j] = InverseFaultWeight(h.effectiveness) / (user_weight * user_weight);
     e.free[j] = true;
     ++e.free_count;
     const double reach = std::max(std::abs(lower), std::abs(upper));

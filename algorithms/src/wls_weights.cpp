@@ -9,8 +9,8 @@ void WlsWeights::Update(const EffectiveProblem& problem) {
                     problem.gamma == gamma_ && internal::SameBytes(problem.demand_weight, demand_weight_);
   if (same) return;
   actuators_id_ = 0;  // until both are formed (a resize may throw)
-  // WLS/2 = ½(u−u_p)ᵀW_u²(u−u_p) + ½(Bu−τ)ᵀγW_v²(Bu−τ): d = 1/W_u², c = 1/(γ W_v²).
-  d_ = problem.inverse_weight.cwiseAbs2();
+  // WLS/2 = ½(u−u_p)ᵀW(u−u_p) + ½(Bu−τ)ᵀγW_v²(Bu−τ), W = W_u²·diag(w): d = W⁻¹, c = 1/(γ W_v²).
+  d_ = problem.inverse_weight;
   c_ = (problem.gamma * problem.demand_weight.cwiseAbs2()).cwiseInverse();
   demand_weight_ = problem.demand_weight;
   gamma_ = problem.gamma;

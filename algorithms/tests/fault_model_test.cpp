@@ -112,7 +112,7 @@ TEST(EffectiveProblemBuilder, BothModelsSetInverseWeightFromEffectivenessAndActu
     for (int j = 0; j < 4; ++j) problem.health[j].effectiveness = f[j];
     EffectiveProblemBuilder builder;
     const EffectiveProblem e = Build(problem, &builder);
-    const Eigen::VectorXd expected = PaperInverseWeights(problem);  // 1 / (w_u · exp(1/f − 1))
+    const Eigen::VectorXd expected = PaperInverseWeights(problem);  // 1 / (w_u² · exp(1/f − 1))
     for (int j = 0; j < 4; ++j) {
       EXPECT_NEAR(e.inverse_weight[j], expected[j], 8 * kEpsilon * expected[j])
           << ToString(model) << ", actuator " << j;

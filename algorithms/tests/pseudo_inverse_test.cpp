@@ -183,7 +183,7 @@ Problem OneSaturatingActuator() {
   problem.tau = Eigen::VectorXd::Constant(1, 2.4);
   problem.lower = Eigen::Vector3d::Constant(-1.0);
   problem.upper = Eigen::Vector3d::Constant(1.0);
-  problem.actuator_weight = Eigen::Vector3d(0.25, 1.0, 1.0);
+  problem.actuator_weight = Eigen::Vector3d(0.5, 1.0, 1.0);  // W = W_u² = diag(0.25, 1, 1)
   return problem;
 }
 

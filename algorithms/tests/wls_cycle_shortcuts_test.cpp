@@ -181,7 +181,7 @@ TEST(WlsCycleShortcuts, WlsWeightsNameTheProblemUntilItChanges) {
   const std::uint64_t first = weights.key();
   EXPECT_NE(first, 0u);
   const EffectiveProblem& e = builder.effective();
-  for (int j = 0; j < 6; ++j) EXPECT_EQ(weights.d()[j], e.inverse_weight[j] * e.inverse_weight[j]);
+  for (int j = 0; j < 6; ++j) EXPECT_EQ(weights.d()[j], e.inverse_weight[j]);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(weights.c()[i], 1.0 / (1e4 * 4.0));
 
   problem.tau *= 3.0;  // a new demand only
@@ -207,7 +207,7 @@ TEST(WlsCycleShortcuts, WlsWeightsNameTheProblemUntilItChanges) {
   builder.Build(problem);
   weights.Update(builder.effective());
   EXPECT_NE(weights.key(), third);
-  EXPECT_EQ(weights.d()[1], builder.effective().inverse_weight[1] * builder.effective().inverse_weight[1]);
+  EXPECT_EQ(weights.d()[1], builder.effective().inverse_weight[1]);
 
   EffectiveProblem unnamed = builder.effective();
   unnamed.actuators_id = 0;

@@ -379,7 +379,7 @@ TEST(RegressionReplay, MinNormAndSlsSolversAgreeOnEveryKeptCase) {
 TEST(RegressionReplay, WlsSolversAgreeOnEveryKeptCase) { ExpectClassAgrees({ProblemClass::kWls}); }
 
 // Every double WLS allocator's answer on every kept case is a KKT point of the fault-adjusted
-// problem, min Σ_j (u_j − u_p,j)²/d_j + Σ_i (Bu − τ)_i²/c_i with d = inverse_weight² and
+// problem, min Σ_j (u_j − u_p,j)²/d_j + Σ_i (Bu − τ)_i²/c_i with d = inverse_weight = W⁻¹ and
 // c = 1/(γ w_v²) (active_set_wls_allocator.cpp), to the criterion of
 // ExactAllocators.WlsReportsMultipliersThatSatisfyKkt: g_j (half the gradient, in long double)
 // within 1e-9·H_jj·range_j, H_jj = 1/d_j + Σ_i b_ij²/c_i, zero inside the box, of the sign that
@@ -413,7 +413,7 @@ TEST(RegressionReplay, WlsAnswersAreStationaryOnEveryKeptCase) {
           weighted_miss[i] = miss * e.gamma * e.demand_weight[i] * e.demand_weight[i];
         }
         for (Eigen::Index j = 0; j < n; ++j) {
-          const long double d = static_cast<long double>(e.inverse_weight[j]) * e.inverse_weight[j];
+          const long double d = e.inverse_weight[j];
           if (!e.free[j] || !(d > 0) || !std::isfinite(static_cast<double>(1 / d)) || e.lower[j] == e.upper[j]) continue;
           long double g = (s.u[j] - static_cast<long double>(e.preferred[j])) / d, curvature = 1 / d;
           for (Eigen::Index i = 0; i < m; ++i) {

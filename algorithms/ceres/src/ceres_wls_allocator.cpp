@@ -180,7 +180,7 @@ Status CeresWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* 
     for (int j = 0; j < n; ++j) {
       u[j] = std::clamp(problem.preferred[j], problem.lower[j], problem.upper[j]);
       const bool immobile = problem.inverse_weight[j] < options_.smallest_inverse_weight;
-      actuator_weight[j] = immobile ? 1.0 : 1.0 / problem.inverse_weight[j];
+      actuator_weight[j] = immobile ? 1.0 : 1.0 / std::sqrt(problem.inverse_weight[j]);  // W^½
       if (immobile || problem.lower[j] == problem.upper[j]) held.push_back(j);
     }
     ceres::Problem ceres_problem;

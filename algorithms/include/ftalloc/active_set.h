@@ -45,8 +45,8 @@ ActiveSetWlsOptions ActiveSetWlsOptionsFor() {
   return options;
 }
 
-// Härkegård's WLS, min ‖W_u(u − u_p)‖² + γ‖W_v(Bu − τ)‖² over the box, with the fault weights
-// of eq. 32 in W_u, by BoxActiveSet. Cold: starts every call from clamp(u_p) with every actuator
+// Härkegård's WLS, min (u − u_p)ᵀW(u − u_p) + γ‖W_v(Bu − τ)‖² over the box, W = W_u²·diag(w)
+// with eq. 32's fault priority (problem.h), by BoxActiveSet. Cold: starts every call from clamp(u_p) with every actuator
 // free. Warm: starts from the previous call's solution and working set (projected onto the new
 // bounds) and keeps the factor of S while B, weights and working set are unchanged.
 // Scalar = float ("active-set-wls-f32", "warm-active-set-wls-f32"): the problem is normalised
@@ -70,7 +70,7 @@ class BasicActiveSetWlsAllocator final : public Allocator {
   WarmStart warm_start_;
   ActiveSetWlsOptions options_;
   BasicBoxActiveSet<Scalar> solver_;
-  WlsWeights weights_;                       // d = (ω/w_u)², c = 1/(γ w_v²)
+  WlsWeights weights_;                       // d = ω/w_u², c = 1/(γ w_v²)
   Eigen::VectorXd u_;                        // the iterate, kept between calls when warm
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> state_;
   RepeatedProblem repeated_;  // float: a warm start resumes only the same problem again
@@ -103,8 +103,8 @@ ActiveSetSlsOptions ActiveSetSlsOptionsFor() {
   return options;
 }
 
-// MIN-NORM, min ½(u − u_p)ᵀW_u(u − u_p) s.t. Bu = τ and the box (W_u with the fault weights of
-// eq. 32), through SlsSolver: when τ is unattainable it returns the SLS answer (closest
+// MIN-NORM, min ½(u − u_p)ᵀW(u − u_p) s.t. Bu = τ and the box (W = W_u²·diag(w), problem.h),
+// through SlsSolver: when τ is unattainable it returns the SLS answer (closest
 // attainable τ, then least weighted norm) with status best-effort. Registered three times:
 // "active-set-min-norm" and "warm-active-set-min-norm" (what it solves when τ is attainable)
 // and "active-set-sls". Scalar = float: the "-f32" names, through FloatBoundary as the WLS one

@@ -9,12 +9,13 @@
 
 namespace ftalloc {
 
-// What an allocator solves exactly (DESIGN.md, "The mathematics"). The property suites check
-// optimality conditions only where they hold, feasibility everywhere.
+// What an allocator solves exactly (docs/faults.md, "Weights"). One effort weight for every
+// class: W = W_u²·diag(w), W_u = diag(actuator_weight), w_i = exp(1/f_i − 1) the fault priority
+// (eq. 32; 1 when healthy). The property suites check optimality only where it holds.
 enum class ProblemClass {
-  kMinNorm,    // min ½(u−u_p)ᵀW_u(u−u_p) s.t. Bu = τ, u̲ ≤ u ≤ ū
-  kWls,        // min ‖W_u(u−u_p)‖² + γ‖W_v(Bu−τ)‖² s.t. u̲ ≤ u ≤ ū
-  kSls,        // min ‖W_v(Bu−τ)‖ over the box, then min ‖W_u(u−u_p)‖ among the minimisers
+  kMinNorm,    // min (u−u_p)ᵀW(u−u_p) s.t. Bu = τ, u̲ ≤ u ≤ ū
+  kWls,        // min (u−u_p)ᵀW(u−u_p) + γ‖W_v(Bu−τ)‖² s.t. u̲ ≤ u ≤ ū
+  kSls,        // min ‖W_v(Bu−τ)‖ over the box, then min (u−u_p)ᵀW(u−u_p) among the minimisers
   kHeuristic,  // no optimality claim: feasibility and documented behaviour only
 };
 std::string_view ToString(ProblemClass problem_class) noexcept;  // "min-norm", "wls", ...

@@ -249,7 +249,7 @@ class BasicBoxActiveSet {
     }
   }
   void ResizeWorkspace(int axes, int actuators);  // Resize() when the sizes change
-  // D_j·x = x/d_j (D = W_u², d its inverse): in double, x times D_j formed with the problem
+  // D_j·x = x/d_j (D = W = W_u²·diag(w), d its inverse): in double, x times D_j formed with the problem
   // (the divisions, one per held actuator in each multiplier pass and per free one in the
   // primal right-hand side, had been the cycle's longest-latency operations); float divides,
   // as ApplyDemandWeight does, for the same reason.

@@ -25,7 +25,7 @@ constexpr double ScalarDemandTolerance(double requested) {
 
 // The W of eq. 37 the allocator uses.
 enum class PseudoInverseWeights {
-  kFault,  // W = W_u · diag(exp(1/f − 1)) (eq. 32): EffectiveProblem::inverse_weight
+  kFault,  // W = W_u²·diag(exp(1/f − 1)) (eq. 32): EffectiveProblem::inverse_weight
   // W = I over the free actuators (failed and stuck ones removed, inverse weight 0): the plain
   // Moore–Penrose B⁺ = Bᵀ(BBᵀ)⁺ of PseudoInverseAllocator ("pseudo-inverse"), which ignores
   // W_u and the fault priorities. Named "pseudo-inverse" / "pseudo-inverse-f32" whatever the
@@ -33,7 +33,7 @@ enum class PseudoInverseWeights {
   kUnit,
 };
 
-// u = u_p + B⁺(τ − B u_p) with B⁺ of eq. 37 (W = W_u·diag(exp(1/f − 1)), eq. 32, or I: `weights`) by `method`,
+// u = u_p + B⁺(τ − B u_p) with B⁺ of eq. 37 (W = W_u²·diag(exp(1/f − 1)), eq. 32, or I: `weights`) by `method`,
 // then shortened uniformly into the box from clamp(u_p) (keeps the direction of τ_achieved).
 // Scalar = float: B, W⁻¹ and the residual are normalised and converted at the boundary, the
 // factorization and the solve run in float, the step is converted back; the residual

@@ -19,7 +19,8 @@ using AxisMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::
 
 // Notation of DESIGN.md: B ∈ ℝ^{m×n} (m generalized-force axes, n actuators), τ ∈ ℝ^m,
 // u ∈ ℝ^n, bounds u̲ ≤ u ≤ ū, preferred command u_p, W_u = diag(actuator_weight),
-// W_v = diag(demand_weight), priority γ.
+// W_v = diag(demand_weight), priority γ. Every allocator weighs effort by ‖W_u(u − u_p)‖², with
+// a fault's priority w = exp(1/f − 1) (eq. 32) multiplying each term: W = W_u²·diag(w).
 struct Problem {
   Eigen::MatrixXd B;                // m×n, generalized force per unit command
   Eigen::VectorXd tau;              // m, demanded generalized force τ
@@ -29,7 +30,7 @@ struct Problem {
   Eigen::VectorXd actuator_weight;  // n, diag(W_u) > 0; empty means 1
   Eigen::VectorXd demand_weight;    // m, diag(W_v) > 0; empty means 1
   // WLS priority of meeting the demand over minimising effort:
-  // min ‖W_u(u−u_p)‖² + γ‖W_v(Bu−τ)‖². Ignored by allocators that do not solve WLS.
+  // min (u−u_p)ᵀW(u−u_p) + γ‖W_v(Bu−τ)‖². Ignored by allocators that do not solve WLS.
   double gamma = 1e6;
   std::vector<ActuatorHealth> health;  // n, or empty for all healthy
   FaultModel fault_model = FaultModel::kEffectivenessAware;
@@ -61,8 +62,9 @@ struct EffectiveProblem {
   Eigen::VectorXd lower, upper;
   Eigen::VectorXd preferred;         // n: u_p (0 for removed actuators)
   Eigen::VectorXd actuator_weight;   // n: the caller's diag(W_u)
-  // n: diag(W⁻¹) of the weighted pseudo-inverse (eq. 37) with W = W_u · diag(exp(1/f − 1)),
-  // kept in inverse form, ω_i / w_i, so that it never overflows; 0 for removed actuators.
+  // n: diag(W⁻¹), W = W_u²·diag(exp(1/f − 1)) the effort weight of every allocator (eq. 37's W),
+  // kept in inverse form, ω_i / w_u,i² with ω = exp(1 − 1/f), so that it never overflows; 0 for
+  // removed actuators.
   Eigen::VectorXd inverse_weight;
   Eigen::VectorXd demand_weight;     // m: diag(W_v)
   Eigen::Matrix<bool, Eigen::Dynamic, 1> free;  // n: may the allocator move it

@@ -40,7 +40,7 @@ class PseudoInverseAllocator final : public Allocator {
   Eigen::VectorXd residual_;             // m
 };
 
-// The fault-weighted pseudo-inverse of eq. 37, W = W_u · diag(exp(1/f − 1)) (eq. 32), with the
+// The fault-weighted pseudo-inverse of eq. 37, W = W_u²·diag(exp(1/f − 1)) (eq. 32), with the
 // same uniform shortening into the box as PseudoInverseAllocator.
 class WeightedPseudoInverseAllocator final : public Allocator {
  public:

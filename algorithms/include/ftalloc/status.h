@@ -31,7 +31,7 @@ struct Solution {
   Status status = Status::kNotRun;
   // Exact solvers only (empty otherwise), in the ½-scaled objective of BoxActiveSet:
   // demand_multiplier λ (m): MIN-NORM's multiplier of Bu = τ; for WLS λ = γW_v²(τ − Bu).
-  // bound_multiplier g (n) = W(u − u_p) − Bᵀλ with W = W_u (MIN-NORM) or W_u² (WLS), i.e. half
+  // bound_multiplier g (n) = W(u − u_p) − Bᵀλ with W = W_u²·diag(w) (problem.h), i.e. half
   // the WLS gradient: 0 where u is strictly inside, ≥ 0 at u̲, ≤ 0 at ū; 0 for actuators that
   // cannot move (removed, u̲ = ū, or an inverse weight of 0), and all 0 on max-iterations.
   Eigen::VectorXd demand_multiplier;

@@ -1,5 +1,5 @@
-// The inverse weights of the WLS objective of a problem, d = 1/W_u² (with eq. 32's fault
-// weights, in the overflow-free inverse form) and c = 1/(γ W_v²), formed again only when what
+// The inverse weights of the WLS objective of a problem, d = W⁻¹ with W = W_u²·diag(w) (eq. 32's
+// fault priority, in the overflow-free inverse form EffectiveProblem::inverse_weight) and c = 1/(γ W_v²), formed again only when what
 // they are formed from changes: the actuators (EffectiveProblem::actuators_id), γ or W_v. A
 // control loop re-sends the same vehicle with a new τ; then neither is formed again, and key()
 // names the unchanged B, d and c for BasicBoxActiveSet::NameNextProblem, which then need not

@@ -114,14 +114,14 @@ inline Eigen::VectorXd FreeDemand(const Problem& problem) {
   return demand;
 }
 
-// diag(W⁻¹) of eq. 37: 1 / (w_u · exp(1/f − 1)), computed in the paper's direction (w, not ω);
+// diag(W⁻¹) of eq. 37: 1 / (w_u² · exp(1/f − 1)), computed in the paper's direction (w, not ω);
 // only valid where exp(1/f − 1) is finite (f ≳ 0.0015). 0 for removed actuators.
 inline Eigen::VectorXd PaperInverseWeights(const Problem& problem) {
   Eigen::VectorXd inverse_weight(problem.actuators());
   for (int j = 0; j < problem.actuators(); ++j) {
     const double user = problem.actuator_weight.size() == 0 ? 1.0 : problem.actuator_weight[j];
     const double f = HealthOf(problem, j).effectiveness;
-    inverse_weight[j] = IsRemoved(problem, j) ? 0.0 : 1.0 / (user * std::exp(1.0 / f - 1.0));
+    inverse_weight[j] = IsRemoved(problem, j) ? 0.0 : 1.0 / (user * user * std::exp(1.0 / f - 1.0));
   }
   return inverse_weight;
 }

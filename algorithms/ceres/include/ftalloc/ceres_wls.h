@@ -14,9 +14,9 @@ struct CeresWlsOptions {
   double gradient_tolerance = 0.0;
   double parameter_tolerance = 0.0;
   int max_iterations = 200;
-  // Actuators whose inverse weight ω/w_u is below this are held at clamp(u_p): their weight
-  // (up to 1e300) would swamp Ceres' residual norms. The exact WLS optimum moves them by less
-  // than 1/(weight²·γ), far below any tolerance.
+  // Actuators whose inverse weight W⁻¹ = ω/w_u² is below this are held at clamp(u_p): their
+  // residual weight √W (up to 1e154) would swamp Ceres' residual norms. The exact WLS optimum
+  // moves them by less than W⁻¹·|Bᵀλ|, far below any tolerance.
   double smallest_inverse_weight = 1e-100;
   double demand_tolerance = 1e-5;  // as ActiveSetWlsOptions
   // The polish after Ceres (ceres_wls_allocator.cpp): Ceres' projected trust region stalls short
@@ -31,7 +31,7 @@ struct CeresWlsOptions {
   int max_polish_changes = -1;  // working-set changes; −1 means 3n + 10
 };
 
-// Residuals r = [√γ W_v (B u − τ); W_u,eff (u − u_p)] (W_u,eff = W_u with eq. 32's fault weights),
+// Residuals r = [√γ W_v (B u − τ); W^½ (u − u_p)] (W = W_u²·diag(w) with eq. 32's fault priority),
 // parameter bounds u̲ ≤ u ≤ ū, Ceres' trust-region solver with a dense QR, then (options.polish)
 // an active-set polish in plain Eigen from the bounds Ceres' answer lies on, which ends only at
 // a point meeting the WLS KKT conditions; otherwise the status is kMaxIterations. Allocates on
