@@ -175,12 +175,14 @@ FTALLOC_PROPERTY(ExactAllocators, MinNormSolversMatchTheOracleWhenAttainableOnRa
 // The float32 active sets ("-f32") against the long-double oracle. A backward-stable solve in
 // float returns the exact answer of a problem perturbed by about n ε_f relative (n ≤ 7 here; 64
 // leaves a margin of 9), which moves the optimum's objective by that times κ, the condition
-// number of B: tolerance 64 κ ε_f of the objective's scale (the double properties above keep
+// number of B W^-½ (the matrix the float solve factors; with weights and fault priorities it
+// exceeds κ(B)): tolerance 64 κ ε_f of the objective's scale (the double properties above keep
 // their 1e-10 and 1e-8). Restricted to κ ≤ 1e3, what float resolves: at the families' cond 1e8
 // (or a rank-deficient B, whose dependent column float leaves at ~n ε_f‖A‖) κ ε_f exceeds 1 and
 // the float answer is not expected to match; those stay double-only.
 double FloatResolvableCondition(const oracle::OracleProblem& p) {
-  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(p.B).singularValues();
+  const Eigen::VectorXd root_inverse = EffortWeightInDouble(p).cwiseSqrt().cwiseInverse();
+  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(p.B * root_inverse.asDiagonal()).singularValues();
   return sigma[0] / sigma[sigma.size() - 1];
 }
 constexpr double kFloatCondition = 1e3;

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <vector>
 
 #include "counterexample.h"
 #include "ftalloc/reference/all_allocators.h"
@@ -31,14 +32,20 @@ oracle::OracleProblem WeightedProblem() {
   return p;
 }
 
-// Eq. 37 from the formula: u_p + W⁻¹Bᵀ(BW⁻¹Bᵀ)⁻¹(τ − Bu_p), in long double.
-Eigen::VectorXd WeightedPseudoInverseAnswer(const oracle::OracleProblem& p) {
+// Eq. 37's matrix from the formula, P = W⁻¹Bᵀ(BW⁻¹Bᵀ)⁻¹, in long double.
+oracle::LongMatrix LongEquationThirtySeven(const oracle::OracleProblem& p) {
   const oracle::LongMatrix B = p.B.cast<long double>();
   const oracle::LongVector inverse = oracle::EffortWeight(p).cwiseInverse();
-  const oracle::LongVector up = p.preferred.cast<long double>();
   const oracle::LongMatrix gram = B * inverse.asDiagonal() * B.transpose();
-  const oracle::LongVector rest = p.tau.cast<long double>() - B * up;
-  return (up + inverse.asDiagonal() * B.transpose() * gram.fullPivLu().solve(rest)).cast<double>();
+  return inverse.asDiagonal() * B.transpose() * gram.fullPivLu().inverse();
+}
+Eigen::MatrixXd EquationThirtySeven(const oracle::OracleProblem& p) { return LongEquationThirtySeven(p).cast<double>(); }
+
+// Eq. 37's answer: u_p + P(τ − Bu_p).
+Eigen::VectorXd WeightedPseudoInverseAnswer(const oracle::OracleProblem& p) {
+  const oracle::LongVector up = p.preferred.cast<long double>();
+  const oracle::LongVector rest = p.tau.cast<long double>() - p.B.cast<long double>() * up;
+  return (up + LongEquationThirtySeven(p) * rest).cast<double>();
 }
 
 // κ(B W^-½): how far rounding of relative size ε moves the answer, relative to the range.
@@ -61,40 +68,89 @@ FTALLOC_PROPERTY(Weights, EveryWeightedPseudoInverseAndMinNormAnswersEq37InsideT
   RC_PRE(condition <= 1e3);  // float's resolvable range (float_tolerance.h)
   const Problem problem = ToProblem(p);
   Keep(problem);
+  const Eigen::MatrixXd spread = EquationThirtySeven(p).cwiseAbs();  // |P|
+  double force_scale = p.tau.lpNorm<Eigen::Infinity>();  // EffectiveProblem::force_scale's formula
+  for (Eigen::Index j = 0; j < p.B.cols(); ++j) {
+    force_scale += p.B.col(j).lpNorm<Eigen::Infinity>() * std::max(std::abs(p.lower[j]), std::abs(p.upper[j]));
+  }
   int compared = 0;
   for (const RegisteredAllocator& entry : reference::AllAllocators().entries()) {
     const std::string_view name = entry.name;
     const bool fault_weighted_pinv = entry.traits.solves == ProblemClass::kHeuristic &&
                                      name.find("pseudo-inverse") != std::string_view::npos &&
-                                     name.rfind("pseudo-inverse", 0) != 0;  // not the plain B⁺
+                                     name != "pseudo-inverse" && name != "pseudo-inverse-f32";  // not the plain B⁺
     const bool min_norm = entry.traits.solves == ProblemClass::kMinNorm || entry.traits.solves == ProblemClass::kSls;
     if (!fault_weighted_pinv && !min_norm) continue;
+    const bool float_pinv = fault_weighted_pinv && entry.traits.epsilon > 1e-10;
+    const double step = (expected - p.preferred).lpNorm<Eigen::Infinity>();
+    // The float pseudo-inverses' own rounding (below) may reach the 1e-3 margin to the box: then
+    // a bound can be active in their arithmetic and they clip or redistribute. Not compared.
+    const double float_rounding = 1024.0 * condition * condition * entry.traits.epsilon * (range.maxCoeff() + step);
+    if (float_pinv && !(float_rounding < 1e-3 * range.minCoeff())) {
+      RC_LOG() << entry.name << ": its rounding " << float_rounding << " reaches the margin to the box, not compared\n";
+      continue;
+    }
     Solution s;
     const Status status = entry.create()->allocate(problem, &s);
     RC_LOG() << entry.name << ": " << ToString(status) << ", " << s.message() << "\n";
-    // A backward-stable solve: 1024 κ ε of the range (the float tolerance's form,
-    // float_tolerance.h). The float pseudo-inverses factor B W⁻¹ Bᵀ (κ²) or B⁺ in float from
-    // u_p, which may lie outside the box: κ² ε of the step |u − u_p| too, and no status asked
+    // `exact` allows τ_achieved within demand_tolerance of the force scale on each axis, which
+    // moves u by |P| of it (P = W⁻¹Bᵀ(BW⁻¹Bᵀ)⁻¹, eq. 37's matrix); a backward-stable solve adds
+    // 1024 κ ε of the range (the float tolerance's form, float_tolerance.h). The float
+    // pseudo-inverses factor B W⁻¹ Bᵀ (κ²) or B⁺ in float from u_p, which may lie outside the
+    // box: κ² ε of the step |u − u_p| too, and no status asked
     // (data/regressions/float_pinv_preferred_outside_box_best_effort.json).
-    const bool float_pinv = fault_weighted_pinv && entry.traits.epsilon > 1e-10;
     if (!float_pinv) RC_ASSERT(status == Status::kExact);
-    const double step = (expected - p.preferred).lpNorm<Eigen::Infinity>();
+    const Eigen::VectorXd demand_slack = spread * (entry.traits.demand_tolerance * force_scale * p.demand_weight.maxCoeff() *
+                                                   p.demand_weight.cwiseInverse());
     for (Eigen::Index j = 0; j < expected.size(); ++j) {
-      const double allowed = float_pinv ? 1024.0 * condition * condition * entry.traits.epsilon * (range[j] + step)
-                                        : 1024.0 * condition * entry.traits.epsilon * range[j];
+      const double rounding = float_pinv ? 1024.0 * condition * condition * entry.traits.epsilon * (range[j] + step)
+                                         : 1024.0 * condition * entry.traits.epsilon * range[j];
+      const double allowed = rounding + demand_slack[j];
       RC_LOG() << "  u[" << j << "] " << s.u[j] << " against " << expected[j] << ", allowed " << allowed << "\n";
       RC_ASSERT(std::abs(s.u[j] - expected[j]) <= allowed);
     }
     ++compared;
   }
-  RC_ASSERT(compared >= 10);
+  RC_ASSERT(compared >= 15);  // nine double pseudo-inverses and six MIN-NORM / SLS allocators, always
 }
 
-// The 1/γ rate: WLS's optimality W(u − u_p) + γBᵀW_v²(Bu − τ) = μ against SLS's W(u* − u_p) =
-// Bᵀλ* + μ* says γW_v²(τ − Bu_γ) → λ*, so u_γ − u* = O(‖λ*‖/γ) once the working set settles.
-// Measured rather than bounded by a constant: from γ = 1e6 to 1e8 the distance to the SLS
-// answer must shrink at least 30 times (100 expected), down to the rounding of either answer
-// (1e-9 of the range, the exact properties' tolerance).
+// The 1/γ bound. On SLS's working set (bounds held, free actuators F), with z = W_F^½(u − u_p)_F
+// and C = W_v B_F W_F^-½, WLS minimises ‖z‖² + γ‖Cz − r‖² and SLS's answer is z* = C⁺r. Along
+// each singular pair (σ, of C) z* − z_γ = (Uᵀr)/(σ(1 + γσ²)), so from γ = 1e6 to 1e8 the
+// distance ‖z_γ − z*‖ shrinks at least (1 + 1e8 s)/(1 + 1e6 s) times, s = σ_min² (σ below 1e-10
+// σ_max: a direction neither answer moves along): 100 once γs ≫ 1. Asserted when WLS holds
+// SLS's bounds at both γ, down to 1e-9 of the range's W-norm (the exact properties' rounding);
+// classified otherwise (γ not yet large enough for that working set).
+enum class Held { kFree, kLower, kUpper };
+std::vector<Held> WorkingSet(const Eigen::VectorXd& u, const oracle::OracleProblem& p) {
+  std::vector<Held> held;
+  for (Eigen::Index j = 0; j < u.size(); ++j) {
+    held.push_back(u[j] == p.lower[j] ? Held::kLower : u[j] == p.upper[j] ? Held::kUpper : Held::kFree);
+  }
+  return held;
+}
+
+// The least contraction from γ = 1e6 to 1e8 over C's singular directions (above).
+double LeastContraction(const oracle::OracleProblem& p, const std::vector<Held>& held) {
+  const Eigen::VectorXd weight = EffortWeightInDouble(p);
+  std::vector<Eigen::Index> free;
+  for (Eigen::Index j = 0; j < static_cast<Eigen::Index>(held.size()); ++j) {
+    if (held[static_cast<std::size_t>(j)] == Held::kFree) free.push_back(j);
+  }
+  if (free.empty()) return 1e300;
+  Eigen::MatrixXd C(p.B.rows(), static_cast<Eigen::Index>(free.size()));
+  for (std::size_t k = 0; k < free.size(); ++k) {
+    C.col(static_cast<Eigen::Index>(k)) = p.demand_weight.cwiseProduct(p.B.col(free[k])) / std::sqrt(weight[free[k]]);
+  }
+  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(C).singularValues();
+  double smallest = sigma[0];
+  for (Eigen::Index i = 0; i < sigma.size(); ++i) {
+    if (sigma[i] > 1e-10 * sigma[0]) smallest = sigma[i];
+  }
+  const double s = smallest * smallest;
+  return (1.0 + 1e8 * s) / (1.0 + 1e6 * s);
+}
+
 FTALLOC_PROPERTY(Weights, WlsApproachesSlsAsGammaGrows) {
   oracle::OracleProblem p = WeightedProblem();
   SetDemand(p, Pick(0, 2) == 1);
@@ -103,20 +159,25 @@ FTALLOC_PROPERTY(Weights, WlsApproachesSlsAsGammaGrows) {
   Solution sls;
   RC_ASSERT(reference::AllAllocators().Create("active-set-sls")->allocate(problem, &sls) != Status::kNumericalFailure);
   RC_PRE(sls.message().find("penalty-stage") == std::string_view::npos);  // its answer is approximate
-  const Eigen::VectorXd range = p.upper - p.lower;
-  double distance[3] = {0.0, 0.0, 0.0};
-  const double gammas[3] = {1e4, 1e6, 1e8};
-  for (int k = 0; k < 3; ++k) {
-    problem.gamma = gammas[k];
+  const std::vector<Held> sls_set = WorkingSet(sls.u, p);
+  const Eigen::VectorXd root = EffortWeightInDouble(p).cwiseSqrt();
+  double distance[2] = {0.0, 0.0};  // ‖W^½(u_γ − u_sls)‖ at γ = 1e6, 1e8
+  bool same_working_set = true;
+  for (int k = 0; k < 2; ++k) {
+    problem.gamma = k == 0 ? 1e6 : 1e8;
     Solution wls;
     const Status status = reference::AllAllocators().Create("active-set-wls")->allocate(problem, &wls);
     RC_ASSERT(status == Status::kExact || status == Status::kBestEffort);
-    distance[k] = (wls.u - sls.u).cwiseAbs().cwiseQuotient(range).maxCoeff();
-    RC_LOG() << "γ " << gammas[k] << ": |u_wls − u_sls|/range " << distance[k] << "\n";
+    distance[k] = root.cwiseProduct(wls.u - sls.u).norm();
+    same_working_set = same_working_set && WorkingSet(wls.u, p) == sls_set;
+    RC_LOG() << "γ " << problem.gamma << ": ‖W^½(u_wls − u_sls)‖ " << distance[k] << "\n";
   }
-  const double rounding = 1e-9;
-  RC_ASSERT(distance[2] <= distance[1] / 30.0 + rounding);
-  RC_CLASSIFY(distance[1] <= distance[0] / 30.0 + rounding, "already settled at γ = 1e4");
+  RC_CLASSIFY(same_working_set, "SLS's working set at γ = 1e6 and 1e8");
+  if (!same_working_set) return;
+  const double contraction = LeastContraction(p, sls_set);
+  const double rounding = 1e-9 * root.cwiseProduct(p.upper - p.lower).norm();
+  RC_LOG() << "least contraction " << contraction << "\n";
+  RC_ASSERT(distance[1] <= distance[0] / contraction + rounding);
 }
 
 }  // namespace
