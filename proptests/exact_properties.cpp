@@ -277,7 +277,7 @@ void MinNormKkt(bool families) {
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(free_columns);
   RC_PRE(svd.singularValues().minCoeff() > 1e-6 * svd.singularValues().maxCoeff());
-  RC_PRE(s.message().find("penalty-stage") == std::string_view::npos);
+  RC_PRE(!s.diagnostics.penalty_stage);
   // KKT of MIN-NORM (DESIGN.md): g = W(u − u_p) − Bᵀλ = μ̲ − μ̄ with the reported λ,
   // evaluated in long double so that the check adds no rounding of its own.
   const oracle::LongVector lambda = s.demand_multiplier.cast<long double>();
@@ -720,7 +720,7 @@ FTALLOC_PROPERTY(ExactAllocators, SlsAnswersSatisfyBothStagesOptimalityWhenUnatt
     const Status status = allocator->allocate(ToProblem(p), &s);
     RC_ASSERT(status == Status::kExact || status == Status::kBestEffort);
     RC_LOG() << name << ": " << s.iterations << " iterations, " << s.message() << "\n";
-    const bool penalty = s.message().find("penalty-stage") != std::string_view::npos;
+    const bool penalty = s.diagnostics.penalty_stage;
     RC_CLASSIFY(penalty, std::string(name) + ": penalty-stage answer");
     // (1) The first stage, per actuator to 1e-9 of what the actuator can do to the demand
     // residual: ‖b_j‖·max w_v²·(‖τ‖ + ‖B‖·reach).

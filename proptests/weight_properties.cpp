@@ -158,7 +158,7 @@ FTALLOC_PROPERTY(Weights, WlsApproachesSlsAsGammaGrows) {
   Keep(problem);
   Solution sls;
   RC_ASSERT(reference::AllAllocators().Create("active-set-sls")->allocate(problem, &sls) != Status::kNumericalFailure);
-  RC_PRE(sls.message().find("penalty-stage") == std::string_view::npos);  // its answer is approximate
+  RC_PRE(!sls.diagnostics.penalty_stage);  // its answer is approximate
   const std::vector<Held> sls_set = WorkingSet(sls.u, p);
   const Eigen::VectorXd root = EffortWeightInDouble(p).cwiseSqrt();
   double distance[2] = {0.0, 0.0};  // ‖W^½(u_γ − u_sls)‖ at γ = 1e6, 1e8

@@ -14,7 +14,8 @@ stamp=$(date -u +%Y%m%dT%H%M%SZ)
 out_dir=${FTALLOC_SOAK_DIR:-soak}
 mkdir -p "$out_dir"
 log="$out_dir/$stamp-seed$seed.log"
-counterexamples="$PWD/$out_dir/$stamp-seed$seed.counterexamples"
+case $out_dir in /*) ;; *) out_dir="$PWD/$out_dir" ;; esac  # absolute: ctest runs elsewhere
+counterexamples="$out_dir/$stamp-seed$seed.counterexamples"
 suites='^(Conformance|Exact|Metamorphic|WarmStart|FloatTwins|Weights)'
 {
   echo "# ftalloc soak: seed=$seed cases=$cases preset=$preset utc=$stamp host=$(hostname)"

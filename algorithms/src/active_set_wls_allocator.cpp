@@ -111,6 +111,7 @@ Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& pr
   }
   internal::NoteEffortPolish(solver_, solution);
   if (clamped_axis >= 0) {
+    solution->diagnostics.clamped_demand_axis = clamped_axis;
     solution->AppendMessage("%stau[%d] clamped to %.3g: gamma (w_v tau)^2 overflows",
                             solution->message().empty() ? "" : "; ", clamped_axis, representable_tau_[clamped_axis]);
     return DemandMet(problem, solution->u, options_.demand_tolerance) ? Status::kExact : Status::kBestEffort;

@@ -49,6 +49,7 @@ Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept 
   }
   const EffectiveProblem& effective = builder_.effective();
   solution->ClearMessage();
+  solution->diagnostics = Diagnostics{};
   solution->unreachable_axes = effective.unreachable_axes;
 
   Status status;
@@ -71,6 +72,8 @@ Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept 
       if (!effective.free[j]) u[j] = builder_.removed_command()[j];
     }
   }
+  solution->diagnostics.rate_pinned = effective.rate_pinned_count;
+  solution->diagnostics.first_rate_pinned = effective.first_rate_pinned;
   if (effective.rate_pinned_count > 0) {  // printf-free: rate-limited loops may hit this every cycle
     if (!solution->message().empty()) solution->AppendText("; ");
     solution->AppendText("rate box misses the position box for ");

@@ -53,6 +53,7 @@ Status BasicClippedPseudoInverseAllocator<Scalar>::DoAllocate(const EffectivePro
   solution->u = problem.preferred;
   internal::AddFaultWeightedStep(pseudo_inverse_, residual_, solution->u);
   const int clipped = internal::ClampIntoBox(problem, solution->u);  // eq. 38
+  solution->diagnostics.clipped = clipped;
   if (clipped > 0) {  // "%d actuator(s) clipped", printf-free (status.h)
     solution->ClearMessage();
     solution->AppendInteger(clipped);

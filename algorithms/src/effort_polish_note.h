@@ -11,6 +11,7 @@ namespace ftalloc::internal {
 template <typename Solver>
 void NoteEffortPolish(const Solver& solver, Solution* solution) {
   if (solver.polish_changes() < 0) return;
+  solution->diagnostics.effort_polish_changes = solver.polish_changes();
   solution->AppendText("effort finished along B's null space by MIN-NORM (");
   solution->AppendInteger(solver.polish_changes());
   solution->AppendText(" working-set changes)");

@@ -109,6 +109,7 @@ Status FactoredPseudoInverseAllocator<Scalar>::DoAllocate(const EffectiveProblem
   const Status status =
       internal::PseudoInverseStatus(problem, solution->u, traits().demand_tolerance, rank, solution);
   if (rank < problem.axes()) {
+    solution->diagnostics.dropped_axes = pseudo_inverse_.dropped_axes();
     // "; %s dropped axes (sigma <= %.2g sigma_max):" and " %d" per axis, printf-free (status.h)
     solution->AppendText("; ");
     solution->AppendText(ToString(method_));

@@ -73,6 +73,7 @@ double ShorteningRounding(double epsilon, double error_growth) {
 
 void SetShortenedMessage(double alpha, Solution* solution) {
   // "step shortened to %.4g of the pseudo-inverse's", without printf (status.h).
+  solution->diagnostics.step_fraction = alpha;
   solution->ClearMessage();
   solution->AppendText("step shortened to ");
   solution->AppendGeneral(alpha, 4);
@@ -100,10 +101,13 @@ Status FinishCorrection(const EffectiveProblem& problem, Status correction_statu
     solution->u = saturated;
     return correction_status;
   }
+  solution->diagnostics.clipped = clipped;
   solution->SetMessage("%d actuator(s) clipped, corrected by the QP", clipped);
   if (correction_status == Status::kMaxIterations) return correction_status;
+  solution->diagnostics.penalty_stage = !used_exact_stage;
   if (!used_exact_stage) solution->AppendMessage("; penalty-stage answer (the exact stage failed)");
   if (DemandMet(problem, solution->u, tolerance)) return Status::kExact;
+  solution->diagnostics.closest_attainable = true;
   solution->AppendMessage("; correction infeasible: its SLS answer");
   return Status::kBestEffort;
 }
@@ -114,10 +118,12 @@ Status SlsAnswerStatus(const EffectiveProblem& problem, Status solver_status, bo
     solution->SetMessage("stopped after %d working-set changes", solution->iterations);
     return solver_status;
   }
+  solution->diagnostics.penalty_stage = !used_exact_stage;
   if (!used_exact_stage) {
     solution->SetMessage("penalty-stage answer (the exact stage failed): tau* is the closest attainable, the effort only approximately least");
   }
   if (DemandMet(problem, solution->u, tolerance)) return Status::kExact;
+  solution->diagnostics.closest_attainable = true;
   solution->AppendMessage("%stau unattainable: closest attainable tau, least weighted norm (SLS)", used_exact_stage ? "" : "; ");
   return Status::kBestEffort;
 }

@@ -129,6 +129,7 @@ Status BasicRedistributedPseudoInverseAllocator<Scalar>::DoAllocate(const Effect
   }
   // Actuators that never moved (zero weight) keep u_p, which may lie outside the box.
   internal::ClampIntoBox(problem, u);
+  solution->diagnostics.fixed_at_bound = fixed;
   if (fixed > 0) {  // "%d actuator(s) fixed at a bound in %d pass(es)", printf-free (status.h)
     solution->ClearMessage();
     solution->AppendInteger(fixed);

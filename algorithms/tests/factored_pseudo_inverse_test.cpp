@@ -82,6 +82,7 @@ TEST_P(FactoredPseudoInverses, NameTheAxisAZeroRowDrops) {
     Solution solution;
     EXPECT_EQ(allocator_->allocate(problem, &solution), Status::kExact) << solution.message();
     EXPECT_EQ(solution.rank, 3);
+    EXPECT_EQ(solution.diagnostics.dropped_axes, std::uint64_t{1} << 2);
     EXPECT_THAT(std::string(solution.message()), HasSubstr("dropped axes (sigma <="));
     EXPECT_THAT(std::string(solution.message()), ::testing::EndsWith(": 2")) << solution.message();
   }

@@ -159,6 +159,8 @@ TEST(RateBox, CollapsesOntoTheNearestPositionBoundWhenTheBoxesDoNotMeet) {
   allocator->allocate(problem, &solution);
   EXPECT_EQ(solution.u[0], 0.5);
   EXPECT_EQ(solution.u[1], -1.0);
+  EXPECT_EQ(solution.diagnostics.rate_pinned, 2);
+  EXPECT_EQ(solution.diagnostics.first_rate_pinned, 0);
   EXPECT_THAT(std::string(solution.message()), HasSubstr("rate box misses the position box for 2 actuator(s) (first 0)"));
 }
 

@@ -1,6 +1,6 @@
 // What a WLS cycle on an unchanged vehicle no longer redoes, and that each shortcut gives what
 // the long way gives:
-//  - WlsWeights forms d = 1/W_u² and c = 1/(γ W_v²) again only when the actuators, γ or W_v
+//  - WlsWeights forms d = W⁻¹ and c = 1/(γ W_v²) again only when the actuators, γ or W_v
 //    change, and names the unchanged problem with a key;
 //  - BasicBoxActiveSet::NameNextProblem(key) skips the byte comparison of B, d and c;
 //  - BasicBoxActiveSet::demand_residual() is τ − Bu at the returned u, so the allocator's

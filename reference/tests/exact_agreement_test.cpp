@@ -96,7 +96,7 @@ TEST(ExactAgreement, SlsExactStageAnswersEveryVehicleDemand) {
               p.tau = tau;
               Solution s;
               allocator->allocate(p, &s);
-              EXPECT_EQ(s.message().find("penalty-stage"), std::string_view::npos)
+              EXPECT_FALSE(s.diagnostics.penalty_stage)
                   << vehicle.name << " / " << (fault ? fault->name : "healthy") << " / " << DemandKindName(kind)
                   << ": " << name << ": " << s.message();
             }

@@ -115,7 +115,7 @@ Agreement Compare(const std::string& name) {
             if (!between) {
               EXPECT_EQ(float_status, double_status) << what;
             }
-            EXPECT_EQ(f.message().find("penalty-stage"), std::string_view::npos) << what;
+            EXPECT_FALSE(f.diagnostics.penalty_stage) << what;
             total.command = std::max(total.command, command);
             total.demand = std::max(total.demand, demand);
             total.double_iterations += d.iterations;

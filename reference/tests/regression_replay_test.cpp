@@ -125,10 +125,10 @@ void ExpectClassAgrees(const std::vector<ProblemClass>& classes) {
         const std::string what = file + " #" + std::to_string(k) + ": " + exact[a].first + " vs " + exact[0].first +
                                  ": " + std::string(s.message());
         EXPECT_EQ(status, first_status) << what;
-        EXPECT_EQ(s.message().find("penalty-stage"), std::string_view::npos) << what;
+        EXPECT_FALSE(s.diagnostics.penalty_stage) << what;
         EXPECT_LE((s.u - first.u).cwiseAbs().cwiseQuotient(range).maxCoeff(), 1e-7) << what;
       }
-      EXPECT_EQ(first.message().find("penalty-stage"), std::string_view::npos) << file << " #" << k << ": "
+      EXPECT_FALSE(first.diagnostics.penalty_stage) << file << " #" << k << ": "
                                                                                 << exact[0].first;
       // The float32 allocators (replayed in order too, so their warm starts follow the file's
       // sequence) against the first double one, with float's tolerances (float_tolerance.h), on
@@ -156,7 +156,7 @@ void ExpectClassAgrees(const std::vector<ProblemClass>& classes) {
         if (!between) {
           EXPECT_EQ(status, first_status) << what;
         }
-        EXPECT_EQ(s.message().find("penalty-stage"), std::string_view::npos) << what;
+        EXPECT_FALSE(s.diagnostics.penalty_stage) << what;
         EXPECT_LE((s.tau_achieved - first.tau_achieved).lpNorm<Eigen::Infinity>(), tolerance * e.force_scale) << what;
         if (allocator->traits().solves != ProblemClass::kWls) {
           EXPECT_LE((s.u - first.u).cwiseAbs().cwiseQuotient(range).maxCoeff(), FloatCommandTolerance(condition)) << what;
@@ -194,7 +194,7 @@ void ExpectFloatMinNormAgreesOn(const std::string& name_of_file, std::size_t pro
       EXPECT_LE((f.tau_achieved - d.tau_achieved).lpNorm<Eigen::Infinity>(), tolerance * e.force_scale) << what;
       EXPECT_LE((f.u - d.u).cwiseAbs().cwiseQuotient(range).maxCoeff(), FloatCommandTolerance(WeightedCondition(e)))
           << what << "\n  float  " << f.u.transpose() << "\n  double " << d.u.transpose();
-      if (f.message().find("penalty-stage") != std::string_view::npos) {
+      if (f.diagnostics.penalty_stage) {
         std::cout << "open (float stage 2 fails beside d' = FLT_MIN): " << what << "\n";
       }
     }
@@ -308,7 +308,7 @@ TEST(RegressionReplay, PaperTwoStageCorrectionComesFromTheExactStageOnEveryKeptC
     for (std::size_t k = 0; k < problems.size(); ++k) {
       Solution s;
       allocator->allocate(problems[k], &s);
-      EXPECT_EQ(s.message().find("penalty-stage"), std::string_view::npos)
+      EXPECT_FALSE(s.diagnostics.penalty_stage)
           << file << " #" << k << ": " << s.message();
     }
   }

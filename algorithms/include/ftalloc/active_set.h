@@ -70,7 +70,7 @@ class BasicActiveSetWlsAllocator final : public Allocator {
   WarmStart warm_start_;
   ActiveSetWlsOptions options_;
   BasicBoxActiveSet<Scalar> solver_;
-  WlsWeights weights_;                       // d = ω/w_u², c = 1/(γ w_v²)
+  WlsWeights weights_{std::is_same_v<Scalar, double>};  // d = ω/w_u², c = 1/(γ w_v²)
   Eigen::VectorXd u_;                        // the iterate, kept between calls when warm
   Eigen::Matrix<BoundState, Eigen::Dynamic, 1> state_;
   RepeatedProblem repeated_;  // float: a warm start resumes only the same problem again

@@ -22,6 +22,22 @@ enum class Status {
 std::string_view ToString(Status status) noexcept;
 std::optional<Status> ParseStatus(std::string_view text) noexcept;
 
+// What happened in a solve beyond its status, as fields; the message says the same in words.
+// allocate() resets it; each allocator sets what applies to it.
+struct Diagnostics {
+  bool penalty_stage = false;       // MIN-NORM / SLS / the two-stage QP: the exact stage failed and
+                                    // the penalty stage answered (effort only approximately least)
+  bool closest_attainable = false;  // τ unattainable: the SLS answer, the closest attainable τ*
+  int effort_polish_changes = -1;   // WLS: working-set changes of the kept effort polish; −1 none
+  int clipped = 0;                  // pseudo-inverses: actuators clipped to a bound (eq. 38)
+  int fixed_at_bound = 0;           // redistributed pseudo-inverse: actuators fixed at a bound
+  double step_fraction = 1.0;       // shortened pseudo-inverses: fraction of the step taken
+  std::uint64_t dropped_axes = 0;   // factored pseudo-inverses: bit i, direction i dropped (σ small)
+  int rate_pinned = 0;              // free actuators whose rate box misses their position box
+  int first_rate_pinned = -1;       // the lowest of them
+  int clamped_demand_axis = -1;     // WLS: the first axis whose γ(w_v τ)² overflowed, clamped
+};
+
 // A solution owns its storage; reusing one Solution across cycles is what makes allocate()
 // allocation-free after the first call.
 struct Solution {
@@ -40,6 +56,7 @@ struct Solution {
                                  // an effort polish's are in the message), redistribution passes
   int rank = -1;                 // rank of the effectiveness the allocator used; -1 if not computed
   std::uint64_t unreachable_axes = 0;  // bit i: no free actuator acts on axis i
+  Diagnostics diagnostics;
 
   // True when u may be sent to the actuators.
   bool IsUsable() const noexcept {

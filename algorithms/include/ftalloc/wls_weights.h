@@ -15,6 +15,10 @@ namespace ftalloc {
 
 class WlsWeights {
  public:
+  // hold_overflowing_effort: d = 0 (held at u_p) for an actuator whose effort W·x² over its
+  // farthest move x would overflow a double (wls_weights.cpp). The float allocators normalise
+  // commands first (FloatBoundary), so theirs is false.
+  explicit WlsWeights(bool hold_overflowing_effort = true) : hold_overflowing_effort_(hold_overflowing_effort) {}
   // Forms d and c for `problem` unless they are those of the last call's problem. Allocates
   // only when m or n change.
   void Update(const EffectiveProblem& problem);
@@ -26,6 +30,7 @@ class WlsWeights {
   std::uint64_t key() const { return key_; }
 
  private:
+  bool hold_overflowing_effort_;
   Eigen::VectorXd d_, c_;
   Eigen::VectorXd demand_weight_;  // m, W_v of c_
   double gamma_ = 0.0;             // γ of c_
