@@ -29,7 +29,7 @@ std::string_view BasicClippedPseudoInverseAllocator<Scalar>::summary() const noe
 template <typename Scalar>
 AllocatorTraits BasicClippedPseudoInverseAllocator<Scalar>::traits() const noexcept {
   AllocatorTraits traits{ProblemClass::kHeuristic, /*warm_start=*/false, /*allocation_free=*/true,
-                         ScalarDemandTolerance<Scalar>(options_.demand_tolerance)};
+                         DemandTolerance<Scalar>(options_.demand_tolerance)};
   traits.epsilon = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
   return traits;  // condition_power 2: B⁺ from the eigen-decomposition of B W⁻¹ Bᵀ
 }
@@ -60,7 +60,7 @@ Status BasicClippedPseudoInverseAllocator<Scalar>::DoAllocate(const EffectivePro
     solution->AppendText(" actuator(s) clipped");
   }
   solution->iterations = 1;
-  return internal::PseudoInverseStatus(problem, solution->u, ScalarDemandTolerance<Scalar>(options_.demand_tolerance),
+  return internal::PseudoInverseStatus(problem, solution->u, DemandTolerance<Scalar>(options_.demand_tolerance),
                                        pseudo_inverse_.rank(),
                                        solution);
 }

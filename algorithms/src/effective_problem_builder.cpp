@@ -109,7 +109,6 @@ void EffectiveProblemBuilder::Build(const Problem& p) {
   if (input_has_rate_limits_) input_rate_limit_ = p.rate_limit;
   input_cycle_time_ = p.cycle_time;
   built_ = true;
-  ++actuator_generation_;
   e.actuators_id = next_actuators_id.fetch_add(1, std::memory_order_relaxed);
   UpdateDemand(p);
 }

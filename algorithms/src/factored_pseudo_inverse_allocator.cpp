@@ -75,7 +75,7 @@ const Eigen::VectorXd& FactoredPseudoInverseAllocator<Scalar>::InverseWeight(con
 template <typename Scalar>
 AllocatorTraits FactoredPseudoInverseAllocator<Scalar>::traits() const noexcept {
   AllocatorTraits traits{ProblemClass::kHeuristic, /*warm_start=*/false, /*allocation_free=*/true,
-                         ScalarDemandTolerance<Scalar>(options_.demand_tolerance)};
+                         DemandTolerance<Scalar>(options_.demand_tolerance)};
   traits.epsilon = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
   const bool normal_equations = method_ == PseudoInverseMethod::kCholesky || method_ == PseudoInverseMethod::kEigen;
   traits.condition_power = normal_equations ? 2 : 1;

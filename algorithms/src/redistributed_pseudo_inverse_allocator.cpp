@@ -57,7 +57,7 @@ std::string_view BasicRedistributedPseudoInverseAllocator<Scalar>::summary() con
 template <typename Scalar>
 AllocatorTraits BasicRedistributedPseudoInverseAllocator<Scalar>::traits() const noexcept {
   AllocatorTraits traits{ProblemClass::kHeuristic, /*warm_start=*/false, /*allocation_free=*/true,
-                         ScalarDemandTolerance<Scalar>(options_.pseudo_inverse.demand_tolerance)};
+                         DemandTolerance<Scalar>(options_.pseudo_inverse.demand_tolerance)};
   traits.epsilon = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
   return traits;  // condition_power 2: the first pass's B⁺ from the eigen-decomposition of B W⁻¹ Bᵀ
 }
@@ -138,7 +138,7 @@ Status BasicRedistributedPseudoInverseAllocator<Scalar>::DoAllocate(const Effect
     solution->AppendText(" pass(es)");
   }
   solution->iterations = passes;
-  return internal::PseudoInverseStatus(problem, u, ScalarDemandTolerance<Scalar>(options_.pseudo_inverse.demand_tolerance),
+  return internal::PseudoInverseStatus(problem, u, DemandTolerance<Scalar>(options_.pseudo_inverse.demand_tolerance),
                                        first_pass_.rank(), solution);
 }
 

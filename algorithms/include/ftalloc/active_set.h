@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "ftalloc/allocator.h"
+#include "ftalloc/demand_met.h"
 #include "ftalloc/box_active_set.h"
 #include "ftalloc/repeated_problem.h"
 #include "ftalloc/float_boundary.h"
@@ -17,17 +18,6 @@ namespace ftalloc {
 
 // Whether an allocator keeps its working set, iterate and factor between calls.
 enum class WarmStart { kCold, kWarm };
-
-// The status-exact tolerance of an active-set allocator computing in Scalar: the requested one,
-// raised to 1024 ε of Scalar (Higham's γ_{mn} for the residual of a Householder solve at m = 6,
-// n = 32, with a margin of 5; the same floor as the factored pseudo-inverses). Double keeps
-// the requested value (1e-5 WLS, 1e-9 MIN-NORM/SLS, both above 1024 ε_d = 2.3e-13); float
-// gives 1024 ε_f = 1.2e-4.
-template <typename Scalar>
-constexpr double ActiveSetDemandTolerance(double requested) {
-  const double floor = 1024.0 * static_cast<double>(std::numeric_limits<Scalar>::epsilon());
-  return requested > floor ? requested : floor;
-}
 
 struct ActiveSetWlsOptions {
   BoxActiveSetOptions active_set;
@@ -41,7 +31,7 @@ template <typename Scalar>
 ActiveSetWlsOptions ActiveSetWlsOptionsFor() {
   ActiveSetWlsOptions options;
   options.active_set = BoxActiveSetOptionsFor<Scalar>();
-  options.demand_tolerance = ActiveSetDemandTolerance<Scalar>(options.demand_tolerance);
+  options.demand_tolerance = DemandTolerance<Scalar>(options.demand_tolerance);
   return options;
 }
 
@@ -99,7 +89,7 @@ template <typename Scalar>
 ActiveSetSlsOptions ActiveSetSlsOptionsFor() {
   ActiveSetSlsOptions options;
   options.sls = SlsOptionsFor<Scalar>();
-  options.demand_tolerance = ActiveSetDemandTolerance<Scalar>(options.demand_tolerance);
+  options.demand_tolerance = DemandTolerance<Scalar>(options.demand_tolerance);
   return options;
 }
 

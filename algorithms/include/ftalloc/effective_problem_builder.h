@@ -22,9 +22,6 @@ class EffectiveProblemBuilder {
   // the stuck actuators' force, the force scale, W_v, γ — O(m) — and, with rate limits, the
   // bounds from the previous command (the rate box ∩ the position box, Problem::rate_limit), O(n).
   void UpdateDemand(const Problem& problem);
-  // Counts Build() calls that changed the actuators' side (not UpdateDemand()): allocators
-  // may key caches on it.
-  std::uint64_t actuator_generation() const { return actuator_generation_; }
 
   const EffectiveProblem& effective() const { return effective_; }
   // n: the position box after faults (range · bounds), before the rate box; [0, 0] if removed.
@@ -58,7 +55,6 @@ class EffectiveProblemBuilder {
   bool input_preferred_zero_ = true;
   bool input_weight_one_ = true;
   bool built_ = false;
-  std::uint64_t actuator_generation_ = 0;
   AxisVector stuck_force_;     // m, Σ_stuck (model B)_j · stuck_j, taken out of τ
   double actuator_scale_ = 0;  // force_scale less ‖τ‖∞
   AxisVector axis_reach_;      // m, axis_force_scale less |τ_i|

@@ -8,20 +8,11 @@
 #include <limits>
 
 #include "ftalloc/allocator.h"
+#include "ftalloc/demand_met.h"
 #include "ftalloc/factored_pseudo_inverse.h"
 #include "ftalloc/pseudo_inverse.h"
 
 namespace ftalloc {
-
-// Status exact needs w_v,i|(Bu − τ)_i| ≤ tolerance · axis_force_scale_i · max w_v, with
-// tolerance = max(options.demand_tolerance, 1024 ε_Scalar): 1024 ε ≈ 5·m·n·ε at m = 6, n = 32,
-// Higham's γ_{mn} for the residual of a Householder least-squares solve with a margin of 5. In
-// double 1e-9 is larger; in float 1024 ε = 1.2e-4.
-template <typename Scalar>
-constexpr double ScalarDemandTolerance(double requested) {
-  const double floor = 1024.0 * static_cast<double>(std::numeric_limits<Scalar>::epsilon());
-  return requested > floor ? requested : floor;
-}
 
 // The W of eq. 37 the allocator uses.
 enum class PseudoInverseWeights {

@@ -63,7 +63,7 @@ class WeightedPseudoInverseAllocator final : public Allocator {
 // fault-weighted B⁺ of eq. 37, each actuator clipped to its own bounds. Scalar = float
 // ("clipped-pseudo-inverse-f32"): B⁺ by FaultWeightedPseudoInverse<float> (factored and applied
 // in float on the normalised system); the residual τ − B u_p, the clip and the status in double,
-// exact at 1024 ε_f = 1.2e-4 of the force scale (ScalarDemandTolerance).
+// exact at 1024 ε_f = 1.2e-4 of the force scale (DemandTolerance).
 template <typename Scalar>
 class BasicClippedPseudoInverseAllocator final : public Allocator {
  public:
@@ -102,7 +102,7 @@ struct RedistributedPseudoInverseOptions {
 // clipped-pseudo-inverse-f32, the later ones by the complete orthogonal decomposition, whose
 // rank floor 64 ε_f lies below the family's 1e-5 where the Gram floor √(64 ε_f) = 2.8e-3 does
 // not: see LaterPassPseudoInverse); residuals, the saturation test, the fixing at the bound
-// and the status in double, exact at 1024 ε_f (ScalarDemandTolerance).
+// and the status in double, exact at 1024 ε_f (DemandTolerance).
 template <typename Scalar>
 class BasicRedistributedPseudoInverseAllocator final : public Allocator {
  public:

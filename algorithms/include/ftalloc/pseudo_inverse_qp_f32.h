@@ -14,7 +14,7 @@ namespace ftalloc {
 // system), T_sat = sat(T) (eq. 38, in double), then the correction M of
 //   min ½ Mᵀ W M  s.t.  B M = τ − B T_sat,  u̲ − T_sat ≤ M ≤ ū − T_sat  (eqs. 39–42)
 // normalised and solved in float, clamped into its double box; u = T_sat + M, clamped into the
-// box; the status in double at the float demand tolerance 1024 ε_f (ActiveSetDemandTolerance).
+// box; the status in double at the float demand tolerance 1024 ε_f (DemandTolerance).
 class PseudoInverseQpF32Allocator final : public Allocator {
  public:
   explicit PseudoInverseQpF32Allocator(ActiveSetSlsOptions options = ActiveSetSlsOptionsFor<float>());
