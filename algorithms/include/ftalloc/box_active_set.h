@@ -39,28 +39,22 @@ struct BoxActiveSetOptions {
   // The same for a free actuator that already sits on that bound (blocking it would be a zero
   // step): the subproblem's rounding grows with its conditioning, so this is looser.
   double zero_step_tolerance = 1e-9;
-  // MIN-NORM (Bu = τ enforced): in the column-pivoted QR of A = diag(√d_F)B_Fᵀ (FreeColumnQr),
-  // a column whose remaining norm is below this fraction of the largest is dependent. Rounding
-  // leaves an exactly dependent column (twins, a failed axis) at a few ε_mach‖A‖_F, about 1e-14
-  // for n = 32, while free columns with singular-value ratios down to 1e-10 (cond(B) of 1e8 with
-  // fault weights on top) still count and meet an attainable τ.
+  // MIN-NORM: in the column-pivoted QR of A = diag(√d_F)B_Fᵀ (FreeColumnQr) a column whose remaining
+  // norm is below this fraction of the largest is dependent: an exactly dependent one rounds to
+  // ~1e-14‖A‖_F (n = 32); independent ones reach 1e-10 (cond(B) 1e8 with fault weights).
   double equality_rank_tolerance = 1e-11;
   // MIN-NORM: the free columns cannot produce τ − B_X u_X when the least-squares miss e exceeds
-  // this fraction of ‖τ‖∞ + Σ‖b_j‖∞|u_j| (rounding is ~1e-15 of it; stage 2 of SLS must meet τ
-  // to 1e-9 of the force scale). A held actuator is then released to reduce the miss if the part
-  // of its column outside the free columns' range, b⊥, is more than inconsistency_cosine of
-  // |b_j| (on a B of condition κ it is about 1/κ: 1e-8 at κ = 1e8) and points along e, moved
-  // inward, with a cosine above inconsistency_alignment (e is accurate to ~1e-14 of reach).
+  // inconsistency_tolerance of ‖τ‖∞ + Σ‖b_j‖∞|u_j| (rounding ~1e-15 of it). A held actuator is then
+  // released if its column's part outside the free range, b⊥, exceeds inconsistency_cosine·|b_j|
+  // (~1/κ of B: 1e-8 at κ = 1e8) and points along e, moved inward, at a cosine above
+  // inconsistency_alignment (e is accurate to ~1e-14 of reach).
   double inconsistency_tolerance = 1e-12;
   double inconsistency_cosine = 1e-12;
   double inconsistency_alignment = 1e-6;
-  // WLS: where λ's rounding (γ ε_mach |b|² against the effort term: float at γ = 1e6, τ far
-  // out of reach, twin actuators) could move an actuator along B's null space by more than
-  // effort_resolution of its range — a free one through its stationarity, a held one whose
-  // multiplier's sign is within that rounding — the WLS answer û is finished by MIN-NORM on τ' = Bû from û's working set (PolishEffort()). The
-  // WLS optimum u* minimises the effort among all u with Bu = Bu*, so this keeps τ_achieved
-  // and lowers the WLS objective; MIN-NORM's multipliers carry no Γ. (SLS's stage 1 turns it
-  // off: its answer only sets τ*.)
+  // WLS: where λ's rounding (γ ε_mach |b|²) could move an actuator along B's null space by more
+  // than effort_resolution of its range, the WLS answer û is finished by MIN-NORM on τ' = Bû from
+  // û's working set (PolishEffort()): keeps τ_achieved, lowers the WLS objective. SLS's stage 1
+  // turns it off. See docs/active-set-wls.md, 'Effort polish'.
   bool polish_effort = true;
   double effort_resolution = 1e-6;
   // WLS on the m×m S: when S's condition estimate exceeds this, λ = S⁻¹r is refined (up to five steps,
@@ -70,46 +64,18 @@ struct BoxActiveSetOptions {
   // (τ far out of reach) cancels more than 2¹⁶ of their range (RefineFreeCommands). SLS's
   // stage 1 turns it off: its answer only sets τ*, which the closest-attainable polish makes exact.
   bool refine_free_commands = true;
-  // WLS: keep the factors of the subproblems met while B, d and c stay the same, per free set
-  // (WlsFactorCache), so that a free set met again — in this Solve() or a later one, cold or
-  // warm — is not factored again. The answers are the same bits either way.
+  // WLS: keep the factors of the free sets met while B, d and c stay the same (WlsFactorCache),
+  // in this Solve() or a later one; the answers are the same bits either way.
   bool cache_factors = true;
-  // WLS from a cold start (every actuator free): after the first subproblem, the unconstrained
-  // optimum, hold every actuator it puts beyond a bound at that bound at once, instead of
-  // stepping to the first bound met and holding that one (see Solve()). Off in float (see
-  // BoxActiveSetOptionsFor below).
+  // WLS from a cold start: after the first (unconstrained) subproblem, hold every actuator it puts
+  // beyond a bound at that bound at once, instead of one bound per step (see Solve()). Off in float.
   bool hold_violators_at_start = true;
 };
 
-// The defaults above are double's. Those that are multiples of rounding are re-derived for
-// float from ε_f = 2^-23 ≈ 1.19e-7 (the others, iteration caps and condition thresholds not
-// tied to ε, follow the comment of each): the double values stay exactly as above.
-//  - multiplier_tolerance  1024 ε_f = 1.2e-4: the multipliers' rounding is ~n ε of the gradient
-//    scale (n ≤ 32) with a margin of 32; the allocators' float demand tolerance is the same.
-//  - bound_tolerance       64 ε_f = 7.6e-6 of the range: an overshoot of a few ulps of a float
-//    bound (double: 1e-12 ≈ 4500 ε_d).
-//  - zero_step_tolerance   8192 ε_f = 9.8e-4: 128 × bound_tolerance (double: 1000 ×), the
-//    rounding of a subproblem of the condition float resolves (≤ 1e3) with a margin of 8.
-//  - equality_rank_tolerance 256 ε_f = 3.1e-5: an exactly dependent column is left at ~n ε‖A‖_F
-//    = 32 ε_f for n = 32; a margin of 8 (double: 1e-11, far above its 1e-14 floor).
-//  - inconsistency_tolerance 256 ε_f = 3.1e-5 of the reach (the miss e rounds at ~m ε of it)
-//    and inconsistency_cosine 256 ε_f (b⊥ of a column in the free range is ~m ε |b_j|);
-//    inconsistency_alignment 8192 ε_f ≈ 9.8e-4 (e then carries up to ~1/64 of relative noise in
-//    its direction only when it is barely above the tolerance; double keeps 1e-6).
-//  - effort_resolution 1024 ε_f = 1.2e-4 of the range: float's own command rounding on a B of
-//    κ ~ 1e3 (the agreement float_active_set_test asks of it); below it a polish buys nothing.
-//  - refine_condition 128: refine λ = S⁻¹r once one float solve's relative error ε_f·cond(S)
-//    can exceed 1.5e-5, 1/8 of the float demand tolerance (double: 1e6).
-//  - refine_free_commands off: float's g_F carries the rounding of the error the Newton step
-//    would correct (both ε_f·d_j|b_j|ᵀ|λ|), and with it on active-set-wls-f32 cycled to
-//    max-iterations (data/regressions/wls_f32_newton_refinement_cycles.json); float's answer to
-//    a huge λ is the effort polish.
-//  - hold_violators_at_start off: a bound the guess holds that the optimum does not has a
-//    negative multiplier float's noise (the 1024 ε_f above) can hide, and the method then stops
-//    there — exact in the one-bound-at-a-time method, best-effort 4e3 N off τ with it on a
-//    duplicated column at γ = 1e6 (soak, seed 20261215,
-//    data/regressions/wls_f32_cold_guess_holds_a_bound_its_noise_cannot_release.json). The
-//    one-bound-at-a-time method holds only the bounds its path meets.
+// The defaults above are double's, kept exactly. For float those that are multiples of rounding
+// are re-derived from ε_f = 2^-23; the values and why: docs/float32.md, 'Tolerances'. Kept cases:
+// refine_free_commands off, data/regressions/wls_f32_newton_refinement_cycles.json; hold_violators_at_start
+// off, data/regressions/wls_f32_cold_guess_holds_a_bound_its_noise_cannot_release.json.
 template <typename Scalar>
 BoxActiveSetOptions BoxActiveSetOptionsFor() {
   BoxActiveSetOptions options;
@@ -131,21 +97,12 @@ BoxActiveSetOptions BoxActiveSetOptionsFor() {
 }
 
 // Solves  min ½(u − u_p)ᵀ D (u − u_p) + ½(Bu − τ)ᵀ Γ (Bu − τ)  s.t. u̲ ≤ u ≤ ū,
-// with D = diag(1/d) and Γ⁻¹ = diag(c) given in inverse form (d ≥ 0, c ≥ 0):
-//  - WLS (Härkegård): d = 1/w_u², c = 1/(γ w_v²) — the WLS objective divided by 2;
-//  - MIN-NORM: d = 1/w_u, c = 0, which turns the second term into the constraint Bu = τ.
-// For a working set with free actuators F and held ones X, the subproblem's minimiser is
-// (stationarity in F, λ = Γ(τ − Bu) the demand multiplier):
-//   S λ = r,  S = Γ⁻¹ + B_F D_F⁻¹ B_Fᵀ (m×m),  r = τ − B_X u_X − B_F u_p,F,
-//   u_F = u_p,F + D_F⁻¹ B_Fᵀ λ,
-// so each iteration costs O(m²|F| + m³), not O(n³): the structure of allocation (m ≤ 6 axes,
-// diagonal weights, box constraints) is what makes it fast. When |F| ≤ m (WLS), the primal
-// |F|×|F| system (D_F + B_FᵀΓB_F) u_F = D_F u_p,F + B_FᵀΓ(τ − B_X u_X) is solved instead:
-// smaller, and free of the cancellation in u_p + D⁻¹Bᵀλ when λ is huge (τ far out of reach). Held actuator j has bound
-// multiplier g_j = D_j(u_j − u_p,j) − b_jᵀλ: ≥ 0 at u̲ and ≤ 0 at ū at the optimum.
-// d_j = 0 (an infinitely expensive actuator) keeps u_j at u_p,j, or at the nearest bound.
-// In double or float (the "-f32" allocators, which normalise and convert at their boundary);
-// instantiated for both in box_active_set.cpp.
+// D = diag(1/d), Γ⁻¹ = diag(c) (d, c ≥ 0): WLS d = 1/w_u², c = 1/(γ w_v²) (its objective / 2);
+// MIN-NORM d = 1/w_u, c = 0 (the constraint Bu = τ). Per working set (free F, held X):
+//   S λ = r,  S = Γ⁻¹ + B_F D_F⁻¹ B_Fᵀ (m×m),  r = τ − B_X u_X − B_F u_p,F,  u_F = u_p,F + D_F⁻¹ B_Fᵀ λ,
+// or the primal |F|×|F| system when |F| ≤ m (WLS). Bound multiplier g_j = D_j(u_j − u_p,j) − b_jᵀλ,
+// ≥ 0 at u̲, ≤ 0 at ū; d_j = 0 keeps u_j at u_p,j or the nearest bound. See docs/active-set-wls.md,
+// 'The method'. Instantiated for double and float in box_active_set.cpp.
 template <typename Scalar>
 class BasicBoxActiveSet {
  public:
@@ -164,11 +121,9 @@ class BasicBoxActiveSet {
     if (schur_.rows() != axes || candidate_.size() != actuators) ResizeWorkspace(axes, actuators);
   }
 
-  // Runs the method from `u` (clamped into the box first) and the working set `state` (entries
-  // kAtLower/kAtUpper are held at their bound; kPinned is recomputed: exactly the actuators
-  // with u̲ = ū, held there). On return u, state, the
-  // demand multiplier λ and the bound multipliers hold the last iterate. Returns kExact at a KKT
-  // point, kMaxIterations at the cap. *iterations = working-set changes.
+  // Runs the method from `u` (clamped into the box) and the working set `state` (kAtLower/kAtUpper
+  // held; kPinned recomputed as u̲ = ū). On return u, state, λ and g hold the last iterate.
+  // Returns kExact at a KKT point, kMaxIterations at the cap. *iterations = working-set changes.
   Status Solve(const Matrix& B, const Vector& tau, const Vector& lower,
                const Vector& upper, const Vector& preferred,
                const Vector& inverse_actuator_weight, const Vector& inverse_demand_weight,
@@ -179,10 +134,9 @@ class BasicBoxActiveSet {
   // Bu) was formed from (or that RecoverMultipliers() formed it from) — the demand miss, so
   // that a caller need not form Bu again.
   const AxisVector& demand_residual() const { return residual_; }
-  // The caller's name for the B, d and c of the next Solve() (WLS callers whose problem stays
-  // the same across cycles): a non-zero key equal to the one given with the problem the
-  // factors were built from promises the same bytes, and the comparison is skipped; 0 (the
-  // default, and after each Solve()) compares them.
+  // The caller's name for the B, d and c of the next Solve() (WLS, a problem that stays the same
+  // across cycles): a non-zero key equal to the factors' promises the same bytes and skips the
+  // comparison; 0 (the default, and after each Solve()) compares them.
   void NameNextProblem(std::uint64_t key) { next_problem_key_ = key; }
   const Vector& bound_multiplier() const { return gradient_; }  // g, n (0 where free)
   int subproblem_rank() const { return rank_; }
@@ -191,12 +145,10 @@ class BasicBoxActiveSet {
   // tolerance), leaving a direction no free actuator can act along.
   // (Equality subproblems use FreeColumnQr, WLS ones S.)
   void RemoveFreeRange(AxisVector& direction) const;
-  // Anti-cycling memory (see Solve()): the actuator released just before the last iteration of
-  // the last Solve() (−1: none), which that iteration let stay free on the bound it left.
-  // ResumeReleased() hands it to the next Solve() only: resuming from that Solve()'s own answer
-  // and working set, its first iteration is then the last one again (0 changes).
-  // Likewise whether the last Solve() met a working set again (its answer then keeps minimisers
-  // beyond a bound by up to zero_step_tolerance clamped onto it; a resumed Solve() starts so).
+  // Anti-cycling memory (see Solve()): the actuator released just before the last iteration (−1:
+  // none), left free on the bound it left, and whether a working set was met again (then minimisers
+  // beyond a bound by ≤ zero_step_tolerance are clamped). ResumeReleased() hands them to the next
+  // Solve() only, so that resuming from this answer takes 0 changes.
   Eigen::Index last_released() const { return last_released_; }
   bool last_released_from_upper() const { return last_released_from_upper_; }
   bool last_cycled() const { return last_cycled_; }
@@ -206,11 +158,9 @@ class BasicBoxActiveSet {
     resume_cycling_ = cycled;
   }
   long factorizations() const { return factorizations_; }  // times S was built and factored (not found kept)
-  // WLS: the working-set changes of the effort polish the last Solve() kept (not in its
-  // *iterations, which count the WLS method's), or −1 when none was run or kept. When one was
-  // kept, Solve()'s u and state are the polished answer and these the WLS method's own, where a
-  // warm start resumes: from the polished point the WLS iteration, whose multipliers cannot
-  // resolve the effort, may move again, and the polish back (a cycle of two changes per cycle).
+  // WLS: working-set changes of the effort polish the last Solve() kept (not in *iterations), or
+  // −1. When kept, Solve()'s u and state are polished and these are the WLS method's own, where a
+  // warm start resumes: else the WLS iteration and the polish would undo each other every cycle.
   int polish_changes() const { return polish_changes_; }
   const Vector& unpolished_u() const { return polish_start_u_; }
   const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& unpolished_state() const { return polish_start_state_; }
@@ -249,10 +199,8 @@ class BasicBoxActiveSet {
     }
   }
   void ResizeWorkspace(int axes, int actuators);  // Resize() when the sizes change
-  // D_j·x = x/d_j (D = W = W_u²·diag(w), d its inverse): in double, x times D_j formed with the problem
-  // (the divisions, one per held actuator in each multiplier pass and per free one in the
-  // primal right-hand side, had been the cycle's longest-latency operations); float divides,
-  // as ApplyDemandWeight does, for the same reason.
+  // D_j·x = x/d_j (D = W = W_u²·diag(w), d its inverse): double multiplies by D_j formed with the
+  // problem, keeping divisions off the multiplier passes; float divides, as ApplyDemandWeight does.
   Scalar Effort(Scalar x, const Vector& d, Eigen::Index j) const {
     if constexpr (std::is_same_v<Scalar, double>) {
       return x * actuator_weight_[j];

@@ -15,24 +15,15 @@
 
 namespace ftalloc {
 
-// How B⁺ is computed. All work on the normalised system A = (B/s)·D, s = max|B_ij|,
-// D = diag(sqrt(ω/ω_max)) (ω = W⁻¹), so that B⁺ = D·A⁺/s (the weighted Moore–Penrose inverse):
-//   kSvd          R-SVD: Householder QR Aᵀ = Q R (n×m), then the SVD R = U Σ Vᵀ (m×m):
-//                 A⁺ = Q U Σ⁺ Vᵀ. Singular values σ_i ≤ δ σ_max are dropped.
-//   kCod          complete orthogonal decomposition: QR of Aᵀ with column pivoting over the axes,
-//                 Aᵀ Π = Q [R11 R12; 0 R22], R22 dropped where |R_kk| ≤ δ |R_00|, then the QR
-//                 [R11 R12]ᵀ = Z T of what is left: A⁺ = Q₁ T⁻¹ Zᵀ Πᵀ (the least-squares
-//                 minimum-norm solution of the rank-k part).
-//   kCholesky     the normal equations of eq. 37: G = A Aᵀ (m×m) by Cholesky with diagonal
-//                 pivoting, Π G Πᵀ ≈ L Lᵀ, stopped at the first pivot ≤ δ² max diag G (rank k);
-//                 A⁺ = Aᵀ G⁺ with G⁺ = Πᵀ L⁻ᵀL⁻¹ Π at full rank, Πᵀ L (LᵀL)⁻² Lᵀ Π (L m×k)
-//                 after rank loss, so the dependent axes share the demand in least squares as
-//                 with the SVD. Squares κ(A) (κ(LᵀL) = κ(A)² too).
-//   kEigen        the normal equations by the symmetric eigen-decomposition G = A Aᵀ = V Λ Vᵀ
-//                 (the method of WeightedPseudoInverse, here factored every call and in any
-//                 scalar): A⁺ = Aᵀ V Λ⁺ Vᵀ, eigenvalues λ_i ≤ δ² λ_max dropped. Squares κ(A).
-//   kPrecomputed  B⁺ (n×m) formed once by kSvd and kept while B and W⁻¹ stay the same (byte for
-//                 byte); each cycle is then one matrix–vector product. For constant B.
+// How B⁺ = D·A⁺/s is computed: A = (B/s)·D, s = max|B_ij|, D = diag(√(ω/ω_max)), ω = W⁻¹; δ the
+// rank threshold (docs/pseudo-inverse.md, 'The factorizations'):
+//   kSvd          QR Aᵀ = QR, SVD R = UΣVᵀ: A⁺ = QUΣ⁺Vᵀ, σ_i ≤ δσ_max dropped.
+//   kCod          pivoted QR AᵀΠ = Q[R11 R12; 0 R22], R22 dropped where |R_kk| ≤ δ|R_00|,
+//                 [R11 R12]ᵀ = ZT: A⁺ = Q₁T⁻¹ZᵀΠᵀ (minimum-norm least squares of the rank-k part).
+//   kCholesky     pivoted Cholesky of G = AAᵀ to a pivot ≤ δ² max diag G; after rank loss
+//                 G⁺ = ΠᵀL(LᵀL)⁻²LᵀΠ (least squares, as the SVD). A⁺ = AᵀG⁺. Squares κ(A).
+//   kEigen        G = VΛVᵀ every call: A⁺ = AᵀVΛ⁺Vᵀ, λ_i ≤ δ²λ_max dropped. Squares κ(A).
+//   kPrecomputed  B⁺ by kSvd, kept while B and W⁻¹ stay byte for byte: one product per cycle.
 enum class PseudoInverseMethod { kSvd, kCod, kCholesky, kPrecomputed, kEigen };
 std::string_view ToString(PseudoInverseMethod method) noexcept;  // "svd", "cod", ...
 

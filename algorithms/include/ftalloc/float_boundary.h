@@ -10,24 +10,12 @@
 
 namespace ftalloc {
 
-// With s_B = max|B_ij|, s_u = max_j max(|u̲_j|, |ū_j|, |u_p,j|) and d_max = max d_j (each 1 when
-// 0), the change of variables u = s_u u', B = s_B B', τ = s_B s_u τ' maps
-//   ½(u − u_p)ᵀ diag(1/d)(u − u_p) + ½(Bu − τ)ᵀ diag(1/c)(Bu − τ)
-// to s_u²/d_max times the same objective in (B', u', τ') with d' = d/d_max and
-// c' = c/(s_B² d_max) (BoxActiveSet's form; MIN-NORM has c = 0). Every entry of B', u̲', ū', u_p'
-// is then in [−1, 1] and d' in [0, 1] — a positive inverse weight below float's smallest normal
-// after normalisation (1e-38 of the largest) is raised to FLT_MIN, not flushed to 0: the actuator
-// stays mobile where it must move (SLS's weight-free stage 1), and nowhere else does float
-// resolve the difference (float_boundary.cpp). The multipliers of
-// the stated problem are λ = λ'·s_u/(s_B d_max) and g = g'·s_u/d_max.
-// A demand beyond kFarDemand = 1e12 × what the normalised box can reach is scaled down to it in
-// double before the conversion: the minimiser then depends only on τ's direction, to within
-// reach/‖τ‖ = 1e-12 relative, below float's rounding (MIN-NORM/SLS: τ* of an unattainable τ;
-// WLS: the effort term's share), and τ' cannot overflow. c' is clamped into [1e-20, 1e30] and
-// W_v' = W_v / max W_v to ≥ 1e-18, bounds beyond which the answer no longer changes in float
-// (derivations in float_boundary.cpp), so every valid double problem has a float image; Load()
-// still refuses a non-finite converted entry, naming the field. Allocation-free after the first
-// Load() of a size.
+// u = s_u u', B = s_B B', τ = s_B s_u τ' (s_B = max|B_ij|, s_u = max_j max(|u̲_j|, |ū_j|, |u_p,j|),
+// d_max = max d_j; each 1 when 0) maps BoxActiveSet's objective to s_u²/d_max times the same in
+// (B', u', τ') with d' = d/d_max, c' = c/(s_B² d_max); back: λ = λ'·s_u/(s_B d_max), g = g'·s_u/d_max.
+// d' below FLT_MIN is raised to FLT_MIN (stays mobile); τ beyond kFarDemand × reach is scaled down;
+// c' and W_v' are clamped where float's answer no longer changes (float_boundary.cpp), so every
+// valid double problem has a float image. See docs/float32.md, 'The boundary of the active sets'.
 class FloatBoundary {
  public:
   using Matrix = ScalarTypes<float>::Matrix;

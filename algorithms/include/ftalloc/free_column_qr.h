@@ -7,25 +7,12 @@
 
 namespace ftalloc {
 
-// For the free actuators F of a working set (D = diag(1/d), d > 0):
-//   min ½(u_F − u_p,F)ᵀ D_F (u_F − u_p,F)  s.t.  B_F (u_F − u_p,F) = r.
-// With z = D_F^½(u_F − u_p,F) and A = D_F^-½ B_Fᵀ = diag(√d_F) B_Fᵀ (|F|×m) it is
-//   min ‖z‖  s.t.  Aᵀz = r,
-// solved from Householder QR with column pivoting, A P = Q R (Golub & Van Loan §5.4.1): z =
-// Q [R₁₁⁻ᵀ(Pᵀr)₁..ₖ; 0]. That is backward stable — B u meets τ to the rounding of ‖B‖‖u‖
-// whatever B's condition number — where the normal equations S = AᵀA = B_F D_F⁻¹ B_Fᵀ square
-// it: at cond(B) ≈ 1e7 they miss an attainable τ by 1e-9 of the force scale.
-// The multiplier λ with u_F − u_p,F = D_F⁻¹B_Fᵀλ is returned as the minimum-norm one (unique
-// when B_F has rank m; on a rank-deficient B_F from the rows of R that were kept).
-// WLS's subproblem is the same with the demand's inverse weights c = diag(Γ⁻¹) > 0 (box_active_set.h):
-//   min ½(u_F − u_p,F)ᵀ D_F (u_F − u_p,F) + ½ eᵀΓe,  e = r − B_F(u_F − u_p,F),
-// whose multiplier λ = Γe solves Sλ = r with S = Γ⁻¹ + B_F D_F⁻¹ B_Fᵀ = AᵀA for the stacked
-// A = [diag(√d_F) B_Fᵀ; diag(√c)] ((|F|+m)×m), and z = Aλ is again the minimum-norm solution of
-// Aᵀz = r: its first |F| entries give u_F − u_p,F = D_F^-½ z_F. Factoring A rather than S
-// halves the condition number's exponent: a direction of S at 5e-6 of its largest eigenvalue
-// (below float's rounding of S) is one at 2.2e-3 of A's largest singular value (well above it).
-// Sized once by Resize(); Factor() and Solve() allocate nothing. In double or float (the
-// "-f32" allocators), instantiated for both in free_column_qr.cpp.
+// For the free actuators F (D = diag(1/d), d > 0): min ½(u_F − u_p,F)ᵀD_F(u_F − u_p,F) s.t.
+// B_F(u_F − u_p,F) = r, i.e. min ‖z‖ s.t. Aᵀz = r, z = D_F^½(u_F − u_p,F), A = diag(√d_F)B_Fᵀ, by
+// column-pivoted Householder QR: backward stable, where the normal equations S = AᵀA square cond(B).
+// WLS (c = diag(Γ⁻¹) > 0) stacks A = [diag(√d_F)B_Fᵀ; diag(√c)], so S = Γ⁻¹ + B_F D_F⁻¹B_Fᵀ = AᵀA.
+// λ is the minimum-norm multiplier. See docs/min-norm-and-sls.md, 'The equality subproblem by QR'.
+// Allocation-free after Resize(); instantiated for double and float in free_column_qr.cpp.
 template <typename Scalar>
 class BasicFreeColumnQr {
  public:

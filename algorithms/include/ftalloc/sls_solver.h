@@ -6,37 +6,10 @@
 
 namespace ftalloc {
 
-// Solves the lexicographic problem of DESIGN.md:
-//   1. τ* = B u₁ with u₁ ∈ argmin ‖W_v(Bu − τ)‖ over the box, and
-//   2. min ½(u − u_p)ᵀ D (u − u_p) s.t. Bu = τ*, u̲ ≤ u ≤ ū  (MIN-NORM with τ*),
-// which is MIN-NORM itself whenever τ is attainable (then τ* = τ).
-// Stage 1 runs BoxActiveSet on ½(u−u_p)ᵀD₁(u−u_p) + ½(Bu−τ)ᵀ(W_v²/ε)(Bu−τ) with
-// D₁⁻¹ = diag(range_j²)/max (the actuators D lets move; the weights do not change τ*, and their
-// dynamic range would) and ε = stage_one_regularization · max_i (B D₁⁻¹ Bᵀ)_ii: strictly convex,
-// so the primal active set cannot cycle, and B u₁ is the closest attainable τ* to within O(ε)
-// (the penalty form of the lexicographic problem's first stage). Stage 1's answer is then
-// polished (ClosestAttainablePolish): for its final working set the exact first stage is a
-// least-squares problem, τ* = B_X u_X + P_range(W_v B_F)(τ − B_X u_X), solved by QR; when the
-// corrected command is still in the box and the working set still satisfies stage 1's KKT
-// conditions (else a few steps of the exact stage 1's active set from there get it back), τ*
-// is the closest attainable point to rounding, independent of where stage 1 started (warm =
-// cold). That is done when τ is unattainable (stage 1 missed it by more than
-// attainable_tolerance, or stage 2 could not meet it). Stage 2 then solves MIN-NORM with the
-// equality Bu = τ* exactly (τ when stage 1 nearly met it, else the polished B u₁, or B u₁
-// where the polish fails), from stage 1's point and working set (usually 0–1 iterations).
-// When τ is unattainable, τ* lies on a face of the attainable set B·box whose outward normal is
-// ν = W_v²(τ − τ*). Every minimiser of stage 1 holds the actuators with b_jᵀν ≠ 0 at the bound
-// that pushes towards τ (they span the face's normal), so stage 2 pins them there ("face
-// reduction") and solves MIN-NORM over the others, whose columns span the face. Without this,
-// the bounds of those actuators and Bu = τ* are linearly dependent (LICQ fails), the
-// multipliers are not unique and the active set can cycle (the vehicles' twin fins). The
-// full problem's multipliers are then λ = λ_face + αν̂ with the smallest α ≥ 0 that gives the
-// pinned actuators multipliers of the right sign. If stage 2 still stalls, or misses τ*, it is
-// retried without the reduction, and failing that stage 1's answer is returned (the allocators
-// say "penalty-stage answer"): its τ* is the closest attainable to about 1e-10, but its effort
-// is D₁'s, not the stated weights', and no multipliers are reported (zeros). On the shipped vehicles and the
-// property suites it no longer occurs (tests: ExactAgreement.SlsExactStageAnswersEveryVehicleDemand,
-// ExactAllocators.SlsAnswersSatisfyBothStagesOptimalityWhenUnattainable).
+// SLS (DESIGN.md): τ* = B u₁, u₁ ∈ argmin ‖W_v(Bu − τ)‖ over the box, then MIN-NORM on τ*:
+// min ½(u − u_p)ᵀD(u − u_p) s.t. Bu = τ*, u̲ ≤ u ≤ ū (τ* = τ when τ is attainable).
+// Stage 1: a penalty problem, polished to the exact τ*; stage 2 pins the face of B·box so its
+// multipliers are unique. Derivation and fallbacks: docs/min-norm-and-sls.md, 'Stage 1', 'Stage 2'.
 struct SlsOptions {
   BoxActiveSetOptions active_set;
   // ε of stage 1, relative to the largest diagonal entry of B D⁻¹ Bᵀ (on a row whose entry is
@@ -48,33 +21,21 @@ struct SlsOptions {
   double attainable_tolerance = 1e-6;
   // Stage 2's answer is kept only if it meets τ to this (relative, as demand_tolerance).
   double equality_tolerance = 1e-9;
-  // Face reduction: an actuator stage 1 holds at a bound is pinned there for stage 2 when the
-  // demand pushes it outward, b_jᵀν (ν = W_v²(τ − Bu₁)), by more than face_cosine·‖b_j‖‖ν‖
-  // (stage 1 resolves b_jᵀν to about 1e-10 of that) and more than face_dominance·ε times what
-  // its effort term could pull over its range, (|u_j − u_p,j| + ū_j − u̲_j)/d_j (on the face
-  // b_jᵀν is O(ε·that), off it O(‖b_j‖‖ν‖)).
+  // Face reduction: a held actuator is pinned for stage 2 when b_jᵀν (ν = W_v²(τ − Bu₁)) exceeds
+  // face_cosine·‖b_j‖‖ν‖ (stage 1 resolves it to ~1e-10 of that) and face_dominance·ε·(|u_j − u_p,j|
+  // + ū_j − u̲_j)/d_j (on the face b_jᵀν is O(ε·that), off it O(‖b_j‖‖ν‖)).
   double face_cosine = 1e-8;
   double face_dominance = 1e3;
   // Working-set changes allowed to stage 2 before stage 1's answer is kept; 0 means 2n + 4.
-  // From stage 1's point stage 2 usually needs 0–1; but where B is nearly rank-deficient
-  // stage 1 meets τ only to ~1e-8, and stage 2 first releases a bound per weak direction to
-  // close that gap (MIN-NORM's inconsistency releases), then finishes: 14 changes on a 4×9 B of
-  // condition 1e8 with a duplicated column, where n + 4 = 13 ended in "unattainable"
-  // (data/regressions/min_norm_stage_two_cap_duplicated_column_cond_1e8.json).
+  // Usually 0–1, but near rank deficiency stage 2 first releases a bound per weak direction:
+  // 14 on a 4×9 B of cond 1e8 (data/regressions/min_norm_stage_two_cap_duplicated_column_cond_1e8.json).
   int stage_two_max_iterations = 0;
 };
 
-// The defaults above are double's (kept exactly). For float, those that are multiples of
-// rounding are re-derived from ε_f = 2^-23 ≈ 1.19e-7, with the active set's own
-// (BoxActiveSetOptionsFor<float>):
-//  - stage_one_regularization 64 ε_f = 7.6e-6: ε must stay well above float's rounding so that
-//    S (condition up to 1/ε ≈ 1.3e5) is resolved, with λ refined (ε_f·1.3e5 = 1.6e-2 contraction
-//    per refinement step); it shifts τ* by about this fraction, below the 1024 ε_f demand
-//    tolerance (double: 1e-12, S's condition below 1e12).
-//  - attainable_tolerance 8192 ε_f = 9.8e-4: 128 × ε of stage 1 (double: 1e6 × its 1e-12).
-//  - equality_tolerance 1024 ε_f = 1.2e-4: the float allocators' demand tolerance (double 1e-9).
-//  - face_cosine 8192 ε_f = 9.8e-4: stage 1 resolves b_jᵀν only to about its ε (7.6e-6) in
-//    float, so 128 × that (double: 1e-8, 100 × its 1e-10). face_dominance is a ratio, kept.
+// double's defaults are kept exactly; for float those that are multiples of rounding are
+// re-derived from ε_f = 2^-23 (table: docs/float32.md, 'Tolerances'). ε = 64 ε_f keeps S
+// (condition ≤ 1/ε) resolved in float; attainable_tolerance and face_cosine are 128 × ε (stage 1
+// resolves b_jᵀν only to ~ε); equality_tolerance is float's demand tolerance 1024 ε_f.
 template <typename Scalar>
 SlsOptions SlsOptionsFor() {
   SlsOptions options;

@@ -1,25 +1,10 @@
 // The Cholesky factors of the WLS active set's subproblems for one problem (B, D, Γ⁻¹), kept
 // per free set: S = Γ⁻¹ + B_F D_F B_Fᵀ (m×m) or the primal H_FF = D_F⁻¹ + B_FᵀΓB_F (|F|×|F|).
-//
-// Both depend only on B, the weights and the free set F — not on τ, u_p or the bounds — and a
-// vehicle's B and weights stay the same from cycle to cycle while τ moves, so the few free sets
-// its demands visit recur: at (6,8) on a fixed B, a cold solve factors about 2.4 times, the
-// all-free S first every time. A factor found here is the very matrix the factorization would
-// compute again (the same operations on the same bits), so the answers are unchanged bit for
-// bit; only the work goes. The owner (BasicBoxActiveSet::Solve()) forgets every factor when B,
-// d or c change.
-//
-// Capacity and storage are fixed (kCapacity entries of m×m ≤ 6×6, inside the object): no heap use.
-// It is two-way set-associative: a free set's mask, hashed, picks one of kSets sets of two
-// entries, and a new factor replaces the older of the two — so a lookup compares two keys, not
-// up to kCapacity (a linear scan of 64 cost a cold (6,8) solve ~390 instructions).
-// Deterministic. 256 entries (about 89 KB in double, 50 KB in float): random demands on a fixed
-// (6,8) B end on 115 different free sets (and pass through others); with 64 entries a cold
-// solve still factored 0.59 times on its second pass over 512 of them, with 256 0.018 times
-// (bench/README.md, 2026-12-22 "third"). Clear() is a new generation (entries of an older one
-// are empty), not kCapacity writes.
-// The free set is a 64-bit mask, so problems with more than 64 actuators are not cached
-// (IsCacheable()).
+// Both depend only on B, the weights and F (not τ, u_p, bounds), so a found factor is the same
+// bits as a new one; the owner (BasicBoxActiveSet::Solve()) clears it when B, d or c change.
+// Fixed storage, no heap; two-way set-associative on the hashed free-set mask (a lookup compares
+// two keys). 256 entries (≈ 89 KB double): random demands on a fixed (6,8) B end on ~115 free
+// sets. Clear() starts a new generation. Masks are 64-bit: > 64 actuators are not cached.
 #pragma once
 
 #include <Eigen/Core>
