@@ -178,14 +178,11 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
       const auto diagonal = llt_.matrixLLT().diagonal().cwiseAbs();
       refine_ = schur_factored && diagonal.maxCoeff() > std::sqrt(options_.refine_condition) * diagonal.minCoeff();
       rank_ = static_cast<int>(schur_.rows());
-      // Refinement contracts the error where ε·cond(S) ≤ 1e-2 (double, nearly always; float
-      // with a tiny Γ⁻¹, often not). Beyond that — and where Cholesky failed — S's square root
-      // A = [diag(√d_F)B_Fᵀ; diag(√c)] by column-pivoted QR (FreeColumnQr: cond(A) = √cond(S)).
-      // An eigen-decomposition of S with its negligible eigenvalues dropped did this before and
-      // lost, in float, a direction at 5e-6 of S's largest eigenvalue that only a free actuator
-      // supplies (data/regressions/wls_f32_free_actuator_direction_dropped_by_schur_eigen_fallback.json);
-      // reverting an ill-conditioned primal system split twin fins in float (u_F = u_p +
-      // D_F B_Fᵀλ treats parallel columns alike, whatever λ's accuracy).
+      // Refinement contracts the error where ε·cond(S) ≤ 1e-2; beyond that, or where Cholesky
+      // failed, S's square root A = [diag(√d_F)B_Fᵀ; diag(√c)] is factored by column-pivoted QR
+      // (cond(A) = √cond(S)). Dropping S's small eigenvalues instead loses free-actuator directions
+      // in float (data/regressions/wls_f32_free_actuator_direction_dropped_by_schur_eigen_fallback.json);
+      // the ill-conditioned primal system would split twin fins (u_F = u_p + D_F B_Fᵀλ does not).
       const Scalar schur_condition = Eigen::numext::abs2(diagonal.maxCoeff() / diagonal.minCoeff());
       schur_by_qr_ = !schur_factored || !(schur_condition * std::numeric_limits<Scalar>::epsilon() <= Scalar(1e-2));
       if (schur_by_qr_) {
@@ -296,19 +293,11 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
   return internal::AllFinite(candidate_) && internal::AllFinite(lambda_);
 }
 
-// u_F = u_p,F + D_F⁻¹B_Fᵀλ sums terms of size d_j|b_j|ᵀ|λ|; when τ is far out of reach (λ =
-// Γ(τ − Bu) huge) they cancel to a small u_j, which keeps their rounding, ε·d_j|b_j|ᵀ|λ|, in any
-// direction — and along B_F's strong directions the gradient multiplies it by γ|b|²: on a 2×5
-// B of condition 1e8 at γ = 1e6, τ 3.6 out of reach, the free actuators' g_F = D_F(u_F − u_p,F)
-// − B_FᵀΓ(τ − Bu) was 2.4× the 1e-9·H_jj·range of the KKT property (soak, 20000 cases).
-// Refining λ does not help (it moves u and λ together, leaving that rounding). One Newton step
-// on the subproblem does: g_F formed from u (rounding ε·|b_j|ᵀ|λ| in g, not in u),
-// δu_F = −H_FF⁻¹g_F with H_FF⁻¹ = D_F⁻¹ − D_F⁻¹B_Fᵀ S⁻¹ B_F D_F⁻¹ (Woodbury, S's factor), which
-// leaves u_F's error along the strong directions at that rounding over γ|b|². Only where the
-// cancellation costs more than 16 bits of u_j's range (kCancellationBits): below that u_F is
-// within 2¹⁶ε = 1.5e-11 of the range (double) without it. On the paper AUV's unattainable
-// demands it runs in about half of the subproblems (d_j|b_j|ᵀ|λ| up to 1e6 ranges); on the
-// random WLS sets in none.
+// u_F = u_p,F + D_F⁻¹B_Fᵀλ sums terms of size d_j|b_j|ᵀ|λ|; for a huge λ (τ far out of reach) they
+// cancel to a small u_j that keeps their rounding ε·d_j|b_j|ᵀ|λ|, which the gradient multiplies by
+// γ|b|². Refining λ cannot remove it (u and λ move together); one Newton step can: g_F formed from
+// u, δu_F = −H_FF⁻¹g_F, H_FF⁻¹ = D_F⁻¹ − D_F⁻¹B_FᵀS⁻¹B_F D_F⁻¹ (Woodbury, S's factor). Run only past
+// kCancellationBits = 16 bits of u_j's range: below, u_F is within 2¹⁶ε = 1.5e-11 of it (double).
 template <typename Scalar>
 void BasicBoxActiveSet<Scalar>::RefineFreeCommands(const Matrix& B, const Vector& tau, const Vector& lower,
                                                    const Vector& upper, const Vector& preferred, const Vector& d,
@@ -406,15 +395,11 @@ bool BasicBoxActiveSet<Scalar>::SolveSchurMultiplier(const Matrix& B, const Vect
   return internal::AllFinite(lambda_);
 }
 
-// The held actuator whose multiplier is the most negative beyond its rounding, or −1. Two
-// roundings count: that of its own two terms, D_j⁻¹(u_j − u_p,j) and b_jᵀλ (multiplier_tolerance
-// of multiplier_scale_; not of the largest over all actuators: with weights spread over 1e4 that
-// hid multipliers of the light actuators whose release moves τ_achieved by 1e-3, in float), and
-// (WLS) that of λ. A multiplier no more negative than its rounding is no reason to release the
-// bound: releasing it would move u_j outward, block at once, and cycle. λ = Γ(τ − Bu) formed
-// from u carries the rounding of τ − Bu, about ε_mach(‖τ‖∞ + Σ‖b_j‖∞|u_j|), times Γ: large when
-// Γ is (SLS's penalty stage, Γ ~ 1e12; WLS at γ = 1e8), so its noise is |b_j|ᵀ|Γ|·rounding; λ
-// solved from Sλ = r is far more accurate (SolvedMultiplierNoise).
+// The held actuator whose multiplier is the most negative beyond its rounding, or −1 (releasing
+// on rounding moves u_j outward, blocks at once and cycles). Rounding: multiplier_tolerance of
+// its own two terms (not of the largest over all actuators, which hides light actuators when
+// weights spread over 1e4) and, WLS, λ's: |b_j|ᵀ|Γ|·ρ when λ = Γ(τ − Bu) is formed from u
+// (large at Γ ~ 1e12), far less when solved from Sλ = r (SolvedMultiplierNoise).
 template <typename Scalar>
 Eigen::Index BasicBoxActiveSet<Scalar>::MostNegativeMultiplier(const Matrix& B, const Vector& tau, const Vector& c,
                                                               const Vector& u,
@@ -592,17 +577,11 @@ Status BasicBoxActiveSet<Scalar>::PolishEffort(const Matrix& B, const Vector& lo
   return residual_.template lpNorm<Eigen::Infinity>() <= rounding ? Status::kExact : Status::kBestEffort;
 }
 
-// The rounding in b_jᵀλ when λ was solved from Sλ = r (not formed from u). Two roundings reach
-// it through S⁻¹: that of r = τ − B_X u_X − B_F u_p,F, ‖δr‖₂ ≤ √m·ρ with ρ the per-axis
-// rounding the caller passes (4ε(‖τ‖∞ + Σ‖b_k‖∞|u_k|)), and the solve's:
-//  - one Cholesky solve (cond(S) below refine_condition): backward error (S + δS)λ̂ = r with
-//    ‖δS‖₂ ≤ 4mε‖S‖ (‖S‖ ≤ m·max S_ii for S positive definite), so
-//    |b_jᵀδλ| ≤ ‖S⁻¹b_j‖₂(√m ρ + 4mε‖S‖‖λ‖);
-//  - refined to convergence: the refinement residual ρ' = (τ − Bu) − Γ⁻¹λ is formed to
-//    √m ρ + 4ε‖Γ⁻¹λ‖, and the last correction (≤ 4ε‖λ‖∞) is left out:
-//    |b_jᵀδλ| ≤ ‖S⁻¹b_j‖₂(√m ρ + 4ε‖Γ⁻¹λ‖) + 4ε‖λ‖‖b_j‖.
-// Where B_F D_F B_Fᵀ dominates Γ⁻¹ (γ|b|² ≫ w²) this is far below Γ·ρ, the noise of
-// λ = Γ(τ − Bu) formed from u.
+// The rounding in b_jᵀλ when λ was solved from Sλ = r (not formed from u), through S⁻¹ from
+// r's rounding ‖δr‖₂ ≤ √m·ρ (ρ = 4ε(‖τ‖∞ + Σ‖b_k‖∞|u_k|), from the caller) and the solve's:
+//  - one Cholesky solve, ‖δS‖₂ ≤ 4mε‖S‖, ‖S‖ ≤ m·max S_ii: |b_jᵀδλ| ≤ ‖S⁻¹b_j‖₂(√m ρ + 4mε‖S‖‖λ‖);
+//  - refined: |b_jᵀδλ| ≤ ‖S⁻¹b_j‖₂(√m ρ + 4ε‖Γ⁻¹λ‖) + 4ε‖λ‖‖b_j‖ (the last correction left out).
+// Where B_F D_F B_Fᵀ dominates Γ⁻¹ this is far below Γ·ρ, the noise of λ = Γ(τ − Bu).
 template <typename Scalar>
 Scalar BasicBoxActiveSet<Scalar>::SolvedMultiplierNoise(const Matrix& B, const Vector& c, Eigen::Index j,
                                                         Scalar residual_rounding) {
@@ -732,17 +711,10 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
                               : -1;
   bool released_from_upper = resume_released_from_upper_;
   resume_released_ = -1;
-  // Cycling: a working set met again (kCycleMemory fingerprints of the last ones, kept once a
-  // solve runs past kCycleWatchAfter changes; most end before). On a degenerate vertex, where
-  // an actuator's minimiser lies beyond its bound by about the bound tolerance and the
-  // multipliers of two bounds are not unique (τ on the boundary of the attainable set, float),
-  // holding it there and releasing the other can return to the same working set with the
-  // objective unchanged: 4-cycles until max-iterations (float MIN-NORM on a cond-1.4 2×19 B, a
-  // boundary demand; soak, seed 20261215). Once seen, a minimiser beyond a bound by up to
-  // zero_step_tolerance of the range is clamped onto it (rounding at the subproblem's
-  // condition, as for one already on its bound) instead of blocking; a working set met again
-  // after that ends the solve with max-iterations at once (a 4-cycle of MIN-NORM's
-  // inconsistency releases on a cond-1e8 B had spent the whole cap, 38 changes).
+  // Cycling: a working set met again (kCycleMemory fingerprints, watched after kCycleWatchAfter
+  // changes), e.g. on a degenerate vertex where two bounds' multipliers are not unique. Once
+  // seen, minimisers beyond a bound by ≤ zero_step_tolerance·range are clamped instead of
+  // blocking; a working set met again after that ends the solve with max-iterations at once.
   std::array<std::uint64_t, kCycleMemory> seen{};
   int seen_count = 0;
   bool cycling = resume_cycling_;
@@ -768,14 +740,10 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
     last_cycled_ = cycling;
     if (!SolveSubproblem(B, tau, lower, upper, preferred, d, c, u, state, equality)) return Status::kNumericalFailure;
     // The largest step towards the subproblem's minimiser that stays in the box (eq. 47).
-    // Anti-cycling: the actuator released last cannot block at the bound it left. With LICQ, releasing a bound whose
-    // multiplier is negative moves it inward; if its minimiser lies outward instead, that is
-    // rounding or a degenerate vertex (non-unique multipliers, e.g. twin columns or a unique
-    // feasible point), where holding it again would block a zero step, release it again and
-    // cycle. It stays free, clamped onto its bound. Likewise any minimiser beyond a bound by no
-    // more than rounding (bound_tolerance of the range) is clamped rather than blocking, and so
-    // is one that already sits on the bound and would block a zero step (zero_step_tolerance:
-    // two such actuators otherwise hold and release each other in turn on a degenerate face).
+    // Anti-cycling: the actuator released last cannot block at the bound it left (an outward
+    // minimiser after a negative multiplier is rounding or a degenerate vertex); it stays free,
+    // clamped. A minimiser beyond a bound by ≤ bound_tolerance·range, or by ≤ zero_step_tolerance·
+    // range when it already sits there (else two actuators trade the bound forever), is clamped too.
     Scalar step = 1.0;
     Eigen::Index blocking = -1;
     bool blocking_at_upper = false;
@@ -901,15 +869,11 @@ Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, cons
       HeldMultipliers(B, preferred, d, u, state, &any_negative);
       if (any_negative) release = MostNegativeMultiplier(B, tau, c, u, state, equality);
     }
-    // A free actuator the zero-step rule clamped onto its bound (minimiser beyond it by more
-    // than bound_tolerance) leaves the others at the minimiser for its unclamped value, which
-    // is not this iterate's: with no multiplier left to release, it is held there and the
-    // subproblem solved again (its multiplier then decides), unless a cycle was seen (this
-    // Solve() or, resumed, the last). The one released last is held only beyond the zero-step
-    // slack (WLS; MIN-NORM's anti-cycling rule keeps it free). In float the rule's 1e-3 of the range had left a 1×3 WLS answer with
-    // the wrong actuator on its bound: cold exact (miss 7.8e-5 of the scale) where double and
-    // warm float answer best-effort (2.5e-4), the commands 7.7e-4 of a range apart (soak, seed
-    // 20261215, data/regressions/wls_f32_zero_step_clamp_leaves_others_inconsistent.json).
+    // A free actuator the zero-step rule clamped onto its bound (beyond it by more than
+    // bound_tolerance) leaves the others at the minimiser for its unclamped value: with nothing
+    // to release it is held and the subproblem solved again, unless a cycle was seen. The one
+    // released last is held only beyond the zero-step slack (WLS; MIN-NORM keeps it free).
+    // Kept case: data/regressions/wls_f32_zero_step_clamp_leaves_others_inconsistent.json.
     if (release < 0 && clamped && !cycling) {
       bool held = false;
       for (Eigen::Index j = 0; j < n; ++j) {

@@ -18,20 +18,13 @@ double LargestMagnitude(const Eigen::VectorXd& a, const Eigen::VectorXd& b, cons
 // 1 where the scale is 0 (an all-zero B, box or weight): nothing to normalise.
 double UnitOrOne(double scale) { return scale > 0.0 ? scale : 1.0; }
 
-// Normalised demand weights are raised to at least this: SLS's stage 1 divides its ε (64 ε_f
-// of the normalised problem) by w_v'², which must stay a normal float below FLT_MAX
-// (1e-36 > FLT_MIN = 1.2e-38). An axis weighted below 1e-18 of the largest carries a term
-// w'²r² under float's rounding of the others' either way, so the clamp changes nothing float
-// resolves.
+// Normalised demand weights are raised to at least this: SLS's stage 1 divides its ε (64 ε_f) by
+// w_v'², which must stay a normal float (1e-36 > FLT_MIN); an axis weighted below 1e-18 of the
+// largest is under float's rounding of the others' terms w'²r² either way.
 constexpr double kSmallestDemandWeight = 1e-18;
-// c' = c/(s_B² d_max) is clamped into [kSmallestInverseDemandWeight, kLargestInverseDemandWeight]:
-//  - above 1e30 the demand term moves u' by at most √m ‖τ'‖∞ n / c' ≤ 2.5 · 1e12 · 32 / 1e30 =
-//    8e-17 (‖τ'‖∞ ≤ 1e12 reach after the far-demand scaling, d' ≤ 1): below float's rounding
-//    of u' ∈ [−1, 1], so the clamp is invisible (γ w_v² s_B² d_max < 1e-30: the actuators'
-//    weights make the demand irrelevant);
-//  - below 1e-20 (Γ' above 1e20) the residual Bu − τ changes by a fraction c'/… ≤ 1e-20 of
-//    itself, again below rounding, while λ' = Γ'(τ' − B'u') ≤ 1e20 · 1e12 · 32 stays far
-//    below FLT_MAX = 3.4e38 (γ w_v² s_B² d_max > 1e20: WLS is MIN-NORM to float's resolution).
+// c' = c/(s_B² d_max) is clamped into [1e-20, 1e30], beyond which float's answer does not change:
+//  - above 1e30 the demand moves u' by ≤ √m‖τ'‖∞n/c' ≤ 2.5·1e12·32/1e30 = 8e-17, below rounding;
+//  - below 1e-20 the residual changes by ≤ 1e-20 of itself, and λ' ≤ 1e20·1e12·32 ≪ FLT_MAX.
 constexpr double kSmallestInverseDemandWeight = 1e-20;
 constexpr double kLargestInverseDemandWeight = 1e30;
 
@@ -50,16 +43,10 @@ bool FloatBoundary::Load(const Eigen::MatrixXd& B, const Eigen::VectorXd& tau, c
   upper_ = (upper / command_unit_).cast<float>();
   preferred_ = (preferred / command_unit_).cast<float>();
   preferred_double_ = preferred;
-  // d' = d/d_max, with a positive d' below FLT_MIN raised to FLT_MIN rather than flushed to 0.
-  // 0 would make the actuator immobile, which changes the problem: SLS's stage 1 is weight-free
-  // (every actuator with d > 0 moves, sls_solver.h), so τ* moved (data/regressions/
-  // sls_answer_depends_on_command_units.json: f = 0.00144, ω ≈ 6e-302, held at u̲ in float,
-  // at ū in double, h_j = b_jᵀ(Bu − τ) = −0.48 < 0 at u̲: not stage 1's minimiser), and MIN-NORM
-  // could lose the equality B u = τ. FLT_MIN = 1.2e-38 in its place changes nothing else float
-  // resolves: wherever the actuator need not move, its share of a motion is
-  // d'_j b_j² / Σ d'_k b_k² ≤ 1.2e-38 of the actuator with d' = 1 (MIN-NORM, stage 2), and in WLS
-  // its effort weight 1/d' ≥ 8.5e37 against a demand weight Γ' ≤ 1e20 (the clamp of c' below)
-  // moves it by at most 1e-17 of its range; float already receives d' of that size (FLT_MIN up).
+  // d' = d/d_max, a positive d' below FLT_MIN raised to FLT_MIN rather than flushed to 0: 0 makes
+  // the actuator immobile, which moves SLS's weight-free stage 1 τ* and can cost MIN-NORM Bu = τ
+  // (data/regressions/sls_answer_depends_on_command_units.json). Elsewhere FLT_MIN changes nothing
+  // float resolves: its share of a motion is ≤ 1.2e-38 (MIN-NORM), its WLS move ≤ 1e-17 of range.
   d_.resize(n);
   for (Eigen::Index j = 0; j < n; ++j) {
     const float scaled = static_cast<float>(d[j] / weight_unit_);

@@ -1,16 +1,9 @@
-// Matrix–vector products of the per-cycle path written out with the exact arithmetic of the
-// Eigen expressions they replace, so that no result changes by a bit. At allocation sizes
-// (m ≤ 6, n of order 10) Eigen's GEMV spends ~100 instructions per call on dispatch and
-// blocking before the ~m·n multiply-adds; the pseudo-inverses do three per cycle. Internal to
-// ftalloc::algorithms.
-//
-// The arithmetic being reproduced (Eigen 3.4, ProductEvaluators.h and GeneralMatrixVector.h):
-// `res += alpha * A * x` with A column-major m×n is, per row i, c = 0; c = c + A(i,j)·x_j for
-// j = 0 … n−1 (columns in blocks of 16 from n ≥ 128 on, each block its own c); res_i = c·alpha
-// + res_i. `res = A * x` is res = 0 then the above with alpha = 1. A runtime 1×n A falls back
-// to res += alpha · (A(0,0)x_0 + A(0,1)x_1 + …), a dot product summed from its first term.
-// Without -mfma (the x86-64 baseline we build for) no multiply-add is fused, in Eigen's
-// packets or here.
+// Matrix–vector products of the per-cycle path with the exact arithmetic of the Eigen 3.4
+// expressions they replace (no result changes by a bit), without GEMV's ~100 instructions of
+// dispatch per call at m ≤ 6. Internal to ftalloc::algorithms. Reproduced: `res += alpha*A*x`
+// (A column-major m×n) is per row c = 0; c += A(i,j)·x_j, j = 0…n−1 (blocks of 16 from n ≥ 128,
+// each its own c); res_i = c·alpha + res_i. `res = A*x`: res = 0, alpha = 1. A runtime 1×n A:
+// res += alpha·(dot product from its first term). No fused multiply-add (no -mfma).
 #pragma once
 
 #include <Eigen/Core>

@@ -13,17 +13,10 @@
 namespace ftalloc {
 namespace {
 
-// The B⁺ of the passes after the first, over the actuators still free. Double: the
-// eigen-decomposition of B W⁻¹ Bᵀ (WeightedPseudoInverse), whose rounding floor √(64 ε_d) =
-// 1.2e-7 on singular values lies below the family's threshold 1e-5. Float: fixing actuators
-// leaves B_F W_F^{-1/2} far worse conditioned than B W^{-1/2} (σ_min/σ_max = 2.8e-4 after the
-// first pass on the benchmark's random 5×8 set), and the Gram floor √(64 ε_f) = 2.8e-3 dropped
-// such directions where double keeps them, so float took another step and stopped at another
-// saturated set (|Δu| up to the whole range). The complete orthogonal decomposition of A
-// (kCod: column-pivoted Householder QR of Aᵀ, backward stable, error about m·n·ε_f·‖A‖)
-// resolves σ down to 64 ε_f σ_max = 7.6e-6, under 1e-5: float keeps the directions double
-// keeps, at the threshold max(1e-5, 64 ε_f) = 1e-5 (RankThreshold), and the step is accurate to
-// about κ ε_f rather than κ² ε_f.
+// The B⁺ of the passes after the first, over the actuators still free. Double: the eigen-
+// decomposition (floor √(64 ε_d) = 1.2e-7, below the family's 1e-5). Float: fixing actuators
+// leaves B_F W_F^{-½} ill conditioned (σ_min/σ_max 2.8e-4 on a random 5×8), below the Gram floor
+// 2.8e-3, so kCod (floor 64 ε_f = 7.6e-6 < 1e-5, error ~κ ε_f, not κ² ε_f) keeps what double keeps.
 template <typename Scalar>
 FaultWeightedPseudoInverse<Scalar> LaterPassPseudoInverse(double rank_tolerance) {
   if constexpr (std::is_same_v<Scalar, float>) {

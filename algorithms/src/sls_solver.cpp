@@ -67,15 +67,10 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
                         const Vector& demand_weight, Scalar demanded_force_scale, Vector& u,
                         Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations, bool resume) {
   const Eigen::Index m = B.rows();
-  // MIN-NORM's minimiser is unchanged by D → D·s; normalising d by its largest entry keeps S
-  // clear of a subnormal scale when every d is tiny (d = exp(1 − 1/f) ≈ 1e-310 at f = 0.0014);
-  // the multipliers of the normalised problem are s times those of the stated one.
-  // Where the mobile d span more than 1/√(smallest normal) (1e154 in double: fault weights
-  // exp(1 − 1/f) of 1e-301 beside healthy ones), normalising by the largest leaves the light
-  // actuators' d ~ 1e-302, and moving one of them by Δu takes λ ~ Δu/(d|b|): beyond the largest
-  // double once B is small (B·2⁻²⁰, a move of 20: λ ~ 1e309), and the exact stage 2 failed on
-  // its non-finite λ (soak, seed 20261215). Normalised by the geometric mean of the extremes
-  // (a power of 2) instead, d spans 1/√spread…√spread and λ stays in range.
+  // MIN-NORM's minimiser is unchanged by D → D·s, so d is normalised by its largest entry (S clear
+  // of subnormals when every d is tiny), or, where the mobile d span more than 1/√DBL_MIN, by the
+  // geometric mean of the extremes (a power of 2), so that d spans 1/√spread…√spread and λ ~
+  // Δu/(d|b|) stays finite. The multipliers are then s times the stated problem's.
   const Scalar largest_d = d_in.maxCoeff();
   multiplier_scale_ = largest_d > 0.0 ? largest_d : 1.0;
   Scalar smallest_d = largest_d;  // over the actuators that can move
@@ -199,16 +194,11 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   bool face_misjudged = face_known_misjudged;
   const Vector& two_lower = face_pinned_ > 0 ? face_lower_ : lower;
   const Vector& two_upper = face_pinned_ > 0 ? face_upper_ : upper;
-  // Resuming: the previous stage-2 answer, if it still produces τ* inside the box, is a
-  // feasible start much closer to the answer than u₁ (0 changes when nothing changed). Feasible
-  // means B u = τ* to rounding (inconsistency_tolerance of the terms of Bu, as the active set
-  // judges it), not merely to the equality_tolerance an answer is accepted at (unless τ* is
-  // bit for bit last cycle's: the answer is then the one a cold solve gave): from a start
-  // 1e-9 off τ* (τ* moved a hair since last cycle) stage 2 runs its phase 1, which on a vertex
-  // of the attainable set (no free column to correct with) stops there — an answer 1e-9 of the
-  // force scale from τ* that cold does not give — or cycles (seed 3 of
-  // ExactAllocators.WarmStartEqualsColdStartOnGeneratedSequences, disabled until 2026-12-13;
-  // data/regressions/warm_min_norm_stage_two_previous_start_off_vertex_demand.json).
+  // Resuming: the previous stage-2 answer, if it still produces τ* inside the box, is a feasible
+  // start much closer than u₁ (0 changes when nothing changed). Feasible means Bu = τ* to the
+  // active set's inconsistency_tolerance (or τ* bit for bit last cycle's), not merely to
+  // equality_tolerance: a start 1e-9 off a vertex stalls or cycles in stage 2's phase 1
+  // (data/regressions/warm_min_norm_stage_two_previous_start_off_vertex_demand.json).
   bool from_previous = false;
   if (resume && has_previous_two_ && previous_two_u_.size() == u.size()) {
     bool inside = true;

@@ -42,22 +42,12 @@ class WlsResiduals final : public ceres::CostFunction {
   const Eigen::VectorXd& actuator_weight_;
 };
 
-// The polish. Ceres handles bounds by projecting its trust-region steps onto the box, which
-// stalls (or stops on a zero projected step, reported as CONVERGENCE) when many bounds are
-// active: the unconstrained Gauss-Newton step pushes the saturated actuators outward, the
-// projection clips them back, and the step of the free ones, computed as if the saturated ones
-// had moved, is wrong. The polish takes the bounds Ceres' answer lies on as the initial working
-// set and finishes with a primal active-set method on the same least squares, in plain Eigen:
-// each working set's free subproblem
-//   min ‖J_F u_F − (b − J_A u_A)‖,  J = [√γ W_v B; W_u,eff],  b = [√γ W_v τ; W_u,eff u_p],
-// is solved exactly by a column-pivoted Householder QR of J_F (no normal equations, so the
-// conditioning is κ(J_F) ≈ √γ‖B‖/w, not its square); a step that would leave the box stops at
-// the first bound it meets, which joins the working set; at a subproblem optimum the bound
-// whose gradient g = 2Jᵀ(Ju − b) points most into the box (scaled by its curvature and range)
-// is released. It ends when every bound held has the KKT sign: g_j ≥ 0 at u̲_j, g_j ≤ 0 at ū_j,
-// to `sign_tolerance` of H_jj·(ū_j − u̲_j) (H_jj = 2(w_j² + γΣ_i w_v,i² b_ij²), the Newton
-// correction to u_j measured against its range). Every step lowers the objective, so it ends
-// unless rounding cycles it; `max_changes` caps it and returns false.
+// The polish: Ceres' projected trust region stalls when many bounds are active (see
+// docs/ceres-wls.md), so a primal active set in plain Eigen starts from the bounds its answer lies
+// on. Per working set, min ‖J_F u_F − (b − J_A u_A)‖, J = [√γ W_v B; W_u,eff], b = [√γ W_v τ;
+// W_u,eff u_p], by column-pivoted QR of J_F (κ(J_F) ≈ √γ‖B‖/w, not its square). It ends when each
+// held bound has the KKT sign of g = 2Jᵀ(Ju − b), g_j ≥ 0 at u̲_j, ≤ 0 at ū_j, to sign_tolerance·
+// H_jj(ū_j − u̲_j), H_jj = 2(w_j² + γΣ_i w_v,i² b_ij²); max_changes caps it (returns false).
 class Polish {
  public:
   Polish(const EffectiveProblem& problem, const Eigen::VectorXd& actuator_weight, const std::vector<int>& held)

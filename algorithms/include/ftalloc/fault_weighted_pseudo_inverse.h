@@ -1,17 +1,9 @@
 // The fault-weighted pseudo-inverse of eq. 37, B⁺ = W⁻¹Bᵀ(BW⁻¹Bᵀ)⁻¹, in a chosen scalar, for the
-// allocators that apply it to residuals of their own (clipped, eq. 38; redistributed): one
-// template of each allocator, with this type choosing the arithmetic.
-//   double: WeightedPseudoInverse's n×m matrix (cached while B and W⁻¹ stay), applied with
-//           Eigen's GEMV arithmetic — bit for bit what the double allocators computed before.
-//   float:  FactoredPseudoInverse<float> on the normalised system A = (B/s)·D; the residual
-//           scaled to ‖·‖∞ = 1 and converted to float, the step converted back (the boundary of
-//           factored_pseudo_inverse.h). By default kEigen (the eigen-decomposition of B W⁻¹ Bᵀ,
-//           the method of WeightedPseudoInverse): rank threshold sqrt(rank_tolerance) on singular
-//           values raised to the Gram floor sqrt(64 ε_f) = 2.8e-3 (RankThreshold), so directions
-//           with σ < σ_max/357 are dropped where double keeps them down to 1e-5 σ_max. kCod (the
-//           complete orthogonal decomposition of A, backward stable) has the floor 64 ε_f = 7.6e-6,
-//           below 1e-5: it keeps the directions double keeps (the redistributed pseudo-inverse's
-//           later passes, whose reduced B is often that ill conditioned).
+// allocators that apply it to their own residuals (clipped, eq. 38; redistributed).
+//   double: WeightedPseudoInverse's n×m matrix (cached while B and W⁻¹ stay), Eigen's GEMV arithmetic.
+//   float:  FactoredPseudoInverse<float>, kEigen by default (Gram floor √(64 ε_f) = 2.8e-3 drops
+//           σ < σ_max/357); kCod keeps what double keeps (floor 64 ε_f, below 1e-5): the
+//           redistribution's later passes. See docs/float32.md, 'The pseudo-inverses in float'.
 // Allocation-free after Reserve() / the first Update() of a size.
 #pragma once
 

@@ -93,16 +93,10 @@ struct RedistributedPseudoInverseOptions {
 };
 
 // Redistributed pseudo-inverse: allocate with the fault-weighted B⁺, fix every actuator that
-// leaves its bounds at the bound it crossed, re-allocate the remaining demand
-// τ − B u_fixed over the actuators still free, and repeat until none saturates or none is
-// free. iterations = passes. Reallocating with a fixed actuator is the same as giving it a
-// zero inverse weight, so each pass is one update of the pseudo-inverse. Scalar = float
-// ("redistributed-pseudo-inverse-f32"): each pass's B⁺ factored and applied in float
-// (FaultWeightedPseudoInverse<float>: the first pass by the eigen-decomposition of B W⁻¹ Bᵀ as
-// clipped-pseudo-inverse-f32, the later ones by the complete orthogonal decomposition, whose
-// rank floor 64 ε_f lies below the family's 1e-5 where the Gram floor √(64 ε_f) = 2.8e-3 does
-// not: see LaterPassPseudoInverse); residuals, the saturation test, the fixing at the bound
-// and the status in double, exact at 1024 ε_f (DemandTolerance).
+// leaves its bounds at the bound it crossed (a zero inverse weight), re-allocate τ − B u_fixed
+// over the others, and repeat until none saturates or none is free; iterations = passes.
+// Float: each pass's B⁺ in float (LaterPassPseudoInverse), residuals, saturation test, fixing and
+// status in double, exact at 1024 ε_f.
 template <typename Scalar>
 class BasicRedistributedPseudoInverseAllocator final : public Allocator {
  public:
