@@ -19,13 +19,9 @@ AllocatorTraits PseudoInverseQpAllocator::traits() const noexcept {
 }
 
 // T inside the box is the answer only if it meets τ to rounding (1e-12 of the terms of B T, the
-// active set's inconsistency test), not merely to the demand tolerance: where eq. 37 dropped a
-// direction (an eigenvalue of B W⁻¹ Bᵀ below the rank tolerance, cond(B) beyond 1e5) T misses τ
-// by τ's component along it, and where it kept a weak one T carries the rounding of the Gram
-// system, ε·cond(B)²; either can be anything below the demand tolerance — B T − τ of 1.35× and
-// 1.0015× 1e-9 of the force scale on B of condition 1e8, accepted as exact (soak, seed
-// 20261215). The correction of eqs. 39–42 closes the rest; on the well-conditioned B of the
-// vehicles T meets τ to rounding and no correction runs.
+// active set's inconsistency test), not merely to the demand tolerance: a direction eq. 37 dropped
+// or kept weakly (error ε·cond(B)²) can leave a miss just below it. Eqs. 39–42 then close the rest;
+// on the vehicles' well-conditioned B no correction runs.
 bool PseudoInverseQpAllocator::MeetsToRounding(const EffectiveProblem& problem, const Eigen::VectorXd& u) {
   const Eigen::Index m = problem.axes();
   double terms = problem.tau.lpNorm<Eigen::Infinity>();

@@ -113,14 +113,10 @@ template <typename Scalar>
   });
 }
 
-// x ← (L Lᵀ)⁻¹ x for the factor L Lᵀ of `cholesky` (SmallCholesky after a successful
-// compute()), k×k, any scalar: forward then backward substitution, each row's sum from the
-// first term, then (double) times 1/l_ii or (float) divided by l_ii. In double the k
-// reciprocals are formed first, independent of x and of each other, so they overlap: dividing
-// would put 2k long-latency divisions one after another on the solve's critical path (cold
-// (5,8) p50 1.13 → 1.05 of factor+solve). Float keeps the division: with the rounded
-// reciprocal its answers on BlueROV2's symmetric thrusters took more working-set changes
-// (+1.4…+2.6 % mean iterations on six vehicle sets of the gate; double's were unchanged).
+// x ← (L Lᵀ)⁻¹ x for the factor L Lᵀ of `cholesky` (SmallCholesky after a successful compute()),
+// k×k: forward then backward substitution, each row's sum from the first term, then times 1/l_ii
+// (double: the k reciprocals are independent, off the critical path) or divided by l_ii (float:
+// the rounded reciprocal cost more working-set changes on symmetric thrusters).
 template <typename MatrixType>
 inline void CholeskySolveInPlace(const SmallCholesky<MatrixType>& cholesky, typename MatrixType::Scalar* x) {
   using Scalar = typename MatrixType::Scalar;

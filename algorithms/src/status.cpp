@@ -62,15 +62,11 @@ void Solution::AppendInteger(long value) noexcept {
 
 namespace {
 
-// printf's "%.<precision>g" for 1e-4 ≤ |value| < 1 and precision ≤ 6 — the step fractions of
-// the shortened pseudo-inverses — in ~40 instructions where to_chars takes ~500. Returns the
-// length written to `out` (≥ 12 bytes), or 0 when the value is outside that range or within
-// 1e-6 of a rounding tie, where only exact decimal arithmetic (to_chars) decides.
-// Why it is exact elsewhere: with X = ⌊log10 |value|⌋ (the doubles nearest 1e-1 … 1e-4 lie above
-// those powers, so `a >= 0.1` etc. compare with the exact powers), p = |value|·10^(P−1−X) has
-// at most half an ulp (< 1e-9 here) of error, so rounding p to an integer gives printf's P
-// significant digits unless p is that close to a tie; %g then writes them in fixed notation
-// (−4 ≤ X < P) without trailing zeros.
+// printf's "%.<precision>g" for 1e-4 ≤ |value| < 1 and precision ≤ 6 (the shortened
+// pseudo-inverses' step fractions) in ~40 instructions where to_chars takes ~500. Returns the
+// length written to `out` (≥ 12 bytes), or 0 outside that range or within 1e-6 of a rounding tie.
+// Exact: p = |value|·10^(P−1−X), X = ⌊log10 |value|⌋, has < 1e-9 error, so rounding p gives
+// printf's P digits unless p is that close to a tie; %g writes them fixed (−4 ≤ X < P).
 std::size_t FormatSmallGeneral(double value, int precision, char* out) {
   const double a = std::abs(value);
   if (!(precision >= 1 && precision <= 6 && a >= 1e-4 && a < 1.0)) return 0;

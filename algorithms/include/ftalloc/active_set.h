@@ -36,13 +36,10 @@ ActiveSetWlsOptions ActiveSetWlsOptionsFor() {
 }
 
 // Härkegård's WLS, min (u − u_p)ᵀW(u − u_p) + γ‖W_v(Bu − τ)‖² over the box, W = W_u²·diag(w)
-// with eq. 32's fault priority (problem.h), by BoxActiveSet. Cold: starts every call from clamp(u_p) with every actuator
-// free. Warm: starts from the previous call's solution and working set (projected onto the new
-// bounds) and keeps the factor of S while B, weights and working set are unchanged.
-// Scalar = float ("active-set-wls-f32", "warm-active-set-wls-f32"): the problem is normalised
-// and converted by FloatBoundary, BoxActiveSet runs in float, u comes back clamped into the
-// double box; τ_achieved and the status are computed in double (active_set_wls_f32.cpp). Its
-// warm start resumes only a repeated problem: after any change it starts as a cold one.
+// (eq. 32), by BoxActiveSet. Cold: every call from clamp(u_p), all free. Warm: from the previous
+// solution and working set (projected onto the new bounds), keeping S's factor while B, weights
+// and working set stay. Float: through FloatBoundary, τ_achieved and status in double; its warm
+// start resumes only a repeated problem (docs/float32.md).
 template <typename Scalar>
 class BasicActiveSetWlsAllocator final : public Allocator {
  public:

@@ -24,14 +24,11 @@ enum class PseudoInverseWeights {
   kUnit,
 };
 
-// u = u_p + B⁺(τ − B u_p) with B⁺ of eq. 37 (W = W_u²·diag(exp(1/f − 1)), eq. 32, or I: `weights`) by `method`,
-// then shortened uniformly into the box from clamp(u_p) (keeps the direction of τ_achieved).
-// Scalar = float: B, W⁻¹ and the residual are normalised and converted at the boundary, the
-// factorization and the solve run in float, the step is converted back; the residual
-// τ − B u_p, the box and the status are computed in double, on the caller's data. The rank
-// threshold on singular values is sqrt(options.rank_tolerance) (the family's eigenvalue
-// threshold of BW⁻¹Bᵀ, 1e-10 → 1e-5), raised to the method's floor (RankThreshold); a rank
-// loss sets Solution::rank and names the dropped axes in the message.
+// u = u_p + B⁺(τ − B u_p), B⁺ of eq. 37 (W = W_u²·diag(exp(1/f − 1)), eq. 32, or I: `weights`) by
+// `method`, then shortened uniformly into the box from clamp(u_p) (keeps τ_achieved's direction).
+// Float: factorization and solve in float, residual, box and status in double (docs/float32.md).
+// Rank threshold on singular values √(options.rank_tolerance) (1e-10 → 1e-5), raised to the
+// method's floor (RankThreshold); a rank loss sets Solution::rank and names the dropped axes.
 template <typename Scalar>
 class FactoredPseudoInverseAllocator final : public Allocator {
  public:

@@ -1,12 +1,8 @@
-// Cholesky factorisation of the small symmetric positive definite systems of the active sets
-// (S = Γ⁻¹ + B_F D_F B_Fᵀ, m ≤ 6; the primal H_FF, |F| ≤ m), and the rank-one update that
-// assembles S. Eigen::LLT and selfadjointView().rankUpdate() compute the same, but at these
-// sizes their dynamic-size blocks, products and the L1 norm LLT::compute() takes for rcond()
-// cost several times the arithmetic (3000 instructions to assemble and factor a 6×6 S from 8
-// columns, of a cold WLS solve's 20 000). These loops perform the very operations of Eigen
-// 3.4's unblocked LLT (llt_inplace<Scalar, Lower>::unblocked, the one it uses below 32 rows) in
-// the same order, so the factor is bit for bit Eigen's (small_cholesky_test checks it); only
-// the overhead goes.
+// Cholesky factorisation of the small SPD systems of the active sets (S = Γ⁻¹ + B_F D_F B_Fᵀ,
+// m ≤ 6; the primal H_FF, |F| ≤ m), and the rank-one update that assembles S, without the
+// dynamic-size overhead of Eigen::LLT (several times the arithmetic at these sizes). The same
+// operations, in the same order, as Eigen 3.4's unblocked LLT: bit for bit Eigen's factor
+// (small_cholesky_test checks it).
 #pragma once
 
 #include <Eigen/Core>

@@ -1,12 +1,7 @@
-// Small kernels at a compile-time size. The axes of a problem (m ≤ kMaxAxes = 6), and the
-// systems of that order the active sets factor, are known only at run time; loops over them
-// with a run-time bound keep their loop control and, where pointers might alias, a vectorised
-// and a scalar version with a check between them — more instructions than the few
-// multiply-adds they do (a 6×6 rank-one update: 21). WithStaticSize(k, f) calls f with
-// std::integral_constant<int, k> for k = 1…kMaxAxes, so that f's loops, written against
-// `size` (an integral constant or an Eigen::Index), unroll completely; with the plain run-time
-// value otherwise. The operations and their order are those of the loop either way: the
-// results are the same bits.
+// Small kernels at a compile-time size: WithStaticSize(k, f) calls f with
+// std::integral_constant<int, k> for k = 1…kMaxAxes (6), else with the run-time value, so that
+// f's loops over `size` unroll completely instead of paying loop control and alias checks. The
+// operations and their order are those of the loop either way: the results are the same bits.
 #pragma once
 
 #include <Eigen/Core>

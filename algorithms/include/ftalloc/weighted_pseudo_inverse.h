@@ -8,16 +8,10 @@
 
 namespace ftalloc {
 
-// Computes B⁺ = W⁻¹Bᵀ G⁺ with G = B W⁻¹ Bᵀ (m×m) from the eigen-decomposition G = VΛVᵀ:
-// G⁺ = V Λ⁺ Vᵀ, where eigenvalues λ_i ≤ rank_tolerance · λ_max count as zero. With full rank
-// this is eq. 37 exactly; after failures that cost B its rank (an axis no actuator reaches,
-// or two axes only reachable together) it is the weighted Moore–Penrose inverse of the
-// remaining directions: finite, with ‖B⁺‖ ≤ ‖W^{-1/2}‖ / sqrt(rank_tolerance · λ_max).
-//
-// W⁻¹ is given as inverse weights (≥ 0, overflow-free); a zero inverse weight gives the
-// actuator a zero row in B⁺, i.e. removes it. An actuator whose inverse weight is below
-// rank_tolerance of the largest adds less than the threshold to G: a direction only it can
-// produce counts as lost, which is what its fault weight asks for.
+// B⁺ = W⁻¹Bᵀ G⁺, G = B W⁻¹ Bᵀ (m×m) = VΛVᵀ, G⁺ = VΛ⁺Vᵀ with λ_i ≤ rank_tolerance·λ_max as zero:
+// eq. 37 at full rank; after rank loss the weighted Moore–Penrose inverse of the remaining
+// directions, ‖B⁺‖ ≤ ‖W^{-1/2}‖/√(rank_tolerance·λ_max). W⁻¹ as inverse weights ≥ 0: 0 removes the
+// actuator; one below rank_tolerance of the largest cannot keep a direction only it produces.
 class WeightedPseudoInverse {
  public:
   // rank_tolerance = 1e-10 on the eigenvalues of G is 1e-5 on the singular values of BW^{-1/2}.
