@@ -93,12 +93,10 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
     if (free_count < kMaxAxes) free_index_[free_count] = static_cast<int>(j);
     ++free_count;
   }
-  // Few free actuators (|F| ≤ m): the primal |F|×|F| system (D_F + B_FᵀΓB_F) u_F = D_F u_p,F +
-  // B_FᵀΓ(τ − B_X u_X) is the smaller one, and better conditioned when τ is far out of reach
-  // (λ = Γ(τ − Bu) is then huge, and u_p + D⁻¹Bᵀλ cancels it to a small u). Otherwise the m×m S.
-  // F counts the mobile free actuators only: an immobile one (inverse weight below the smallest
-  // normal number: f ≲ 0.0014, or 0.011 in float) is a constant at u_p in either form, and
-  // left in S it would make S singular where Γ⁻¹ is tiny, as it is in float.
+  // Few free actuators (|F| ≤ m): the primal (D_F + B_FᵀΓB_F) u_F = D_F u_p,F + B_FᵀΓ(τ − B_X u_X),
+  // smaller and free of u_p + D⁻¹Bᵀλ's cancellation when λ is huge; otherwise the m×m S. F counts
+  // mobile actuators only: an immobile one (d below the smallest normal) stays at u_p and would
+  // make S singular where Γ⁻¹ is tiny (float).
   bool primal = !equality && free_count <= B.rows();
   bool primal_ill_conditioned = false;  // factored, but the Schur form may do better
   if (same_factor) primal = factor_primal_;  // the system the kept factor is of
@@ -132,12 +130,9 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
         primal_(a, a) += Effort(Scalar(1), d, free_index_[a]);  // D_a
       }
       primal_llt_.compute(primal_);
-      // Numerically indefinite (D_F ≪ B_FᵀΓB_F with B_F rank-deficient): the Schur form below.
-      // Ill-conditioned (the estimate (max L_ii / min L_ii)² above refine_condition: nearly
-      // parallel free columns with γ|b|² ≫ w², whose split the primal solve leaves to
-      // ε·cond(H_FF) — 1e-6 of the range for twin fins at γ = 1e8): the Schur form too, whose
-      // u_F = u_p + D_F B_Fᵀλ gives parallel columns of equal weight the same command (by
-      // Cholesky of S where its refinement converges, else by the QR of S's square root).
+      // Numerically indefinite (D_F ≪ B_FᵀΓB_F, B_F rank-deficient), or ill-conditioned ((max L_ii /
+      // min L_ii)² above refine_condition, which leaves twin fins split by ε·cond(H_FF)): the Schur
+      // form, whose u_F = u_p + D_F B_Fᵀλ commands parallel columns of equal weight alike.
       const auto primal_diagonal = primal_llt_.matrixLLT().diagonal().cwiseAbs();
       primal = primal_llt_.info() == Eigen::Success;
       primal_ill_conditioned =
@@ -266,11 +261,9 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Matrix& B, const Vector& t
   }
   if (refine_) {
     lambda_source_ = LambdaSource::kFormedFromU;  // until it converges
-    // Iterative refinement of Sλ = r with the residual taken through the primal, ρ = (τ − Bu) −
-    // Γ⁻¹λ (= Γ⁻¹(Γ(τ − Bu) − λ), which is what leaves the free actuators' gradient
-    // g_F = B_Fᵀ(λ − Γ(τ − Bu)) non-zero): on an ill-conditioned S (cond(B) 1e6 makes it 1e12)
-    // one solve leaves g_F at 1e-5 of H_FF·range instead of rounding. Each step contracts the
-    // error by about ε_mach·cond(S): up to kRefinementSteps, until the correction is rounding.
+    // Iterative refinement of Sλ = r, residual through the primal: ρ = (τ − Bu) − Γ⁻¹λ, what
+    // leaves g_F = B_Fᵀ(λ − Γ(τ − Bu)) non-zero (cond(S) 1e12 leaves it at 1e-5 of H_FF·range).
+    // Each step contracts the error by ~ε_mach·cond(S): up to kRefinementSteps, until rounding.
     for (int step = 0; step < kRefinementSteps; ++step) {
       projected_ = tau;
       internal::SubtractProduct(B, candidate_, projected_.data());
@@ -451,13 +444,10 @@ bool BasicBoxActiveSet<Scalar>::EffortUnresolved(const Matrix& B, const Vector& 
                                                  const Vector& upper, const Vector& d, const Vector& c,
                                                  const Vector& u,
                                                  const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state) {
-  // A screen over all actuators at once, from bounds that need no per-column work: |B_ij| ≤ β,
-  // so the rounding of τ − Bu is at most 4ε(‖τ‖∞ + β‖u‖₁), ‖b_j‖ ≤ √m β and |b_j|ᵀ|Γ| ≤ β Σ 1/c
-  // (β, Σ 1/c and 1/min c are the problem's: screen_ holds them, computed when it changed).
-  // ‖u‖₁ is bounded by the box's size (box_size_, formed with the projection at the start) and
-  // ‖λ‖₂ by ‖λ‖₁: a looser screen only sends more solves to the exact test below, which does
-  // not read it, and these are known early (the screen had been the cycle's last dependency
-  // chain: a sum over u, then two square roots).
+  // A screen over all actuators at once, from bounds that need no per-column work: |B_ij| ≤ β, so
+  // the rounding of τ − Bu is ≤ 4ε(‖τ‖∞ + β‖u‖₁), ‖b_j‖ ≤ √m β, |b_j|ᵀ|Γ| ≤ β Σ 1/c (screen_),
+  // ‖u‖₁ ≤ box_size_, ‖λ‖₂ ≤ ‖λ‖₁. Looser only sends more solves to the exact test below, and
+  // these are known early, off the cycle's dependency chain.
   Scalar tau_size = 0;  // ‖τ‖∞
   for (Eigen::Index i = 0; i < tau.size(); ++i) tau_size = std::max(tau_size, std::abs(tau[i]));
   const Scalar epsilon = std::numeric_limits<Scalar>::epsilon();

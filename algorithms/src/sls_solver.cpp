@@ -93,9 +93,9 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   }
   if (largest_range > 0.0) stage_one_d_ = (stage_one_d_ / largest_range).cwiseAbs2();
   // ε_i = regularization · max_k (B D₁⁻¹ Bᵀ)_kk · min(1, (B D₁⁻¹ Bᵀ)_ii / (kRowSpread · max)):
-  // the largest row's ε, except on a row more than kRowSpread below it, whose penalty follows
-  // its own diagonal (ε_i/diag_i = regularization/kRowSpread), so a row 1e12 times the rest
-  // no longer drowns the others. A zero row takes the largest's.
+  // a row more than kRowSpread below the largest follows its own diagonal (ε_i/diag_i =
+  // regularization/kRowSpread), so a row 1e12 times the rest does not drown the others. A zero
+  // row takes the largest's.
   Scalar largest_diagonal = 0.0;  // max_i (B D₁⁻¹ Bᵀ)_ii
   for (Eigen::Index i = 0; i < m; ++i) {
     stage_one_inverse_demand_weight_[i] = B.row(i).cwiseAbs2().dot(stage_one_d_);
@@ -157,13 +157,9 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
                                   internal::SameBytes(hair_B_, B) && internal::SameBytes(hair_lower_, lower) &&
                                   internal::SameBytes(hair_upper_, upper);
   bool attainable = !known_unattainable && miss <= options_.attainable_tolerance * force_scale * largest_weight;
-  // Unattainable: τ* made exact (closest_attainable_polish.h). The penalty leaves B u₁ off the
-  // closest attainable point by up to its regularisation along B's weak directions, by a
-  // different amount from each start, and stage 2's answer moves by cond(B) times that; the
-  // polished τ* depends on B, τ and the box only. (Not when stage 1 nearly met τ: τ itself is
-  // tried first — where B is nearly rank-deficient the signs of b_jᵀν that decide whether a
-  // held actuator could still close a gap of 1e-8 are below the rounding of ν — and the retry
-  // below polishes.)
+  // Unattainable: τ* made exact (closest_attainable_polish.h), so that it depends on B, τ and the
+  // box only, not on stage 1's start. Not when stage 1 nearly met τ: τ itself is tried first
+  // (near rank deficiency the signs of b_jᵀν are below ν's rounding), and the retry polishes.
   if (!attainable && PolishStageOne(B, tau, lower, upper, demand_weight, answer_one_u_, answer_one_state_)) {
     u = answer_one_u_;
     state = answer_one_state_;
@@ -183,9 +179,8 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   }
   stage_two_target_ = target_;
   // Resuming with last cycle's very τ*, where the face reduction misjudged the face and the plain
-  // stage 2 answered: that answer is this one's start, and the plain stage 2 finishes at once
-  // (with the reduction first, 4 changes for nothing on a warm re-solve of an unchanged problem;
-  // soak, 50 000 cases, seed 1).
+  // stage 2 answered: that answer is this one's start and the plain stage 2 finishes at once
+  // (the reduction first would spend changes for nothing on an unchanged problem).
   const bool same_target = resume && has_previous_two_ && internal::SameBytes(previous_two_target_, stage_two_target_);
   const bool face_known_misjudged = same_target && previous_face_misjudged_;
   face_pinned_ = attainable || face_known_misjudged
@@ -216,11 +211,9 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
       state = previous_two_state_;
       from_previous = true;
       // An actuator the last face reduction pinned and this one does not (τ* left that face) is
-      // resumed held at the bound it sits on, not free: free there, on a vertex of the
-      // attainable set, stage 2's first minimum-norm step moves it and its neighbours off the
-      // vertex it starts on (cond 1e8, near-parallel columns), and 4 changes later it had
-      // stopped 3e-10 of the range from it, efforts 2e-9 of their scale apart from cold's (soak,
-      // seed 20261215). Held, its multiplier decides, as for any other start.
+      // resumed held at the bound it sits on, not free: free on a vertex of the attainable set,
+      // stage 2's first step moves it and its neighbours off that vertex and ends elsewhere than
+      // cold. Held, its multiplier decides, as for any other start.
       for (Eigen::Index j = 0; j < u.size(); ++j) {
         if (state[j] != BoundState::kPinned || two_lower[j] == two_upper[j]) continue;
         if (u[j] == two_lower[j]) state[j] = BoundState::kAtLower;

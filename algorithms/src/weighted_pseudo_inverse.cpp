@@ -74,11 +74,9 @@ void WeightedPseudoInverse::Compute() {
   const AxisVector& eigenvalue = eigen_.eigenvalues();             // ascending
   const double largest = eigenvalue[eigenvalue.size() - 1];
   rank_ = 0;
-  // A direction is kept only where B⁺ can hold it: its entries along eigenvector i are at most
-  // 1/(√λ_i·s) each (‖W⁻¹B̂ᵀv_i‖ ≤ √λ_i with the normalised weights ≤ 1), and kMaxAxes such terms
-  // add. With B's entries subnormal (1e-309: an effectiveness of 1e-300, scaled by 2⁻²⁰) that
-  // exceeds the largest double: B⁺ would be infinite and B⁺·0 NaN (soak, seed 20261215); the
-  // direction is then lost to the pseudo-inverse as one below the rank tolerance is.
+  // A direction is kept only where B⁺ can hold it: its entries along eigenvector i are ≤ 1/(√λ_i·s)
+  // each and kMaxAxes such add. With subnormal B (1e-309) that overflows (B⁺ infinite, B⁺·0 NaN),
+  // so the direction is lost as one below the rank tolerance is.
   double smallest_kept = 0.0;
   for (Eigen::Index i = 0; i < eigenvalue.size(); ++i) {
     const bool representable = std::isfinite(kMaxAxes / (std::sqrt(eigenvalue[i]) * largest_entry));

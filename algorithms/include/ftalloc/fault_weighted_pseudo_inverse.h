@@ -28,7 +28,7 @@ class FaultWeightedPseudoInverse<double> {
     pseudo_inverse_.Update(B, inverse_weight);
   }
   // B⁺ (n×m): the allocators apply it inline, u += B⁺ residual with Eigen's GEMV arithmetic
-  // (internal::AddFaultWeightedStep, src/fault_weighted_step.h), as before the template.
+  // (internal::AddFaultWeightedStep, src/fault_weighted_step.h).
   const Eigen::MatrixXd& matrix() const { return pseudo_inverse_.matrix(); }
   int rank() const { return pseudo_inverse_.rank(); }
   // B⁺r is accurate to about ε·error_growth() relative (κ² of B W^-1/2: the normal equations).
