@@ -67,15 +67,10 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
                         const Vector& demand_weight, Scalar demanded_force_scale, Vector& u,
                         Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state, int* iterations, bool resume) {
   const Eigen::Index m = B.rows();
-  // MIN-NORM's minimiser is unchanged by D → D·s; normalising d by its largest entry keeps S
-  // clear of a subnormal scale when every d is tiny (d = exp(1 − 1/f) ≈ 1e-310 at f = 0.0014);
-  // the multipliers of the normalised problem are s times those of the stated one.
-  // Where the mobile d span more than 1/√(smallest normal) (1e154 in double: fault weights
-  // exp(1 − 1/f) of 1e-301 beside healthy ones), normalising by the largest leaves the light
-  // actuators' d ~ 1e-302, and moving one of them by Δu takes λ ~ Δu/(d|b|): beyond the largest
-  // double once B is small (B·2⁻²⁰, a move of 20: λ ~ 1e309), and the exact stage 2 failed on
-  // its non-finite λ (soak, seed 20261215). Normalised by the geometric mean of the extremes
-  // (a power of 2) instead, d spans 1/√spread…√spread and λ stays in range.
+  // MIN-NORM's minimiser is unchanged by D → D·s, so d is normalised by its largest entry (S clear
+  // of subnormals when every d is tiny), or, where the mobile d span more than 1/√DBL_MIN, by the
+  // geometric mean of the extremes (a power of 2), so that d spans 1/√spread…√spread and λ ~
+  // Δu/(d|b|) stays finite. The multipliers are then s times the stated problem's.
   const Scalar largest_d = d_in.maxCoeff();
   multiplier_scale_ = largest_d > 0.0 ? largest_d : 1.0;
   Scalar smallest_d = largest_d;  // over the actuators that can move
@@ -98,9 +93,9 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   }
   if (largest_range > 0.0) stage_one_d_ = (stage_one_d_ / largest_range).cwiseAbs2();
   // ε_i = regularization · max_k (B D₁⁻¹ Bᵀ)_kk · min(1, (B D₁⁻¹ Bᵀ)_ii / (kRowSpread · max)):
-  // the largest row's ε, except on a row more than kRowSpread below it, whose penalty follows
-  // its own diagonal (ε_i/diag_i = regularization/kRowSpread), so a row 1e12 times the rest
-  // no longer drowns the others. A zero row takes the largest's.
+  // a row more than kRowSpread below the largest follows its own diagonal (ε_i/diag_i =
+  // regularization/kRowSpread), so a row 1e12 times the rest does not drown the others. A zero
+  // row takes the largest's.
   Scalar largest_diagonal = 0.0;  // max_i (B D₁⁻¹ Bᵀ)_ii
   for (Eigen::Index i = 0; i < m; ++i) {
     stage_one_inverse_demand_weight_[i] = B.row(i).cwiseAbs2().dot(stage_one_d_);
@@ -162,13 +157,9 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
                                   internal::SameBytes(hair_B_, B) && internal::SameBytes(hair_lower_, lower) &&
                                   internal::SameBytes(hair_upper_, upper);
   bool attainable = !known_unattainable && miss <= options_.attainable_tolerance * force_scale * largest_weight;
-  // Unattainable: τ* made exact (closest_attainable_polish.h). The penalty leaves B u₁ off the
-  // closest attainable point by up to its regularisation along B's weak directions, by a
-  // different amount from each start, and stage 2's answer moves by cond(B) times that; the
-  // polished τ* depends on B, τ and the box only. (Not when stage 1 nearly met τ: τ itself is
-  // tried first — where B is nearly rank-deficient the signs of b_jᵀν that decide whether a
-  // held actuator could still close a gap of 1e-8 are below the rounding of ν — and the retry
-  // below polishes.)
+  // Unattainable: τ* made exact (closest_attainable_polish.h), so that it depends on B, τ and the
+  // box only, not on stage 1's start. Not when stage 1 nearly met τ: τ itself is tried first
+  // (near rank deficiency the signs of b_jᵀν are below ν's rounding), and the retry polishes.
   if (!attainable && PolishStageOne(B, tau, lower, upper, demand_weight, answer_one_u_, answer_one_state_)) {
     u = answer_one_u_;
     state = answer_one_state_;
@@ -188,9 +179,8 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   }
   stage_two_target_ = target_;
   // Resuming with last cycle's very τ*, where the face reduction misjudged the face and the plain
-  // stage 2 answered: that answer is this one's start, and the plain stage 2 finishes at once
-  // (with the reduction first, 4 changes for nothing on a warm re-solve of an unchanged problem;
-  // soak, 50 000 cases, seed 1).
+  // stage 2 answered: that answer is this one's start and the plain stage 2 finishes at once
+  // (the reduction first would spend changes for nothing on an unchanged problem).
   const bool same_target = resume && has_previous_two_ && internal::SameBytes(previous_two_target_, stage_two_target_);
   const bool face_known_misjudged = same_target && previous_face_misjudged_;
   face_pinned_ = attainable || face_known_misjudged
@@ -199,16 +189,11 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
   bool face_misjudged = face_known_misjudged;
   const Vector& two_lower = face_pinned_ > 0 ? face_lower_ : lower;
   const Vector& two_upper = face_pinned_ > 0 ? face_upper_ : upper;
-  // Resuming: the previous stage-2 answer, if it still produces τ* inside the box, is a
-  // feasible start much closer to the answer than u₁ (0 changes when nothing changed). Feasible
-  // means B u = τ* to rounding (inconsistency_tolerance of the terms of Bu, as the active set
-  // judges it), not merely to the equality_tolerance an answer is accepted at (unless τ* is
-  // bit for bit last cycle's: the answer is then the one a cold solve gave): from a start
-  // 1e-9 off τ* (τ* moved a hair since last cycle) stage 2 runs its phase 1, which on a vertex
-  // of the attainable set (no free column to correct with) stops there — an answer 1e-9 of the
-  // force scale from τ* that cold does not give — or cycles (seed 3 of
-  // ExactAllocators.WarmStartEqualsColdStartOnGeneratedSequences, disabled until 2026-12-13;
-  // data/regressions/warm_min_norm_stage_two_previous_start_off_vertex_demand.json).
+  // Resuming: the previous stage-2 answer, if it still produces τ* inside the box, is a feasible
+  // start much closer than u₁ (0 changes when nothing changed). Feasible means Bu = τ* to the
+  // active set's inconsistency_tolerance (or τ* bit for bit last cycle's), not merely to
+  // equality_tolerance: a start 1e-9 off a vertex stalls or cycles in stage 2's phase 1
+  // (data/regressions/warm_min_norm_stage_two_previous_start_off_vertex_demand.json).
   bool from_previous = false;
   if (resume && has_previous_two_ && previous_two_u_.size() == u.size()) {
     bool inside = true;
@@ -226,11 +211,9 @@ Status BasicSlsSolver<Scalar>::Solve(const Matrix& B, const Vector& demanded_tau
       state = previous_two_state_;
       from_previous = true;
       // An actuator the last face reduction pinned and this one does not (τ* left that face) is
-      // resumed held at the bound it sits on, not free: free there, on a vertex of the
-      // attainable set, stage 2's first minimum-norm step moves it and its neighbours off the
-      // vertex it starts on (cond 1e8, near-parallel columns), and 4 changes later it had
-      // stopped 3e-10 of the range from it, efforts 2e-9 of their scale apart from cold's (soak,
-      // seed 20261215). Held, its multiplier decides, as for any other start.
+      // resumed held at the bound it sits on, not free: free on a vertex of the attainable set,
+      // stage 2's first step moves it and its neighbours off that vertex and ends elsewhere than
+      // cold. Held, its multiplier decides, as for any other start.
       for (Eigen::Index j = 0; j < u.size(); ++j) {
         if (state[j] != BoundState::kPinned || two_lower[j] == two_upper[j]) continue;
         if (u[j] == two_lower[j]) state[j] = BoundState::kAtLower;
