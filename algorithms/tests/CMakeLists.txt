@@ -33,8 +33,8 @@ ftalloc_algorithms_test(rank_loss)
 ftalloc_algorithms_test(free_column_qr)
 ftalloc_algorithms_test(small_cholesky)
 ftalloc_algorithms_test(small_kernels)
-# The per-cycle kernels are internal to the library (algorithms/src): this test alone sees them.
-target_include_directories(algorithms_small_kernels_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
+# The per-cycle kernels are internal to the library (algorithms/src/kernels): this test alone sees them.
+target_include_directories(algorithms_small_kernels_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src/kernels)
 ftalloc_algorithms_test(wls_factor_cache)
 ftalloc_algorithms_test(wls_cold_start)
 ftalloc_algorithms_test(wls_cycle_shortcuts)
