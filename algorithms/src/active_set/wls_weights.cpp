@@ -17,6 +17,8 @@ void WlsWeights::Update(const EffectiveProblem& problem) {
   d_ = problem.inverse_weight;
   // Weight-immobile (d = 0, held at u_p) where the effort W·x² over the farthest move x from u_p
   // would overflow: the WLS optimum moves such an actuator by d|B_jᵀλ|, below 1e-290 of x.
+  // x is taken from the bounds of the cycle that formed d; a rate box changes them without
+  // forming d again, which moves the decision only for actuators that cannot move anyway.
   for (Eigen::Index j = 0; hold_overflowing_effort_ && j < d_.size(); ++j) {
     const double lower = problem.lower[j], upper = problem.upper[j], preferred = problem.preferred[j];
     const double farthest = std::max({upper - lower, std::abs(upper - preferred), std::abs(lower - preferred)});
