@@ -2,6 +2,7 @@
 // SLS by BasicSlsSolver<float> on the problem FloatBoundary normalises (u = s_u u',
 // B = s_B B', τ = s_B s_u τ', d' = d/d_max).
 #include "ftalloc/active_set.h"
+#include "float_warm_start.h"
 #include "pseudo_inverse_steps.h"
 
 namespace ftalloc {
@@ -16,15 +17,10 @@ Status BasicActiveSetSlsAllocator<float>::DoAllocate(const EffectiveProblem& pro
     solution->u = problem.preferred.cwiseMax(problem.lower).cwiseMin(problem.upper);
     return Status::kNumericalFailure;  // beyond float; warm-start state untouched
   }
-  // Stage 1 resumes only the same problem again, as in the float WLS allocator
-  // (active_set_wls_f32.cpp): resumed on a new demand, float's unresolved multipliers left an
-  // attainable vertex demand best-effort (data/regressions/warm_min_norm_f32_paper_auv_vertex_best_effort.json).
-  const bool same_problem = repeated_.SameAsLast(problem);
-  const bool resume = warm_start_ == WarmStart::kWarm && has_start_ && u_.size() == n && same_problem;
-  if (!resume) {
-    u_ = problem.preferred;
-    state_.setConstant(n, BoundState::kFree);
-  }
+  // Stage 1 resumes only the same problem again: on a new demand float's unresolved multipliers
+  // can leave an attainable vertex demand best-effort.
+  const bool resume = internal::ResumeOnlyTheSameProblem(repeated_, problem, warm_start_ == WarmStart::kWarm && has_start_,
+                                                         u_, state_);
   boundary_.ToScaled(u_, scaled_u_);
   const Status status = solver_.Solve(boundary_.B(), boundary_.tau(), boundary_.lower(), boundary_.upper(),
                                       boundary_.preferred(), boundary_.d(), boundary_.demand_weight(),

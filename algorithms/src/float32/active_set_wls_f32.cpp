@@ -2,6 +2,7 @@
 // on the problem FloatBoundary normalises (u = s_u u', B = s_B B', c' = c/(s_B² d_max)).
 #include "ftalloc/active_set.h"
 #include "effort_polish_note.h"
+#include "float_warm_start.h"
 #include "pseudo_inverse_steps.h"
 
 namespace ftalloc {
@@ -17,16 +18,9 @@ Status BasicActiveSetWlsAllocator<float>::DoAllocate(const EffectiveProblem& pro
     solution->u = problem.preferred.cwiseMax(problem.lower).cwiseMin(problem.upper);
     return Status::kNumericalFailure;
   }
-  // A float warm start resumes only the same problem again; after any change it starts as a
-  // cold one. Float leaves the effort split unresolved below Γ ε_f‖τ‖ (γ = 1e6: 250 against an
-  // effort term of 40), so the answer depends on where the iteration starts; resumed from the
-  // last answer it left four BlueROV2 verticals on a null-space move (data/regressions/warm_wls_f32_*).
-  const bool same_problem = repeated_.SameAsLast(problem);
-  const bool resume = warm_start_ == WarmStart::kWarm && has_start_ && u_.size() == n && same_problem;
-  if (!resume) {
-    u_ = problem.preferred;
-    state_.setConstant(n, BoundState::kFree);
-  }
+  // Float leaves the effort split unresolved below Γ ε_f‖τ‖: resumed on a changed problem the
+  // answer would depend on where the iteration starts.
+  internal::ResumeOnlyTheSameProblem(repeated_, problem, warm_start_ == WarmStart::kWarm && has_start_, u_, state_);
   boundary_.ToScaled(u_, scaled_u_);
   const Status status = solver_.Solve(boundary_.B(), boundary_.tau(), boundary_.lower(), boundary_.upper(),
                                       boundary_.preferred(), boundary_.d(), boundary_.c(), scaled_u_, state_,
