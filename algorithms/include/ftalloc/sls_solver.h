@@ -6,36 +6,27 @@
 
 namespace ftalloc {
 
-// SLS (DESIGN.md): τ* = B u₁, u₁ ∈ argmin ‖W_v(Bu − τ)‖ over the box, then MIN-NORM on τ*:
-// min ½(u − u_p)ᵀD(u − u_p) s.t. Bu = τ*, u̲ ≤ u ≤ ū (τ* = τ when τ is attainable).
-// Stage 1: a penalty problem, polished to the exact τ*; stage 2 pins the face of B·box so its
-// multipliers are unique. Derivation and fallbacks: docs/min-norm-and-sls.md, 'Stage 1', 'Stage 2'.
+// SLS: stage 1 finds the closest attainable τ* = B u₁, u₁ ∈ argmin ‖W_v(Bu − τ)‖ over the box;
+// stage 2 solves MIN-NORM on it, min ½(u − u_p)ᵀD(u − u_p) s.t. Bu = τ*, u̲ ≤ u ≤ ū, on the face
+// of B·box that τ* lies on. Stages, face reduction and fallbacks: docs/min-norm-and-sls.md.
 struct SlsOptions {
   BoxActiveSetOptions active_set;
-  // ε of stage 1, relative to the largest diagonal entry of B D⁻¹ Bᵀ (on a row whose entry is
-  // below 1e-4 of it, relative to its own, ×1e4). It shifts τ* by about this fraction; 1e-12
-  // keeps S's condition number below 1e12.
+  // Stage 1's ε, relative to max_i (B D₁⁻¹ Bᵀ)_ii; shifts τ* by about this fraction.
   double stage_one_regularization = 1e-12;
-  // If stage 1 misses τ by at most this (relative, as demand_tolerance), stage 2 aims at τ
-  // itself rather than at B u₁, so that an attainable τ is met exactly.
+  // Stage 1 within this of τ (relative, as demand_tolerance): stage 2 aims at τ itself.
   double attainable_tolerance = 1e-6;
-  // Stage 2's answer is kept only if it meets τ to this (relative, as demand_tolerance).
+  // Stage 2's answer is kept only if it meets its target to this (relative, as demand_tolerance).
   double equality_tolerance = 1e-9;
-  // Face reduction: a held actuator is pinned for stage 2 when b_jᵀν (ν = W_v²(τ − Bu₁)) exceeds
-  // face_cosine·‖b_j‖‖ν‖ (stage 1 resolves it to ~1e-10 of that) and face_dominance·ε·(|u_j − u_p,j|
-  // + ū_j − u̲_j)/d_j (on the face b_jᵀν is O(ε·that), off it O(‖b_j‖‖ν‖)).
+  // Face reduction: a held actuator is pinned when b_jᵀν exceeds face_cosine·‖b_j‖‖ν‖ and
+  // face_dominance·ε·(|u_j − u_p,j| + ū_j − u̲_j)/d_j, ν = W_v²(τ − Bu₁).
   double face_cosine = 1e-8;
   double face_dominance = 1e3;
   // Working-set changes allowed to stage 2 before stage 1's answer is kept; 0 means 2n + 4.
-  // Usually 0–1, but near rank deficiency stage 2 first releases a bound per weak direction:
-  // 14 on a 4×9 B of cond 1e8 (data/regressions/min_norm_stage_two_cap_duplicated_column_cond_1e8.json).
   int stage_two_max_iterations = 0;
 };
 
-// double's defaults are kept exactly; for float those that are multiples of rounding are
-// re-derived from ε_f = 2^-23 (table: docs/float32.md, 'Tolerances'). ε = 64 ε_f keeps S
-// (condition ≤ 1/ε) resolved in float; attainable_tolerance and face_cosine are 128 × ε (stage 1
-// resolves b_jᵀν only to ~ε); equality_tolerance is float's demand tolerance 1024 ε_f.
+// double's defaults; for float those that are multiples of rounding, from ε_f = 2^-23
+// (docs/float32.md, 'Tolerances').
 template <typename Scalar>
 SlsOptions SlsOptionsFor() {
   SlsOptions options;
@@ -57,23 +48,23 @@ class BasicSlsSolver {
   using Matrix = typename ScalarTypes<Scalar>::Matrix;
   using Vector = typename ScalarTypes<Scalar>::Vector;
   using AxisVector = typename ScalarTypes<Scalar>::AxisVector;
+  using StateVector = Eigen::Matrix<BoundState, Eigen::Dynamic, 1>;
 
   explicit BasicSlsSolver(SlsOptions options = SlsOptionsFor<Scalar>());
   void Resize(int axes, int actuators);
 
   // `u`, `state`: stage 1's start and working set in, the answer out. `resume`: a warm start;
-  // stage 2 may then start from its own previous answer.
-  // Returns kExact when stage 2 converged (whether or not τ was attainable; the caller
-  // compares Bu with τ), kMaxIterations or kNumericalFailure.
+  // stage 2 may then start from its own previous answer. Returns kExact when stage 2 converged
+  // or stage 1's answer was kept (the caller compares Bu with τ), kMaxIterations or kNumericalFailure.
   Status Solve(const Matrix& B, const Vector& tau, const Vector& lower,
                const Vector& upper, const Vector& preferred,
                const Vector& inverse_actuator_weight, const Vector& demand_weight,
-               Scalar force_scale, Vector& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state,
+               Scalar force_scale, Vector& u, StateVector& state,
                int* iterations, bool resume = false);
 
   // Stage 1's answer and working set of the last Solve(): where a warm start resumes stage 1.
   const Vector& stage_one_u() const { return stage_one_u_; }
-  const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& stage_one_state() const { return stage_one_state_; }
+  const StateVector& stage_one_state() const { return stage_one_state_; }
 
   // Whether stage 1's τ* of the last Solve() was made exact for its working set.
   bool polished() const { return polished_; }
@@ -82,77 +73,118 @@ class BasicSlsSolver {
   // The multipliers below are those of the problem with D scaled by this: divide by it.
   double multiplier_scale() const { return multiplier_scale_; }
   // Multipliers of the last answer, of the problem with D scaled by multiplier_scale():
-  // λ (m) and g_j = D_j(u_j − u_p,j) − b_jᵀλ (n, 0 where free). For stage 2's answers they
-  // satisfy MIN-NORM's KKT conditions with τ* in place of τ.
+  // λ (m) and g_j = D_j(u_j − u_p,j) − b_jᵀλ (n, 0 where free); MIN-NORM's KKT with τ* for τ.
   const AxisVector& demand_multiplier() const { return lambda_; }
   const Vector& bound_multiplier() const { return gradient_; }
   // Actuators stage 2 pinned to the face of the attainable set in the last Solve().
   int face_pinned() const { return face_pinned_; }
 
  private:
+  // The problem of one Solve() as the stages see it, bound once: d normalised, τ within reach.
+  struct ScaledProblem {
+    const Matrix& B;
+    const Vector& tau;            // m, τ scaled down when far out of reach (scaled_tau_)
+    const Vector& lower;
+    const Vector& upper;
+    const Vector& preferred;
+    const Vector& d;              // n, D⁻¹ / multiplier_scale_ (normalized_d_)
+    const Vector& demand_weight;  // m, W_v
+    Scalar force_scale;           // ‖τ‖∞ + reach: the stages' tolerances follow τ
+    Scalar epsilon;               // stage 1's largest ε_i
+    Scalar largest_weight;        // max W_v
+    Scalar tolerance;             // equality_tolerance · force_scale · max W_v
+  };
+  // Stage 2's last converged answer, where a warm start may resume it.
+  struct StageTwoMemory {
+    bool valid = false;
+    Vector u;                           // n
+    StateVector state;
+    Vector target;                      // m, the τ* it produced
+    Eigen::Index released = -1;         // the actuator its last iteration kept free on a bound
+    bool released_from_upper = false;
+    bool cycled = false;                // its Solve() met a working set again
+    bool face_misjudged = false;        // the plain stage 2 answered after the face reduction failed
+  };
+  // Where stage 2 last stalled (stage 1's answer kept): resumed there, it would stall again.
+  struct StallMemory {
+    bool stalled = false;
+    Vector from, target, lower, upper, preferred;
+  };
+  // The last τ stage 1 came within attainable_tolerance of but no command met, with its B and box.
+  struct HairMissMemory {
+    bool unattainable = false;
+    Vector tau, lower, upper;
+    Matrix B;
+  };
+
+  // d / s into normalized_d_, s = multiplier_scale_: the largest d, or the geometric mean of
+  // the extremes where they span more than 1/√min.
+  void NormaliseInverseWeights(const Vector& inverse_actuator_weight);
+  // Stage 1's D₁⁻¹ (stage_one_d_) and ε_i / w_v,i² (stage_one_inverse_demand_weight_); returns max_i ε_i.
+  Scalar SetStageOneWeights(const Matrix& B, const Vector& lower, const Vector& upper, const Vector& demand_weight);
+  // τ scaled down to kFarDemand × the box's reach when beyond it (scaled_tau_); returns the force scale.
+  Scalar AimWithinReach(const Matrix& B, const Vector& tau, const Vector& lower, const Vector& upper,
+                        Scalar force_scale);
+  // Stage 1, the penalty problem whose answer u₁ sets τ*; records it as answer_one_u_.
+  Status SolveStageOne(const ScaledProblem& problem, Vector& u, StateVector& state, int* iterations);
+  // τ* into target_: τ when stage 1 (nearly) met it, else stage 1's Bu₁ made exact (u, state
+  // follow the polish). Returns whether τ is taken as attainable.
+  bool ChooseStageTwoTarget(const ScaledProblem& problem, Vector& u, StateVector& state);
+  // Whether a resumed stage 2 would start where it stalled last time, on the same problem.
+  bool StalledHereBefore(const ScaledProblem& problem, const Vector& u) const;
+  // Stage 2 on τ* = target_ with the face reduction, then the fallbacks; u, state: the answer.
+  void SolveStageTwoWithFallbacks(const ScaledProblem& problem, bool attainable, bool resume, Vector& u,
+                                  StateVector& state, int* iterations);
+  // Stage 2's previous answer as its start, if it still produces τ* inside [lower, upper].
+  bool ResumeStageTwo(const ScaledProblem& problem, const Vector& lower, const Vector& upper, bool same_target,
+                      Vector& u, StateVector& state);
+  // Stage 2 from (u, state): MIN-NORM with Bu = stage_two_target_ on [lower, upper]. True if it
+  // converged and met the target; then u, state, λ and g hold its answer.
+  bool SolveStageTwo(const ScaledProblem& problem, const Vector& lower, const Vector& upper, Vector& u,
+                     StateVector& state, int* iterations);
+  // τ unattainable by a hair: stage 2 on τ* = B u₁ (polished), on the face; remembered in hair_.
+  bool SolveStageTwoOnAHairMiss(const ScaledProblem& problem, Vector& u, StateVector& state, int* iterations);
+  // Stage 1's answer (answer_one_u_, answer_one_state_) made exact; sets polished_.
+  bool PolishStageOne(const ScaledProblem& problem);
+  // Face reduction: fills face_lower_/face_upper_ from stage 1's answer, pinning the held
+  // actuators whose bound the demand holds. Returns how many.
+  int PinFace(const ScaledProblem& problem);
+  // λ ← λ + αν̂ for the pinned actuators, then g from λ for every held actuator.
+  void CompleteFaceMultipliers(const ScaledProblem& problem, const Vector& u, const StateVector& state);
+  // The penalty-stage fallback: stage 1's answer, no multipliers; remembers the stall.
+  void KeepStageOneAnswer(const ScaledProblem& problem, Vector& u, StateVector& state);
+  // Stage 2 answered: remembers it for the next warm start.
+  void RememberStageTwo(const Vector& u, const StateVector& state, bool face_misjudged);
+
+  // A demand beyond this × the box's reach is aimed at in direction only (docs: 'Limits').
+  static constexpr Scalar kFarDemand = std::is_same_v<Scalar, double> ? static_cast<Scalar>(1e100) : Scalar(1e12);
+
   SlsOptions options_;
   BasicBoxActiveSet<Scalar> stage_one_;
   BasicBoxActiveSet<Scalar> stage_two_;
   BasicClosestAttainablePolish<Scalar> polish_;
-  Vector stage_one_inverse_demand_weight_;  // m, ε / w_v²
+  Scalar multiplier_scale_ = 1;
+  Vector normalized_d_;                      // n, d / multiplier_scale_
+  Vector stage_one_d_;                       // n, stage 1's D₁⁻¹: range² (normalised), 0 if immobile
+  Vector stage_one_inverse_demand_weight_;   // m, ε_i / w_v,i²
+  Vector scaled_tau_;                        // m, τ, scaled down when far out of reach
   Vector equality_;                          // m, zeros: Γ⁻¹ = 0
   Vector target_;                            // m, B u (scratch)
   Vector stage_two_target_;                  // m, τ*
-  Vector scaled_tau_;                        // m, τ, scaled down when absurdly far out of reach
-  // Far out of reach (see Solve()): 1e100 in double; in float 1e12, so that stage 1's
-  // λ = Γ(τ − Bu) (Γ up to 1/ε ≈ 1.3e5 of the normalised problem) stays far below FLT_MAX,
-  // while reach²/‖τ‖ = 1e-12 of the reach is still below float's rounding.
-  static constexpr Scalar kFarDemand = std::is_same_v<Scalar, double> ? static_cast<Scalar>(1e100) : Scalar(1e12);
-  // The last Solve() found τ unattainable with this B and box, though stage 1 came within
-  // attainable_tolerance of it.
-  bool hair_unattainable_ = false;
-  Vector hair_tau_, hair_lower_, hair_upper_;
-  Matrix hair_B_;
-  Vector normalized_d_;                      // n, d / max d
-  Vector stage_one_d_;                       // n, stage 1's D₁⁻¹: range² (normalised), 0 if immobile
   Vector stage_one_u_;                       // n, the penalty stage's answer (warm starts resume here)
-  Eigen::Matrix<BoundState, Eigen::Dynamic, 1> stage_one_state_;
+  StateVector stage_one_state_;
   Vector answer_one_u_;                      // n, stage 1's answer, polished when it could be; kept if stage 2 fails
-  Eigen::Matrix<BoundState, Eigen::Dynamic, 1> answer_one_state_;
+  StateVector answer_one_state_;
+  Vector face_lower_, face_upper_;           // n, stage 2's bounds under face reduction
+  AxisVector normal_;                        // m, ν = W_v²(τ − τ*)
+  AxisVector lambda_;                        // m, the answer's λ
+  Vector gradient_;                          // n, the answer's g
   bool stage_two_used_ = false;
   bool polished_ = false;
-  Vector previous_two_u_;                    // n, stage 2's last answer
-  Eigen::Matrix<BoundState, Eigen::Dynamic, 1> previous_two_state_;
-  Vector previous_two_target_;               // m, the τ* it produced
-  Eigen::Index previous_two_released_ = -1;  // the actuator its last iteration kept free on a bound
-  bool previous_two_released_from_upper_ = false;
-  bool previous_two_cycled_ = false;         // its Solve() met a working set again
-  bool previous_face_misjudged_ = false;     // it came from the plain stage 2 after the face reduction failed
-  bool has_previous_two_ = false;
-  bool stalled_ = false;                              // stage 2 stalled from stalled_from_
-  Vector stalled_from_, stalled_target_, stalled_lower_, stalled_upper_, stalled_preferred_;
-  Vector face_lower_, face_upper_;           // n, stage 2's bounds under face reduction
-  AxisVector normal_;                                 // m, ν = W_v²(τ − τ*)
-  AxisVector lambda_;                                 // m, the answer's λ
-  Vector gradient_;                          // n, the answer's g
   int face_pinned_ = 0;
-
-  // Stage 1's answer (u, state) made exact (closest_attainable_polish.h); sets polished_. On
-  // false u and state are untouched.
-  bool PolishStageOne(const Matrix& B, const Vector& tau, const Vector& lower, const Vector& upper,
-                      const Vector& demand_weight, Vector& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
-  // Stage 2 from (u, state): MIN-NORM with Bu = stage_two_target_ on [lower, upper]. True if it
-  // converged and met the target; then u, state, λ and g hold its answer.
-  bool SolveStageTwo(const Matrix& B, const Vector& lower, const Vector& upper,
-                     const Vector& preferred, const Vector& d, const Vector& demand_weight,
-                     Scalar tolerance, Vector& u, Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state,
-                     int* iterations);
-  // Fills face_lower_/face_upper_ from stage 1's answer (answer_one_u_): held actuators whose bound the demand
-  // holds are pinned there. Returns how many.
-  int PinFace(const Matrix& B, const Vector& tau, const Vector& lower,
-              const Vector& upper, const Vector& preferred, const Vector& d,
-              const Vector& demand_weight, Scalar epsilon);
-  // λ ← λ + αν̂ for the pinned actuators, then g from λ for every held actuator.
-  void CompleteFaceMultipliers(const Matrix& B, const Vector& tau, const Vector& lower,
-                               const Vector& upper, const Vector& preferred,
-                               const Vector& d, const Vector& demand_weight,
-                               const Vector& u, const Eigen::Matrix<BoundState, Eigen::Dynamic, 1>& state);
-  Scalar multiplier_scale_ = 1;
+  StageTwoMemory previous_two_;
+  StallMemory stall_;
+  HairMissMemory hair_;
 };
 
 extern template class BasicSlsSolver<double>;
