@@ -4,12 +4,14 @@
 # $FTALLOC_REGRESSION_DIR (default ${CMAKE_CURRENT_BINARY_DIR}/counterexamples) as a
 # regression file (counterexample.h); scripts/keep-counterexample.sh moves it to data/regressions.
 # scripts/soak.sh is the soak job: a fresh seed per run, recorded in its log (README, "Soak").
-# 300 in release (about 11 s for the three suites); the asan preset sets 100 (Debug + ASan runs
+# 300 in release (about 11 s for the suites); the asan preset sets 100 (Debug + ASan runs
 # the same code 10-30x slower).
 set(FTALLOC_PROPERTY_CASES 300 CACHE STRING "rapidcheck cases per property in ctest")
 add_library(ftalloc_proptest_main OBJECT property_main.cpp)
 target_link_libraries(ftalloc_proptest_main PRIVATE GTest::gtest)
-foreach(suite conformance_properties exact_properties metamorphic_properties warm_start_properties weight_properties)
+foreach(suite conformance_properties exact_demand_properties exact_float_properties exact_kkt_properties
+              exact_oracle_properties exact_warm_start_properties metamorphic_properties
+              warm_start_properties weight_properties)
   add_executable(${suite} ${suite}.cpp)
   target_link_libraries(${suite} PRIVATE ftalloc_proptest_main ftalloc::reference rapidcheck rapidcheck_gtest GTest::gtest)
   # random_problems.h: the test support's independent fault model (ModelB, AdjustedBounds).

@@ -85,4 +85,18 @@ inline Problem ToProblem(const oracle::OracleProblem& p) {
 // W of every problem class (oracle.h): w_u² exp(1/f − 1).
 inline Eigen::VectorXd EffortWeightInDouble(const oracle::OracleProblem& p) { return oracle::EffortWeight(p).cast<double>(); }
 
+// WLS's objective at u, (u − u_p)ᵀW(u − u_p) + γ‖W_v(Bu − τ)‖².
+inline double WlsObjective(const oracle::OracleProblem& p, const Eigen::VectorXd& u) {
+  return EffortWeightInDouble(p).cwiseProduct((u - p.preferred).cwiseAbs2()).sum() +
+         p.gamma * p.demand_weight.cwiseProduct(p.B * u - p.tau).squaredNorm();
+}
+
+// The magnitude the objectives are compared against: the cost of the largest command plus
+// the cost of ignoring the demand.
+inline double WlsScale(const oracle::OracleProblem& p) {
+  const Eigen::VectorXd reach = p.lower.cwiseAbs().cwiseMax(p.upper.cwiseAbs()) + p.preferred.cwiseAbs();
+  return EffortWeightInDouble(p).cwiseProduct(reach.cwiseAbs2()).sum() +
+         p.gamma * p.demand_weight.cwiseProduct(p.tau).squaredNorm() + 1e-300;
+}
+
 }  // namespace ftalloc::proptest

@@ -23,7 +23,8 @@ suites='^(Conformance|Exact|Metamorphic|WarmStart|FloatTwins|Weights)'
   echo "# reproduce: FTALLOC_SOAK_CASES=$cases FTALLOC_SOAK_SEED=$seed ctest --preset $preset -R '$suites'"
 } >"$log"
 echo "soak: seed $seed, $cases cases per property; log $log"
-cmake --build --preset "$preset" --target conformance_properties exact_properties metamorphic_properties warm_start_properties weight_properties >>"$log" 2>&1
+cmake --build --preset "$preset" --target conformance_properties exact_demand_properties exact_float_properties exact_kkt_properties \
+  exact_oracle_properties exact_warm_start_properties metamorphic_properties warm_start_properties weight_properties >>"$log" 2>&1
 status=0
 FTALLOC_SOAK_CASES=$cases FTALLOC_SOAK_SEED=$seed FTALLOC_REGRESSION_DIR=$counterexamples \
   ctest --preset "$preset" -R "$suites" >>"$log" 2>&1 || status=$?
