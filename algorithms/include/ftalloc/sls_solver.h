@@ -156,7 +156,8 @@ class BasicSlsSolver {
   // Stage 2 answered: remembers it for the next warm start.
   void RememberStageTwo(const Vector& u, const StateVector& state, bool face_misjudged);
 
-  // A demand beyond this × the box's reach is aimed at in direction only (docs: 'Limits').
+  // A demand beyond this × the box's reach is aimed at in direction only (docs/min-norm-and-sls.md,
+  // 'Far demands'): 1e100 in double, 1e12 in float.
   static constexpr Scalar kFarDemand = std::is_same_v<Scalar, double> ? static_cast<Scalar>(1e100) : Scalar(1e12);
 
   SlsOptions options_;
