@@ -25,7 +25,10 @@ add_library(ftalloc_algorithms
   src/active_set/active_set_sls_allocator.cpp
   src/active_set/active_set_wls_allocator.cpp
   src/active_set/box_active_set.cpp
+  src/active_set/box_multipliers.cpp
+  src/active_set/box_subproblem.cpp
   src/active_set/closest_attainable_polish.cpp
+  src/active_set/cycle_guard.cpp
   src/active_set/free_column_qr.cpp
   src/active_set/sls_solver.cpp
   src/active_set/wls_weights.cpp
