@@ -236,29 +236,31 @@ class BasicBoxActiveSet {
 
   void ResizeWorkspace(int axes, int actuators);
 
-  // The main loop's steps (box_active_set.cpp).
-  bool ProjectStart(const Problem& p);  // true when nothing is held
-  void AdoptProblem(const Problem& p);
-  Step LongestStep(const Problem& p, Eigen::Index released, bool released_from_upper, bool cycling) const;
-  void HoldViolators(const Problem& p, int* iterations);
-  void TakeStep(const Problem& p, const Step& step);
+  // The main loop's steps (box_active_set.cpp; those marked inline are defined and called there
+  // only, inline since they run every iteration).
+  inline bool ProjectStart(const Problem& p);  // true when nothing is held
+  inline void AdoptProblem(const Problem& p);
+  inline Step LongestStep(const Problem& p, Eigen::Index released, bool released_from_upper, bool cycling) const;
+  inline void HoldViolators(const Problem& p, int* iterations);
+  inline void TakeStep(const Problem& p, const Step& step);
   bool MissesDemand(const Problem& p) const;
   Eigen::Index ReleaseTowardsMiss(const Problem& p);
-  bool HoldClamped(const Problem& p, Eigen::Index released_at_step);
+  inline bool HoldClamped(const Problem& p, Eigen::Index released_at_step);
   Status Finish(const Problem& p, bool clamped);
   bool PolishEffort(const Problem& p, int* changes);
   bool MovedBeyondResolution(const Vector& to, const Vector& from, const Vector& lower, const Vector& upper) const;
 
-  // The subproblem (box_subproblem.cpp): fills candidate_ and lambda_; false if it failed.
+  // The subproblem (box_subproblem.cpp, inline: there only): fills candidate_ and lambda_; false
+  // if it failed.
   bool SolveSubproblem(const Problem& p);
-  FreeSet ScanFreeSet(const Problem& p);
+  inline FreeSet ScanFreeSet(const Problem& p);
   bool FindKeptFactor(std::uint64_t free_set);
   void FactorSubproblem(const Problem& p, const FreeSet& free, bool primal, bool cacheable);
   bool FactorPrimal(const Problem& p, Eigen::Index free_count);
   void FactorSchur(const Problem& p);
-  bool SolvePrimal(const Problem& p, const FreeSet& free);
-  bool SolveByColumnQr(const Problem& p);
-  bool SolveSchur(const Problem& p);
+  inline bool SolvePrimal(const Problem& p, const FreeSet& free);
+  inline bool SolveByColumnQr(const Problem& p);
+  inline bool SolveSchur(const Problem& p);
   void RefineSchurMultiplier(const Problem& p);
   void RefineFreeCommands(const Problem& p);
   bool SolveSchurMultiplier(const Problem& p);
