@@ -336,6 +336,10 @@ bool BasicBoxActiveSet<Scalar>::SolveSchurMultiplier(const Problem& p) {
 
 #define FTALLOC_BOX_SUBPROBLEM(Scalar)                                                                         \
   template bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Problem&);                                    \
+  template BasicBoxActiveSet<Scalar>::FreeSet BasicBoxActiveSet<Scalar>::ScanFreeSet(const Problem&);          \
+  template bool BasicBoxActiveSet<Scalar>::SolvePrimal(const Problem&, const FreeSet&);                        \
+  template bool BasicBoxActiveSet<Scalar>::SolveByColumnQr(const Problem&);                                    \
+  template bool BasicBoxActiveSet<Scalar>::SolveSchur(const Problem&);                                         \
   template bool BasicBoxActiveSet<Scalar>::FindKeptFactor(std::uint64_t);                                      \
   template void BasicBoxActiveSet<Scalar>::FactorSubproblem(const Problem&, const FreeSet&, bool, bool);       \
   template bool BasicBoxActiveSet<Scalar>::FactorPrimal(const Problem&, Eigen::Index);                         \
