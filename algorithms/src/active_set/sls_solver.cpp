@@ -17,11 +17,19 @@ BoxActiveSetOptions StageOneOptions(BoxActiveSetOptions options) {
   return options;
 }
 
+// Stage 2 is MIN-NORM, which never polishes (only WLS does): no polish solver to hold.
+BoxActiveSetOptions StageTwoOptions(BoxActiveSetOptions options) {
+  options.polish_effort = false;
+  return options;
+}
+
 }  // namespace
 
 template <typename Scalar>
 BasicSlsSolver<Scalar>::BasicSlsSolver(SlsOptions options)
-    : options_(options), stage_one_(StageOneOptions(options.active_set)), stage_two_(options.active_set) {}
+    : options_(options),
+      stage_one_(StageOneOptions(options.active_set)),
+      stage_two_(StageTwoOptions(options.active_set)) {}
 
 template <typename Scalar>
 void BasicSlsSolver<Scalar>::Resize(int axes, int actuators) {
