@@ -1,37 +1,47 @@
 # ftalloc::reference — vehicles from geometry, the JSON formats, demand sets, the AUV plant,
 # controllers and the closed-loop simulator. Depends on ftalloc::algorithms, nlohmann-json and
 # CSDP (the T-S fuzzy controller's LMI design).
+#
+# Layout: each area <area>/ holds its sources, its headers in <area>/include/ftalloc/reference/
+# (included as "ftalloc/reference/<name>.h") and its tests in <area>/tests/. tests/ holds the
+# suites that check the allocators against each other on the shipped vehicles and kept cases.
 add_library(ftalloc_reference
-  src/accuracy_study.cpp
-  src/actuators.cpp
-  src/all_allocators.cpp
-  src/auv_model.cpp
-  src/controller.cpp
-  src/fault_timeline.cpp
-  src/lmi_design.cpp
-  src/reference_trajectory.cpp
-  src/scenario_json.cpp
-  src/scenario_runner.cpp
-  src/simulation_metrics.cpp
-  src/simulator.cpp
-  src/sliding_mode_controller.cpp
-  src/ts_fuzzy_controller.cpp
-  src/build_info.cpp
-  src/campaign.cpp
-  src/campaign_merge.cpp
-  src/comparison.cpp
-  src/demand_sets.cpp
-  src/fault_margins.cpp
-  src/json_reader.cpp
-  src/output_file.cpp
-  src/paper_claims.cpp
-  src/problem_json.cpp
-  src/recommendation.cpp
-  src/vehicle.cpp
-  src/vehicle_json.cpp
+  # vehicles: geometry → B, the plant's actuators and dynamics, demand sets
+  vehicles/actuators.cpp
+  vehicles/auv_model.cpp
+  vehicles/demand_sets.cpp
+  vehicles/vehicle.cpp
+  # simulation: the closed loop, its controllers, reference, faults and metrics; scenario runs
+  simulation/controller.cpp
+  simulation/fault_timeline.cpp
+  simulation/lmi_design.cpp
+  simulation/reference_trajectory.cpp
+  simulation/scenario_runner.cpp
+  simulation/simulation_metrics.cpp
+  simulation/simulator.cpp
+  simulation/sliding_mode_controller.cpp
+  simulation/ts_fuzzy_controller.cpp
+  # evaluation: compare, margins, recommend, the accuracy study, paper claims, campaigns
+  evaluation/accuracy_study.cpp
+  evaluation/all_allocators.cpp
+  evaluation/campaign.cpp
+  evaluation/campaign_merge.cpp
+  evaluation/comparison.cpp
+  evaluation/fault_margins.cpp
+  evaluation/paper_claims.cpp
+  evaluation/recommendation.cpp
+  # io: the JSON formats, output files that are complete or absent, provenance
+  io/build_info.cpp
+  io/json_reader.cpp
+  io/output_file.cpp
+  io/problem_json.cpp
+  io/scenario_json.cpp
+  io/vehicle_json.cpp
 )
 add_library(ftalloc::reference ALIAS ftalloc_reference)
-target_include_directories(ftalloc_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(ftalloc_reference PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/vehicles/include ${CMAKE_CURRENT_SOURCE_DIR}/simulation/include
+  ${CMAKE_CURRENT_SOURCE_DIR}/evaluation/include ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
 target_link_libraries(ftalloc_reference PUBLIC ftalloc::algorithms ftalloc::ceres nlohmann_json::nlohmann_json
                                          PRIVATE CSDP::CSDP)
 set(FTALLOC_BUILD_INFO_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -45,5 +55,19 @@ target_include_directories(ftalloc_reference PRIVATE ${FTALLOC_BUILD_INFO_DIR})
 target_compile_definitions(ftalloc_reference PUBLIC FTALLOC_DATA_DIR="${FTALLOC_DATA_DIR}")
 
 if(FTALLOC_BUILD_TESTS)
+  # One gtest executable per <name>.cpp; the shipped and tiny vehicle fixtures (vehicles/tests)
+  # are found by name from every folder.
+  function(ftalloc_reference_tests)
+    foreach(test_name ${ARGN})
+      add_executable(${test_name} ${test_name}.cpp)
+      target_link_libraries(${test_name} PRIVATE ftalloc::reference GTest::gtest_main)
+      target_include_directories(${test_name} PRIVATE ${PROJECT_SOURCE_DIR}/reference/vehicles/tests)
+      gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+    endforeach()
+  endfunction()
+  add_subdirectory(vehicles/tests)
+  add_subdirectory(simulation/tests)
+  add_subdirectory(evaluation/tests)
+  add_subdirectory(io/tests)
   add_subdirectory(tests)
 endif()

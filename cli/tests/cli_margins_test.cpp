@@ -2,7 +2,7 @@
 // vehicles are the default; bad files exit 2 naming the argument.
 #include <gtest/gtest.h>
 
-#include "../../reference/tests/tiny_vehicle.h"
+#include "../../reference/vehicles/tests/tiny_vehicle.h"
 #include "cli_runner.h"
 
 namespace ftalloc::cli_test {

@@ -1,0 +1,1 @@
+ftalloc_reference_tests(campaign_test fault_margins_test recommendation_test paper_claims_test)

@@ -1,0 +1,1 @@
+ftalloc_reference_tests(problem_json_test scenario_json_test)

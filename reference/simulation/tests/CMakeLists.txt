@@ -1,0 +1,1 @@
+ftalloc_reference_tests(simulator_test lmi_design_test)
