@@ -4,23 +4,21 @@
 #include "commands.h"
 #include "option_checks.h"
 #include "ftalloc/reference/accuracy_study.h"
-#include "ftalloc/reference/output_file.h"
+#include "output_option.h"
 #include "vehicle_arguments.h"
 
 namespace ftalloc::cli {
 namespace {
 
 struct AccuracyArguments {
-  std::string vehicles_directory = std::string(FTALLOC_DATA_DIR) + "/vehicles";
-  std::vector<std::string> vehicle_files;
+  VehicleArguments vehicles;
   std::string json_file, csv_file;
   reference::AccuracyOptions options;
 };
 
 int RunAccuracy(const AccuracyArguments& arguments) {
   std::vector<reference::Vehicle> vehicles;
-  if (int code = LoadVehicleArguments("accuracy", arguments.vehicles_directory, arguments.vehicle_files, &vehicles);
-      code != kExitOk) {
+  if (int code = LoadVehicleArguments("accuracy", arguments.vehicles, &vehicles); code != kExitOk) {
     return code;
   }
   std::vector<reference::AccuracyRow> rows;
@@ -30,20 +28,12 @@ int RunAccuracy(const AccuracyArguments& arguments) {
     return kExitInvalidInput;
   }
   std::cout << reference::AccuracyTable(rows);
-  if (!arguments.json_file.empty()) {
-    if (!reference::WriteOutputFile(arguments.json_file, reference::AccuracyToJson(rows, arguments.options).dump(2) + '\n',
-                                    &error)) {
-      return std::cerr << "ftalloc accuracy: --json: " << error << '\n', kExitInternalFailure;
-    }
-    std::cout << "wrote " << arguments.json_file << '\n';
-  }
-  if (!arguments.csv_file.empty()) {
-    reference::OutputFile file(arguments.csv_file);
-    reference::WriteAccuracyCsv(rows, file.stream());
-    if (!file.Commit(&error)) return std::cerr << "ftalloc accuracy: --csv: " << error << '\n', kExitInternalFailure;
-    std::cout << "wrote " << arguments.csv_file << '\n';
-  }
-  return kExitOk;
+  const int json = WriteRequestedFile("accuracy", "--json", arguments.json_file, [&](std::ostream& out) {
+    out << reference::AccuracyToJson(rows, arguments.options).dump(2) << '\n';
+  });
+  if (json != kExitOk) return json;
+  return WriteRequestedFile("accuracy", "--csv", arguments.csv_file,
+                            [&](std::ostream& out) { reference::WriteAccuracyCsv(rows, out); });
 }
 
 }  // namespace
@@ -58,11 +48,7 @@ void AddAccuracyCommand(CLI::App& app, int* exit_code) {
       "against a long-double truncated-SVD reference, rank mismatches, and ns per allocate() with B\n"
       "changing every call and with constant B (unpinned; bench/ measures latency properly).\n"
       "Draw the figure with scripts/plot_accuracy.py on the --csv file.");
-  accuracy->add_option("--vehicles", arguments->vehicles_directory, "Directory of vehicle files")
-      ->capture_default_str()
-      ->check(CLI::ExistingDirectory);
-  accuracy->add_option("--vehicle", arguments->vehicle_files, "A vehicle file (repeatable); replaces --vehicles")
-      ->check(CLI::ExistingFile);
+  AddVehicleOptions(accuracy, &arguments->vehicles);
   accuracy->add_option("--allocator", arguments->options.allocators,
                        "An allocator to study (repeatable); default: the pseudo-inverse implementations");
   accuracy->add_option("--cases", arguments->options.cases_per_family, "Cases per family")

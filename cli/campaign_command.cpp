@@ -1,18 +1,16 @@
+// ftalloc campaign [merge]: parses the options and runs a shard (reference/campaign_file.h) or
+// merges shard files (campaign_merge.h); the summary on standard output.
 #include <unistd.h>
 
-#include <algorithm>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <regex>
-#include <set>
 
 #include "commands.h"
-#include "option_checks.h"
 #include "ftalloc/reference/campaign.h"
+#include "ftalloc/reference/campaign_file.h"
 #include "ftalloc/reference/campaign_merge.h"
-#include "ftalloc/reference/output_file.h"
+#include "option_checks.h"
 #include "progress_bar.h"
 #include "vehicle_arguments.h"
 
@@ -20,8 +18,7 @@ namespace ftalloc::cli {
 namespace {
 
 struct CampaignArguments {
-  std::string vehicles_directory = std::string(FTALLOC_DATA_DIR) + "/vehicles";
-  std::vector<std::string> vehicle_files;
+  VehicleArguments vehicles;
   std::string output = "campaign.jsonl";
   std::string shard = "0/1";
   std::string fault_model = "effectiveness-aware";
@@ -43,24 +40,42 @@ bool ParseShard(const std::string& text, int* index, int* count) {
   return *count >= 1 && *index < *count;
 }
 
+// Why --output cannot be appended to, in the command's words; empty when it can.
+std::string ResumeRefusal(const std::string& path, const reference::CampaignResume& resume) {
+  using Verdict = reference::CampaignResume::Verdict;
+  switch (resume.verdict) {
+    case Verdict::kNew:
+    case Verdict::kResume:
+      return {};
+    case Verdict::kIsDirectory:
+      return path + " is a directory";
+    case Verdict::kUnreadable:
+      return resume.detail + " (delete it or choose another --output)";
+    case Verdict::kOtherCampaignOrShard:
+      return path +
+             " holds a different campaign or shard (seed, cases, allocators, fault model, vehicles or\n"
+             "--shard differ from its header); delete it or choose another --output";
+    case Verdict::kOtherBuild:
+      return path + " was written by " + resume.detail + ", this is " + resume.this_build +
+             ": resuming would mix two builds' records; delete it or choose another --output";
+    case Verdict::kCannotCut:
+      return "cannot cut the truncated last line of " + path + ": " + resume.detail;
+  }
+  return {};
+}
+
 int RunCampaign(CampaignArguments& arguments) {
   int shard_index = 0, shard_count = 1;
   if (!ParseShard(arguments.shard, &shard_index, &shard_count)) {
     std::cerr << "ftalloc campaign: --shard: '" << arguments.shard << "' is not i/N with 0 ≤ i < N\n";
     return kExitInvalidInput;
   }
-  const auto model = ParseFaultModel(arguments.fault_model);
-  if (!model) {
-    std::cerr << "ftalloc campaign: --fault-model: '" << arguments.fault_model
-              << "' is not weight-only or effectiveness-aware\n";
-    return kExitInvalidInput;
-  }
-  arguments.campaign.fault_model = *model;
-  std::vector<reference::Vehicle> vehicles;
-  if (int code = LoadVehicleArguments("campaign", arguments.vehicles_directory, arguments.vehicle_files, &vehicles);
+  if (int code = ParseFaultModelOption("campaign", arguments.fault_model, &arguments.campaign.fault_model);
       code != kExitOk) {
     return code;
   }
+  std::vector<reference::Vehicle> vehicles;
+  if (int code = LoadVehicleArguments("campaign", arguments.vehicles, &vehicles); code != kExitOk) return code;
   reference::CampaignRunner runner;
   std::string error;
   if (!runner.Init(std::move(vehicles), arguments.campaign, Registry::Global(), &error)) {
@@ -68,96 +83,40 @@ int RunCampaign(CampaignArguments& arguments) {
     return kExitInvalidInput;
   }
   const nlohmann::json identity = reference::CampaignIdentity(runner.vehicles(), runner.options());
-  const std::vector<std::string>& allocators = runner.options().allocators;
-
-  // Resume: keep what an earlier run with the same arguments wrote, cut off a half-written line.
-  reference::CampaignFile existing;
   const std::string& path = arguments.output;
-  std::error_code fs_error;
-  if (std::filesystem::is_directory(path, fs_error)) {
-    std::cerr << "ftalloc campaign: --output: " << path << " is a directory\n";
+  reference::CampaignResume resume = reference::ResumeCampaignFile(path, identity, shard_index, shard_count);
+  if (!resume.appendable()) {
+    std::cerr << "ftalloc campaign: --output: " << ResumeRefusal(path, resume) << '\n';
     return kExitInvalidInput;
   }
-  const bool resuming = std::filesystem::exists(path, fs_error) && std::filesystem::file_size(path, fs_error) > 0 &&
-                        !fs_error;
-  if (resuming) {
-    if (!reference::ReadCampaignFile(path, &existing, &error)) {
-      std::cerr << "ftalloc campaign: --output: " << error << " (delete it or choose another --output)\n";
-      return kExitInvalidInput;
-    }
-    if (existing.header["campaign"].dump() != identity.dump() ||
-        existing.header["shard"].dump() != nlohmann::json({{"index", shard_index}, {"count", shard_count}}).dump()) {
-      std::cerr << "ftalloc campaign: --output: " << path
-                << " holds a different campaign or shard (seed, cases, allocators, fault model, vehicles or\n"
-                   "--shard differ from its header); delete it or choose another --output\n";
-      return kExitInvalidInput;
-    }
-    const nlohmann::json build = reference::CampaignBuild(reference::CampaignHeader(identity, 0, 1));
-    if (reference::CampaignBuild(existing.header) != build) {
-      std::cerr << "ftalloc campaign: --output: " << path << " was written by "
-                << reference::DescribeCampaignBuild(reference::CampaignBuild(existing.header)) << ", this is "
-                << reference::DescribeCampaignBuild(build)
-                << ": resuming would mix two builds' records; delete it or choose another --output\n";
-      return kExitInvalidInput;
-    }
-    if (existing.truncated_last_line) {
-      std::filesystem::resize_file(path, existing.complete_bytes, fs_error);
-      if (fs_error) {
-        std::cerr << "ftalloc campaign: --output: cannot cut the truncated last line of " << path << ": "
-                  << fs_error.message() << '\n';
-        return kExitInvalidInput;
-      }
-    }
-    std::cerr << "ftalloc campaign: resuming " << path << ": " << existing.records.size() << " record(s) kept"
-              << (existing.truncated_last_line ? ", a truncated last line dropped" : "") << '\n';
+  if (resume.verdict == reference::CampaignResume::Verdict::kResume) {
+    std::cerr << "ftalloc campaign: resuming " << path << ": " << resume.existing.records.size() << " record(s) kept"
+              << (resume.existing.truncated_last_line ? ", a truncated last line dropped" : "") << '\n';
   }
-  std::ofstream out(path, std::ios::app | std::ios::binary);
-  if (!out) {
-    std::cerr << "ftalloc campaign: --output: cannot write " << path << '\n';
+  reference::CampaignShardWriter writer;
+  if (!writer.Open(path, std::move(resume), identity, shard_index, shard_count, &error)) {
+    std::cerr << "ftalloc campaign: --output: " << error << '\n';
     return kExitInvalidInput;
   }
-  if (!resuming) out << reference::CampaignHeader(identity, shard_index, shard_count).dump() << '\n' << std::flush;
-
-  std::vector<std::int64_t> todo;
-  for (std::int64_t k = shard_index; k < runner.options().cases; k += shard_count) {
-    for (const std::string& name : allocators) {
-      if (existing.records.count({k, name}) == 0) {
-        todo.push_back(k);
-        break;
-      }
-    }
-  }
+  const std::vector<std::int64_t> todo = writer.CasesToDo(runner);
   ProgressBar progress(static_cast<std::int64_t>(todo.size()), arguments.progress || isatty(STDERR_FILENO));
-  std::vector<bool> skip(allocators.size());
-  std::int64_t done = 0, written = 0;
+  std::int64_t done = 0;
   for (const std::int64_t k : todo) {
-    for (std::size_t a = 0; a < allocators.size(); ++a) skip[a] = existing.records.count({k, allocators[a]}) > 0;
-    for (const nlohmann::json& record : runner.Run(k, skip)) {
-      out << record.dump() << '\n';
-      ++written;
-    }
-    out.flush();  // a case is on disk before the next starts: an interruption loses at most one
-    if (!out) {
-      std::cerr << "ftalloc campaign: --output: writing " << path << " failed\n";
+    if (!writer.RunCase(runner, k, &error)) {
+      std::cerr << "ftalloc campaign: --output: " << error << '\n';
       return kExitInternalFailure;
     }
     progress.Update(++done);
   }
-  out.close();
-  reference::CampaignFile result;
-  if (!reference::ReadCampaignFile(path, &result, &error)) {
+  std::vector<nlohmann::json> records;
+  int violations = 0;
+  if (!writer.Finish(&records, &violations, &error)) {
     std::cerr << "ftalloc campaign: " << error << '\n';
     return kExitInternalFailure;
   }
-  std::vector<nlohmann::json> records;
-  int violations = 0;
-  for (auto& [key, record] : result.records) {
-    if (record["bound_violations"].is_number()) violations += record["bound_violations"].get<int>();
-    records.push_back(record);
-  }
-  std::cout << "shard " << shard_index << "/" << shard_count << ": " << written << " record(s) written, "
+  std::cout << "shard " << shard_index << "/" << shard_count << ": " << writer.written() << " record(s) written, "
             << records.size() << " in " << path << '\n'
-            << reference::CampaignSummary(records, allocators);
+            << reference::CampaignSummary(records, runner.options().allocators);
   if (violations > 0) {
     std::cerr << "ftalloc campaign: " << violations << " command(s) outside their bounds\n";
     return kExitInternalFailure;
@@ -172,10 +131,7 @@ int RunMerge(const CampaignArguments& arguments) {
     std::cerr << "ftalloc campaign merge: " << error << '\n';
     return kExitInvalidInput;
   }
-  reference::OutputFile out(arguments.merge_output);
-  out.stream() << merged.header.dump() << '\n';
-  for (const nlohmann::json& record : merged.records) out.stream() << record.dump() << '\n';
-  if (!out.Commit(&error)) {
+  if (!reference::WriteMergedCampaign(arguments.merge_output, merged, &error)) {
     std::cerr << "ftalloc campaign merge: OUT: " << error << '\n';
     return kExitInternalFailure;
   }
@@ -209,11 +165,7 @@ void AddCampaignCommand(CLI::App& app, int* exit_code) {
       "cases already written are skipped (a half-written last line is dropped). Exit 0; 2 on bad arguments\n"
       "or an --output of another campaign; 1 if a command leaves its bounds.\n"
       "`ftalloc campaign merge OUT IN...` combines shard files.");
-  campaign->add_option("--vehicles", arguments->vehicles_directory, "Directory of vehicle files")
-      ->capture_default_str()
-      ->check(CLI::ExistingDirectory);
-  campaign->add_option("--vehicle", arguments->vehicle_files, "A vehicle file (repeatable); replaces --vehicles")
-      ->check(CLI::ExistingFile);
+  AddVehicleOptions(campaign, &arguments->vehicles);
   campaign->add_option("--allocators", arguments->campaign.allocators, "Allocators to run (default: all)")
       ->delimiter(',');
   campaign->add_option("--cases", arguments->campaign.cases, "Number of cases of the whole campaign")
@@ -225,8 +177,7 @@ void AddCampaignCommand(CLI::App& app, int* exit_code) {
                        "Probability that an actuator is faulted in a case")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
-  campaign->add_option("--fault-model", arguments->fault_model, "effectiveness-aware or weight-only")
-      ->capture_default_str();
+  AddFaultModelOption(campaign, &arguments->fault_model);
   campaign->add_option("--output,-o", arguments->output, "JSON Lines file to write or resume")->capture_default_str();
   campaign->add_option("--shard", arguments->shard,
                        "i/N: run the cases k with k mod N = i (e.g. $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT)")

@@ -4,25 +4,21 @@
 #include "commands.h"
 #include "option_checks.h"
 #include "ftalloc/reference/fault_margins.h"
-#include "ftalloc/reference/output_file.h"
+#include "output_option.h"
 #include "vehicle_arguments.h"
 
 namespace ftalloc::cli {
 namespace {
 
 struct MarginsArguments {
-  std::string vehicles_directory = std::string(FTALLOC_DATA_DIR) + "/vehicles";
-  std::vector<std::string> vehicle_files;
+  VehicleArguments vehicles;
   std::string json_file;
   reference::MarginOptions margins;
 };
 
 int RunMargins(const MarginsArguments& arguments) {
   std::vector<reference::Vehicle> vehicles;
-  if (int code = LoadVehicleArguments("margins", arguments.vehicles_directory, arguments.vehicle_files, &vehicles);
-      code != kExitOk) {
-    return code;
-  }
+  if (int code = LoadVehicleArguments("margins", arguments.vehicles, &vehicles); code != kExitOk) return code;
   std::vector<reference::VehicleMargins> margins;
   for (const reference::Vehicle& vehicle : vehicles) {
     reference::VehicleMargins m;
@@ -34,16 +30,9 @@ int RunMargins(const MarginsArguments& arguments) {
     margins.push_back(std::move(m));
   }
   std::cout << reference::MarginsTable(margins);
-  if (!arguments.json_file.empty()) {
-    std::string error;
-    if (!reference::WriteOutputFile(arguments.json_file, reference::MarginsToJson(margins, arguments.margins).dump(2) + '\n',
-                                    &error)) {
-      std::cerr << "ftalloc margins: --json: " << error << '\n';
-      return kExitInternalFailure;
-    }
-    std::cout << "wrote " << arguments.json_file << '\n';
-  }
-  return kExitOk;
+  return WriteRequestedFile("margins", "--json", arguments.json_file, [&](std::ostream& out) {
+    out << reference::MarginsToJson(margins, arguments.margins).dump(2) << '\n';
+  });
 }
 
 }  // namespace
@@ -57,11 +46,7 @@ void AddMarginsCommand(CLI::App& app, int* exit_code) {
       "active-set-sls: status exact), and per axis the largest pure force/moment with the other axes at 0\n"
       "(bisection on exact attainability) and the support function of the attainable set (the axis'\n"
       "extreme with the other axes free; exact). Exit 2 on a bad vehicle file.");
-  margins->add_option("--vehicles", arguments->vehicles_directory, "Directory of vehicle files")
-      ->capture_default_str()
-      ->check(CLI::ExistingDirectory);
-  margins->add_option("--vehicle", arguments->vehicle_files, "A vehicle file (repeatable); replaces --vehicles")
-      ->check(CLI::ExistingFile);
+  AddVehicleOptions(margins, &arguments->vehicles);
   margins->add_option("--demands", arguments->margins.demands_per_set, "Demands per healthy demand set")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));

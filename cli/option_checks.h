@@ -1,4 +1,4 @@
-// Validators for the options several commands share, stricter than CLI11's: CLI11 reads "-1"
+// The options several commands share. The validators are stricter than CLI11's: CLI11 reads "-1"
 // into a std::uint64_t as 2⁶⁴ − 1 and lets "nan" through CLI::PositiveNumber.
 #pragma once
 
@@ -6,7 +6,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <string>
+
+#include "commands.h"
+#include "ftalloc/health.h"
 
 namespace ftalloc::cli {
 
@@ -32,5 +36,22 @@ inline const CLI::Validator kPositiveFinite(
       return {};
     },
     "POSITIVE");
+
+inline void AddFaultModelOption(CLI::App* command, std::string* fault_model) {
+  command->add_option("--fault-model", *fault_model, "effectiveness-aware or weight-only")->capture_default_str();
+}
+
+// --fault-model's text: kExitOk with *model set, or kExitInvalidInput after printing
+// "ftalloc <command>: --fault-model: '<text>' is not weight-only or effectiveness-aware".
+inline int ParseFaultModelOption(const std::string& command, const std::string& text, FaultModel* model) {
+  const auto parsed = ParseFaultModel(text);
+  if (!parsed) {
+    std::cerr << "ftalloc " << command << ": --fault-model: '" << text
+              << "' is not weight-only or effectiveness-aware\n";
+    return kExitInvalidInput;
+  }
+  *model = *parsed;
+  return kExitOk;
+}
 
 }  // namespace ftalloc::cli

@@ -3,7 +3,7 @@
 
 #include "commands.h"
 #include "option_checks.h"
-#include "ftalloc/reference/output_file.h"
+#include "output_option.h"
 #include "ftalloc/reference/recommendation.h"
 #include "ftalloc/reference/vehicle_json.h"
 
@@ -24,29 +24,19 @@ int RunRecommend(RecommendArguments& arguments) {
     std::cerr << "ftalloc recommend: --vehicle: " << error << '\n';
     return kExitInvalidInput;
   }
-  const auto model = ParseFaultModel(arguments.fault_model);
-  if (!model) {
-    std::cerr << "ftalloc recommend: --fault-model: '" << arguments.fault_model
-              << "' is not weight-only or effectiveness-aware\n";
-    return kExitInvalidInput;
+  if (int code = ParseFaultModelOption("recommend", arguments.fault_model, &arguments.recommend.fault_model);
+      code != kExitOk) {
+    return code;
   }
-  arguments.recommend.fault_model = *model;
   reference::Recommendation recommendation;
   if (!reference::Recommend(vehicle, arguments.recommend, Registry::Global(), &recommendation, &error)) {
     std::cerr << "ftalloc recommend: " << error << '\n';
     return kExitInvalidInput;
   }
   std::cout << reference::RecommendationTable(recommendation, arguments.recommend);
-  if (!arguments.json_file.empty()) {
-    if (!reference::WriteOutputFile(arguments.json_file,
-                                    reference::RecommendationToJson(recommendation, arguments.recommend).dump(2) + '\n',
-                                    &error)) {
-      std::cerr << "ftalloc recommend: --json: " << error << '\n';
-      return kExitInternalFailure;
-    }
-    std::cout << "wrote " << arguments.json_file << '\n';
-  }
-  return kExitOk;
+  return WriteRequestedFile("recommend", "--json", arguments.json_file, [&](std::ostream& out) {
+    out << reference::RecommendationToJson(recommendation, arguments.recommend).dump(2) << '\n';
+  });
 }
 
 }  // namespace
@@ -75,8 +65,7 @@ void AddRecommendCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::Range(1, 1000000));
   recommend->add_option("--seed", arguments->recommend.seed, "Seed of the demand sets")->capture_default_str()
       ->check(kSeed);
-  recommend->add_option("--fault-model", arguments->fault_model, "effectiveness-aware or weight-only")
-      ->capture_default_str();
+  AddFaultModelOption(recommend, &arguments->fault_model);
   recommend->add_option("--json", arguments->json_file, "Write the ranking, with provenance, to this JSON file");
   recommend->callback([arguments, exit_code] { *exit_code = RunRecommend(*arguments); });
 }

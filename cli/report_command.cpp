@@ -30,8 +30,7 @@ const std::vector<std::string> kPaperFigureRuns = {"no-ft", "pi-unconstrained", 
 
 struct ReportArguments {
   std::string out = "reports/out";
-  std::string vehicles_directory = std::string(FTALLOC_DATA_DIR) + "/vehicles";
-  std::vector<std::string> vehicle_files;
+  VehicleArguments vehicles;
   std::vector<std::string> scenario_files;  // default: every data/scenarios/*.json
   std::vector<std::string> figure_scenarios;
   bool figure_scenarios_given = false;
@@ -92,10 +91,7 @@ int RunReport(ReportArguments& a) {
   if (!a.bench_json.empty() && !fs::is_regular_file(a.bench_json)) {
     return Invalid("--bench-json: " + a.bench_json + " is not a file");
   }
-  if (int code = LoadVehicleArguments("report", a.vehicles_directory, a.vehicle_files, &a.inputs.vehicles);
-      code != kExitOk) {
-    return code;
-  }
+  if (int code = LoadVehicleArguments("report", a.vehicles, &a.inputs.vehicles); code != kExitOk) return code;
   a.inputs.scenario_files = a.scenario_files.empty() ? ShippedScenarios() : a.scenario_files;
   if (a.inputs.scenario_files.empty()) return Invalid("--scenarios: no scenario files in " FTALLOC_DATA_DIR "/scenarios");
   a.inputs.figure_runs = kPaperFigureRuns;
@@ -173,11 +169,7 @@ void AddReportCommand(CLI::App& app, int* exit_code, int argc, char** argv) {
       "Progress on standard error. Exit 2 on bad arguments or inputs, 1 when a result cannot be written or\n"
       "the generator fails; no page is left behind on failure.");
   report->add_option("--out", a->out, "Output directory")->capture_default_str();
-  report->add_option("--vehicles", a->vehicles_directory, "Directory of vehicle files")
-      ->capture_default_str()
-      ->check(CLI::ExistingDirectory);
-  report->add_option("--vehicle", a->vehicle_files, "A vehicle file (repeatable); replaces --vehicles")
-      ->check(CLI::ExistingFile);
+  AddVehicleOptions(report, &a->vehicles);
   report->add_option("--scenarios", a->scenario_files, "Scenario files to simulate (default: data/scenarios/*.json)")
       ->check(CLI::ExistingFile);
   report->add_option("--figure-scenarios", a->figure_scenarios,

@@ -25,6 +25,7 @@ add_library(ftalloc_reference
   evaluation/accuracy_study.cpp
   evaluation/all_allocators.cpp
   evaluation/campaign.cpp
+  evaluation/campaign_file.cpp
   evaluation/campaign_merge.cpp
   evaluation/comparison.cpp
   evaluation/fault_margins.cpp

@@ -3,13 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <random>
 #include <sstream>
 
 #include "ftalloc/effective_problem_builder.h"
 #include "ftalloc/reference/build_info.h"
-#include "ftalloc/reference/campaign_merge.h"
 #include "ftalloc/reference/demand_sets.h"
 #include "ftalloc/reference/json_reader.h"
 #include "ftalloc/reference/percentile.h"
@@ -164,66 +162,6 @@ std::vector<nlohmann::json> CampaignRunner::Run(std::int64_t index, const std::v
     records.push_back(std::move(record));
   }
   return records;
-}
-
-bool ReadCampaignFile(const std::string& path, CampaignFile* out, std::string* error) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    *error = path + ": cannot open";
-    return false;
-  }
-  const std::string text{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
-  *out = CampaignFile{};
-  std::size_t begin = 0;
-  int line_number = 0;
-  while (begin < text.size()) {
-    const std::size_t newline = text.find('\n', begin);
-    const bool complete = newline != std::string::npos;
-    const std::string line = text.substr(begin, complete ? newline - begin : std::string::npos);
-    ++line_number;
-    const std::size_t next = complete ? newline + 1 : text.size();
-    const bool last = next >= text.size();
-    nlohmann::json value;
-    std::string reason;
-    const std::string where = path + ":" + std::to_string(line_number);
-    const bool parsed = ParseJsonText(line, where, &value, &reason);
-    if (!parsed || !complete) {
-      if (last) {  // an interrupted write: dropped, and a resumed run cuts it off
-        out->truncated_last_line = true;
-        break;
-      }
-      *error = where + ": not a JSON record" + (parsed ? "" : " (" + reason + ")");
-      return false;
-    }
-    if (line_number == 1) {
-      if (!value.is_object() || value.value("type", "") != "header" || !value.contains("campaign")) {
-        *error = path + ": the first line is not an ftalloc campaign header";
-        return false;
-      }
-      out->header = std::move(value);
-    } else {
-      if (!value.is_object() || value.value("type", "") != "case" || !value["case"].is_number_integer() ||
-          !value["allocator"].is_string()) {
-        *error = path + ":" + std::to_string(line_number) + ": not a campaign case record";
-        return false;
-      }
-      auto key = std::make_pair(value["case"].get<std::int64_t>(), value["allocator"].get<std::string>());
-      const auto [it, inserted] = out->records.try_emplace(key, std::move(value));  // moves only when inserted
-      if (!inserted && !SameCampaignRecord(it->second, value)) {
-        *error = path + ":" + std::to_string(line_number) + ": case " + std::to_string(key.first) + ", allocator " +
-                 key.second + ": a second record that differs from the first";
-        return false;
-      }
-      if (!inserted) ++out->duplicates;
-    }
-    out->complete_bytes = next;
-    begin = next;
-  }
-  if (out->header.is_null()) {
-    *error = path + ": empty (no campaign header)";
-    return false;
-  }
-  return true;
 }
 
 std::string CampaignSummary(const std::vector<nlohmann::json>& records, const std::vector<std::string>& allocators) {

@@ -4,6 +4,8 @@
 #include <map>
 
 #include "ftalloc/reference/campaign.h"
+#include "ftalloc/reference/campaign_file.h"
+#include "ftalloc/reference/output_file.h"
 
 namespace ftalloc::reference {
 namespace {
@@ -125,6 +127,13 @@ bool MergeCampaignFiles(const std::vector<std::string>& inputs, const CampaignMe
   out->header["first_missing_case"] = missing == 0 ? -1 : FirstMissingCase(records, cases, allocators);
   out->records = Sorted(records, allocators);
   return true;
+}
+
+bool WriteMergedCampaign(const std::string& path, const MergedCampaign& merged, std::string* error) {
+  OutputFile out(path);
+  out.stream() << merged.header.dump() << '\n';
+  for (const nlohmann::json& record : merged.records) out.stream() << record.dump() << '\n';
+  return out.Commit(error);
 }
 
 }  // namespace ftalloc::reference

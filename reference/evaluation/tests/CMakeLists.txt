@@ -1,1 +1,1 @@
-ftalloc_reference_tests(campaign_test fault_margins_test recommendation_test paper_claims_test)
+ftalloc_reference_tests(campaign_test campaign_file_test fault_margins_test recommendation_test paper_claims_test)

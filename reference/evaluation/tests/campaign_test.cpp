@@ -1,10 +1,7 @@
-// Campaign cases are a function of (seed, k); files read back tolerate an interrupted write.
+// Campaign cases are a function of (seed, k); a run gives one record per allocator.
 #include "ftalloc/reference/campaign.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
-
-#include <fstream>
 
 #include "ftalloc/reference/all_allocators.h"
 #include "shipped_vehicles.h"
@@ -13,13 +10,6 @@ namespace ftalloc::reference {
 namespace {
 
 std::vector<Vehicle> Shipped() { return {LoadShippedVehicle("bluerov2_heavy"), LoadShippedVehicle("paper_auv")}; }
-
-std::string TempFile(const std::string& name, const std::string& content) {
-  const std::string path =
-      std::string(::testing::TempDir()) + "/ftalloc_campaign_" + std::to_string(getpid()) + "_" + name;
-  std::ofstream(path, std::ios::binary) << content;
-  return path;
-}
 
 TEST(Campaign, CaseDependsOnlyOnSeedAndIndex) {
   const auto vehicles = Shipped();
@@ -99,49 +89,6 @@ TEST(Campaign, UnknownAllocatorIsNamed) {
   std::string error;
   EXPECT_FALSE(runner.Init(Shipped(), options, AllAllocators(), &error));
   EXPECT_NE(error.find("'no-such'"), std::string::npos) << error;
-}
-
-TEST(CampaignFile, DropsATruncatedLastLineAndSaysWhereTheFileIsComplete) {
-  const std::string header = R"({"type":"header","campaign":{"seed":1}})";
-  const std::string record = R"({"type":"case","case":0,"allocator":"x","status":"exact"})";
-  const std::string complete = header + "\n" + record + "\n";
-  const std::string path = TempFile("truncated.jsonl", complete + R"({"type":"case","case":1,"allo)");
-  CampaignFile file;
-  std::string error;
-  ASSERT_TRUE(ReadCampaignFile(path, &file, &error)) << error;
-  EXPECT_TRUE(file.truncated_last_line);
-  EXPECT_EQ(file.complete_bytes, complete.size());
-  EXPECT_EQ(file.records.size(), 1u);
-  EXPECT_EQ(file.header["campaign"]["seed"], 1);
-}
-
-TEST(CampaignFile, RejectsACorruptMiddleLineAndAMissingHeader) {
-  const std::string header = R"({"type":"header","campaign":{"seed":1}})";
-  CampaignFile file;
-  std::string error;
-  EXPECT_FALSE(ReadCampaignFile(TempFile("corrupt.jsonl", header + "\n{oops\n{}\n"), &file, &error));
-  EXPECT_NE(error.find(":2: not a JSON record"), std::string::npos) << error;
-  EXPECT_FALSE(ReadCampaignFile(TempFile("noheader.jsonl", "{\"type\":\"case\"}\n"), &file, &error));
-  EXPECT_NE(error.find("header"), std::string::npos) << error;
-}
-
-// A repeat that differs only in the measured latency is the same record; any other difference
-// is a conflict, named by line, case and allocator.
-TEST(CampaignFile, DropsIdenticalRepeatsAndRefusesADifferentOne) {
-  const std::string header = R"({"type":"header","campaign":{"seed":1}})";
-  const std::string record = R"({"type":"case","case":3,"allocator":"x","status":"exact","latency_us":1.0})";
-  const std::string timed_again = R"({"type":"case","case":3,"allocator":"x","status":"exact","latency_us":7.0})";
-  const std::string differs = R"({"type":"case","case":3,"allocator":"x","status":"best-effort","latency_us":1.0})";
-  CampaignFile file;
-  std::string error;
-  ASSERT_TRUE(ReadCampaignFile(TempFile("repeat.jsonl", header + "\n" + record + "\n" + timed_again + "\n"), &file,
-                               &error))
-      << error;
-  EXPECT_EQ(file.records.size(), 1u);
-  EXPECT_EQ(file.duplicates, 1);
-  EXPECT_FALSE(ReadCampaignFile(TempFile("conflict.jsonl", header + "\n" + record + "\n" + differs + "\n"), &file,
-                                &error));
-  EXPECT_NE(error.find(":3: case 3, allocator x: a second record that differs"), std::string::npos) << error;
 }
 
 }  // namespace

@@ -64,22 +64,6 @@ class CampaignRunner {
   std::vector<const RegisteredAllocator*> entries_;
 };
 
-// A campaign file read back: the header and the records, keyed by (case, allocator).
-struct CampaignFile {
-  nlohmann::json header;
-  std::map<std::pair<std::int64_t, std::string>, nlohmann::json> records;
-  std::int64_t duplicates = 0;  // records repeated identically (but for latency_us), dropped
-  // Bytes of the file up to the end of its last complete line; a resumed run truncates the
-  // file to this before appending. Less than the file's size when the last line is truncated.
-  std::uint64_t complete_bytes = 0;
-  bool truncated_last_line = false;
-};
-
-// Reads a JSON Lines campaign file. The first line must be a header; a last line without its
-// newline, or that does not parse, is dropped (an interrupted write); any other bad line is an
-// error naming the file and line, and so is a second, different record of one (case, allocator).
-bool ReadCampaignFile(const std::string& path, CampaignFile* out, std::string* error);
-
 // Per allocator: record count, status counts and percentiles of the allocation error.
 std::string CampaignSummary(const std::vector<nlohmann::json>& records, const std::vector<std::string>& allocators);
 

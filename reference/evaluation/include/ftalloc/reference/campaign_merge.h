@@ -29,6 +29,8 @@ struct MergedCampaign {
 // False with *error naming the file (and the case and allocator of a conflict).
 bool MergeCampaignFiles(const std::vector<std::string>& inputs, const CampaignMergeOptions& options,
                         MergedCampaign* out, std::string* error);
+// The header line, then every record, to `path` through an OutputFile (complete or absent).
+bool WriteMergedCampaign(const std::string& path, const MergedCampaign& merged, std::string* error);
 
 // {"ftalloc_version", "git_commit"} of a campaign file's header: what must agree for two files'
 // records to mix (a merge, or a run resuming a file).
