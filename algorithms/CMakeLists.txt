@@ -12,15 +12,12 @@ add_library(ftalloc_algorithms
   src/core/validation.cpp
   # pseudo_inverse: eq. 37 and its variants, the paper's two-stage method
   src/pseudo_inverse/clipped_pseudo_inverse_allocator.cpp
+  src/pseudo_inverse/eigen_matrix_pseudo_inverse.cpp
   src/pseudo_inverse/factored_pseudo_inverse.cpp
-  src/pseudo_inverse/factored_pseudo_inverse_allocator.cpp
-  src/pseudo_inverse/fault_weighted_pseudo_inverse.cpp
   src/pseudo_inverse/pseudo_inverse_allocator.cpp
   src/pseudo_inverse/pseudo_inverse_qp_allocator.cpp
   src/pseudo_inverse/pseudo_inverse_steps.cpp
   src/pseudo_inverse/redistributed_pseudo_inverse_allocator.cpp
-  src/pseudo_inverse/weighted_pseudo_inverse.cpp
-  src/pseudo_inverse/weighted_pseudo_inverse_allocator.cpp
   # active_set: the box active set (WLS), MIN-NORM / SLS, their QR and weights
   src/active_set/active_set_sls_allocator.cpp
   src/active_set/active_set_wls_allocator.cpp

@@ -10,8 +10,7 @@
 #include <string>
 
 #include "ftalloc/factored_pseudo_inverse.h"
-#include "ftalloc/fault_weighted_pseudo_inverse.h"
-#include "ftalloc/factored_pseudo_inverse_allocator.h"
+#include "ftalloc/pseudo_inverse.h"
 #include "ftalloc/registry.h"
 #include "random_problems.h"
 
@@ -141,8 +140,8 @@ INSTANTIATE_TEST_SUITE_P(Registered, FactoredPseudoInverses, ::testing::ValuesIn
 
 // kPrecomputed forms B⁺ once per B (and W⁻¹): the control loop with fixed B pays a product.
 TEST(PrecomputedPseudoInverse, RefactorsOnlyWhenBOrTheWeightsChange) {
-  FactoredPseudoInverse<double> precomputed(PseudoInverseMethod::kPrecomputed, 1e-5);
-  FactoredPseudoInverse<double> svd(PseudoInverseMethod::kSvd, 1e-5);
+  FactoredPseudoInverse<double> precomputed(PseudoInverseMethod::kPrecomputed, 1e-10);
+  FactoredPseudoInverse<double> svd(PseudoInverseMethod::kSvd, 1e-10);
   Rng rng(3);
   Eigen::MatrixXd B = RandomMatrix(rng, 5, 10);
   Eigen::VectorXd weight = Eigen::VectorXd::Ones(10);
@@ -180,8 +179,8 @@ TEST(FactoredPseudoInverseThresholds, FollowTheScalarAndTheMethod) {
                                            PseudoInverseMethod::kCholesky, PseudoInverseMethod::kPrecomputed,
                                            PseudoInverseMethod::kEigen}) {
     const bool gram = method == PseudoInverseMethod::kCholesky || method == PseudoInverseMethod::kEigen;
-    FactoredPseudoInverse<double> in_double(method, 1e-5);
-    FactoredPseudoInverse<float> in_float(method, 1e-5);
+    FactoredPseudoInverse<double> in_double(method, 1e-10);
+    FactoredPseudoInverse<float> in_float(method, 1e-10);
     in_double.Factor(B, weight);
     in_float.Factor(B, weight);
     EXPECT_EQ(in_double.rank(), 3) << ToString(method);
@@ -190,7 +189,7 @@ TEST(FactoredPseudoInverseThresholds, FollowTheScalarAndTheMethod) {
   }
 }
 
-// The redistributed pseudo-inverse's later passes in float (FaultWeightedPseudoInverse<float> by
+// The redistributed pseudo-inverse's later passes in float (FactoredPseudoInverse<float> by
 // kCod): σ = 1, 5e-4 — between the family's 1e-5 and the float Gram floor 2.8e-3 — is kept, as in
 // double, where the default kEigen drops it; the step B⁺r = B⁻¹r = (0.3, 0.4) to 16·m·ε_f·κ‖u‖
 // (without the weak direction it would be (0.3, 0)).
@@ -198,11 +197,11 @@ TEST(FaultWeightedPseudoInverseInFloat, CodKeepsTheDirectionTheGramFloorDrops) {
   Eigen::MatrixXd B(2, 2);
   B << 1.0, 0.0, 0.0, 5e-4;  // σ_min/σ_max = 5e-4
   const Eigen::VectorXd weight = Eigen::VectorXd::Ones(2);
-  FaultWeightedPseudoInverse<float> gram(1e-10), cod(1e-10, PseudoInverseMethod::kCod);
+  FactoredPseudoInverse<float> gram(PseudoInverseMethod::kEigen, 1e-10), cod(PseudoInverseMethod::kCod, 1e-10);
   EXPECT_NEAR(gram.threshold(), 2.76e-3, 1e-5);
   EXPECT_EQ(cod.threshold(), 1e-5);
-  gram.Update(B, weight);
-  cod.Update(B, weight);
+  gram.Factor(B, weight);
+  cod.Factor(B, weight);
   EXPECT_EQ(gram.rank(), 1);
   EXPECT_EQ(cod.rank(), 2);
   const Eigen::Vector2d residual(0.3, 2e-4);

@@ -56,7 +56,10 @@ TEST(Registry, DeclaresThePseudoInverseFamilyHeuristic) {
 TEST(Registry, RejectsADuplicateNameAndChangesNothing) {
   Registry& registry = Registry::Global();
   const std::size_t before = registry.entries().size();
-  EXPECT_FALSE(registry.Add([] { return std::make_unique<PseudoInverseAllocator>(); }));
+  EXPECT_FALSE(registry.Add([] {
+    return std::make_unique<PseudoInverseAllocator>(PseudoInverseMethod::kEigenMatrix, PseudoInverseWeights::kUnit,
+                                                    PseudoInverseCaching::kWhileSameActuators);
+  }));
   EXPECT_EQ(registry.entries().size(), before);
 
   Registry local;

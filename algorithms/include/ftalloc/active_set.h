@@ -11,7 +11,6 @@
 #include "ftalloc/repeated_problem.h"
 #include "ftalloc/float_boundary.h"
 #include "ftalloc/sls_solver.h"
-#include "ftalloc/weighted_pseudo_inverse.h"
 #include "ftalloc/wls_weights.h"
 
 namespace ftalloc {
@@ -130,39 +129,5 @@ template <> Status BasicActiveSetSlsAllocator<float>::DoAllocate(const Effective
 extern template class BasicActiveSetSlsAllocator<double>;
 extern template class BasicActiveSetSlsAllocator<float>;
 using ActiveSetSlsAllocator = BasicActiveSetSlsAllocator<double>;
-
-// The paper's two-stage method (eqs. 37–42): T = u_p + B⁺(τ − Bu_p) with the fault-weighted B⁺
-// of eq. 37; T_sat = sat(T) (eq. 38); then the correction M of
-//   min ½ Mᵀ W M  s.t.  B M = τ − B T_sat,  u̲ − T_sat ≤ M ≤ ū − T_sat  (eqs. 39–42)
-// by SlsSolver, u = T_sat + M. We read the garbled eq. 40 as this equality and the objective as
-// weighted by the same fault weights W as eq. 37 (the paper's W = I when healthy). B(T + M) = τ
-// whenever the correction problem is feasible; otherwise M is its SLS answer (best-effort).
-// Not MIN-NORM optimal in general (it minimises ‖M‖, not ‖u‖): a heuristic.
-class PseudoInverseQpAllocator final : public Allocator {
- public:
-  explicit PseudoInverseQpAllocator(ActiveSetSlsOptions options = {});
-  std::string_view name() const noexcept override { return "pseudo-inverse-qp"; }
-  std::string_view summary() const noexcept override;
-  AllocatorTraits traits() const noexcept override;
-
- protected:
-  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) override;
-
- private:
-  // Whether B u = τ to rounding (kRoundingTolerance of the terms of Bu); uses residual_.
-  bool MeetsToRounding(const EffectiveProblem& problem, const Eigen::VectorXd& u);
-  static constexpr double kRoundingTolerance = 1e-12;
-
-  ActiveSetSlsOptions options_;
-  WeightedPseudoInverse pseudo_inverse_;
-  SlsSolver correction_solver_;
-  Eigen::VectorXd residual_;                       // m
-  Eigen::VectorXd column_size_;                    // n, ‖b_j‖∞ of the B of the cached B⁺
-  Eigen::VectorXd saturated_;                      // n, T_sat
-  Eigen::VectorXd correction_tau_;                 // m, τ − B T_sat
-  Eigen::VectorXd correction_lower_, correction_upper_, correction_preferred_;  // n
-  Eigen::VectorXd correction_command_;             // n, M
-  Eigen::Matrix<BoundState, Eigen::Dynamic, 1> state_;
-};
 
 }  // namespace ftalloc

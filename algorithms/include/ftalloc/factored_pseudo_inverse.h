@@ -1,6 +1,7 @@
-// The weighted pseudo-inverse step B⁺r of eq. 37, B⁺ = W⁻¹Bᵀ(BW⁻¹Bᵀ)⁻¹, by one of several
-// factorizations, in a chosen scalar type (double or float), with rank loss handled at a stated
-// threshold and named by axis. Allocation-free after Reserve() / the first Factor() of a size.
+// The one pseudo-inverse core: the weighted pseudo-inverse step B⁺r of eq. 37,
+// B⁺ = W⁻¹Bᵀ(BW⁻¹Bᵀ)⁻¹, by one of several factorizations, in a chosen scalar type (double or
+// float), with rank loss handled at a stated threshold. Allocation-free after Reserve() / the
+// first Factor() of a size.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,14 +25,18 @@ namespace ftalloc {
 //                 G⁺ = ΠᵀL(LᵀL)⁻²LᵀΠ (least squares, as the SVD). A⁺ = AᵀG⁺. Squares κ(A).
 //   kEigen        G = VΛVᵀ every call: A⁺ = AᵀVΛ⁺Vᵀ, λ_i ≤ δ²λ_max dropped. Squares κ(A).
 //   kPrecomputed  B⁺ by kSvd, kept while B and W⁻¹ stay byte for byte: one product per cycle.
-enum class PseudoInverseMethod { kSvd, kCod, kCholesky, kPrecomputed, kEigen };
+//   kEigenMatrix  B⁺ = W⁻¹Bᵀ·VΛ⁺Vᵀ formed in double as an n×m matrix from G = B W⁻¹ Bᵀ (eq. 37
+//                 as written), λ_i ≤ rank_tolerance·λ_max dropped (no floor), kept while B and
+//                 W⁻¹ compare equal (−0 == +0); applied by one GEMV. Squares κ(A).
+enum class PseudoInverseMethod { kSvd, kCod, kCholesky, kPrecomputed, kEigen, kEigenMatrix };
 std::string_view ToString(PseudoInverseMethod method) noexcept;  // "svd", "cod", ...
 
 // The rank threshold δ on singular values of A relative to the largest, for `method` in a
 // scalar with machine epsilon `epsilon`: max(requested, floor) with floor = 64ε for the
 // orthogonal methods (what an n ≤ 32 Householder QR resolves) and sqrt(64ε) for kCholesky and
-// kEigen (G holds σ², so they resolve only σ ≥ sqrt(ε)σ_max). In double the family's 1e-5
-// (eigenvalues of BW⁻¹Bᵀ at 1e-10) is above both floors; in float the Gram floor 2.8e-3 wins.
+// kEigen (G holds σ², so they resolve only σ ≥ sqrt(ε)σ_max); kEigenMatrix: as requested. In
+// double the family's 1e-5 (eigenvalues of BW⁻¹Bᵀ at 1e-10) is above both floors; in float the
+// Gram floor 2.8e-3 wins.
 double RankThreshold(PseudoInverseMethod method, double requested, double epsilon) noexcept;
 
 template <typename Scalar>
@@ -42,21 +47,32 @@ class FactoredPseudoInverse {
   using SmallMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxAxes, kMaxAxes>;
   using SmallVector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxAxes, 1>;
 
-  // singular_value_tolerance: the requested δ (RankThreshold raises it to the method's floor).
-  FactoredPseudoInverse(PseudoInverseMethod method, double singular_value_tolerance);
+  // rank_tolerance: on the eigenvalues of B W⁻¹ Bᵀ (PseudoInverseOptions::rank_tolerance); its
+  // square root is the requested δ on singular values, raised to the method's floor.
+  FactoredPseudoInverse(PseudoInverseMethod method, double rank_tolerance);
 
   // Sizes every buffer for m×n, so that the first Factor() of that size allocates nothing.
   void Reserve(Eigen::Index axes, Eigen::Index actuators);
-  // Factors B W⁻¹ (inverse weights ≥ 0; 0 removes an actuator). kPrecomputed does the work only
-  // when B or inverse_weight changed since the last call; the others factor on every call.
-  void Factor(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight);
+  // Factors B W⁻¹ (inverse weights ≥ 0; 0 removes an actuator); returns whether it did.
+  // kPrecomputed and kEigenMatrix do the work only when B or inverse_weight changed since the
+  // last call; the others factor on every call.
+  bool Factor(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight);
   // step = B⁺ residual (residual: m, units of τ; step: n, command units), computed in Scalar on
-  // the residual scaled to ‖·‖∞ = 1, converted back to double.
+  // the residual scaled to ‖·‖∞ = 1, converted back to double. Not kEigenMatrix (see matrix()).
   void Apply(const Eigen::VectorXd& residual, Eigen::VectorXd& step);
+  // u += B⁺ residual by Apply (the allocators call internal::AddPseudoInverseStep, which
+  // applies kEigenMatrix's matrix() inline).
+  void AddStep(const Eigen::VectorXd& residual, Eigen::VectorXd& u) {
+    Apply(residual, step_);
+    u += step_;
+  }
 
+  PseudoInverseMethod method() const { return method_; }
+  const Eigen::MatrixXd& matrix() const { return matrix_.pseudo_inverse; }  // kEigenMatrix: B⁺, n×m
   int rank() const { return rank_; }
   // Bit i: axis i was dropped (kCod, kCholesky: the pivoted-out axes; kSvd, kPrecomputed, kEigen:
-  // the axis with the largest component of each dropped left singular vector / eigenvector).
+  // the axis with the largest component of each dropped left singular vector / eigenvector;
+  // kEigenMatrix: 0, it does not name them).
   std::uint64_t dropped_axes() const { return dropped_axes_; }
   double threshold() const { return threshold_; }  // δ in use
   // How much the factorization magnifies rounding in the step, from its own numbers: κ of the
@@ -73,9 +89,11 @@ class FactoredPseudoInverse {
   void FactorCod();
   void FactorCholesky();
   void FactorEigen();
+  bool FactorEigenMatrix(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight);
+  void FormEigenMatrix();
   void Precompute();
   // Whether B⁺ can hold a direction of A of singular value σ: its entries there are up to
-  // 1/(σ s) each and kMaxAxes such add (WeightedPseudoInverse's rule). B all subnormal: not.
+  // 1/(σ s) each and kMaxAxes such add (as kEigenMatrix's rule). B all subnormal: not.
   bool Representable(double sigma) const { return std::isfinite(kMaxAxes / (sigma * scale_)); }
   // kPrecomputed's Apply for m = M: step = magnitude · D·A⁺ r.
   template <int M>
@@ -83,7 +101,21 @@ class FactoredPseudoInverse {
   // x (n) ← A⁺ r for the current factorization (not kPrecomputed's matrix).
   void SolveFactored(const SmallVector& r, Vector& x) const;
 
+  // kEigenMatrix's buffers, in double whatever Scalar (the B⁺ of G = B W⁻¹ Bᵀ, normalised).
+  struct EigenMatrix {
+    Eigen::MatrixXd scaled_B;          // m×n, B / max|B|
+    Eigen::VectorXd normalized_weight;  // n, W⁻¹ / max W⁻¹
+    Eigen::MatrixXd weighted_B;        // m×n, B W⁻¹ (normalised)
+    AxisMatrix gram;                   // m×m, G = B W⁻¹ Bᵀ
+    Eigen::SelfAdjointEigenSolver<AxisMatrix> eigen;
+    AxisVector inverse_eigenvalue;     // m, Λ⁺
+    AxisMatrix scaled_vectors;         // m×m, V Λ⁺
+    AxisMatrix gram_inverse;           // m×m, G⁺
+    Eigen::MatrixXd pseudo_inverse;    // n×m, B⁺
+  };
+
   PseudoInverseMethod method_;
+  double rank_tolerance_;         // on eigenvalues of G (kEigenMatrix's threshold)
   double threshold_;
   double scale_ = 1.0;            // s = max|B_ij|
   bool acting_ = false;           // some actuator acts (else B⁺ = 0)
@@ -100,10 +132,12 @@ class FactoredPseudoInverse {
   Eigen::SelfAdjointEigenSolver<SmallMatrix> eigen_;  // kEigen: of G
   SmallVector inverse_eigenvalue_;  // kEigen: Λ⁺
   Matrix precomputed_;            // kPrecomputed: n×m, D·A⁺
-  Eigen::MatrixXd cached_B_;      // kPrecomputed: the B and W⁻¹ of precomputed_
+  EigenMatrix matrix_;            // kEigenMatrix
+  Eigen::MatrixXd cached_B_;      // kPrecomputed, kEigenMatrix: the B and W⁻¹ of the cached B⁺
   Eigen::VectorXd cached_weight_;
   bool cached_ = false;
   Vector x_;                      // max(n, m), scratch
+  Eigen::VectorXd step_;          // n, AddStep's B⁺ residual
   int rank_ = 0;
   double error_growth_ = 1.0;
   std::uint64_t dropped_axes_ = 0;

@@ -2,15 +2,17 @@
 // demand exactly when no bound is active, and always return commands within the bounds.
 #pragma once
 
+#include <cstdint>
+#include <type_traits>
+
 #include "ftalloc/allocator.h"
-#include "ftalloc/fault_weighted_pseudo_inverse.h"
-#include "ftalloc/weighted_pseudo_inverse.h"
+#include "ftalloc/factored_pseudo_inverse.h"
 
 namespace ftalloc {
 
 struct PseudoInverseOptions {
   // Eigenvalues λ of B W⁻¹ Bᵀ with λ ≤ rank_tolerance · λ_max are dropped (rank loss); see
-  // WeightedPseudoInverse.
+  // FactoredPseudoInverse.
   double rank_tolerance = 1e-10;
   // The demand counts as met (status exact) when
   // |(W_v(B u − τ))_i| ≤ demand_tolerance · axis_force_scale_i · max_k w_v,k on every axis
@@ -18,51 +20,67 @@ struct PseudoInverseOptions {
   double demand_tolerance = 1e-9;
 };
 
-// u = u_p + B⁺(τ − B u_p) with the plain Moore–Penrose B⁺ = Bᵀ(BBᵀ)⁺: no actuator weights,
-// no fault priorities (failed and stuck actuators are still removed). When u leaves the box,
-// the step from u_p (clamped into the box) is shortened uniformly until it fits, which keeps
-// the direction of the achieved τ. B⁺ is recomputed only when B changes.
-class PseudoInverseAllocator final : public Allocator {
+// The W of eq. 37 the allocator uses.
+enum class PseudoInverseWeights {
+  kFault,  // W = W_u²·diag(exp(1/f − 1)) (eq. 32): EffectiveProblem::inverse_weight
+  // W = I over the free actuators (failed and stuck ones removed, inverse weight 0): the plain
+  // Moore–Penrose B⁺ = Bᵀ(BBᵀ)⁺, which ignores W_u and the fault priorities.
+  kUnit,
+};
+
+// When B⁺ is formed again.
+enum class PseudoInverseCaching {
+  kEveryCall,          // factored on every call (what the factorization costs per cycle)
+  kWhileSameActuators, // kept while EffectiveProblem::actuators_id stays (then B and W⁻¹ have)
+};
+
+// u = u_p + B⁺(τ − B u_p), B⁺ of eq. 37 by `method` (FactoredPseudoInverse) with W by `weights`,
+// then shortened uniformly into the box from clamp(u_p) (keeps τ_achieved's direction).
+// Float: factorization and solve in float, residual, box and status in double (docs/float32.md).
+// A rank loss sets Solution::rank and, for the methods that name them, the dropped axes.
+// Registered as "pseudo-inverse" (kEigenMatrix, kUnit), "weighted-pseudo-inverse" (kEigenMatrix,
+// kFault), "<method>-pseudo-inverse" (kFault, cached only for kPrecomputed), their "-f32" twins,
+// and "pseudo-inverse-f32" (float, kPrecomputed, kUnit).
+template <typename Scalar>
+class BasicPseudoInverseAllocator final : public Allocator {
  public:
-  explicit PseudoInverseAllocator(PseudoInverseOptions options = {});
-  std::string_view name() const noexcept override { return "pseudo-inverse"; }
+  BasicPseudoInverseAllocator(PseudoInverseMethod method, PseudoInverseWeights weights, PseudoInverseCaching caching,
+                              PseudoInverseOptions options = {});
+  std::string_view name() const noexcept override;
   std::string_view summary() const noexcept override;
   AllocatorTraits traits() const noexcept override;
+
+  const FactoredPseudoInverse<Scalar>& pseudo_inverse() const { return pseudo_inverse_; }
 
  protected:
   Status DoAllocate(const EffectiveProblem& problem, Solution* solution) override;
 
  private:
+  // The inverse weights B⁺ is factored with: the problem's (kFault) or unit_inverse_weight_.
+  const Eigen::VectorXd& InverseWeight(const EffectiveProblem& problem);
+
+  PseudoInverseWeights weights_;
+  PseudoInverseCaching caching_;
   PseudoInverseOptions options_;
-  WeightedPseudoInverse pseudo_inverse_;
-  std::uint64_t pseudo_inverse_id_ = 0;  // EffectiveProblem::actuators_id of pseudo_inverse_'s input
-  Eigen::VectorXd unit_inverse_weight_;  // n: 1 for free actuators, 0 for removed
+  FactoredPseudoInverse<Scalar> pseudo_inverse_;
+  std::uint64_t factored_id_ = 0;  // EffectiveProblem::actuators_id of pseudo_inverse_'s input
+  Eigen::VectorXd unit_inverse_weight_;  // n, kUnit: 1 for free actuators, 0 for removed
   Eigen::VectorXd residual_;             // m
 };
+using PseudoInverseAllocator = BasicPseudoInverseAllocator<double>;
+extern template class BasicPseudoInverseAllocator<double>;
+extern template class BasicPseudoInverseAllocator<float>;
 
-// The fault-weighted pseudo-inverse of eq. 37, W = W_u²·diag(exp(1/f − 1)) (eq. 32), with the
-// same uniform shortening into the box as PseudoInverseAllocator.
-class WeightedPseudoInverseAllocator final : public Allocator {
- public:
-  explicit WeightedPseudoInverseAllocator(PseudoInverseOptions options = {});
-  std::string_view name() const noexcept override { return "weighted-pseudo-inverse"; }
-  std::string_view summary() const noexcept override;
-  AllocatorTraits traits() const noexcept override;
-
- protected:
-  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) override;
-
- private:
-  PseudoInverseOptions options_;
-  WeightedPseudoInverse pseudo_inverse_;
-  std::uint64_t pseudo_inverse_id_ = 0;  // EffectiveProblem::actuators_id of pseudo_inverse_'s input
-  Eigen::VectorXd residual_;  // m
-};
+// The fault-weighted B⁺ the clipped and redistributed allocators apply: double kEigenMatrix
+// (the n×m matrix by GEMV), float kEigen (docs/float32.md, 'The pseudo-inverses in float').
+template <typename Scalar>
+constexpr PseudoInverseMethod kFaultWeightedMethod =
+    std::is_same_v<Scalar, float> ? PseudoInverseMethod::kEigen : PseudoInverseMethod::kEigenMatrix;
 
 // The paper's clipped pseudo-inverse (eq. 38): u = sat(u_p + B⁺(τ − B u_p)) with the
-// fault-weighted B⁺ of eq. 37, each actuator clipped to its own bounds. Scalar = float
-// ("clipped-pseudo-inverse-f32"): B⁺ by FaultWeightedPseudoInverse<float> (factored and applied
-// in float on the normalised system); the residual τ − B u_p, the clip and the status in double,
+// fault-weighted B⁺ of eq. 37 (kFaultWeightedMethod), each actuator clipped to its own bounds.
+// Scalar = float ("clipped-pseudo-inverse-f32"): B⁺ factored and applied in float on the
+// normalised system; the residual τ − B u_p, the clip and the status in double,
 // exact at 1024 ε_f = 1.2e-4 of the force scale (DemandTolerance).
 template <typename Scalar>
 class BasicClippedPseudoInverseAllocator final : public Allocator {
@@ -77,7 +95,7 @@ class BasicClippedPseudoInverseAllocator final : public Allocator {
 
  private:
   PseudoInverseOptions options_;
-  FaultWeightedPseudoInverse<Scalar> pseudo_inverse_;
+  FactoredPseudoInverse<Scalar> pseudo_inverse_;
   std::uint64_t pseudo_inverse_id_ = 0;  // EffectiveProblem::actuators_id of pseudo_inverse_'s input
   Eigen::VectorXd residual_;  // m
 };
@@ -110,9 +128,9 @@ class BasicRedistributedPseudoInverseAllocator final : public Allocator {
 
  private:
   RedistributedPseudoInverseOptions options_;
-  FaultWeightedPseudoInverse<Scalar> first_pass_;  // cached across cycles: the unreduced B⁺
-  std::uint64_t first_pass_id_ = 0;                 // EffectiveProblem::actuators_id of first_pass_'s input
-  FaultWeightedPseudoInverse<Scalar> later_pass_;  // recomputed for each reduced actuator set (float: kCod)
+  FactoredPseudoInverse<Scalar> first_pass_;  // cached across cycles: the unreduced B⁺
+  std::uint64_t first_pass_id_ = 0;            // EffectiveProblem::actuators_id of first_pass_'s input
+  FactoredPseudoInverse<Scalar> later_pass_;   // for each reduced actuator set (float: kCod)
   Eigen::VectorXd pass_inverse_weight_;  // n: 0 for fixed actuators
   Eigen::VectorXd residual_;             // m
 };

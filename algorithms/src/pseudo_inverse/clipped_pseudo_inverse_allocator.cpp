@@ -2,17 +2,16 @@
 #include <limits>
 #include <type_traits>
 
-#include "ftalloc/factored_pseudo_inverse_allocator.h"
+#include "ftalloc/demand_met.h"
 #include "ftalloc/pseudo_inverse.h"
-#include "fault_weighted_step.h"
-#include "product_kernels.h"
+#include "apply_pseudo_inverse.h"
 #include "pseudo_inverse_steps.h"
 
 namespace ftalloc {
 
 template <typename Scalar>
 BasicClippedPseudoInverseAllocator<Scalar>::BasicClippedPseudoInverseAllocator(PseudoInverseOptions options)
-    : options_(options), pseudo_inverse_(options.rank_tolerance) {}
+    : options_(options), pseudo_inverse_(kFaultWeightedMethod<Scalar>, options.rank_tolerance) {}
 
 template <typename Scalar>
 std::string_view BasicClippedPseudoInverseAllocator<Scalar>::name() const noexcept {
@@ -42,16 +41,13 @@ Status BasicClippedPseudoInverseAllocator<Scalar>::DoAllocate(const EffectivePro
   if (problem.actuators_id == 0 || problem.actuators_id != pseudo_inverse_id_) {
     pseudo_inverse_id_ = 0;  // until the update has succeeded
     pseudo_inverse_.Reserve(problem.axes(), problem.actuators());
-    pseudo_inverse_.Update(problem.B, problem.inverse_weight);
+    pseudo_inverse_.Factor(problem.B, problem.inverse_weight);
     pseudo_inverse_id_ = problem.actuators_id;
   }
-  // u = u_p + B⁺(τ − B u_p): the residual in double with Eigen's GEMV arithmetic
-  // (product_kernels.h), the step in Scalar.
-  residual_ = problem.tau;
-  internal::GemvAccumulate(problem.B.data(), problem.axes(), problem.actuators(), problem.preferred.data(), -1.0,
-                           residual_.data(), /*finite_matrix=*/true);  // B validated finite
+  // u = u_p + B⁺(τ − B u_p): the residual in double, the step in Scalar.
+  internal::DemandResidual(problem, problem.preferred, residual_);
   solution->u = problem.preferred;
-  internal::AddFaultWeightedStep(pseudo_inverse_, residual_, solution->u);
+  internal::AddPseudoInverseStep(pseudo_inverse_, residual_, solution->u);
   const int clipped = internal::ClampIntoBox(problem, solution->u);  // eq. 38
   solution->diagnostics.clipped = clipped;
   if (clipped > 0) {  // "%d actuator(s) clipped", printf-free (status.h)

@@ -32,20 +32,23 @@ std::string_view ToString(PseudoInverseMethod method) noexcept {
     case PseudoInverseMethod::kCholesky: return "cholesky";
     case PseudoInverseMethod::kPrecomputed: return "precomputed";
     case PseudoInverseMethod::kEigen: return "eigen";
+    case PseudoInverseMethod::kEigenMatrix: return "eigen-matrix";
   }
   return "unknown";
 }
 
 double RankThreshold(PseudoInverseMethod method, double requested, double epsilon) noexcept {
+  if (method == PseudoInverseMethod::kEigenMatrix) return requested;
   const bool gram = method == PseudoInverseMethod::kCholesky || method == PseudoInverseMethod::kEigen;
   const double floor = gram ? std::sqrt(64.0 * epsilon) : 64.0 * epsilon;
   return std::max(requested, floor);
 }
 
 template <typename Scalar>
-FactoredPseudoInverse<Scalar>::FactoredPseudoInverse(PseudoInverseMethod method, double singular_value_tolerance)
+FactoredPseudoInverse<Scalar>::FactoredPseudoInverse(PseudoInverseMethod method, double rank_tolerance)
     : method_(method),
-      threshold_(RankThreshold(method, singular_value_tolerance, Eigen::NumTraits<Scalar>::epsilon())) {}
+      rank_tolerance_(rank_tolerance),
+      threshold_(RankThreshold(method, std::sqrt(rank_tolerance), Eigen::NumTraits<Scalar>::epsilon())) {}
 
 template <typename Scalar>
 void FactoredPseudoInverse<Scalar>::Reserve(Eigen::Index m, Eigen::Index n) {
@@ -61,10 +64,21 @@ void FactoredPseudoInverse<Scalar>::Reserve(Eigen::Index m, Eigen::Index n) {
   small_.resize(m, m);
   small_hcoeff_.resize(m);
   x_.resize(std::max(n, m));
-  if (method_ == PseudoInverseMethod::kPrecomputed) {
-    precomputed_.resize(n, m);
+  step_.resize(n);
+  if (method_ == PseudoInverseMethod::kPrecomputed || method_ == PseudoInverseMethod::kEigenMatrix) {
     cached_B_.resize(m, n);
     cached_weight_.resize(n);
+  }
+  if (method_ == PseudoInverseMethod::kPrecomputed) precomputed_.resize(n, m);
+  if (method_ == PseudoInverseMethod::kEigenMatrix) {
+    matrix_.scaled_B.resize(m, n);
+    matrix_.normalized_weight.resize(n);
+    matrix_.weighted_B.resize(m, n);
+    matrix_.gram.resize(m, m);
+    matrix_.inverse_eigenvalue.resize(m);
+    matrix_.scaled_vectors.resize(m, m);
+    matrix_.gram_inverse.resize(m, m);
+    matrix_.pseudo_inverse.resize(n, m);
   }
   cached_ = false;
 }
@@ -91,10 +105,13 @@ void FactoredPseudoInverse<Scalar>::Load(const Eigen::MatrixXd& B, const Eigen::
 }
 
 template <typename Scalar>
-void FactoredPseudoInverse<Scalar>::Factor(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight) {
+bool FactoredPseudoInverse<Scalar>::Factor(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight) {
   Reserve(B.rows(), B.cols());
+  if (method_ == PseudoInverseMethod::kEigenMatrix) return FactorEigenMatrix(B, inverse_weight);
   if (method_ == PseudoInverseMethod::kPrecomputed) {
-    if (cached_ && internal::SameBytes(B, cached_B_) && internal::SameBytes(inverse_weight, cached_weight_)) return;
+    if (cached_ && internal::SameBytes(B, cached_B_) && internal::SameBytes(inverse_weight, cached_weight_)) {
+      return false;
+    }
     cached_B_ = B;
     cached_weight_ = inverse_weight;
     cached_ = true;
@@ -108,7 +125,7 @@ void FactoredPseudoInverse<Scalar>::Factor(const Eigen::MatrixXd& B, const Eigen
   if (!acting_) {  // no actuator acts: every axis is lost
     dropped_axes_ = m >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << m) - 1;
     if (method_ == PseudoInverseMethod::kPrecomputed) precomputed_.setZero();
-    return;
+    return true;
   }
   switch (method_) {
     case PseudoInverseMethod::kSvd: FactorSvd(); break;
@@ -116,7 +133,9 @@ void FactoredPseudoInverse<Scalar>::Factor(const Eigen::MatrixXd& B, const Eigen
     case PseudoInverseMethod::kCholesky: FactorCholesky(); break;
     case PseudoInverseMethod::kPrecomputed: FactorSvd(); Precompute(); break;
     case PseudoInverseMethod::kEigen: FactorEigen(); break;
+    case PseudoInverseMethod::kEigenMatrix: break;  // FactorEigenMatrix, above
   }
+  return true;
 }
 
 template <typename Scalar>
@@ -333,6 +352,7 @@ void FactoredPseudoInverse<Scalar>::SolveFactored(const SmallVector& r, Vector& 
       for (Eigen::Index j = 0; j < n; ++j) x[j] = A_.col(j).dot(v);  // Aᵀ v
       return;
     }
+    case PseudoInverseMethod::kEigenMatrix: return;  // not factored: Apply uses matrix()
   }
 }
 
@@ -366,6 +386,10 @@ template <typename Scalar>
 void FactoredPseudoInverse<Scalar>::Apply(const Eigen::VectorXd& residual, Eigen::VectorXd& step) {
   const Eigen::Index m = A_.rows(), n = A_.cols();
   step.resize(n);
+  if (method_ == PseudoInverseMethod::kEigenMatrix) {
+    step.noalias() = matrix_.pseudo_inverse * residual;
+    return;
+  }
   const double magnitude = residual.cwiseAbs().maxCoeff() / scale_;  // ρ = ‖r/s‖∞
   if (!acting_ || rank_ == 0 || !(magnitude > 0.0)) {  // rank 0: B⁺ = 0 (ρ may be ∞)
     step.setZero();

@@ -1,23 +1,10 @@
 #include "pseudo_inverse_steps.h"
 
-#include "product_kernels.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace ftalloc::internal {
-
-void PseudoInverseStep(const EffectiveProblem& problem, const Eigen::MatrixXd& pseudo_inverse,
-                       const Eigen::VectorXd& start, Eigen::VectorXd& residual,
-                       Eigen::VectorXd& u) {
-  // residual = τ − B·start; u = start + B⁺·residual, with Eigen's GEMV arithmetic (product_kernels.h).
-  const Eigen::Index m = problem.B.rows(), n = problem.B.cols();
-  residual = problem.tau;
-  GemvAccumulate(problem.B.data(), m, n, start.data(), -1.0, residual.data(), /*finite_matrix=*/true);
-  u = start;
-  GemvAccumulate(pseudo_inverse.data(), n, m, residual.data(), 1.0, u.data());
-}
 
 int ClampIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u) {
   const double* lower = problem.lower.data();

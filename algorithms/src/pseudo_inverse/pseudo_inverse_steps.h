@@ -10,12 +10,6 @@
 
 namespace ftalloc::internal {
 
-// u = start + P(τ − B·start): the minimum-W-norm step from `start` that meets the demand
-// (P = B⁺). `residual` is m-sized scratch.
-void PseudoInverseStep(const EffectiveProblem& problem, const Eigen::MatrixXd& pseudo_inverse,
-                       const Eigen::VectorXd& start, Eigen::VectorXd& residual,
-                       Eigen::VectorXd& u);
-
 // Clamps u into [lower, upper]; returns how many entries moved.
 int ClampIntoBox(const EffectiveProblem& problem, Eigen::VectorXd& u);
 

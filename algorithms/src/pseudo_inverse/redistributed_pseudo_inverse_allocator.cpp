@@ -4,10 +4,9 @@
 #include <limits>
 #include <type_traits>
 
-#include "ftalloc/factored_pseudo_inverse_allocator.h"
+#include "ftalloc/demand_met.h"
 #include "ftalloc/pseudo_inverse.h"
-#include "fault_weighted_step.h"
-#include "product_kernels.h"
+#include "apply_pseudo_inverse.h"
 #include "pseudo_inverse_steps.h"
 
 namespace ftalloc {
@@ -18,13 +17,8 @@ namespace {
 // leaves B_F W_F^{-½} ill conditioned (σ_min/σ_max 2.8e-4 on a random 5×8), below the Gram floor
 // 2.8e-3, so kCod (floor 64 ε_f = 7.6e-6 < 1e-5, error ~κ ε_f, not κ² ε_f) keeps what double keeps.
 template <typename Scalar>
-FaultWeightedPseudoInverse<Scalar> LaterPassPseudoInverse(double rank_tolerance) {
-  if constexpr (std::is_same_v<Scalar, float>) {
-    return FaultWeightedPseudoInverse<float>(rank_tolerance, PseudoInverseMethod::kCod);
-  } else {
-    return FaultWeightedPseudoInverse<double>(rank_tolerance);
-  }
-}
+constexpr PseudoInverseMethod kLaterPassMethod =
+    std::is_same_v<Scalar, float> ? PseudoInverseMethod::kCod : PseudoInverseMethod::kEigenMatrix;
 
 }  // namespace
 
@@ -32,8 +26,8 @@ template <typename Scalar>
 BasicRedistributedPseudoInverseAllocator<Scalar>::BasicRedistributedPseudoInverseAllocator(
     RedistributedPseudoInverseOptions options)
     : options_(options),
-      first_pass_(options.pseudo_inverse.rank_tolerance),
-      later_pass_(LaterPassPseudoInverse<Scalar>(options.pseudo_inverse.rank_tolerance)) {}
+      first_pass_(kFaultWeightedMethod<Scalar>, options.pseudo_inverse.rank_tolerance),
+      later_pass_(kLaterPassMethod<Scalar>, options.pseudo_inverse.rank_tolerance) {}
 
 template <typename Scalar>
 std::string_view BasicRedistributedPseudoInverseAllocator<Scalar>::name() const noexcept {
@@ -70,10 +64,10 @@ Status BasicRedistributedPseudoInverseAllocator<Scalar>::DoAllocate(const Effect
   if (problem.actuators_id == 0 || problem.actuators_id != first_pass_id_) {
     first_pass_id_ = 0;  // until the update has succeeded
     first_pass_.Reserve(problem.axes(), n);
-    first_pass_.Update(problem.B, problem.inverse_weight);
+    first_pass_.Factor(problem.B, problem.inverse_weight);
     first_pass_id_ = problem.actuators_id;
   }
-  FaultWeightedPseudoInverse<Scalar>* pass = &first_pass_;
+  FactoredPseudoInverse<Scalar>* pass = &first_pass_;
   // Fixed actuators keep their bound in u; free ones restart from u_p each pass. Actuators
   // with zero inverse weight have zero rows in B⁺, so the step leaves them where they are.
   u = problem.preferred;
@@ -81,11 +75,9 @@ Status BasicRedistributedPseudoInverseAllocator<Scalar>::DoAllocate(const Effect
   int fixed = 0;
   while (true) {
     ++passes;
-    // τ − B·u_fixed − B·u_p,free (Eigen's GEMV arithmetic, product_kernels.h), then u += B⁺·residual
-    residual_ = problem.tau;
-    internal::GemvAccumulate(problem.B.data(), problem.axes(), n, u.data(), -1.0, residual_.data(),
-                             /*finite_matrix=*/true);
-    internal::AddFaultWeightedStep(*pass, residual_, u);
+    // τ − B·u_fixed − B·u_p,free, then u += B⁺·residual
+    internal::DemandResidual(problem, u, residual_);
+    internal::AddPseudoInverseStep(*pass, residual_, u);
     // An actuator that reaches its bound to within the step's rounding (ShorteningRounding of
     // the pass's B⁺, of its range, |u_p| and the largest step, as ShortenIntoBox) is fixed
     // there: a boundary demand puts some exactly on a bound, and which side rounding lands them
@@ -117,7 +109,7 @@ Status BasicRedistributedPseudoInverseAllocator<Scalar>::DoAllocate(const Effect
     for (Eigen::Index j = 0; j < n; ++j) {
       if (pass_inverse_weight_[j] != 0.0) u[j] = problem.preferred[j];
     }
-    later_pass_.Update(problem.B, pass_inverse_weight_);
+    later_pass_.Factor(problem.B, pass_inverse_weight_);
     pass = &later_pass_;
   }
   // Actuators that never moved (zero weight) keep u_p, which may lie outside the box.

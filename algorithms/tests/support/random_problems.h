@@ -209,7 +209,7 @@ inline bool WithinBounds(const Eigen::VectorXd& u, const Eigen::VectorXd& lower,
          (u.array() <= upper.array()).all();
 }
 
-// The factored pseudo-inverses of factored_pseudo_inverse_allocator.h (eq. 37 by SVD, COD,
+// The factored pseudo-inverses of pseudo_inverse.h (eq. 37 by SVD, COD,
 // Cholesky, a precomputed matrix and the eigen-decomposition), in double and in float.
 inline const std::vector<std::string> kFactoredPseudoInverses = {
     "svd-pseudo-inverse",          "cod-pseudo-inverse",     "cholesky-pseudo-inverse",
@@ -218,7 +218,7 @@ inline const std::vector<std::string> kFactoredPseudoInverses = {
     "eigen-pseudo-inverse-f32"};
 
 // The pseudo-inverse family of pseudo_inverse.h (eqs. 37–38, redistribution; plain, clipped and
-// redistributed also in float — the plain one as the factored allocator with W = I) and the
+// redistributed also in float — the plain one by kPrecomputed with W = I) and the
 // factored ones.
 inline const std::vector<std::string> kPseudoInverseFamily = [] {
   std::vector<std::string> names = {"pseudo-inverse", "weighted-pseudo-inverse", "clipped-pseudo-inverse",
