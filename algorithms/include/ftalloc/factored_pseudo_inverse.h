@@ -58,11 +58,12 @@ class FactoredPseudoInverse {
   // last call; the others factor on every call.
   bool Factor(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight);
   // step = B⁺ residual (residual: m, units of τ; step: n, command units), computed in Scalar on
-  // the residual scaled to ‖·‖∞ = 1, converted back to double. Not kEigenMatrix (see matrix()).
+  // the residual scaled to ‖·‖∞ = 1, converted back to double (kEigenMatrix: in double).
   void Apply(const Eigen::VectorXd& residual, Eigen::VectorXd& step);
-  // u += B⁺ residual by Apply (the allocators call internal::AddPseudoInverseStep, which
-  // applies kEigenMatrix's matrix() inline).
+  // u += B⁺ residual; kEigenMatrix accumulates matrix()·residual into u, the others add Apply's
+  // step (the allocators' internal::AddPseudoInverseStep inlines the kEigenMatrix product).
   void AddStep(const Eigen::VectorXd& residual, Eigen::VectorXd& u) {
+    if (method_ == PseudoInverseMethod::kEigenMatrix) return AddMatrixStep(residual, u);
     Apply(residual, step_);
     u += step_;
   }
@@ -91,6 +92,7 @@ class FactoredPseudoInverse {
   void FactorEigen();
   bool FactorEigenMatrix(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight);
   void FormEigenMatrix();
+  void AddMatrixStep(const Eigen::VectorXd& residual, Eigen::VectorXd& u) const;  // u += matrix()·residual
   void Precompute();
   // Whether B⁺ can hold a direction of A of singular value σ: its entries there are up to
   // 1/(σ s) each and kMaxAxes such add (as kEigenMatrix's rule). B all subnormal: not.

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "ftalloc/factored_pseudo_inverse.h"
+#include "product_kernels.h"
 
 namespace ftalloc {
 namespace {
@@ -82,9 +83,17 @@ void FactoredPseudoInverse<Scalar>::FormEigenMatrix() {
   f.pseudo_inverse /= largest_entry;                                      // undo B/s
 }
 
+template <typename Scalar>
+void FactoredPseudoInverse<Scalar>::AddMatrixStep(const Eigen::VectorXd& residual, Eigen::VectorXd& u) const {
+  // Eigen's GEMV arithmetic (product_kernels.h), as internal::AddPseudoInverseStep inline.
+  internal::GemvAccumulate(matrix_.pseudo_inverse.data(), u.size(), residual.size(), residual.data(), 1.0, u.data());
+}
+
 template bool FactoredPseudoInverse<double>::FactorEigenMatrix(const Eigen::MatrixXd&, const Eigen::VectorXd&);
 template bool FactoredPseudoInverse<float>::FactorEigenMatrix(const Eigen::MatrixXd&, const Eigen::VectorXd&);
 template void FactoredPseudoInverse<double>::FormEigenMatrix();
 template void FactoredPseudoInverse<float>::FormEigenMatrix();
+template void FactoredPseudoInverse<double>::AddMatrixStep(const Eigen::VectorXd&, Eigen::VectorXd&) const;
+template void FactoredPseudoInverse<float>::AddMatrixStep(const Eigen::VectorXd&, Eigen::VectorXd&) const;
 
 }  // namespace ftalloc

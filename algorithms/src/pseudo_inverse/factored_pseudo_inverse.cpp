@@ -387,7 +387,8 @@ void FactoredPseudoInverse<Scalar>::Apply(const Eigen::VectorXd& residual, Eigen
   const Eigen::Index m = A_.rows(), n = A_.cols();
   step.resize(n);
   if (method_ == PseudoInverseMethod::kEigenMatrix) {
-    step.noalias() = matrix_.pseudo_inverse * residual;
+    step.setZero();
+    AddMatrixStep(residual, step);
     return;
   }
   const double magnitude = residual.cwiseAbs().maxCoeff() / scale_;  // ρ = ‖r/s‖∞
