@@ -206,7 +206,7 @@ TEST(FaultWeightedPseudoInverseInFloat, CodKeepsTheDirectionTheGramFloorDrops) {
   EXPECT_EQ(cod.rank(), 2);
   const Eigen::Vector2d residual(0.3, 2e-4);
   Eigen::VectorXd u = Eigen::VectorXd::Zero(2);
-  cod.AddStep(residual, u);
+  cod.Step(u, residual, u);
   const Eigen::Vector2d expected(0.3, 0.4);
   const double condition = 1.0 / 5e-4;
   EXPECT_LE((u - expected).norm(), 16.0 * 2 * std::numeric_limits<float>::epsilon() * condition * expected.norm())

@@ -60,12 +60,16 @@ class FactoredPseudoInverse {
   // step = B⁺ residual (residual: m, units of τ; step: n, command units), computed in Scalar on
   // the residual scaled to ‖·‖∞ = 1, converted back to double (kEigenMatrix: in double).
   void Apply(const Eigen::VectorXd& residual, Eigen::VectorXd& step);
-  // u += B⁺ residual; kEigenMatrix accumulates matrix()·residual into u, the others add Apply's
-  // step (the allocators' internal::AddPseudoInverseStep inlines the kEigenMatrix product).
-  void AddStep(const Eigen::VectorXd& residual, Eigen::VectorXd& u) {
-    if (method_ == PseudoInverseMethod::kEigenMatrix) return AddMatrixStep(residual, u);
+  // u = start + B⁺ residual (u may be start): kEigenMatrix accumulates matrix()·residual into
+  // u = start, the others add Apply's step. internal::AddPseudoInverseStep inlines the former.
+  void Step(const Eigen::VectorXd& start, const Eigen::VectorXd& residual, Eigen::VectorXd& u) {
+    if (&u != &start) u.resize(start.size());
+    if (method_ == PseudoInverseMethod::kEigenMatrix) {
+      if (&u != &start) u = start;
+      return AddMatrixStep(residual, u);
+    }
     Apply(residual, step_);
-    u += step_;
+    for (Eigen::Index j = 0; j < u.size(); ++j) u[j] = start[j] + step_[j];
   }
 
   PseudoInverseMethod method() const { return method_; }
@@ -139,7 +143,7 @@ class FactoredPseudoInverse {
   Eigen::VectorXd cached_weight_;
   bool cached_ = false;
   Vector x_;                      // max(n, m), scratch
-  Eigen::VectorXd step_;          // n, AddStep's B⁺ residual
+  Eigen::VectorXd step_;          // n, Step's B⁺ residual
   int rank_ = 0;
   double error_growth_ = 1.0;
   std::uint64_t dropped_axes_ = 0;

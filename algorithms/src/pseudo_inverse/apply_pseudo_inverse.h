@@ -1,4 +1,4 @@
-// u += B⁺ r for the pseudo-inverse core. Internal to ftalloc::algorithms.
+// u = start + B⁺ r for the pseudo-inverse core, and r = τ − B·start. Internal to ftalloc::algorithms.
 #pragma once
 
 #include "ftalloc/factored_pseudo_inverse.h"
@@ -6,16 +6,17 @@
 
 namespace ftalloc::internal {
 
-// kEigenMatrix: the cached n×m B⁺ times r with Eigen's GEMV arithmetic, inline in the per-cycle
-// path (an out-of-line call cost the redistributed pseudo-inverse 2 % of its instructions per
-// solve). The factored methods: their solve in Scalar (FactoredPseudoInverse::AddStep).
+// u = start + B⁺ r (u may be start). kEigenMatrix: the cached n×m B⁺ times r with Eigen's GEMV
+// arithmetic, inline in the per-cycle path (an out-of-line call cost the redistributed
+// pseudo-inverse 2 % of its instructions per solve). The factored methods: their solve in Scalar.
 template <typename Scalar>
-inline void AddPseudoInverseStep(FactoredPseudoInverse<Scalar>& pseudo_inverse, const Eigen::VectorXd& residual,
-                                 Eigen::VectorXd& u) {
+inline void AddPseudoInverseStep(FactoredPseudoInverse<Scalar>& pseudo_inverse, const Eigen::VectorXd& start,
+                                 const Eigen::VectorXd& residual, Eigen::VectorXd& u) {
   if (pseudo_inverse.method() == PseudoInverseMethod::kEigenMatrix) {
+    if (&u != &start) u = start;
     GemvAccumulate(pseudo_inverse.matrix().data(), u.size(), residual.size(), residual.data(), 1.0, u.data());
   } else {
-    pseudo_inverse.AddStep(residual, u);
+    pseudo_inverse.Step(start, residual, u);
   }
 }
 

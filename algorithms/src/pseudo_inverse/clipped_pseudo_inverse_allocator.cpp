@@ -46,8 +46,7 @@ Status BasicClippedPseudoInverseAllocator<Scalar>::DoAllocate(const EffectivePro
   }
   // u = u_p + B⁺(τ − B u_p): the residual in double, the step in Scalar.
   internal::DemandResidual(problem, problem.preferred, residual_);
-  solution->u = problem.preferred;
-  internal::AddPseudoInverseStep(pseudo_inverse_, residual_, solution->u);
+  internal::AddPseudoInverseStep(pseudo_inverse_, problem.preferred, residual_, solution->u);
   const int clipped = internal::ClampIntoBox(problem, solution->u);  // eq. 38
   solution->diagnostics.clipped = clipped;
   if (clipped > 0) {  // "%d actuator(s) clipped", printf-free (status.h)

@@ -112,8 +112,7 @@ Status BasicPseudoInverseAllocator<Scalar>::DoAllocate(const EffectiveProblem& p
     factored_id_ = problem.actuators_id;
   }
   internal::DemandResidual(problem, problem.preferred, residual_);  // τ − B u_p, in double
-  solution->u = problem.preferred;
-  internal::AddPseudoInverseStep(pseudo_inverse_, residual_, solution->u);  // + B⁺(τ − B u_p), in Scalar
+  internal::AddPseudoInverseStep(pseudo_inverse_, problem.preferred, residual_, solution->u);  // B⁺ in Scalar
   // B⁺τ is accurate to about ε·error_growth() of Scalar (κ or κ² of the kept part).
   const double epsilon = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
   const double alpha = internal::ShortenIntoBox(

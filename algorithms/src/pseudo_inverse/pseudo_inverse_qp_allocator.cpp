@@ -76,8 +76,7 @@ Status BasicPseudoInverseQpAllocator<Scalar>::DoAllocate(const EffectiveProblem&
     }
   }
   internal::DemandResidual(problem, problem.preferred, residual_);
-  saturated_ = problem.preferred;
-  internal::AddPseudoInverseStep(pseudo_inverse_, residual_, saturated_);  // T
+  internal::AddPseudoInverseStep(pseudo_inverse_, problem.preferred, residual_, saturated_);  // T
   const int clipped = internal::ClampIntoBox(problem, saturated_);         // T_sat, eq. 38
   solution->iterations = 0;
   if (clipped == 0 && DemandMet(problem, saturated_, options_.demand_tolerance) && MeetsToRounding(problem, saturated_)) {

@@ -77,7 +77,7 @@ Status BasicRedistributedPseudoInverseAllocator<Scalar>::DoAllocate(const Effect
     ++passes;
     // τ − B·u_fixed − B·u_p,free, then u += B⁺·residual
     internal::DemandResidual(problem, u, residual_);
-    internal::AddPseudoInverseStep(*pass, residual_, u);
+    internal::AddPseudoInverseStep(*pass, u, residual_, u);
     // An actuator that reaches its bound to within the step's rounding (ShorteningRounding of
     // the pass's B⁺, of its range, |u_p| and the largest step, as ShortenIntoBox) is fixed
     // there: a boundary demand puts some exactly on a bound, and which side rounding lands them
