@@ -82,5 +82,53 @@ TEST(Diagnostics, AreResetByTheNextSolve) {
   EXPECT_FALSE(s.diagnostics.closest_attainable);
 }
 
+
+// The message's words come from the fields, in one fixed order, "; "-separated after the
+// allocator's own text; written once, on the first read.
+TEST(Diagnostics, MessageIsWrittenFromTheFields) {
+  Solution s;
+  s.tau_achieved = Eigen::VectorXd::Zero(3);
+  s.SetMessage("ceres: converged");
+  s.diagnostics.clipped = 2;
+  s.diagnostics.penalty_stage = true;
+  s.diagnostics.rate_pinned = 1;
+  s.diagnostics.first_rate_pinned = 5;
+  s.rank = 2;
+  s.unreachable_axes = 0b100;
+  EXPECT_EQ(std::string(s.message()),
+            "ceres: converged; 2 actuator(s) clipped; rank 2 < 3 axes after faults "
+            "(unreachable axes: 2); penalty-stage answer (the exact stage failed): the effort only "
+            "approximately least; rate box misses the position box for 1 actuator(s) (first 5): at "
+            "the nearest bound");
+  EXPECT_EQ(std::string(s.message()), std::string(s.message()));  // not written twice
+}
+
+TEST(Diagnostics, NothingSetWritesNothing) {
+  Solution s;
+  s.tau_achieved = Eigen::VectorXd::Zero(3);
+  EXPECT_EQ(std::string(s.message()), "");
+}
+
+// A dependent row: the SVD pseudo-inverse drops one direction; the message names it after the
+// rank it used.
+TEST(Diagnostics, FactoredPseudoInverseNamesTheDroppedAxis) {
+  Problem p;
+  p.B = Eigen::Matrix<double, 2, 3>{{1.0, 0.0, 1.0}, {2.0, 0.0, 2.0}};
+  p.tau = Eigen::Vector2d(0.1, 0.2);
+  p.lower = Eigen::Vector3d::Constant(-1.0);
+  p.upper = Eigen::Vector3d::Constant(1.0);
+  const Solution s = Solve("svd-pseudo-inverse", p);
+  ASSERT_NE(s.diagnostics.dropped_axes, 0u) << s.message();
+  EXPECT_EQ(s.rank, 1);
+  EXPECT_NE(std::string(s.message()).find("rank 1 < 2 axes after faults; dropped axes (sigma <= "), std::string::npos)
+      << s.message();
+}
+
+TEST(Diagnostics, AllocateWritesTheMessageFromTheFields) {
+  const Solution s = Solve("clipped-pseudo-inverse", OneSaturating());
+  ASSERT_EQ(s.diagnostics.clipped, 1);
+  EXPECT_EQ(std::string(s.message()), "1 actuator(s) clipped");
+}
+
 }  // namespace
 }  // namespace ftalloc

@@ -104,7 +104,7 @@ double TimeCalls(Allocator& allocator, const Problem& a, const Problem& b, int r
 std::vector<std::string> DefaultAccuracyAllocators(const Registry& registry) {
   std::vector<std::string> names;
   // The box is too wide to bite (AccuracyCases), so clipped and redistributed are eq. 37 through
-  // their own code path: in float, FaultWeightedPseudoInverse<float>. The plain ones against the
+  // their own code path: in float, FactoredPseudoInverse<float> by kEigen. The plain ones against the
   // reference with W = I.
   for (const std::string& name : {"pseudo-inverse", "pseudo-inverse-f32", "weighted-pseudo-inverse", "clipped-pseudo-inverse", "redistributed-pseudo-inverse",
                                   "svd-pseudo-inverse", "cod-pseudo-inverse", "cholesky-pseudo-inverse",

@@ -47,13 +47,9 @@ struct Agreement {
   int cases = 0, status_differs = 0;
 };
 
-// The working-set changes of a kept WLS effort polish, from the allocator's note of it
-// (effort_polish_note.h), else 0.
+// The working-set changes of a kept WLS effort polish, else 0.
 int PolishChanges(const Solution& s) {
-  const std::string_view note = "by MIN-NORM (";
-  const std::string_view message = s.message();
-  const auto at = message.find(note);
-  return at == std::string_view::npos ? 0 : std::atoi(std::string(message.substr(at + note.size())).c_str());
+  return std::max(s.diagnostics.effort_polish_changes, 0);
 }
 
 // Compares `name` with `name`-f32 over every vehicle, fault, fault model and demand kind.

@@ -22,8 +22,8 @@ enum class Status {
 std::string_view ToString(Status status) noexcept;
 std::optional<Status> ParseStatus(std::string_view text) noexcept;
 
-// What happened in a solve beyond its status, as fields; the message says the same in words.
-// allocate() resets it; each allocator sets what applies to it.
+// What happened in a solve beyond its status, as fields; allocate() resets it, each allocator
+// sets what applies to it, and Solution::message() says the same in words.
 struct Diagnostics {
   bool penalty_stage = false;       // MIN-NORM / SLS / the two-stage QP: the exact stage failed and
                                     // the penalty stage answered (effort only approximately least)
@@ -33,9 +33,11 @@ struct Diagnostics {
   int fixed_at_bound = 0;           // redistributed pseudo-inverse: actuators fixed at a bound
   double step_fraction = 1.0;       // shortened pseudo-inverses: fraction of the step taken
   std::uint64_t dropped_axes = 0;   // factored pseudo-inverses: bit i, direction i dropped (σ small)
+  double drop_threshold = 0.0;      // ... those with σ ≤ drop_threshold·σ_max
   int rate_pinned = 0;              // free actuators whose rate box misses their position box
   int first_rate_pinned = -1;       // the lowest of them
   int clamped_demand_axis = -1;     // WLS: the first axis whose γ(w_v τ)² overflowed, clamped
+  double clamped_demand = 0.0;      // ... to this τ
 };
 
 // A solution owns its storage; reusing one Solution across cycles is what makes allocate()
@@ -63,10 +65,16 @@ struct Solution {
     return status == Status::kExact || status == Status::kBestEffort ||
            status == Status::kMaxIterations;
   }
-  std::string_view message() const noexcept { return message_.data(); }
+  // The allocator's own text (why it failed, a Ceres termination), then the words for every field
+  // of `diagnostics` that is set and for rank < axes, "; "-separated. Written on the first call
+  // after the solve, into the solution's own buffer: a loop that never reads it pays nothing.
+  std::string_view message() const noexcept;
   // printf-style; truncates to the buffer. Never allocates.
   void SetMessage(const char* format, ...) noexcept __attribute__((format(printf, 2, 3)));
-  void ClearMessage() noexcept { message_[0] = '\0'; }
+  void ClearMessage() noexcept {
+    message_[0] = '\0';
+    described_ = false;
+  }
   // Appends to the current message.
   void AppendMessage(const char* format, ...) noexcept __attribute__((format(printf, 2, 3)));
   // Printf-free appenders for messages written every cycle (a shortened step, clipped
@@ -79,7 +87,10 @@ struct Solution {
   void AppendGeneral(double value, int precision) noexcept;  // "%.<precision>g"
 
  private:
-  std::array<char, 192> message_{};
+  void DescribeDiagnostics() noexcept;  // appends the diagnostics' words (message())
+  // mutable: message() writes the diagnostics' words on first read, also of a const Solution.
+  mutable std::array<char, 256> message_{};
+  mutable bool described_ = false;
 };
 
 }  // namespace ftalloc

@@ -74,14 +74,6 @@ Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept 
   }
   solution->diagnostics.rate_pinned = effective.rate_pinned_count;
   solution->diagnostics.first_rate_pinned = effective.first_rate_pinned;
-  if (effective.rate_pinned_count > 0) {  // printf-free: rate-limited loops may hit this every cycle
-    if (!solution->message().empty()) solution->AppendText("; ");
-    solution->AppendText("rate box misses the position box for ");
-    solution->AppendInteger(effective.rate_pinned_count);
-    solution->AppendText(" actuator(s) (first ");
-    solution->AppendInteger(effective.first_rate_pinned);
-    solution->AppendText("): at the nearest bound");
-  }
   if (!internal::AllFinite(solution->u)) {
     // Never hand out NaN: fall back to u_p clamped into the faulted box, and say so.
     for (Eigen::Index j = 0; j < effective.free.size(); ++j) {

@@ -1,7 +1,6 @@
 // "active-set-wls-f32", "warm-active-set-wls-f32": Härkegård's WLS by BasicBoxActiveSet<float>
 // on the problem FloatBoundary normalises (u = s_u u', B = s_B B', c' = c/(s_B² d_max)).
 #include "ftalloc/active_set.h"
-#include "effort_polish_note.h"
 #include "float_warm_start.h"
 #include "pseudo_inverse_steps.h"
 
@@ -46,7 +45,7 @@ Status BasicActiveSetWlsAllocator<float>::DoAllocate(const EffectiveProblem& pro
     solution->SetMessage("stopped after %d working-set changes", solution->iterations);
     return status;
   }
-  internal::NoteEffortPolish(solver_, solution);
+  solution->diagnostics.effort_polish_changes = solver_.polish_changes();  // −1: no polish kept
   return DemandMet(problem, solution->u, options_.demand_tolerance) ? Status::kExact : Status::kBestEffort;
 }
 

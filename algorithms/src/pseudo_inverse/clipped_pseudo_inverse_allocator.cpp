@@ -49,11 +49,6 @@ Status BasicClippedPseudoInverseAllocator<Scalar>::DoAllocate(const EffectivePro
   internal::AddPseudoInverseStep(pseudo_inverse_, problem.preferred, residual_, solution->u);
   const int clipped = internal::ClampIntoBox(problem, solution->u);  // eq. 38
   solution->diagnostics.clipped = clipped;
-  if (clipped > 0) {  // "%d actuator(s) clipped", printf-free (status.h)
-    solution->ClearMessage();
-    solution->AppendInteger(clipped);
-    solution->AppendText(" actuator(s) clipped");
-  }
   solution->iterations = 1;
   return internal::PseudoInverseStatus(problem, solution->u, DemandTolerance<Scalar>(options_.demand_tolerance),
                                        pseudo_inverse_.rank(),

@@ -40,23 +40,6 @@ constexpr const char* kUnitSummaries[2] = {
 template <typename Scalar>
 constexpr int kScalarIndex = std::is_same_v<Scalar, float> ? 1 : 0;
 
-// "; %s dropped axes (sigma <= %.2g sigma_max):" and " %d" per axis, printf-free (status.h).
-void AppendDroppedAxes(PseudoInverseMethod method, double threshold, std::uint64_t dropped, int axes,
-                       Solution* solution) {
-  solution->diagnostics.dropped_axes = dropped;
-  solution->AppendText("; ");
-  solution->AppendText(ToString(method));
-  solution->AppendText(" dropped axes (sigma <= ");
-  solution->AppendGeneral(threshold, 2);
-  solution->AppendText(" sigma_max):");
-  for (int i = 0; i < axes; ++i) {
-    if ((dropped >> i) & 1u) {
-      solution->AppendText(" ");
-      solution->AppendInteger(i);
-    }
-  }
-}
-
 }  // namespace
 
 template <typename Scalar>
@@ -117,15 +100,13 @@ Status BasicPseudoInverseAllocator<Scalar>::DoAllocate(const EffectiveProblem& p
   const double epsilon = static_cast<double>(std::numeric_limits<Scalar>::epsilon());
   const double alpha = internal::ShortenIntoBox(
       problem, solution->u, internal::ShorteningRounding(epsilon, pseudo_inverse_.error_growth()));
-  if (alpha < 1.0) internal::SetShortenedMessage(alpha, solution);
+  solution->diagnostics.step_fraction = alpha;
   solution->iterations = 1;
   const Status status = internal::PseudoInverseStatus(
       problem, solution->u, DemandTolerance<Scalar>(options_.demand_tolerance), pseudo_inverse_.rank(), solution);
   // Nonzero exactly when a factored method lost rank (kEigenMatrix does not name axes).
-  if (pseudo_inverse_.dropped_axes() != 0) {
-    AppendDroppedAxes(pseudo_inverse_.method(), pseudo_inverse_.threshold(), pseudo_inverse_.dropped_axes(),
-                      problem.axes(), solution);
-  }
+  solution->diagnostics.dropped_axes = pseudo_inverse_.dropped_axes();
+  solution->diagnostics.drop_threshold = pseudo_inverse_.threshold();
   return status;
 }
 

@@ -58,15 +58,6 @@ double ShorteningRounding(double epsilon, double error_growth) {
   return std::min(1e-2, std::max(1e-12, 64.0 * epsilon * error_growth));
 }
 
-void SetShortenedMessage(double alpha, Solution* solution) {
-  // "step shortened to %.4g of the pseudo-inverse's", without printf (status.h).
-  solution->diagnostics.step_fraction = alpha;
-  solution->ClearMessage();
-  solution->AppendText("step shortened to ");
-  solution->AppendGeneral(alpha, 4);
-  solution->AppendText(" of the pseudo-inverse's");
-}
-
 void SetUpCorrection(const EffectiveProblem& problem, const Eigen::VectorXd& saturated, Eigen::VectorXd& tau,
                      Eigen::VectorXd& lower, Eigen::VectorXd& upper, Eigen::VectorXd& preferred,
                      Eigen::VectorXd& command) {
@@ -89,13 +80,10 @@ Status FinishCorrection(const EffectiveProblem& problem, Status correction_statu
     return correction_status;
   }
   solution->diagnostics.clipped = clipped;
-  solution->SetMessage("%d actuator(s) clipped, corrected by the QP", clipped);
   if (correction_status == Status::kMaxIterations) return correction_status;
   solution->diagnostics.penalty_stage = !used_exact_stage;
-  if (!used_exact_stage) solution->AppendMessage("; penalty-stage answer (the exact stage failed)");
   if (DemandMet(problem, solution->u, tolerance)) return Status::kExact;
-  solution->diagnostics.closest_attainable = true;
-  solution->AppendMessage("; correction infeasible: its SLS answer");
+  solution->diagnostics.closest_attainable = true;  // the correction infeasible: its SLS answer
   return Status::kBestEffort;
 }
 
@@ -106,36 +94,14 @@ Status SlsAnswerStatus(const EffectiveProblem& problem, Status solver_status, bo
     return solver_status;
   }
   solution->diagnostics.penalty_stage = !used_exact_stage;
-  if (!used_exact_stage) {
-    solution->SetMessage("penalty-stage answer (the exact stage failed): tau* is the closest attainable, the effort only approximately least");
-  }
   if (DemandMet(problem, solution->u, tolerance)) return Status::kExact;
   solution->diagnostics.closest_attainable = true;
-  solution->AppendMessage("%stau unattainable: closest attainable tau, least weighted norm (SLS)", used_exact_stage ? "" : "; ");
   return Status::kBestEffort;
 }
 
 Status PseudoInverseStatus(const EffectiveProblem& problem, const Eigen::VectorXd& u,
                            double tolerance, int rank, Solution* solution) {
-  solution->rank = rank;
-  if (rank < problem.axes()) {  // printf-free: a faulted vehicle reports this every cycle
-    if (!solution->message().empty()) solution->AppendText("; ");
-    solution->AppendText("rank ");
-    solution->AppendInteger(rank);
-    solution->AppendText(" < ");
-    solution->AppendInteger(problem.axes());
-    solution->AppendText(" axes after faults");
-    if (problem.unreachable_axes != 0) {
-      solution->AppendText(" (unreachable axes:");
-      for (int i = 0; i < std::min(problem.axes(), 64); ++i) {
-        if ((problem.unreachable_axes >> i) & 1u) {
-          solution->AppendText(" ");
-          solution->AppendInteger(i);
-        }
-      }
-      solution->AppendText(")");
-    }
-  }
+  solution->rank = rank;  // the message says rank < axes (Solution::message)
   return DemandMet(problem, u, tolerance) ? Status::kExact : Status::kBestEffort;
 }
 

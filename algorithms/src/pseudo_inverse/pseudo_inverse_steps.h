@@ -34,9 +34,6 @@ inline double RoundingSlack(double rounding, double lower, double upper, double 
   return rounding * (upper - lower + std::abs(start) + largest_step);
 }
 
-// Sets the message "step shortened to <α, %.4g> of the pseudo-inverse's" without printf.
-void SetShortenedMessage(double alpha, Solution* solution);
-
 
 // The paper's correction problem (eqs. 39–42) for M after T_sat: B M = τ − B T_sat within
 // u̲ − T_sat ≤ M ≤ ū − T_sat, preferred M = 0, start M = 0 (every output already sized).

@@ -115,13 +115,6 @@ Status BasicRedistributedPseudoInverseAllocator<Scalar>::DoAllocate(const Effect
   // Actuators that never moved (zero weight) keep u_p, which may lie outside the box.
   internal::ClampIntoBox(problem, u);
   solution->diagnostics.fixed_at_bound = fixed;
-  if (fixed > 0) {  // "%d actuator(s) fixed at a bound in %d pass(es)", printf-free (status.h)
-    solution->ClearMessage();
-    solution->AppendInteger(fixed);
-    solution->AppendText(" actuator(s) fixed at a bound in ");
-    solution->AppendInteger(passes);
-    solution->AppendText(" pass(es)");
-  }
   solution->iterations = passes;
   return internal::PseudoInverseStatus(problem, u, DemandTolerance<Scalar>(options_.pseudo_inverse.demand_tolerance),
                                        first_pass_.rank(), solution);
