@@ -1,8 +1,8 @@
 // What a WLS cycle on an unchanged vehicle no longer redoes, and that each shortcut gives what
 // the long way gives:
-//  - WlsWeights forms d = W⁻¹ and c = 1/(γ W_v²) again only when the actuators, γ or W_v
-//    change, and names the unchanged problem with a key;
-//  - BasicBoxActiveSet::NameNextProblem(key) skips the byte comparison of B, d and c;
+//  - the builder keeps EffectiveProblem::actuators_id while only τ changes, and WlsWeights forms
+//    d = W⁻¹ and c = 1/(γ W_v²) again only when that id changes;
+//  - BasicBoxActiveSet::Solve(…, problem_id) skips the byte comparison of B, d and c;
 //  - BasicBoxActiveSet::demand_residual() is τ − Bu at the returned u, so the allocator's
 //    status test need not form Bu again.
 #include <gtest/gtest.h>
@@ -94,7 +94,7 @@ TEST(WlsCycleShortcuts, DemandResidualIsTheMissAtTheReturnedCommandInFloat) {
   for (unsigned seed : {4u, 5u}) ExpectResidualIsTheMiss<float>(seed);
 }
 
-// A solver told each cycle that the problem is the one it named (NameNextProblem) answers with
+// A solver told each cycle the problem's id (Solve's problem_id) answers with
 // the very bits of one that compares B, d and c every cycle — cold and warm, over demands that
 // change the working set and run the effort polish; given a new name with a changed B, it
 // forgets its factors as the comparing one does.
@@ -109,7 +109,7 @@ TEST(WlsCycleShortcuts, ANamedProblemGivesTheBitsOfACompared) {
     States state_named = States::Constant(8, BoundState::kFree), state_compared = state_named;
     std::uint64_t name = 1;
     for (int k = 0; k < 200; ++k) {
-      if (k == 100) {  // the vehicle changes: a new name
+      if (k == 100) {  // the vehicle changes: a new id
         p.B(2, 3) *= 1.5;
         ++name;
       }
@@ -120,9 +120,8 @@ TEST(WlsCycleShortcuts, ANamedProblemGivesTheBitsOfACompared) {
         state_compared = state_named;
       }
       int iterations_named = -1, iterations_compared = -1;
-      named.NameNextProblem(name);
-      const Status status_named =
-          named.Solve(p.B, tau, p.lower, p.upper, p.preferred, p.d, p.c, u_named, state_named, &iterations_named);
+      const Status status_named = named.Solve(p.B, tau, p.lower, p.upper, p.preferred, p.d, p.c, u_named, state_named,
+                                              &iterations_named, name);
       const Status status_compared = compared.Solve(p.B, tau, p.lower, p.upper, p.preferred, p.d, p.c, u_compared,
                                                     state_compared, &iterations_compared);
       const std::string where = "twins " + std::to_string(twins) + " demand " + std::to_string(k);
@@ -137,10 +136,10 @@ TEST(WlsCycleShortcuts, ANamedProblemGivesTheBitsOfACompared) {
   }
 }
 
-// The name is the caller's promise: a named problem whose B changed behind the same name is
-// not compared, so a solver then keeps the old factor — which is why WlsWeights gives a new
-// key whenever the actuators change. (This shows the comparison is really skipped: the test
-// fails if NameNextProblem is ignored.)
+// The id is the caller's promise: a problem whose B changed behind the same id is not compared,
+// so a solver then keeps the old factor — which is why the builder hands out a new
+// actuators_id whenever the vehicle changes. (This shows the comparison is really skipped: the
+// test fails if problem_id is ignored.)
 TEST(WlsCycleShortcuts, ASameNameSkipsTheComparison) {
   test::Rng rng(22);
   WlsProblem<double> p = RandomWls<double>(rng, 3, 4, 1e3, false);
@@ -150,25 +149,25 @@ TEST(WlsCycleShortcuts, ASameNameSkipsTheComparison) {
   Eigen::VectorXd u = p.preferred;
   States state = States::Constant(4, BoundState::kFree);
   int iterations = 0;
-  solver.NameNextProblem(7);
-  ASSERT_EQ(solver.Solve(p.B, tau, p.lower, p.upper, p.preferred, p.d, p.c, u, state, &iterations), Status::kExact);
+  ASSERT_EQ(solver.Solve(p.B, tau, p.lower, p.upper, p.preferred, p.d, p.c, u, state, &iterations, 7),
+            Status::kExact);
   const long factored = solver.factorizations();
   const Eigen::MatrixXd original_B = p.B;
-  p.B *= 1.01;  // a changed B under the same name: not seen, the kept factor is used
+  p.B *= 1.01;  // a changed B under the same id: not seen, the kept factor is used
   u = p.preferred;
   state.setConstant(BoundState::kFree);
-  solver.NameNextProblem(7);
-  solver.Solve(p.B, tau, p.lower, p.upper, p.preferred, p.d, p.c, u, state, &iterations);
+  solver.Solve(p.B, tau, p.lower, p.upper, p.preferred, p.d, p.c, u, state, &iterations, 7);
   EXPECT_EQ(solver.factorizations(), factored);
-  u = p.preferred;  // unnamed: compared, seen, factored again
+  u = p.preferred;  // no id: compared, seen, factored again
   state.setConstant(BoundState::kFree);
   solver.Solve(p.B, tau, p.lower, p.upper, p.preferred, p.d, p.c, u, state, &iterations);
   EXPECT_EQ(solver.factorizations(), factored + 1);
 }
 
-// WlsWeights: the key stays while the actuators, γ and W_v do (τ and the bounds may change);
-// it changes with each; 0 for a problem no builder made.
-TEST(WlsCycleShortcuts, WlsWeightsNameTheProblemUntilItChanges) {
+// The one identity: the builder keeps actuators_id while only τ changes and hands out a new
+// one when γ, W_v or the actuators change; WlsWeights forms d and c for each id (and every time
+// for a problem no builder made, id 0).
+TEST(WlsCycleShortcuts, TheActuatorsIdNamesTheWeightsUntilTheyChange) {
   test::Rng rng(23);
   Problem problem = test::RandomProblem(rng, 4, 6);
   problem.demand_weight = Eigen::VectorXd::Constant(4, 2.0);
@@ -178,43 +177,50 @@ TEST(WlsCycleShortcuts, WlsWeightsNameTheProblemUntilItChanges) {
   builder.Build(problem);
   WlsWeights weights;
   weights.Update(builder.effective());
-  const std::uint64_t first = weights.key();
+  const std::uint64_t first = builder.effective().actuators_id;
   EXPECT_NE(first, 0u);
   const EffectiveProblem& e = builder.effective();
   for (int j = 0; j < 6; ++j) EXPECT_EQ(weights.d()[j], e.inverse_weight[j]);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(weights.c()[i], 1.0 / (1e4 * 4.0));
 
-  problem.tau *= 3.0;  // a new demand only
+  problem.tau *= 3.0;  // a new demand only: the same id
+  ASSERT_TRUE(builder.SameActuators(problem));
   builder.UpdateDemand(problem);
-  weights.Update(builder.effective());
-  EXPECT_EQ(weights.key(), first);
+  EXPECT_EQ(builder.effective().actuators_id, first);
 
-  problem.gamma = 1e5;
-  builder.UpdateDemand(problem);
-  weights.Update(builder.effective());
-  const std::uint64_t second = weights.key();
+  problem.gamma = 1e5;  // γ: a new id, c formed again
+  EXPECT_FALSE(builder.SameActuators(problem));
+  builder.Build(problem);
+  const std::uint64_t second = builder.effective().actuators_id;
   EXPECT_NE(second, first);
+  weights.Update(builder.effective());
   EXPECT_EQ(weights.c()[0], 1.0 / (1e5 * 4.0));
 
-  problem.demand_weight[2] = 3.0;
-  builder.UpdateDemand(problem);
+  problem.demand_weight[2] = 3.0;  // W_v: a new id
+  EXPECT_FALSE(builder.SameActuators(problem));
+  builder.Build(problem);
+  EXPECT_NE(builder.effective().actuators_id, second);
   weights.Update(builder.effective());
-  const std::uint64_t third = weights.key();
-  EXPECT_NE(third, second);
   EXPECT_EQ(weights.c()[2], 1.0 / (1e5 * 9.0));
 
-  problem.actuator_weight[1] = 5.0;  // the actuators change: a new build, a new key
+  problem.actuator_weight[1] = 5.0;  // the actuators: a new id, d formed again
+  EXPECT_FALSE(builder.SameActuators(problem));
   builder.Build(problem);
   weights.Update(builder.effective());
-  EXPECT_NE(weights.key(), third);
   EXPECT_EQ(weights.d()[1], builder.effective().inverse_weight[1]);
+
+  problem.demand_weight.resize(0);  // W_v left out means ones: the same as given ones
+  builder.Build(problem);
+  Problem ones = problem;
+  ones.demand_weight = Eigen::VectorXd::Ones(4);
+  EXPECT_TRUE(builder.SameActuators(ones));
 
   EffectiveProblem unnamed = builder.effective();
   unnamed.actuators_id = 0;
   weights.Update(unnamed);
-  EXPECT_EQ(weights.key(), 0u);
-  weights.Update(unnamed);  // formed again each time: nothing to name it by
-  EXPECT_EQ(weights.key(), 0u);
+  unnamed.gamma = 1e6;  // no id: formed again each time
+  weights.Update(unnamed);
+  EXPECT_EQ(weights.c()[0], 1.0 / 1e6);
 }
 
 }  // namespace

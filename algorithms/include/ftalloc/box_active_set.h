@@ -125,19 +125,17 @@ class BasicBoxActiveSet {
   // Runs the method from `u` (clamped into the box) and the working set `state` (kAtLower/kAtUpper
   // held; kPinned recomputed as u̲ = ū). On return u, state, λ and g hold the last iterate.
   // Returns kExact at a KKT point, kMaxIterations at the cap. *iterations = working-set changes.
+  // problem_id: the EffectiveProblem::actuators_id that B, d and c were formed from, or 0; a
+  // non-zero id equal to the kept factors' promises the same bytes and skips their comparison.
   Status Solve(const Matrix& B, const Vector& tau, const Vector& lower,
                const Vector& upper, const Vector& preferred,
                const Vector& inverse_actuator_weight, const Vector& inverse_demand_weight,
-               Vector& u, States& state, int* iterations);
+               Vector& u, States& state, int* iterations, std::uint64_t problem_id = 0);
 
   const AxisVector& demand_multiplier() const { return lambda_; }        // λ, m
   // WLS, after a Solve() that returned kExact: τ − Bu at the returned u, the residual λ = Γ(τ −
   // Bu) was formed from — the demand miss, so that a caller need not form Bu again.
   const AxisVector& demand_residual() const { return residual_; }
-  // The caller's name for the B, d and c of the next Solve() (WLS, a problem that stays the same
-  // across cycles): a non-zero key equal to the factors' promises the same bytes and skips the
-  // comparison; 0 (the default, and after each Solve()) compares them.
-  void NameNextProblem(std::uint64_t key) { next_problem_key_ = key; }
   const Vector& bound_multiplier() const { return gradient_; }  // g, n (0 where free)
   int subproblem_rank() const { return factor_.rank; }
   // MIN-NORM only (after a Solve() that returned kExact): removes from `direction` its
@@ -208,7 +206,7 @@ class BasicBoxActiveSet {
     Vector d;
     AxisVector c;
     bool set = false;
-    std::uint64_t key = 0;  // the caller's name for it (NameNextProblem), 0: none
+    std::uint64_t id = 0;  // the problem_id Solve() was given with it, 0: none
     // EffortUnresolved()'s screen (WLS): max |B_ij|, Σ 1/c_i, 1 / min c_i, max d_j.
     Scalar largest_entry = 0, demand_weight_sum = 0, largest_demand_weight = 0, largest_inverse_weight = 0;
     AxisVector demand_weight;  // WLS: Γ = 1/c (double's ApplyDemandWeight)
@@ -239,7 +237,7 @@ class BasicBoxActiveSet {
   // The main loop's steps (box_active_set.cpp; those marked inline are defined and called there
   // only, inline since they run every iteration).
   inline bool ProjectStart(const Problem& p);  // true when nothing is held
-  inline void AdoptProblem(const Problem& p);
+  inline void AdoptProblem(const Problem& p, std::uint64_t problem_id);
   inline Step LongestStep(const Problem& p, Eigen::Index released, bool released_from_upper, bool cycling) const;
   inline void HoldViolators(const Problem& p, int* iterations);
   inline void TakeStep(const Problem& p, const Step& step);
@@ -337,7 +335,6 @@ class BasicBoxActiveSet {
   Vector gradient_;              // n
   Vector multiplier_scale_;      // n, the size of the two terms of each g_j
   FactoredProblem problem_;
-  std::uint64_t next_problem_key_ = 0;
   static constexpr int kRefinementSteps = 5;
   static constexpr int kCancellationBits = 16;  // RefineFreeCommands: d_j|b_j|ᵀ|λ| > 2¹⁶ range_j
   Scalar smallest_range_ = 0;     // min over the actuators not pinned of ū_j − u̲_j (this Solve())

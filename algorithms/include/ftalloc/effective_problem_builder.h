@@ -14,13 +14,14 @@ class EffectiveProblemBuilder {
   // only when the dimensions differ from the previous call.
   void Build(const Problem& problem);
 
-  // True when everything but the demand — B, bounds, preferred, actuator weights, health and
-  // fault model — equals the input of the last Build(), value for value (NaN never equals).
-  // Then UpdateDemand() is all a new cycle needs: the control-loop case of a fixed vehicle.
+  // True when everything but the demand and the previous command — B, bounds, preferred,
+  // actuator weights, health, fault model, rate limits, W_v and γ — equals the input of the last
+  // Build(), value for value (NaN never equals): then the problem keeps its actuators_id and
+  // UpdateDemand() is all a new cycle needs, the control-loop case of a fixed vehicle.
   bool SameActuators(const Problem& problem) const;
-  // Refreshes what depends on τ, W_v and γ after a Build() with SameActuators(problem): τ less
-  // the stuck actuators' force, the force scale, W_v, γ — O(m) — and, with rate limits, the
-  // bounds from the previous command (the rate box ∩ the position box, Problem::rate_limit), O(n).
+  // Refreshes what depends on τ after a Build() with SameActuators(problem): τ less the stuck
+  // actuators' force, the force scale — O(m) — and, with rate limits, the bounds from the
+  // previous command (the rate box ∩ the position box, Problem::rate_limit), O(n).
   void UpdateDemand(const Problem& problem);
 
   const EffectiveProblem& effective() const { return effective_; }
@@ -47,6 +48,8 @@ class EffectiveProblemBuilder {
   std::vector<ActuatorHealth> input_health_;
   FaultModel input_fault_model_ = FaultModel::kEffectivenessAware;
   Eigen::VectorXd input_rate_limit_;  // n; meaningful when input_has_rate_limits_
+  Eigen::VectorXd input_demand_weight_;  // m; meaningful unless input_demand_weight_one_
+  double input_gamma_ = 0.0;
   bool input_has_rate_limits_ = false;
   double input_cycle_time_ = 0.0;
   // SameActuators() against a caller who leaves health, preferred or actuator weights empty
@@ -54,6 +57,7 @@ class EffectiveProblemBuilder {
   bool input_all_healthy_ = true;
   bool input_preferred_zero_ = true;
   bool input_weight_one_ = true;
+  bool input_demand_weight_one_ = true;
   bool built_ = false;
   AxisVector stuck_force_;     // m, Σ_stuck (model B)_j · stuck_j, taken out of τ
   double actuator_scale_ = 0;  // force_scale less ‖τ‖∞

@@ -85,10 +85,10 @@ struct EffectiveProblem {
   // value): what that axis's own terms can justify, whatever the scale of the other rows.
   AxisVector axis_force_scale;
   // Unique per EffectiveProblemBuilder::Build() in the process; 0 for a problem made otherwise.
-  // Two problems with the same non-zero id have the same B, inverse_weight, free, preferred and
-  // actuator_weight, byte for byte (UpdateDemand() changes only τ, W_v, γ, the force scale and,
-  // with rate limits, lower and upper): allocators key per-actuator caches (B⁺) on it instead of
-  // comparing B every cycle.
+  // Two problems with the same non-zero id have the same B, inverse_weight, free, preferred,
+  // actuator_weight, W_v and γ, byte for byte (UpdateDemand() changes only τ, the force scale
+  // and, with rate limits, lower and upper): allocators key what they form from the vehicle (B⁺,
+  // the WLS weights and factors) on it instead of comparing B every cycle.
   std::uint64_t actuators_id = 0;
 
   int axes() const { return static_cast<int>(B.rows()); }

@@ -1,5 +1,4 @@
 #include "ftalloc/active_set.h"
-#include "effort_polish_note.h"
 #include "pseudo_inverse_steps.h"
 
 #include <cmath>
@@ -72,22 +71,20 @@ Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& pr
     u_ = problem.preferred;
     state_.setConstant(n, BoundState::kFree);
   }
-  solver_.NameNextProblem(weights_.key());
   // A demand whose WLS terms overflow (τ = 1e308) fails the solve: it is solved again, cold, on
   // it clamped; the next call clamps first (a warm re-solve of it resumes), until one needs none.
   int clamped_axis = demand_clamped_ ? ClampUnrepresentableDemand(problem, representable_tau_) : -1;
   Status status = solver_.Solve(problem.B, clamped_axis >= 0 ? representable_tau_ : problem.tau, problem.lower,
                                 problem.upper, problem.preferred, weights_.d(), weights_.c(), u_, state_,
-                                &solution->iterations);
+                                &solution->iterations, problem.actuators_id);
   if (status == Status::kNumericalFailure && clamped_axis < 0) {
     clamped_axis = ClampUnrepresentableDemand(problem, representable_tau_);
     if (clamped_axis >= 0) {
       solver_.ForgetFactor();
       u_ = problem.preferred;
       state_.setConstant(n, BoundState::kFree);
-      solver_.NameNextProblem(weights_.key());
-      status = solver_.Solve(problem.B, representable_tau_, problem.lower, problem.upper, problem.preferred,
-                             weights_.d(), weights_.c(), u_, state_, &solution->iterations);
+          status = solver_.Solve(problem.B, representable_tau_, problem.lower, problem.upper, problem.preferred,
+                             weights_.d(), weights_.c(), u_, state_, &solution->iterations, problem.actuators_id);
     }
   }
   demand_clamped_ = clamped_axis >= 0;
@@ -109,11 +106,10 @@ Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& pr
     solution->SetMessage("stopped after %d working-set changes", solution->iterations);
     return status;
   }
-  internal::NoteEffortPolish(solver_, solution);
+  solution->diagnostics.effort_polish_changes = solver_.polish_changes();  // −1: no polish kept
   if (clamped_axis >= 0) {
     solution->diagnostics.clamped_demand_axis = clamped_axis;
-    solution->AppendMessage("%stau[%d] clamped to %.3g: gamma (w_v tau)^2 overflows",
-                            solution->message().empty() ? "" : "; ", clamped_axis, representable_tau_[clamped_axis]);
+    solution->diagnostics.clamped_demand = representable_tau_[clamped_axis];
     return DemandMet(problem, solution->u, options_.demand_tolerance) ? Status::kExact : Status::kBestEffort;
   }
   // The solver's τ − Bu at this u (kExact), not B·u formed again.

@@ -55,11 +55,11 @@ void BasicBoxActiveSet<Scalar>::ResizeWorkspace(int axes, int actuators) {
 template <typename Scalar>
 Status BasicBoxActiveSet<Scalar>::Solve(const Matrix& B, const Vector& tau, const Vector& lower, const Vector& upper,
                                         const Vector& preferred, const Vector& d, const Vector& c, Vector& u,
-                                        States& state, int* iterations) {
+                                        States& state, int* iterations, std::uint64_t problem_id) {
   const Problem p{B, tau, lower, upper, preferred, d, c, c.maxCoeff() == 0.0, u, state};
   const bool none_held = ProjectStart(p);  // a cold start (see guess_working_set)
   barred_release_ = -1;
-  AdoptProblem(p);
+  AdoptProblem(p, problem_id);
   const Eigen::Index n = B.cols();
   const int max_iterations = options_.max_iterations > 0 ? options_.max_iterations : static_cast<int>(4 * n + 20);
   *iterations = 0;
@@ -157,16 +157,14 @@ bool BasicBoxActiveSet<Scalar>::ProjectStart(const Problem& p) {
 }
 
 // Every factor kept — the current one, and WLS's per free set (factor_cache_) — is of the B, d
-// and c it was built from: forgotten when they change (compared bit for bit, or named the same).
+// and c it was built from: forgotten when they change (compared bit for bit, or the same id).
 template <typename Scalar>
-void BasicBoxActiveSet<Scalar>::AdoptProblem(const Problem& p) {
+void BasicBoxActiveSet<Scalar>::AdoptProblem(const Problem& p, std::uint64_t problem_id) {
   const Matrix& B = p.B;
   const Vector &d = p.d, &c = p.c;
   FactoredProblem& kept = problem_;
-  const std::uint64_t key = next_problem_key_;
-  next_problem_key_ = 0;
-  const bool named_same = key != 0 && key == kept.key && kept.set;
-  if (!named_same &&
+  const bool same_id = problem_id != 0 && problem_id == kept.id && kept.set;
+  if (!same_id &&
       !(kept.set && internal::SameBytes(kept.B, B) && internal::SameBytes(kept.d, d) && internal::SameBytes(kept.c, c))) {
     kept.set = true;
     kept.B = B;
@@ -188,7 +186,7 @@ void BasicBoxActiveSet<Scalar>::AdoptProblem(const Problem& p) {
     }
     for (Eigen::Index j = 0; j < B.cols(); ++j) kept.column_size_max[j] = B.col(j).template lpNorm<Eigen::Infinity>();
   }
-  kept.key = key;
+  kept.id = problem_id;
 }
 
 // The largest step towards the subproblem's minimiser that stays in the box (eq. 47). The

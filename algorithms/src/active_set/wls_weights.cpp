@@ -1,7 +1,5 @@
 #include "ftalloc/wls_weights.h"
 
-#include "small_kernels.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,9 +7,7 @@
 namespace ftalloc {
 
 void WlsWeights::Update(const EffectiveProblem& problem) {
-  const bool same = problem.actuators_id != 0 && problem.actuators_id == actuators_id_ &&
-                    problem.gamma == gamma_ && internal::SameBytes(problem.demand_weight, demand_weight_);
-  if (same) return;
+  if (problem.actuators_id != 0 && problem.actuators_id == actuators_id_) return;  // the same B, W, W_v, γ
   actuators_id_ = 0;  // until both are formed (a resize may throw)
   // WLS/2 = ½(u−u_p)ᵀW(u−u_p) + ½(Bu−τ)ᵀγW_v²(Bu−τ), W = W_u²·diag(w): d = W⁻¹, c = 1/(γ W_v²).
   d_ = problem.inverse_weight;
@@ -25,11 +21,7 @@ void WlsWeights::Update(const EffectiveProblem& problem) {
     if (d_[j] < 4.0 * farthest * farthest / std::numeric_limits<double>::max()) d_[j] = 0.0;
   }
   c_ = (problem.gamma * problem.demand_weight.cwiseAbs2()).cwiseInverse();
-  demand_weight_ = problem.demand_weight;
-  gamma_ = problem.gamma;
   actuators_id_ = problem.actuators_id;
-  ++formed_;
-  key_ = actuators_id_ == 0 ? 0 : formed_;
 }
 
 }  // namespace ftalloc

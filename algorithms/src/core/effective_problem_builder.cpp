@@ -108,6 +108,10 @@ void EffectiveProblemBuilder::Build(const Problem& p) {
   input_rate_limit_.resize(n);
   if (input_has_rate_limits_) input_rate_limit_ = p.rate_limit;
   input_cycle_time_ = p.cycle_time;
+  input_demand_weight_one_ = p.demand_weight.size() == 0 || (p.demand_weight.array() == 1.0).all();
+  input_demand_weight_.setOnes(m);
+  if (p.demand_weight.size() == m) input_demand_weight_ = p.demand_weight;
+  input_gamma_ = p.gamma;
   built_ = true;
   e.actuators_id = next_actuators_id.fetch_add(1, std::memory_order_relaxed);
   UpdateDemand(p);
@@ -133,6 +137,10 @@ bool EffectiveProblemBuilder::SameActuators(const Problem& p) const {
     return false;
   }
   if (!internal::SameBytes(p.lower, input_lower_) || !internal::SameBytes(p.upper, input_upper_)) return false;
+  if (p.gamma != input_gamma_ || (p.demand_weight.size() == 0 ? !input_demand_weight_one_
+                                                              : !internal::SameBytes(p.demand_weight, input_demand_weight_))) {
+    return false;
+  }
   if (p.preferred.size() == 0 ? !input_preferred_zero_ : !internal::SameBytes(p.preferred, input_preferred_)) {
     return false;
   }
