@@ -3,6 +3,7 @@
 add_library(ftalloc_algorithms
   # core: the interface, registry, validation, the fault model, what `exact` means
   src/core/allocator.cpp
+  src/core/allocator_factories.cpp
   src/core/builtin_allocators.cpp
   src/core/demand_met.cpp
   src/core/effective_problem_builder.cpp
@@ -18,17 +19,18 @@ add_library(ftalloc_algorithms
   src/pseudo_inverse/pseudo_inverse_qp_allocator.cpp
   src/pseudo_inverse/pseudo_inverse_steps.cpp
   src/pseudo_inverse/redistributed_pseudo_inverse_allocator.cpp
-  # active_set: the box active set (WLS), MIN-NORM / SLS, their QR and weights
-  src/active_set/active_set_sls_allocator.cpp
-  src/active_set/active_set_wls_allocator.cpp
+  # active_set: the box-constrained active-set method (paper eqs. 43–49), its QR and factor cache
   src/active_set/box_active_set.cpp
   src/active_set/box_multipliers.cpp
   src/active_set/box_subproblem.cpp
-  src/active_set/closest_attainable_polish.cpp
   src/active_set/cycle_guard.cpp
   src/active_set/free_column_qr.cpp
-  src/active_set/sls_solver.cpp
-  src/active_set/wls_weights.cpp
+  # exact: the WLS, MIN-NORM and SLS allocators on it, the SLS solver and the WLS weights
+  src/exact/active_set_sls_allocator.cpp
+  src/exact/active_set_wls_allocator.cpp
+  src/exact/closest_attainable_polish.cpp
+  src/exact/sls_solver.cpp
+  src/exact/wls_weights.cpp
   # float32: the float allocators and the boundary that normalises for them
   src/float32/active_set_sls_f32.cpp
   src/float32/active_set_wls_f32.cpp
@@ -38,15 +40,24 @@ add_library(ftalloc_algorithms
 add_library(ftalloc::algorithms ALIAS ftalloc_algorithms)
 set_target_properties(ftalloc_algorithms PROPERTIES EXPORT_NAME algorithms OUTPUT_NAME ftalloc_algorithms
   POSITION_INDEPENDENT_CODE ON)
+# Public: algorithms/include/ftalloc (installed). Internal: the headers beside their sources in
+# src/<folder>/, found by name; in-tree tests, benchmarks and the reference library see them
+# through ftalloc::algorithms_internal, which is not installed.
 target_include_directories(ftalloc_algorithms PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-# The internal headers (kernels, shared steps) are found by name from every folder of src/.
-target_include_directories(ftalloc_algorithms PRIVATE
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels ${CMAKE_CURRENT_SOURCE_DIR}/src/pseudo_inverse
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/active_set)
+set(FTALLOC_ALGORITHMS_INTERNAL_INCLUDES
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/core ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/pseudo_inverse ${CMAKE_CURRENT_SOURCE_DIR}/src/active_set
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/exact ${CMAKE_CURRENT_SOURCE_DIR}/src/float32)
+target_include_directories(ftalloc_algorithms PRIVATE ${FTALLOC_ALGORITHMS_INTERNAL_INCLUDES})
 target_link_libraries(ftalloc_algorithms PUBLIC Eigen3::Eigen)
 target_compile_features(ftalloc_algorithms PUBLIC cxx_std_20)
+
+add_library(ftalloc_algorithms_internal INTERFACE)
+add_library(ftalloc::algorithms_internal ALIAS ftalloc_algorithms_internal)
+target_include_directories(ftalloc_algorithms_internal INTERFACE ${FTALLOC_ALGORITHMS_INTERNAL_INCLUDES})
+target_link_libraries(ftalloc_algorithms_internal INTERFACE ftalloc_algorithms)
 
 add_subdirectory(ceres)
 

@@ -14,7 +14,7 @@ target_link_options(ftalloc_allocation_counter INTERFACE
 add_library(ftalloc_algorithms_test_support INTERFACE)
 target_include_directories(ftalloc_algorithms_test_support INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(ftalloc_algorithms_test_support INTERFACE ftalloc::algorithms)
+target_link_libraries(ftalloc_algorithms_test_support INTERFACE ftalloc::algorithms_internal)
 
 # One executable per concept: algorithms_<concept>_test from <concept>_test.cpp.
 function(ftalloc_algorithms_test concept)
@@ -33,8 +33,6 @@ ftalloc_algorithms_test(rank_loss)
 ftalloc_algorithms_test(free_column_qr)
 ftalloc_algorithms_test(small_cholesky)
 ftalloc_algorithms_test(small_kernels)
-# The per-cycle kernels are internal to the library (algorithms/src/kernels): this test alone sees them.
-target_include_directories(algorithms_small_kernels_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src/kernels)
 ftalloc_algorithms_test(wls_factor_cache)
 ftalloc_algorithms_test(wls_cold_start)
 ftalloc_algorithms_test(wls_cycle_shortcuts)

@@ -88,7 +88,7 @@ TEST(Diagnostics, AreResetByTheNextSolve) {
 TEST(Diagnostics, MessageIsWrittenFromTheFields) {
   Solution s;
   s.tau_achieved = Eigen::VectorXd::Zero(3);
-  s.SetMessage("ceres: converged");
+  s.SetMessage("ceres");
   s.diagnostics.clipped = 2;
   s.diagnostics.penalty_stage = true;
   s.diagnostics.rate_pinned = 1;
@@ -96,7 +96,7 @@ TEST(Diagnostics, MessageIsWrittenFromTheFields) {
   s.rank = 2;
   s.unreachable_axes = 0b100;
   EXPECT_EQ(std::string(s.message()),
-            "ceres: converged; 2 actuator(s) clipped; rank 2 < 3 axes after faults "
+            "ceres; 2 actuator(s) clipped; rank 2 < 3 axes after faults "
             "(unreachable axes: 2); penalty-stage answer (the exact stage failed): the effort only "
             "approximately least; rate box misses the position box for 1 actuator(s) (first 5): at "
             "the nearest bound");

@@ -5,7 +5,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
-#include "ftalloc/factored_pseudo_inverse.h"
+#include "factored_pseudo_inverse.h"
 #include "random_problems.h"
 
 namespace ftalloc::test {

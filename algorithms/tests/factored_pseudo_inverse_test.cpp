@@ -9,8 +9,8 @@
 #include <memory>
 #include <string>
 
-#include "ftalloc/factored_pseudo_inverse.h"
-#include "ftalloc/pseudo_inverse.h"
+#include "factored_pseudo_inverse.h"
+#include "pseudo_inverse.h"
 #include "ftalloc/registry.h"
 #include "random_problems.h"
 

@@ -6,7 +6,7 @@
 #include <Eigen/SVD>
 #include <random>
 
-#include "ftalloc/free_column_qr.h"
+#include "free_column_qr.h"
 
 namespace ftalloc {
 namespace {

@@ -58,7 +58,7 @@ TEST(PerCyclePath, AppendersTruncateAsAppendMessage) {
     by_printf.AppendMessage("; step %ld%.4g", -1234567L * k, 0.123456 / (k + 1));
     ASSERT_EQ(by_pieces.message(), by_printf.message()) << "after " << k + 1 << " appends";
   }
-  EXPECT_EQ(by_pieces.message().size(), 191u);  // the buffer, less its terminator
+  EXPECT_EQ(by_pieces.message().size(), 255u);  // the buffer, less its terminator
 }
 
 // A B (or a weight) changed in place by the caller must reach B⁺, although the actuators' id

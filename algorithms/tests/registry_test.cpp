@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "ftalloc/pseudo_inverse.h"
+#include "pseudo_inverse.h"
 #include "ftalloc/registry.h"
 #include "random_problems.h"
 

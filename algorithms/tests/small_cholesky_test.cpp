@@ -8,8 +8,8 @@
 #include <cstring>
 #include <random>
 
-#include "ftalloc/scalar_types.h"
-#include "ftalloc/small_cholesky.h"
+#include "scalar_types.h"
+#include "small_cholesky.h"
 
 namespace ftalloc {
 namespace {

@@ -3,7 +3,7 @@
 // the one-bound-at-a-time method reaches, and save the subproblems between.
 #include <gtest/gtest.h>
 
-#include "ftalloc/box_active_set.h"
+#include "box_active_set.h"
 #include "random_problems.h"
 
 namespace ftalloc {

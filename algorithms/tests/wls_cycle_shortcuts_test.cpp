@@ -9,9 +9,9 @@
 
 #include <string>
 
-#include "ftalloc/box_active_set.h"
+#include "box_active_set.h"
 #include "ftalloc/effective_problem_builder.h"
-#include "ftalloc/wls_weights.h"
+#include "wls_weights.h"
 #include "wls_test_problems.h"
 
 namespace ftalloc {

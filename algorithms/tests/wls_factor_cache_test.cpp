@@ -3,7 +3,7 @@
 // cold and warm, in double and float — and a change of B, d or c forgets them.
 #include <gtest/gtest.h>
 
-#include "ftalloc/box_active_set.h"
+#include "box_active_set.h"
 #include "wls_test_problems.h"
 
 namespace ftalloc {

@@ -1,5 +1,5 @@
 #include "ftalloc/ceres_wls.h"
-#include "ftalloc/demand_met.h"
+#include "demand_met.h"
 
 #include <ceres/ceres.h>
 

@@ -1,6 +1,6 @@
 // BasicBoxActiveSet: the main loop and its steps (the ratio test, holding and releasing bounds,
 // the effort polish). The subproblem: box_subproblem.cpp; the multipliers: box_multipliers.cpp.
-#include "ftalloc/box_active_set.h"
+#include "box_active_set.h"
 
 #include <algorithm>
 #include <cmath>

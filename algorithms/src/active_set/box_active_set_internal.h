@@ -4,7 +4,7 @@
 
 #include <limits>
 
-#include "ftalloc/box_active_set.h"
+#include "box_active_set.h"
 
 namespace ftalloc::internal {
 

@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "box_active_set_internal.h"
-#include "ftalloc/box_active_set.h"
+#include "box_active_set.h"
 #include "small_kernels.h"
 
 namespace ftalloc {

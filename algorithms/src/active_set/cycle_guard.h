@@ -8,7 +8,7 @@
 #include <array>
 #include <cstdint>
 
-#include "ftalloc/box_active_set.h"
+#include "box_active_set.h"
 
 namespace ftalloc::internal {
 

@@ -1,4 +1,4 @@
-#include "ftalloc/free_column_qr.h"
+#include "free_column_qr.h"
 
 #include <algorithm>
 #include <cmath>

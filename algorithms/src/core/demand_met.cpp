@@ -1,4 +1,4 @@
-#include "ftalloc/demand_met.h"
+#include "demand_met.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // "active-set-min-norm-f32", "warm-active-set-min-norm-f32", "active-set-sls-f32": MIN-NORM /
 // SLS by BasicSlsSolver<float> on the problem FloatBoundary normalises (u = s_u u',
 // B = s_B B', τ = s_B s_u τ', d' = d/d_max).
-#include "ftalloc/active_set.h"
+#include "active_set.h"
 #include "float_warm_start.h"
 #include "pseudo_inverse_steps.h"
 

@@ -1,6 +1,6 @@
 // "active-set-wls-f32", "warm-active-set-wls-f32": Härkegård's WLS by BasicBoxActiveSet<float>
 // on the problem FloatBoundary normalises (u = s_u u', B = s_B B', c' = c/(s_B² d_max)).
-#include "ftalloc/active_set.h"
+#include "active_set.h"
 #include "float_warm_start.h"
 #include "pseudo_inverse_steps.h"
 

@@ -1,4 +1,4 @@
-#include "ftalloc/float_boundary.h"
+#include "float_boundary.h"
 
 #include <algorithm>
 #include <cmath>

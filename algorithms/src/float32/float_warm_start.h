@@ -5,9 +5,9 @@
 
 #include <Eigen/Core>
 
-#include "ftalloc/box_active_set.h"
+#include "box_active_set.h"
 #include "ftalloc/problem.h"
-#include "ftalloc/repeated_problem.h"
+#include "repeated_problem.h"
 
 namespace ftalloc::internal {
 

@@ -1,6 +1,6 @@
 // "pseudo-inverse-qp-f32"'s correction (eqs. 39–42): normalised and solved in float through
 // FloatBoundary, clamped into its double box.
-#include "ftalloc/pseudo_inverse_qp.h"
+#include "pseudo_inverse_qp.h"
 
 #include "pseudo_inverse_steps.h"
 

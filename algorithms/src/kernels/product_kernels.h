@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "ftalloc/static_size.h"
+#include "static_size.h"
 
 namespace ftalloc::internal {
 

@@ -10,8 +10,8 @@
 #include <utility>
 
 #include "ftalloc/problem.h"
-#include "ftalloc/small_cholesky.h"
-#include "ftalloc/static_size.h"
+#include "small_cholesky.h"
+#include "static_size.h"
 
 namespace ftalloc::internal {
 

@@ -1,7 +1,7 @@
 // u = start + B⁺ r for the pseudo-inverse core, and r = τ − B·start. Internal to ftalloc::algorithms.
 #pragma once
 
-#include "ftalloc/factored_pseudo_inverse.h"
+#include "factored_pseudo_inverse.h"
 #include "product_kernels.h"
 
 namespace ftalloc::internal {

@@ -2,8 +2,8 @@
 #include <limits>
 #include <type_traits>
 
-#include "ftalloc/demand_met.h"
-#include "ftalloc/pseudo_inverse.h"
+#include "demand_met.h"
+#include "pseudo_inverse.h"
 #include "apply_pseudo_inverse.h"
 #include "pseudo_inverse_steps.h"
 

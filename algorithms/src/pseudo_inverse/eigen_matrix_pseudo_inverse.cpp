@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ftalloc/factored_pseudo_inverse.h"
+#include "factored_pseudo_inverse.h"
 #include "product_kernels.h"
 
 namespace ftalloc {

@@ -1,4 +1,4 @@
-#include "ftalloc/factored_pseudo_inverse.h"
+#include "factored_pseudo_inverse.h"
 
 #include <algorithm>
 #include <cmath>

@@ -4,8 +4,8 @@
 #include <type_traits>
 
 #include "apply_pseudo_inverse.h"
-#include "ftalloc/demand_met.h"
-#include "ftalloc/pseudo_inverse.h"
+#include "demand_met.h"
+#include "pseudo_inverse.h"
 #include "pseudo_inverse_steps.h"
 
 namespace ftalloc {

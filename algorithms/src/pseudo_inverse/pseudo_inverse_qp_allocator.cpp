@@ -1,6 +1,6 @@
 // BasicPseudoInverseQpAllocator: eq. 37, eq. 38, then the correction QP (eqs. 39–42). The float
 // correction's boundary is in float32/pseudo_inverse_qp_f32.cpp.
-#include "ftalloc/pseudo_inverse_qp.h"
+#include "pseudo_inverse_qp.h"
 
 #include <cmath>
 #include <limits>

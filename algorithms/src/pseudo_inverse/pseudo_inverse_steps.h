@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "ftalloc/demand_met.h"
+#include "demand_met.h"
 #include "ftalloc/problem.h"
 #include "ftalloc/status.h"
 

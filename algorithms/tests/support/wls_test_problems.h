@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <cstring>
 
-#include "ftalloc/box_active_set.h"
+#include "box_active_set.h"
 #include "random_problems.h"
 
 namespace ftalloc::test {

@@ -1,6 +1,8 @@
-// Allocates one cycle through the installed ftalloc::algorithms; exits 0 when B u = τ.
+// Allocates one cycle through the installed ftalloc::algorithms, by name and by a factory with
+// options (the public headers alone); exits 0 when both meet B u = τ.
 #include <cstdio>
 
+#include "ftalloc/allocators.h"
 #include "ftalloc/registry.h"
 
 int main() {
@@ -14,6 +16,11 @@ int main() {
   auto allocator = ftalloc::Registry::Global().Create("weighted-pseudo-inverse");
   ftalloc::Solution solution;
   if (allocator == nullptr || allocator->allocate(problem, &solution) != ftalloc::Status::kExact) return 1;
+  ftalloc::ActiveSetWlsOptions options = ftalloc::ActiveSetWlsOptionsFor<double>();
+  options.active_set.max_iterations = 40;
+  auto wls = ftalloc::MakeActiveSetWls<double>(ftalloc::WarmStart::kWarm, options);
+  ftalloc::Solution wls_solution;
+  if (wls->allocate(problem, &wls_solution) != ftalloc::Status::kExact) return 1;
   const double miss = (solution.tau_achieved - problem.tau).norm();
   std::printf("consumer: %zu allocators installed, |Bu - tau| = %g\n",
               ftalloc::Registry::Global().entries().size(), miss);

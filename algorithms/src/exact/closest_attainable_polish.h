@@ -3,9 +3,9 @@
 
 #include <Eigen/Core>
 
-#include "ftalloc/box_active_set.h"
-#include "ftalloc/free_column_qr.h"
-#include "ftalloc/scalar_types.h"
+#include "box_active_set.h"
+#include "free_column_qr.h"
+#include "scalar_types.h"
 
 namespace ftalloc {
 

@@ -11,8 +11,8 @@
 #include <array>
 #include <cstdint>
 
-#include "ftalloc/scalar_types.h"
-#include "ftalloc/small_cholesky.h"
+#include "scalar_types.h"
+#include "small_cholesky.h"
 
 namespace ftalloc {
 

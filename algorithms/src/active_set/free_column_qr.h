@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 
-#include "ftalloc/scalar_types.h"
+#include "scalar_types.h"
 
 namespace ftalloc {
 

@@ -1,45 +1,11 @@
 // Sequential least squares (SLS) and MIN-NORM on top of BoxActiveSet.
 #pragma once
 
-#include "ftalloc/box_active_set.h"
-#include "ftalloc/closest_attainable_polish.h"
+#include "ftalloc/allocators.h"
+#include "box_active_set.h"
+#include "closest_attainable_polish.h"
 
 namespace ftalloc {
-
-// SLS: stage 1 finds the closest attainable τ* = B u₁, u₁ ∈ argmin ‖W_v(Bu − τ)‖ over the box;
-// stage 2 solves MIN-NORM on it, min ½(u − u_p)ᵀD(u − u_p) s.t. Bu = τ*, u̲ ≤ u ≤ ū, on the face
-// of B·box that τ* lies on. Stages, face reduction and fallbacks: docs/min-norm-and-sls.md.
-struct SlsOptions {
-  BoxActiveSetOptions active_set;
-  // Stage 1's ε, relative to max_i (B D₁⁻¹ Bᵀ)_ii; shifts τ* by about this fraction.
-  double stage_one_regularization = 1e-12;
-  // Stage 1 within this of τ (relative, as demand_tolerance): stage 2 aims at τ itself.
-  double attainable_tolerance = 1e-6;
-  // Stage 2's answer is kept only if it meets its target to this (relative, as demand_tolerance).
-  double equality_tolerance = 1e-9;
-  // Face reduction: a held actuator is pinned when b_jᵀν exceeds face_cosine·‖b_j‖‖ν‖ and
-  // face_dominance·ε·(|u_j − u_p,j| + ū_j − u̲_j)/d_j, ν = W_v²(τ − Bu₁).
-  double face_cosine = 1e-8;
-  double face_dominance = 1e3;
-  // Working-set changes allowed to stage 2 before stage 1's answer is kept; 0 means 2n + 4.
-  int stage_two_max_iterations = 0;
-};
-
-// double's defaults; for float those that are multiples of rounding, from ε_f = 2^-23
-// (docs/float32.md, 'Tolerances').
-template <typename Scalar>
-SlsOptions SlsOptionsFor() {
-  SlsOptions options;
-  options.active_set = BoxActiveSetOptionsFor<Scalar>();
-  if constexpr (!std::is_same_v<Scalar, double>) {
-    constexpr double epsilon = std::numeric_limits<Scalar>::epsilon();
-    options.stage_one_regularization = 64 * epsilon;
-    options.attainable_tolerance = 8192 * epsilon;
-    options.equality_tolerance = 1024 * epsilon;
-    options.face_cosine = 8192 * epsilon;
-  }
-  return options;
-}
 
 // In double or float (the "-f32" allocators); instantiated for both in sls_solver.cpp.
 template <typename Scalar>

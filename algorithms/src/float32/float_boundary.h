@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 
 #include "ftalloc/problem.h"
-#include "ftalloc/scalar_types.h"
+#include "scalar_types.h"
 #include "ftalloc/status.h"
 
 namespace ftalloc {

@@ -5,34 +5,16 @@
 #include <limits>
 #include <type_traits>
 
+#include "ftalloc/allocators.h"
 #include "ftalloc/allocator.h"
-#include "ftalloc/demand_met.h"
-#include "ftalloc/box_active_set.h"
-#include "ftalloc/repeated_problem.h"
-#include "ftalloc/float_boundary.h"
-#include "ftalloc/sls_solver.h"
-#include "ftalloc/wls_weights.h"
+#include "demand_met.h"
+#include "box_active_set.h"
+#include "repeated_problem.h"
+#include "float_boundary.h"
+#include "sls_solver.h"
+#include "wls_weights.h"
 
 namespace ftalloc {
-
-// Whether an allocator keeps its working set, iterate and factor between calls.
-enum class WarmStart { kCold, kWarm };
-
-struct ActiveSetWlsOptions {
-  BoxActiveSetOptions active_set;
-  // Status exact when B u = τ to this (see AllocatorTraits::demand_tolerance). An attainable τ
-  // leaves a WLS residual of about ‖W_v⁻¹‖² / (γ σ²), σ the smallest singular value of
-  // B D^{-1/2}: 1e-5 of force_scale covers γ = 1e6 down to σ² ≈ 0.1.
-  double demand_tolerance = 1e-5;
-};
-
-template <typename Scalar>
-ActiveSetWlsOptions ActiveSetWlsOptionsFor() {
-  ActiveSetWlsOptions options;
-  options.active_set = BoxActiveSetOptionsFor<Scalar>();
-  options.demand_tolerance = DemandTolerance<Scalar>(options.demand_tolerance);
-  return options;
-}
 
 // Härkegård's WLS, min (u − u_p)ᵀW(u − u_p) + γ‖W_v(Bu − τ)‖² over the box, W = W_u²·diag(w)
 // (eq. 32), by BoxActiveSet. Cold: every call from clamp(u_p), all free. Warm: from the previous
@@ -75,19 +57,6 @@ template <> Status BasicActiveSetWlsAllocator<float>::DoAllocate(const Effective
 extern template class BasicActiveSetWlsAllocator<double>;
 extern template class BasicActiveSetWlsAllocator<float>;
 using ActiveSetWlsAllocator = BasicActiveSetWlsAllocator<double>;
-
-struct ActiveSetSlsOptions {
-  SlsOptions sls;
-  double demand_tolerance = 1e-9;  // status exact when τ is met to this
-};
-
-template <typename Scalar>
-ActiveSetSlsOptions ActiveSetSlsOptionsFor() {
-  ActiveSetSlsOptions options;
-  options.sls = SlsOptionsFor<Scalar>();
-  options.demand_tolerance = DemandTolerance<Scalar>(options.demand_tolerance);
-  return options;
-}
 
 // MIN-NORM, min ½(u − u_p)ᵀW(u − u_p) s.t. Bu = τ and the box (W = W_u²·diag(w), problem.h),
 // through SlsSolver: when τ is unattainable it returns the SLS answer (closest

@@ -12,24 +12,10 @@
 #include <cstdint>
 #include <string_view>
 
+#include "ftalloc/allocators.h"
 #include "ftalloc/problem.h"
 
 namespace ftalloc {
-
-// How B⁺ = D·A⁺/s is computed: A = (B/s)·D, s = max|B_ij|, D = diag(√(ω/ω_max)), ω = W⁻¹; δ the
-// rank threshold (docs/pseudo-inverse.md, 'The factorizations'):
-//   kSvd          QR Aᵀ = QR, SVD R = UΣVᵀ: A⁺ = QUΣ⁺Vᵀ, σ_i ≤ δσ_max dropped.
-//   kCod          pivoted QR AᵀΠ = Q[R11 R12; 0 R22], R22 dropped where |R_kk| ≤ δ|R_00|,
-//                 [R11 R12]ᵀ = ZT: A⁺ = Q₁T⁻¹ZᵀΠᵀ (minimum-norm least squares of the rank-k part).
-//   kCholesky     pivoted Cholesky of G = AAᵀ to a pivot ≤ δ² max diag G; after rank loss
-//                 G⁺ = ΠᵀL(LᵀL)⁻²LᵀΠ (least squares, as the SVD). A⁺ = AᵀG⁺. Squares κ(A).
-//   kEigen        G = VΛVᵀ every call: A⁺ = AᵀVΛ⁺Vᵀ, λ_i ≤ δ²λ_max dropped. Squares κ(A).
-//   kPrecomputed  B⁺ by kSvd, kept while B and W⁻¹ stay byte for byte: one product per cycle.
-//   kEigenMatrix  B⁺ = W⁻¹Bᵀ·VΛ⁺Vᵀ formed in double as an n×m matrix from G = B W⁻¹ Bᵀ (eq. 37
-//                 as written), λ_i ≤ rank_tolerance·λ_max dropped (no floor), kept while B and
-//                 W⁻¹ compare equal (−0 == +0); applied by one GEMV. Squares κ(A).
-enum class PseudoInverseMethod { kSvd, kCod, kCholesky, kPrecomputed, kEigen, kEigenMatrix };
-std::string_view ToString(PseudoInverseMethod method) noexcept;  // "svd", "cod", ...
 
 // The rank threshold δ on singular values of A relative to the largest, for `method` in a
 // scalar with machine epsilon `epsilon`: max(requested, floor) with floor = 64ε for the

@@ -1,9 +1,9 @@
 // "pseudo-inverse-qp" and "pseudo-inverse-qp-f32": the paper's two-stage method (eqs. 37–42).
 #pragma once
 
-#include "ftalloc/active_set.h"
-#include "ftalloc/factored_pseudo_inverse.h"
-#include "ftalloc/pseudo_inverse.h"
+#include "active_set.h"
+#include "factored_pseudo_inverse.h"
+#include "pseudo_inverse.h"
 
 namespace ftalloc {
 

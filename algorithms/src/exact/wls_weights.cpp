@@ -1,4 +1,4 @@
-#include "ftalloc/wls_weights.h"
+#include "wls_weights.h"
 
 #include <algorithm>
 #include <cmath>

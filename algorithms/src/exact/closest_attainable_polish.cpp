@@ -1,4 +1,4 @@
-#include "ftalloc/closest_attainable_polish.h"
+#include "closest_attainable_polish.h"
 
 #include <algorithm>
 #include <cmath>

@@ -5,34 +5,11 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "ftalloc/allocators.h"
 #include "ftalloc/allocator.h"
-#include "ftalloc/factored_pseudo_inverse.h"
+#include "factored_pseudo_inverse.h"
 
 namespace ftalloc {
-
-struct PseudoInverseOptions {
-  // Eigenvalues λ of B W⁻¹ Bᵀ with λ ≤ rank_tolerance · λ_max are dropped (rank loss); see
-  // FactoredPseudoInverse.
-  double rank_tolerance = 1e-10;
-  // The demand counts as met (status exact) when
-  // |(W_v(B u − τ))_i| ≤ demand_tolerance · axis_force_scale_i · max_k w_v,k on every axis
-  // (EffectiveProblem::axis_force_scale).
-  double demand_tolerance = 1e-9;
-};
-
-// The W of eq. 37 the allocator uses.
-enum class PseudoInverseWeights {
-  kFault,  // W = W_u²·diag(exp(1/f − 1)) (eq. 32): EffectiveProblem::inverse_weight
-  // W = I over the free actuators (failed and stuck ones removed, inverse weight 0): the plain
-  // Moore–Penrose B⁺ = Bᵀ(BBᵀ)⁺, which ignores W_u and the fault priorities.
-  kUnit,
-};
-
-// When B⁺ is formed again.
-enum class PseudoInverseCaching {
-  kEveryCall,          // factored on every call (what the factorization costs per cycle)
-  kWhileSameActuators, // kept while EffectiveProblem::actuators_id stays (then B and W⁻¹ have)
-};
 
 // u = u_p + B⁺(τ − B u_p), B⁺ of eq. 37 by `method` (FactoredPseudoInverse) with W by `weights`,
 // then shortened uniformly into the box from clamp(u_p) (keeps τ_achieved's direction).
@@ -102,13 +79,6 @@ class BasicClippedPseudoInverseAllocator final : public Allocator {
 using ClippedPseudoInverseAllocator = BasicClippedPseudoInverseAllocator<double>;
 extern template class BasicClippedPseudoInverseAllocator<double>;
 extern template class BasicClippedPseudoInverseAllocator<float>;
-
-struct RedistributedPseudoInverseOptions {
-  PseudoInverseOptions pseudo_inverse;
-  // Passes of "allocate, fix the saturated actuators at their bounds". Each pass fixes at least
-  // one actuator, so n passes always suffice; 0 means n.
-  int max_passes = 0;
-};
 
 // Redistributed pseudo-inverse: allocate with the fault-weighted B⁺, fix every actuator that
 // leaves its bounds at the bound it crossed (a zero inverse weight), re-allocate τ − B u_fixed

@@ -9,12 +9,13 @@
 #include <memory>
 #include <type_traits>
 
-#include "ftalloc/free_column_qr.h"
+#include "ftalloc/allocators.h"
+#include "free_column_qr.h"
 #include "ftalloc/problem.h"
-#include "ftalloc/scalar_types.h"
-#include "ftalloc/small_cholesky.h"
+#include "scalar_types.h"
+#include "small_cholesky.h"
 #include "ftalloc/status.h"
-#include "ftalloc/wls_factor_cache.h"
+#include "wls_factor_cache.h"
 
 namespace ftalloc {
 
@@ -25,76 +26,6 @@ enum class BoundState : std::uint8_t {
   kAtUpper,   // held at ū (in the working set)
   kPinned,    // u̲ = ū or removed by a fault: never free
 };
-
-struct BoxActiveSetOptions {
-  // Working-set changes before giving up with kMaxIterations (the best feasible iterate is
-  // returned). Each change adds or drops one bound, so 2n + 10 covers every non-cycling path
-  // in practice; 0 means 4n + 20.
-  int max_iterations = 0;
-  // A bound multiplier g_j counts as negative (drop that bound) below −multiplier_tolerance·
-  // scale_j, scale_j = |D_j(u_j − u_p,j)| + |b_jᵀλ| (the size of its own two terms), and below
-  // the rounding λ carries into b_jᵀλ (WLS).
-  double multiplier_tolerance = 1e-10;
-  // A subproblem minimiser beyond a bound by at most this fraction of the actuator's range is
-  // rounding: it is clamped onto the bound instead of blocking the step.
-  double bound_tolerance = 1e-12;
-  // The same for a free actuator that already sits on that bound (blocking it would be a zero
-  // step): the subproblem's rounding grows with its conditioning, so this is looser.
-  double zero_step_tolerance = 1e-9;
-  // MIN-NORM: in the column-pivoted QR of A = diag(√d_F)B_Fᵀ (FreeColumnQr) a column whose remaining
-  // norm is below this fraction of the largest is dependent: an exactly dependent one rounds to
-  // ~1e-14‖A‖_F (n = 32); independent ones reach 1e-10 (cond(B) 1e8 with fault weights).
-  double equality_rank_tolerance = 1e-11;
-  // MIN-NORM: the free columns cannot produce τ − B_X u_X when the least-squares miss e exceeds
-  // inconsistency_tolerance of ‖τ‖∞ + Σ‖b_j‖∞|u_j| (rounding ~1e-15 of it). A held actuator is then
-  // released if its column's part outside the free range, b⊥, exceeds inconsistency_cosine·|b_j|
-  // (~1/κ of B: 1e-8 at κ = 1e8) and points along e, moved inward, at a cosine above
-  // inconsistency_alignment (e is accurate to ~1e-14 of reach).
-  double inconsistency_tolerance = 1e-12;
-  double inconsistency_cosine = 1e-12;
-  double inconsistency_alignment = 1e-6;
-  // WLS: where λ's rounding (γ ε_mach |b|²) could move an actuator along B's null space by more
-  // than effort_resolution of its range, the WLS answer û is finished by MIN-NORM on τ' = Bû from
-  // û's working set: keeps τ_achieved, lowers the WLS objective. SLS's stage 1 turns it off.
-  // See docs/active-set-wls.md, 'Effort polish'.
-  bool polish_effort = true;
-  double effort_resolution = 1e-6;
-  // WLS on the m×m S: when S's condition estimate exceeds this, λ = S⁻¹r is refined (up to five
-  // steps, residual through the primal) so that the free actuators are stationary to rounding.
-  double refine_condition = 1e6;
-  // WLS on the m×m S: one Newton step on the free commands where forming them from a huge λ
-  // (τ far out of reach) cancels more than 2¹⁶ of their range. SLS's stage 1 turns it off: its
-  // answer only sets τ*, which the closest-attainable polish makes exact.
-  bool refine_free_commands = true;
-  // WLS: keep the factors of the free sets met while B, d and c stay the same (WlsFactorCache),
-  // in this Solve() or a later one; the answers are the same bits either way.
-  bool cache_factors = true;
-  // WLS from a cold start: after the first (unconstrained) subproblem, hold every actuator it puts
-  // beyond a bound at that bound at once, instead of one bound per step. Off in float.
-  bool hold_violators_at_start = true;
-};
-
-// The defaults above are double's, kept exactly. For float those that are multiples of rounding
-// are re-derived from ε_f = 2^-23; the values and why: docs/float32.md, 'Tolerances'.
-template <typename Scalar>
-BoxActiveSetOptions BoxActiveSetOptionsFor() {
-  BoxActiveSetOptions options;
-  if constexpr (!std::is_same_v<Scalar, double>) {
-    constexpr double epsilon = std::numeric_limits<Scalar>::epsilon();
-    options.multiplier_tolerance = 1024 * epsilon;
-    options.bound_tolerance = 64 * epsilon;
-    options.zero_step_tolerance = 8192 * epsilon;
-    options.equality_rank_tolerance = 256 * epsilon;
-    options.inconsistency_tolerance = 256 * epsilon;
-    options.inconsistency_cosine = 256 * epsilon;
-    options.inconsistency_alignment = 8192 * epsilon;
-    options.refine_condition = 128;
-    options.effort_resolution = 1024 * epsilon;
-    options.refine_free_commands = false;
-    options.hold_violators_at_start = false;
-  }
-  return options;
-}
 
 // Solves  min ½(u − u_p)ᵀ D (u − u_p) + ½(Bu − τ)ᵀ Γ (Bu − τ)  s.t. u̲ ≤ u ≤ ū,
 // D = diag(1/d), Γ⁻¹ = diag(c) (d, c ≥ 0): WLS d = 1/w_u², c = 1/(γ w_v²) (its objective / 2);

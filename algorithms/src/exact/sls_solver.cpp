@@ -1,4 +1,4 @@
-#include "ftalloc/sls_solver.h"
+#include "sls_solver.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "ftalloc/active_set.h"
+#include "active_set.h"
 #include "pseudo_inverse_steps.h"
 
 #include <limits>

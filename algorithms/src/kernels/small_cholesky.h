@@ -9,7 +9,7 @@
 #include <cmath>
 #include <type_traits>
 
-#include "ftalloc/static_size.h"
+#include "static_size.h"
 
 namespace ftalloc {
 
