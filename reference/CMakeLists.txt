@@ -43,7 +43,7 @@ add_library(ftalloc::reference ALIAS ftalloc_reference)
 target_include_directories(ftalloc_reference PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/vehicles/include ${CMAKE_CURRENT_SOURCE_DIR}/simulation/include
   ${CMAKE_CURRENT_SOURCE_DIR}/evaluation/include ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
-target_link_libraries(ftalloc_reference PUBLIC ftalloc::algorithms ftalloc::ceres nlohmann_json::nlohmann_json
+target_link_libraries(ftalloc_reference PUBLIC ftalloc::algorithms_internal ftalloc::ceres nlohmann_json::nlohmann_json
                                          PRIVATE CSDP::CSDP)
 set(FTALLOC_BUILD_INFO_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_custom_target(ftalloc_build_info

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "ftalloc/allocator.h"
-#include "ftalloc/box_active_set.h"
+#include "box_active_set.h"
 #include "ftalloc/effective_problem_builder.h"
 #include "float_tolerance.h"
 #include "random_problems.h"
