@@ -12,6 +12,7 @@ add_executable(ftalloc
   report_producers.cpp
   simulate_command.cpp
   solve_command.cpp
+  vehicle_command.cpp
 )
 target_link_libraries(ftalloc PRIVATE ftalloc::reference CLI11::CLI11)
 # ftalloc report finds its page generator (scripts/report/make_report.py) here; --generator overrides.

@@ -19,6 +19,7 @@ void AddMarginsCommand(CLI::App& app, int* exit_code);
 void AddCampaignCommand(CLI::App& app, int* exit_code);
 void AddRecommendCommand(CLI::App& app, int* exit_code);
 void AddAccuracyCommand(CLI::App& app, int* exit_code);
+void AddVehicleCommand(CLI::App& app, int* exit_code);  // vehicle check, vehicle from-csv
 // argc/argv: recorded in the report's inputs (report_inputs.json).
 void AddReportCommand(CLI::App& app, int* exit_code, int argc, char** argv);
 

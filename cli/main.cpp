@@ -39,6 +39,7 @@ int Run(int argc, char** argv) {
   ftalloc::cli::AddCampaignCommand(app, &exit_code);
   ftalloc::cli::AddRecommendCommand(app, &exit_code);
   ftalloc::cli::AddAccuracyCommand(app, &exit_code);
+  ftalloc::cli::AddVehicleCommand(app, &exit_code);
   ftalloc::cli::AddReportCommand(app, &exit_code, argc, argv);
   try {
     app.parse(argc, argv);

@@ -20,7 +20,10 @@ struct RecommendArguments {
 int RunRecommend(RecommendArguments& arguments) {
   reference::Vehicle vehicle;
   std::string error;
-  if (!reference::LoadVehicle(arguments.vehicle_file, &vehicle, &error)) {
+  std::vector<std::string> warnings;
+  const bool loaded = reference::LoadVehicle(arguments.vehicle_file, &vehicle, &error, &warnings);
+  for (const std::string& warning : warnings) std::cerr << "ftalloc recommend: warning: " << warning << '\n';
+  if (!loaded) {
     std::cerr << "ftalloc recommend: --vehicle: " << error << '\n';
     return kExitInvalidInput;
   }

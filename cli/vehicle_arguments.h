@@ -24,14 +24,22 @@ inline void AddVehicleOptions(CLI::App* command, VehicleArguments* arguments) {
       ->check(CLI::ExistingFile);
 }
 
-// Loads the files, or every vehicle of the directory when there are none. Returns kExitOk, or
-// kExitInvalidInput after printing "ftalloc <command>: --vehicle…: <reason>".
+// "ftalloc <command>: warning: <file>: <what>" on standard error, one line each.
+inline void PrintVehicleWarnings(const std::string& command, const std::vector<std::string>& warnings) {
+  for (const std::string& warning : warnings) std::cerr << "ftalloc " << command << ": warning: " << warning << '\n';
+}
+
+// Loads the files, or every vehicle of the directory when there are none, printing the loader's
+// warnings. Returns kExitOk, or kExitInvalidInput after printing "ftalloc <command>: --vehicle…: <reason>".
 inline int LoadVehicleArguments(const std::string& command, const VehicleArguments& arguments,
                                 std::vector<reference::Vehicle>* vehicles) {
   std::string error;
+  std::vector<std::string> warnings;
   vehicles->clear();
   if (arguments.files.empty()) {
-    if (!reference::LoadVehicles(arguments.directory, vehicles, &error)) {
+    const bool loaded = reference::LoadVehicles(arguments.directory, vehicles, &error, &warnings);
+    PrintVehicleWarnings(command, warnings);
+    if (!loaded) {
       std::cerr << "ftalloc " << command << ": --vehicles: " << error << '\n';
       return kExitInvalidInput;
     }
@@ -44,7 +52,10 @@ inline int LoadVehicleArguments(const std::string& command, const VehicleArgumen
   }
   for (const std::string& file : arguments.files) {
     reference::Vehicle v;
-    if (!reference::LoadVehicle(file, &v, &error)) {
+    warnings.clear();
+    const bool loaded = reference::LoadVehicle(file, &v, &error, &warnings);
+    PrintVehicleWarnings(command, warnings);
+    if (!loaded) {
       std::cerr << "ftalloc " << command << ": --vehicle: " << error << '\n';
       return kExitInvalidInput;
     }

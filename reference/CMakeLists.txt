@@ -37,6 +37,9 @@ add_library(ftalloc_reference
   io/output_file.cpp
   io/problem_json.cpp
   io/scenario_json.cpp
+  io/actuator_json.cpp
+  io/vehicle_csv.cpp
+  io/vehicle_format.cpp
   io/vehicle_json.cpp
 )
 add_library(ftalloc::reference ALIAS ftalloc_reference)

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -17,32 +18,41 @@ struct DuplicateKey {
 };
 
 // nlohmann keeps the last of two equal keys; this parser callback refuses the second instead,
-// naming it by its path ("problems[2].tau").
+// naming it by its path ("problems[2].tau"). Its frames outlive a parse error, so the error
+// can say where the parser was.
 class DuplicateKeyCheck {
  public:
   bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
     using Event = nlohmann::json::parse_event_t;
+    std::vector<Frame>& frames = *frames_;
     switch (event) {
       case Event::key: {
-        Frame& object = frames_.back();
+        Frame& object = frames.back();
         object.key = parsed.get<std::string>();
-        if (!object.keys.insert(object.key).second) throw DuplicateKey{ChildPath()};
+        if (!object.keys.insert(object.key).second) throw DuplicateKey{ChildPath(false)};
         break;
       }
       case Event::object_start:
-      case Event::array_start:
-        frames_.push_back({event == Event::object_start, frames_.empty() ? "" : ChildPath()});
+      case Event::array_start: {
+        Frame frame;
+        frame.object = event == Event::object_start;
+        if (!frames.empty()) frame.path = ChildPath(true);
+        frames.push_back(std::move(frame));
         break;
+      }
       case Event::object_end:
       case Event::array_end:
-        frames_.pop_back();
+        frames.pop_back();
         break;
       case Event::value:
-        if (!frames_.empty()) ChildPath();
+        if (!frames.empty()) ChildPath(true);
         break;
     }
     return true;
   }
+
+  // The path of the value being read when parsing stopped ("" at the top level).
+  std::string Where() const { return frames_->empty() ? "" : ChildPath(false); }
 
  private:
   struct Frame {
@@ -52,13 +62,14 @@ class DuplicateKeyCheck {
     std::string key;       // the current key of an object
     std::size_t next = 0;  // the next index of an array
   };
-  // The path of the value that starts now in the innermost container (an array counts it).
-  std::string ChildPath() {
-    Frame& parent = frames_.back();
+  // The path of the value that starts now in the innermost container (`advance`: an array
+  // counts it).
+  std::string ChildPath(bool advance) const {
+    Frame& parent = frames_->back();
     if (parent.object) return parent.path.empty() ? parent.key : parent.path + "." + parent.key;
-    return parent.path + "[" + std::to_string(parent.next++) + "]";
+    return parent.path + "[" + std::to_string(advance ? parent.next++ : parent.next) + "]";
   }
-  std::vector<Frame> frames_;
+  std::shared_ptr<std::vector<Frame>> frames_ = std::make_shared<std::vector<Frame>>();
 };
 
 }  // namespace
@@ -123,15 +134,17 @@ bool ReadString(const nlohmann::json& value, const std::string& path, std::strin
 
 bool ParseJsonText(const std::string& text, const std::string& source_name, nlohmann::json* out,
                    std::string* error) {
+  const DuplicateKeyCheck check;
   try {
-    *out = nlohmann::json::parse(text, DuplicateKeyCheck());
+    *out = nlohmann::json::parse(text, check);
   } catch (const DuplicateKey& duplicate) {
     *error = source_name + ": " + duplicate.path + ": key given twice in one object";
     return false;
   } catch (const nlohmann::json::exception& e) {
     // parse_error, and out_of_range for a number beyond double ("1e999", found by
     // fuzz/json_loaders_fuzzer: it escaped and terminated the program).
-    *error = source_name + ": malformed JSON: " + e.what();
+    const std::string where = check.Where();
+    *error = source_name + ": " + (where.empty() ? "" : where + ": ") + "malformed JSON: " + e.what();
     return false;
   }
   return true;

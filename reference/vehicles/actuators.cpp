@@ -19,6 +19,13 @@ bool ActuatorBank::Create(const Vehicle& vehicle, const ActuatorDynamics& dynami
     *error = "actuator_dynamics: every coefficient, time constant and rate limit must be > 0";
     return false;
   }
+  for (const Actuator& a : vehicle.actuators) {
+    if (a.type != ActuatorType::kThruster && a.type != ActuatorType::kFin) {
+      *error = "vehicle '" + vehicle.name + "': actuator '" + a.name +
+               "': the AUV plant simulates thrusters and fins only";
+      return false;
+    }
+  }
   out->vehicle_ = vehicle;
   out->dynamics_ = dynamics;
   return true;

@@ -1,1 +1,1 @@
-ftalloc_reference_tests(vehicle_test actuators_test auv_model_test)
+ftalloc_reference_tests(vehicle_test actuator_kinds_test actuators_test auv_model_test)

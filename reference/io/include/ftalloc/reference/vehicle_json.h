@@ -1,4 +1,6 @@
-// Loads data/vehicles/*.json (geometry, limits, fault cases, sources).
+// Loads data/vehicles/*.json (geometry or a raw B, limits, fault cases, sources). The format is
+// data/vehicles/vehicle.schema.json (docs/vehicles.md); every error names the file and the
+// JSON path of the bad field ("v.json: actuators[3].nominal_sped: unknown key ...").
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -9,10 +11,14 @@
 
 namespace ftalloc::reference {
 
-bool ParseVehicle(const nlohmann::json& value, const std::string& path, Vehicle* out,
-                  std::string* error);
-bool LoadVehicle(const std::string& file, Vehicle* out, std::string* error);
-// Every *.json in `directory`, sorted by file name.
-bool LoadVehicles(const std::string& directory, std::vector<Vehicle>* out, std::string* error);
+// `source` names the file in messages. Each warning (an axis no actuator reaches, an actuator
+// whose column of B is zero) is appended to *warnings when given; warnings do not fail the load.
+bool ParseVehicle(const nlohmann::json& value, const std::string& source, Vehicle* out, std::string* error,
+                  std::vector<std::string>* warnings = nullptr);
+bool LoadVehicle(const std::string& file, Vehicle* out, std::string* error,
+                 std::vector<std::string>* warnings = nullptr);
+// Every *.json in `directory` but *.schema.json, sorted by file name.
+bool LoadVehicles(const std::string& directory, std::vector<Vehicle>* out, std::string* error,
+                  std::vector<std::string>* warnings = nullptr);
 
 }  // namespace ftalloc::reference

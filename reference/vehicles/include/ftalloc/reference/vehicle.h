@@ -1,4 +1,5 @@
-// A vehicle as geometry plus limits; its effectiveness matrix B is computed, never typed in.
+// A vehicle as geometry plus limits; its effectiveness matrix B is computed from the actuators'
+// geometry, or given column by column (a raw matrix, a control surface's torque per deflection).
 #pragma once
 
 #include <Eigen/Core>
@@ -20,6 +21,10 @@ std::optional<Axis> ParseAxis(const std::string& name);
 enum class ActuatorType {
   kThruster,  // command u = thrust in N along `direction`
   kFin,       // command u = deflection in rad; force = lift_coefficient · speed² · u along `direction`
+  // PX4's CA_ROTORn_*: u = normalized thrust; force CT·u along `direction` (the rotor axis),
+  // moment CT·(r × axis) − CT·KM·axis per unit u (KM > 0: counter-clockwise rotor).
+  kRotor,
+  kFixedColumn,  // u = any command; `column` is its wrench [X Y Z K M N] per unit u, at every speed
 };
 
 struct Actuator {
@@ -30,8 +35,11 @@ struct Actuator {
   // Fins only: N/((m/s)²·rad). For a fin pair sharing one coefficient in Prestero's tables
   // (e.g. Y_uuδr), each fin carries half of it.
   double lift_coefficient = 1.0;
+  double thrust_coefficient = 0.0;  // rotors only: CT, N per unit command
+  double moment_coefficient = 0.0;  // rotors only: KM, m (reaction torque / thrust)
+  Eigen::Matrix<double, 6, 1> column = Eigen::Matrix<double, 6, 1>::Zero();  // kFixedColumn only
   double lower = 0.0, upper = 0.0;  // command bounds (N or rad)
-  std::string unit;                 // "N" or "rad"
+  const char* unit = "N";           // "N", "rad", or "1" (normalized commands)
 };
 
 struct FaultCase {
@@ -52,8 +60,9 @@ struct Vehicle {
 
   int axis_count() const { return static_cast<int>(axes.size()); }
   int actuator_count() const { return static_cast<int>(actuators.size()); }
-  // m×n: column j = selected rows of [f; r × f], f = direction (thruster) or
-  // lift_coefficient · speed² · direction (fin). Fin effectiveness grows with speed².
+  // m×n: column j = the selected rows of actuator j's wrench per unit command: [f; r × f] with
+  // f = direction (thruster) or lift_coefficient · speed² · direction (fin: grows with speed²);
+  // a rotor's and a fixed column's as in ActuatorType.
   Eigen::MatrixXd Effectiveness(double speed) const;
   Eigen::MatrixXd Effectiveness() const { return Effectiveness(nominal_speed); }
   Eigen::VectorXd Lower() const;

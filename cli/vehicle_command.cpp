@@ -1,0 +1,109 @@
+// ftalloc vehicle check FILE... / ftalloc vehicle from-csv FILE -o vehicle.json
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "commands.h"
+#include "ftalloc/reference/vehicle_csv.h"
+#include "ftalloc/reference/vehicle_json.h"
+#include "output_option.h"
+#include "vehicle_arguments.h"
+
+namespace ftalloc::cli {
+namespace {
+
+struct FromCsvArguments {
+  std::string csv_file;
+  std::string out_file;
+  reference::CsvVehicleOptions options;
+};
+
+int RunCheck(const std::vector<std::string>& files) {
+  VehicleArguments arguments;
+  arguments.files = files;
+  std::vector<reference::Vehicle> vehicles;
+  if (int code = LoadVehicleArguments("vehicle check", arguments, &vehicles); code != kExitOk) return code;
+  for (std::size_t k = 0; k < vehicles.size(); ++k) {
+    const reference::Vehicle& v = vehicles[k];
+    std::printf("%s: %s, %d axes, %d actuators\n", files[k].c_str(), v.name.c_str(), v.axis_count(),
+                v.actuator_count());
+    const Eigen::MatrixXd B = v.Effectiveness();
+    std::printf("%-4s", "");
+    for (const reference::Actuator& a : v.actuators) std::printf(" %12s", a.name.c_str());
+    std::printf("\n");
+    for (int i = 0; i < v.axis_count(); ++i) {
+      std::printf("%-4s", reference::AxisName(v.axes[static_cast<std::size_t>(i)]));
+      for (int j = 0; j < v.actuator_count(); ++j) std::printf(" %12.6g", B(i, j));
+      std::printf("\n");
+    }
+    for (const char* bound : {"min", "max"}) {
+      std::printf("%-4s", bound);
+      for (const reference::Actuator& a : v.actuators) std::printf(" %12.6g", bound[1] == 'i' ? a.lower : a.upper);
+      std::printf("\n");
+    }
+  }
+  return kExitOk;
+}
+
+int RunFromCsv(FromCsvArguments arguments) {
+  std::ifstream file(arguments.csv_file);
+  if (!file) {
+    std::cerr << "ftalloc vehicle from-csv: " << arguments.csv_file << ": cannot open\n";
+    return kExitInvalidInput;
+  }
+  std::stringstream text;
+  text << file.rdbuf();
+  reference::CsvVehicleOptions& options = arguments.options;
+  options.source = arguments.csv_file;
+  if (options.name.empty()) options.name = std::filesystem::path(arguments.csv_file).stem().string();
+  nlohmann::json vehicle;
+  std::string error;
+  std::vector<std::string> warnings;
+  reference::Vehicle checked;
+  if (!reference::VehicleFromCsv(text.str(), options, &vehicle, &error) ||
+      !reference::ParseVehicle(vehicle, arguments.csv_file, &checked, &error, &warnings)) {
+    std::cerr << "ftalloc vehicle from-csv: " << error << '\n';
+    return kExitInvalidInput;
+  }
+  PrintVehicleWarnings("vehicle from-csv", warnings);
+  return WriteRequestedFile("vehicle from-csv", "-o", arguments.out_file,
+                            [&](std::ostream& out) { out << vehicle.dump(2) << '\n'; });
+}
+
+}  // namespace
+
+void AddVehicleCommand(CLI::App& app, int* exit_code) {
+  CLI::App* vehicle = app.add_subcommand("vehicle", "Check vehicle files, or write one from a matrix B in CSV");
+  vehicle->require_subcommand(1);
+
+  auto files = std::make_shared<std::vector<std::string>>();
+  CLI::App* check = vehicle->add_subcommand(
+      "check", "Load vehicle files (data/vehicles/vehicle.schema.json), print B and the bounds; exit 2 on a bad file");
+  check->add_option("files", *files, "Vehicle files")->required()->check(CLI::ExistingFile);
+  check->callback([files, exit_code] { *exit_code = RunCheck(*files); });
+
+  auto arguments = std::make_shared<FromCsvArguments>();
+  CLI::App* from_csv = vehicle->add_subcommand(
+      "from-csv",
+      "Write a vehicle file in the raw-matrix form (\"B\", \"lower\", \"upper\") from a B in CSV: one row per\n"
+      "axis, one column per actuator, '#' comments; an optional header line of actuator names and an optional\n"
+      "axis label (X Y Z K M N) first on each row. Exit 2 on a bad file.");
+  from_csv->add_option("file", arguments->csv_file, "The CSV file")->required()->check(CLI::ExistingFile);
+  from_csv->add_option("-o,--out", arguments->out_file, "The vehicle file to write")->required();
+  from_csv->add_option("--name", arguments->options.name, "The vehicle's name (default: the CSV's file stem)");
+  from_csv->add_option("--axes", arguments->options.axes, "The rows' axes, e.g. X,Y,N (default: the row labels, "
+                                                         "or X,Y,Z,K,M,N for six rows)")
+      ->delimiter(',');
+  from_csv->add_option("--lower", arguments->options.lower, "Lower bound: one for all, or one per column")
+      ->delimiter(',')
+      ->capture_default_str();
+  from_csv->add_option("--upper", arguments->options.upper, "Upper bound: one for all, or one per column")
+      ->delimiter(',')
+      ->capture_default_str();
+  from_csv->callback([arguments, exit_code] { *exit_code = RunFromCsv(*arguments); });
+}
+
+}  // namespace ftalloc::cli
