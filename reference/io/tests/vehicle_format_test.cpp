@@ -107,14 +107,16 @@ TEST(VehicleFormat, OneExamplePerActuatorKindAndARawMatrixAllLoadWithoutWarnings
   EXPECT_EQ(kinds, (std::set<std::string>{"B", "thruster", "fin", "rotor", "control_surface", "azimuth_thruster"}));
 }
 
-// Every ```json block of docs/vehicles.md that has "axes" is a complete vehicle and loads.
-TEST(VehicleFormat, TheDocsExamplesLoad) {
+// Every ```json block of docs/vehicles.md that has "axes" is a complete vehicle and loads, and
+// each example file is shown there as it is.
+TEST(VehicleFormat, TheDocsExamplesLoadAndAreTheExampleFiles) {
   std::ifstream file(std::string(FTALLOC_DATA_DIR) + "/../docs/vehicles.md");
   ASSERT_TRUE(file);
   std::stringstream text;
   text << file.rdbuf();
   const std::string docs = text.str();
   int loaded = 0;
+  std::vector<nlohmann::json> blocks;
   for (std::size_t at = docs.find("```json\n"); at != std::string::npos; at = docs.find("```json\n", at)) {
     const std::size_t start = at + 8, end = docs.find("```", start);
     ASSERT_NE(end, std::string::npos);
@@ -127,8 +129,15 @@ TEST(VehicleFormat, TheDocsExamplesLoad) {
     Vehicle v;
     EXPECT_TRUE(ParseVehicle(value, "docs/vehicles.md", &v, &error)) << error << "\n" << block;
     ++loaded;
+    blocks.push_back(value);
   }
   EXPECT_GE(loaded, 6);  // one per actuator kind and the raw matrix
+  for (const std::string& file : JsonFiles(kVehicles + "/examples")) {
+    nlohmann::json value;
+    std::string error;
+    ASSERT_TRUE(LoadJsonFile(file, &value, &error)) << error;
+    EXPECT_NE(std::find(blocks.begin(), blocks.end(), value), blocks.end()) << file << " is not in docs/vehicles.md";
+  }
 }
 
 TEST(VehicleFormat, EditDistanceCountsInsertionsDeletionsAndSubstitutions) {
