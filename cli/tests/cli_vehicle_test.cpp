@@ -32,7 +32,7 @@ CommandRun RunWithVehicleText(const std::string& command, const std::string& tex
   return run;
 }
 
-void ExpectRefused(const std::string& text, const std::string& named, const std::string& file_name = "v.json") {
+void ExpectTextRefused(const std::string& text, const std::string& named, const std::string& file_name = "v.json") {
   for (const char* command : {"margins --demands 2", "compare --demands 2 --allocators active-set-wls"}) {
     const CommandRun run = RunWithVehicleText(command, text, file_name);
     EXPECT_EQ(run.exit_code, 2) << command << "\n" << run.err;
@@ -41,12 +41,12 @@ void ExpectRefused(const std::string& text, const std::string& named, const std:
   }
 }
 
-void ExpectRefused(const json& value, const std::string& named) { ExpectRefused(value.dump(), named); }
+void ExpectRefused(const json& value, const std::string& named) { ExpectTextRefused(value.dump(), named); }
 
 TEST(CliVehicle, MalformedJsonNamesWhereParsingStopped) {
-  ExpectRefused(R"({"name": "v", "axes": ["X"], "actuators": [{"name": "a", "lower": -1,]})",
+  ExpectTextRefused(R"({"name": "v", "axes": ["X"], "actuators": [{"name": "a", "lower": -1,]})",
                 "actuators[0]");
-  ExpectRefused(R"({"name": "v", "axes": ["X"], "actuators": [{"name": "a", "upper": 1e999}]})",
+  ExpectTextRefused(R"({"name": "v", "axes": ["X"], "actuators": [{"name": "a", "upper": 1e999}]})",
                 "actuators[0].upper: malformed JSON");
 }
 
@@ -107,7 +107,7 @@ TEST(CliVehicle, UnknownActuatorTypeIsRefusedNamingTheKinds) {
 }
 
 TEST(CliVehicle, ACsvGivenWhereJsonIsExpectedPointsAtFromCsv) {
-  ExpectRefused("1, 0, 0.5\n0, 1, -0.5\n", "malformed JSON", "b.csv");
+  ExpectTextRefused("1, 0, 0.5\n0, 1, -0.5\n", "malformed JSON", "b.csv");
   const CommandRun run = RunWithVehicleText("margins --demands 2", "1, 0\n0, 1\n", "b.csv");
   EXPECT_NE(run.err.find("ftalloc vehicle from-csv"), std::string::npos) << run.err;
 }

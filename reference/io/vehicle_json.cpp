@@ -58,7 +58,15 @@ bool ParseActuatorList(const json& value, Vehicle* v, std::string* error) {
     return false;
   }
   for (std::size_t i = 0; i < value.size(); ++i) {
+    const int first = v->actuator_count();
     if (!ParseActuatorEntry(value[i], Index("actuators", i), &v->actuators, error)) return false;
+    for (int j = first; j < v->actuator_count(); ++j) {
+      const std::string& name = v->actuators[static_cast<std::size_t>(j)].name;
+      if (v->ActuatorIndex(name) != j) {
+        *error = Index("actuators", i) + ".name: \"" + name + "\" used twice";
+        return false;
+      }
+    }
   }
   return true;
 }
@@ -127,6 +135,10 @@ bool ParseRawMatrix(const json& value, Vehicle* v, std::string* error) {
     if (!(a.lower <= a.upper)) {
       *error = Index("lower", static_cast<std::size_t>(j)) + ": lower > upper (" + std::to_string(a.lower) +
                " > " + std::to_string(a.upper) + ")";
+      return false;
+    }
+    if (v->ActuatorIndex(a.name) >= 0) {
+      *error = Index("actuator_names", static_cast<std::size_t>(j)) + ": \"" + a.name + "\" used twice";
       return false;
     }
     v->actuators.push_back(a);
@@ -274,13 +286,6 @@ bool ParseFields(const json& value, Vehicle* v, std::string* error) {
     }
   }
   if (!(raw ? ParseRawMatrix(value, v, error) : ParseActuatorList(value["actuators"], v, error))) return false;
-  for (int j = 0; j < v->actuator_count(); ++j) {
-    const std::string& name = v->actuators[static_cast<std::size_t>(j)].name;
-    if (v->ActuatorIndex(name) != j) {
-      *error = (raw ? "actuator_names" : "actuators") + std::string(": \"") + name + "\" used twice";
-      return false;
-    }
-  }
   return (!value.contains("fault_cases") || ParseFaultCases(value["fault_cases"], v, error)) &&
          (!value.contains("published_effectiveness") ||
           ParsePublishedEffectiveness(value["published_effectiveness"], v, error));

@@ -244,7 +244,12 @@ TEST(VehicleJson, WarnsAboutAnAxisNoActuatorReachesAndAZeroColumn) {
 TEST(VehicleJson, DuplicateActuatorNamesIncludingAnAzimuthsCommandsAreRefused) {
   json j = Valid();
   j["actuators"][1]["name"] = "a";
-  EXPECT_REFUSED(j, "actuators: \"a\" used twice");
+  EXPECT_REFUSED(j, "actuators[1].name: \"a\" used twice");
+  json azimuth = {{"name", "az"}, {"type", "azimuth_thruster"}, {"position", {0, 0, 0}}, {"max_thrust", 1.0}};
+  j = Valid();
+  j["actuators"][1]["name"] = "az.Fy";
+  j["actuators"].push_back(azimuth);
+  EXPECT_REFUSED(j, "actuators[2].name: \"az.Fy\" used twice");
 }
 
 TEST(VehicleCsv, ReadsHeaderRowLabelsAndBounds) {
