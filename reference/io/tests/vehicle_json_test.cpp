@@ -252,6 +252,40 @@ TEST(VehicleJson, DuplicateActuatorNamesIncludingAnAzimuthsCommandsAreRefused) {
   EXPECT_REFUSED(j, "actuators[2].name: \"az.Fy\" used twice");
 }
 
+Vehicle LoadExample(const std::string& name) {
+  Vehicle v;
+  std::string error;
+  EXPECT_TRUE(LoadVehicle(std::string(FTALLOC_DATA_DIR) + "/vehicles/examples/" + name + ".json", &v, &error))
+      << error;
+  return v;
+}
+
+TEST(VehicleJson, QuadrotorExampleFromRotorsHasPx4sColumns) {
+  const Vehicle v = LoadExample("rotor_quadrotor_x");  // axes Z K M N
+  const Eigen::MatrixXd B = v.Effectiveness();
+  ASSERT_EQ(B.rows(), 4);
+  ASSERT_EQ(B.cols(), 4);
+  // Motor 1 at (0.177, 0.177, 0), axis (0, 0, −1), CT 6.5, KM 0.05 (counter-clockwise).
+  EXPECT_DOUBLE_EQ(B(0, 0), -6.5);
+  EXPECT_DOUBLE_EQ(B(1, 0), -6.5 * 0.177);
+  EXPECT_DOUBLE_EQ(B(2, 0), 6.5 * 0.177);
+  EXPECT_DOUBLE_EQ(B(3, 0), 6.5 * 0.05);
+  const double yaw_signs[] = {1, 1, -1, -1};  // motors 1, 2 counter-clockwise; 3, 4 clockwise
+  for (int j = 0; j < 4; ++j) EXPECT_DOUBLE_EQ(B(3, j), yaw_signs[j] * 6.5 * 0.05) << j;
+  EXPECT_EQ(v.Lower(), Eigen::Vector4d::Zero());
+  EXPECT_EQ(v.Upper(), Eigen::Vector4d::Ones());
+}
+
+TEST(VehicleJson, ControlSurfaceExampleColumnsAreForceThenTorque) {
+  const Vehicle v = LoadExample("control_surface_plane");  // axes Z K M N
+  const Eigen::MatrixXd B = v.Effectiveness();
+  EXPECT_EQ(B.col(v.ActuatorIndex("aileron-left")), Eigen::Vector4d(0, -2, 0, 0));
+  EXPECT_EQ(B.col(v.ActuatorIndex("aileron-right")), Eigen::Vector4d(0, 2, 0, 0));
+  EXPECT_EQ(B.col(v.ActuatorIndex("elevator")), Eigen::Vector4d(-4, 0, 3, 0));
+  EXPECT_EQ(B.col(v.ActuatorIndex("rudder")), Eigen::Vector4d(0, 0, 0, 1.5));
+  EXPECT_EQ(v.Lower(), -Eigen::Vector4d::Ones());
+}
+
 TEST(VehicleCsv, ReadsHeaderRowLabelsAndBounds) {
   CsvVehicleOptions options;
   options.name = "m";
