@@ -37,6 +37,10 @@ add_library(ftalloc_algorithms
   src/float32/active_set_wls_f32.cpp
   src/float32/float_boundary.cpp
   src/float32/pseudo_inverse_qp_f32.cpp
+  # prioritized: axis groups met in priority order (lexicographic), then least effort
+  src/prioritized/prioritized_allocator.cpp
+  # heuristics: the autopilots' allocators (PX4's sequential desaturation)
+  src/heuristics/px4_sequential_desaturation.cpp
 )
 add_library(ftalloc::algorithms ALIAS ftalloc_algorithms)
 set_target_properties(ftalloc_algorithms PROPERTIES EXPORT_NAME algorithms OUTPUT_NAME ftalloc_algorithms
@@ -47,7 +51,8 @@ target_include_directories(ftalloc_algorithms PUBLIC
 # The internal headers (kernels, shared steps) are found by name from every folder of src/.
 target_include_directories(ftalloc_algorithms PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels ${CMAKE_CURRENT_SOURCE_DIR}/src/pseudo_inverse
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/active_set)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/active_set ${CMAKE_CURRENT_SOURCE_DIR}/src/prioritized
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/heuristics)
 target_link_libraries(ftalloc_algorithms PUBLIC Eigen3::Eigen)
 target_compile_features(ftalloc_algorithms PUBLIC cxx_std_20)
 

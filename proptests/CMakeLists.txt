@@ -11,7 +11,7 @@ add_library(ftalloc_proptest_main OBJECT property_main.cpp)
 target_link_libraries(ftalloc_proptest_main PRIVATE GTest::gtest)
 foreach(suite conformance_properties exact_demand_properties exact_float_properties exact_kkt_properties
               exact_oracle_properties exact_warm_start_properties metamorphic_properties
-              warm_start_properties weight_properties)
+              prioritized_properties warm_start_properties weight_properties)
   add_executable(${suite} ${suite}.cpp)
   target_link_libraries(${suite} PRIVATE ftalloc_proptest_main ftalloc::reference rapidcheck rapidcheck_gtest GTest::gtest)
   # random_problems.h: the test support's independent fault model (ModelB, AdjustedBounds).
@@ -22,3 +22,6 @@ foreach(suite conformance_properties exact_demand_properties exact_float_propert
   gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "RC_PARAMS=max_success=${FTALLOC_PROPERTY_CASES} seed=20261213")
 endforeach()
+# The allocators' private headers, found by name (the prioritized allocator's options).
+target_include_directories(prioritized_properties PRIVATE ${PROJECT_SOURCE_DIR}/algorithms/src/prioritized
+                           ${PROJECT_SOURCE_DIR}/algorithms/src/heuristics)

@@ -5,6 +5,8 @@
 #include "ftalloc/pseudo_inverse.h"
 #include "ftalloc/pseudo_inverse_qp_f32.h"
 #include "ftalloc/registry.h"
+#include "prioritized_allocator.h"
+#include "px4_sequential_desaturation.h"
 
 namespace ftalloc {
 
@@ -50,6 +52,11 @@ void RegisterBuiltinAllocators(Registry& registry) {
     return std::make_unique<FactoredPseudoInverseAllocator<float>>(PseudoInverseMethod::kPrecomputed,
                                                                    PseudoInverseWeights::kUnit);
   });
+  // What autopilots run today: axis-priority allocation (one group by default: SLS) and PX4's
+  // multicopter sequential desaturation.
+  registry.Add([] { return std::make_unique<PrioritizedAllocator>(WarmStart::kCold); });
+  registry.Add([] { return std::make_unique<PrioritizedAllocator>(WarmStart::kWarm); });
+  registry.Add(Make<Px4SequentialDesaturationAllocator>);
 }
 
 }  // namespace ftalloc
