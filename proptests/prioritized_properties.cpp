@@ -196,6 +196,19 @@ FTALLOC_PROPERTY(PrioritizedAllocation, WarmStartMeetsTheOracleOnTheNextDemand) 
   CheckAgainstOracle(p, GroupsOf(levels), s);
 }
 
+FTALLOC_PROPERTY(PrioritizedAllocation, YawLastMeetsTheOracleWithTheLastAxisLast) {
+  const oracle::OracleProblem p = SmallPrioritizedProblem();
+  const Problem problem = ToProblem(p);
+  Keep(problem);
+  std::vector<int> levels(static_cast<std::size_t>(p.B.rows()), 0);
+  if (levels.size() >= 3) levels.back() = 1;
+  auto allocator = reference::AllAllocators().Create("prioritized-yaw-last");
+  Solution s;
+  allocator->allocate(problem, &s);
+  RC_ASSERT(s.IsUsable());
+  CheckAgainstOracle(p, GroupsOf(levels), s);
+}
+
 FTALLOC_PROPERTY(PrioritizedAllocation, OneGroupIsTheSlsAnswerBitForBit) {
   const oracle::OracleProblem p = GenerateSmallProblem(true);
   oracle::OracleProblem q = p;

@@ -52,10 +52,11 @@ void RegisterBuiltinAllocators(Registry& registry) {
     return std::make_unique<FactoredPseudoInverseAllocator<float>>(PseudoInverseMethod::kPrecomputed,
                                                                    PseudoInverseWeights::kUnit);
   });
-  // What autopilots run today: axis-priority allocation (one group by default: SLS) and PX4's
-  // multicopter sequential desaturation.
+  // What autopilots run today: axis-priority allocation (one group by default: SLS; yaw after
+  // the other axes) and PX4's multicopter sequential desaturation.
   registry.Add([] { return std::make_unique<PrioritizedAllocator>(WarmStart::kCold); });
   registry.Add([] { return std::make_unique<PrioritizedAllocator>(WarmStart::kWarm); });
+  registry.Add([] { return std::make_unique<PrioritizedAllocator>(WarmStart::kCold, PrioritizedOptions{.yaw_last = true}); });
   registry.Add(Make<Px4SequentialDesaturationAllocator>);
 }
 

@@ -31,16 +31,30 @@ PrioritizedAllocator::PrioritizedAllocator(WarmStart warm_start, PrioritizedOpti
 PrioritizedAllocator::~PrioritizedAllocator() = default;
 
 std::string_view PrioritizedAllocator::name() const noexcept {
+  if (options_.yaw_last && options_.axis_priority.empty()) {
+    return warm_start_ == WarmStart::kWarm ? "warm-prioritized-yaw-last" : "prioritized-yaw-last";
+  }
   return warm_start_ == WarmStart::kWarm ? "warm-prioritized-allocation" : "prioritized-allocation";
 }
 
 std::string_view PrioritizedAllocator::summary() const noexcept {
+  if (options_.yaw_last && options_.axis_priority.empty()) {
+    return "prioritized: every axis but yaw (the last) as closely as the box allows, then yaw, then least effort";
+  }
   return warm_start_ == WarmStart::kWarm
              ? "prioritized: axis groups met in order as closely as the box allows, then least effort; warm-started"
              : "prioritized: axis groups met in order as closely as the box allows, then least effort";
 }
 
+std::vector<int> PrioritizedAllocator::LevelsFor(int axes) const {
+  if (!options_.axis_priority.empty()) return options_.axis_priority;
+  std::vector<int> levels(static_cast<std::size_t>(axes), 0);
+  if (options_.yaw_last && axes >= 3) levels.back() = 1;
+  return levels;
+}
+
 int PrioritizedAllocator::GroupCount() const {
+  if (options_.yaw_last && options_.axis_priority.empty()) return 2;  // on m ≥ 3
   std::vector<int> levels = options_.axis_priority;
   std::sort(levels.begin(), levels.end());
   return std::max<int>(1, static_cast<int>(std::unique(levels.begin(), levels.end()) - levels.begin()));
@@ -59,14 +73,14 @@ void PrioritizedAllocator::reset() noexcept {
 bool PrioritizedAllocator::BuildStages(int axes, int actuators) {
   if (!options_.axis_priority.empty() && static_cast<int>(options_.axis_priority.size()) != axes) return false;
   groups_.clear();
-  std::vector<int> levels = options_.axis_priority;
+  const std::vector<int> axis_levels = LevelsFor(axes);
+  std::vector<int> levels = axis_levels;
   std::sort(levels.begin(), levels.end());
   levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
-  if (levels.empty()) levels.push_back(0);
   for (const int level : levels) {
     groups_.emplace_back();
     for (int i = 0; i < axes; ++i) {
-      if (options_.axis_priority.empty() || options_.axis_priority[i] == level) groups_.back().push_back(i);
+      if (axis_levels[i] == level) groups_.back().push_back(i);
     }
   }
   stages_.clear();

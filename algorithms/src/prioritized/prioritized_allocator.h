@@ -16,6 +16,9 @@ struct PrioritizedOptions {
   // m entries, each axis's priority level: lower levels are met first (0 before 1); axes of
   // one level form a group. Empty: one group, the SLS problem.
   std::vector<int> axis_priority;
+  // With axis_priority empty and m ≥ 3: the last axis (yaw, N, in ftalloc's X Y Z K M N order)
+  // in a group of its own after all the others — "attitude and thrust before yaw".
+  bool yaw_last = false;
   SlsOptions sls;
   // Stages below the first: ε of the penalty ε Σ_j ((u_j − u_p,j)/range_j)² set beside the
   // group's miss Σ_i (w_v,i (Bu − τ)_i)² / max_i (w_v,i s_i)² (s_i the axis force scale);
@@ -32,7 +35,7 @@ class PrioritizedAllocator final : public Allocator {
  public:
   explicit PrioritizedAllocator(WarmStart warm_start = WarmStart::kCold, PrioritizedOptions options = {});
   ~PrioritizedAllocator() override;
-  std::string_view name() const noexcept override;
+  std::string_view name() const noexcept override;  // "prioritized-yaw-last" with yaw_last
   std::string_view summary() const noexcept override;
   // One group: ProblemClass::kSls. More: kHeuristic for the shared suites (no class names the
   // lexicographic problem); proptests/prioritized_properties.cpp checks it against its oracle.
@@ -44,6 +47,8 @@ class PrioritizedAllocator final : public Allocator {
 
  private:
   struct Stage;
+  // Each axis's level for m axes (axis_priority, or yaw_last's two levels, or one level).
+  std::vector<int> LevelsFor(int axes) const;
   // Groups and stage storage for m axes and n actuators (the first call of those sizes).
   bool BuildStages(int axes, int actuators);
   int GroupCount() const;
