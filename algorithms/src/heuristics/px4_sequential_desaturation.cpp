@@ -30,7 +30,7 @@ AllocatorTraits Px4SequentialDesaturationAllocator::traits() const noexcept {
   return traits;
 }
 
-double Px4SequentialDesaturationAllocator::DesaturationGain(const Eigen::VectorXd& v, const Eigen::VectorXd& u,
+double Px4SequentialDesaturationAllocator::DesaturationGain(const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& u,
                                                             const Eigen::VectorXd& lower,
                                                             const Eigen::VectorXd& upper) {
   // A component below 1e-9 of the column's largest cannot unsaturate its actuator: skipped.

@@ -45,7 +45,7 @@ class Px4SequentialDesaturationAllocator final : public Allocator {
  private:
   // The gain k along v that brings the most saturated actuator back to its bound, plus the one
   // for the most saturated on the other side: k_min + k_max over the actuators outside [lower, upper].
-  static double DesaturationGain(const Eigen::VectorXd& v, const Eigen::VectorXd& u, const Eigen::VectorXd& lower,
+  static double DesaturationGain(const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& u, const Eigen::VectorXd& lower,
                                  const Eigen::VectorXd& upper);
   // u += k v, then u += ½k' v (k' the gain after the first step) to balance the saturations;
   // `reduce_only` ≠ 0: only gains k with k·reduce_only < 0 (moving that axis back towards trim).

@@ -110,6 +110,7 @@ bool PrioritizedAllocator::BuildStages(int axes, int actuators) {
     stages_.push_back(std::move(stage));
     if (k < count) above.insert(above.end(), groups_[k].begin(), groups_[k].end());
   }
+  usable_inverse_weight_.resize(actuators);
   built_axes_ = axes;
   built_actuators_ = actuators;
   has_start_ = false;
@@ -145,11 +146,19 @@ void PrioritizedAllocator::SetUpSlackStage(const EffectiveProblem& problem, Stag
   }
   for (int j = 0; j < n; ++j) {
     const double range = problem.upper[j] - problem.lower[j];
-    const bool mobile = problem.inverse_weight[j] > 0.0 && range > 0.0;
+    const bool mobile = usable_inverse_weight_[j] > 0.0 && range > 0.0;
     stage.lower[j] = problem.lower[j];
     stage.upper[j] = problem.upper[j];
     stage.preferred[j] = problem.preferred[j];
     stage.inverse_weight[j] = mobile ? range * range / options_.stage_regularization : 0.0;
+  }
+}
+
+void PrioritizedAllocator::SetUpUsableInverseWeights(const EffectiveProblem& problem) {
+  const double floor = kUnusableWeight * problem.inverse_weight.maxCoeff();
+  usable_inverse_weight_ = problem.inverse_weight;
+  for (Eigen::Index j = 0; j < usable_inverse_weight_.size(); ++j) {
+    if (usable_inverse_weight_[j] < floor) usable_inverse_weight_[j] = 0.0;
   }
 }
 
@@ -197,6 +206,7 @@ Status PrioritizedAllocator::DoAllocate(const EffectiveProblem& problem, Solutio
     }
   }
   solution->iterations = 0;
+  if (stages_.size() > 1) SetUpUsableInverseWeights(problem);
   Status status = Status::kExact;
   const Eigen::VectorXd* previous = nullptr;  // the answer of the stage before, n commands first
   for (std::size_t k = 0; k < stages_.size(); ++k) {
@@ -209,7 +219,7 @@ Status PrioritizedAllocator::DoAllocate(const EffectiveProblem& problem, Solutio
       stage.upper = problem.upper;
       stage.preferred = problem.preferred;
       // MIN-NORM's D = W = W_u²·diag(w) (eq. 32): d = ω/w_u², the inverse weight of eq. 37.
-      stage.inverse_weight = problem.inverse_weight;
+      stage.inverse_weight = stages_.size() == 1 ? problem.inverse_weight : usable_inverse_weight_;
     }
     const Status stage_status = SolveStage(stage, problem.force_scale, &solution->iterations);
     if (stage_status == Status::kNumericalFailure) {
@@ -223,7 +233,7 @@ Status PrioritizedAllocator::DoAllocate(const EffectiveProblem& problem, Solutio
   has_start_ = true;
   const Stage& last = *stages_.back();
   solution->u = last.answer;
-  internal::CopyMultipliers(last.solver.demand_multiplier(), last.solver.bound_multiplier(), problem.inverse_weight,
+  internal::CopyMultipliers(last.solver.demand_multiplier(), last.solver.bound_multiplier(), last.inverse_weight,
                             problem, solution);
   solution->demand_multiplier /= last.solver.multiplier_scale();  // undo SlsSolver's D normalisation
   solution->bound_multiplier /= last.solver.multiplier_scale();
@@ -236,10 +246,13 @@ Status PrioritizedAllocator::DoAllocate(const EffectiveProblem& problem, Solutio
                          solution->iterations);
     return status;
   }
-  bool exact_stages = true;
-  for (const auto& stage : stages_) exact_stages = exact_stages && stage->solver.used_exact_stage();
+  std::size_t penalty_stage = 0;  // the first stage whose exact step failed, 1-based; 0: none
+  for (std::size_t k = stages_.size(); k-- > 0;) {
+    if (!stages_[k]->solver.used_exact_stage()) penalty_stage = k + 1;
+  }
+  const bool exact_stages = penalty_stage == 0;
   solution->diagnostics.penalty_stage = !exact_stages;
-  if (!exact_stages) solution->SetMessage("a stage's exact step failed: its penalty answer was kept");
+  if (!exact_stages) solution->SetMessage("stage %zu's exact step failed: its penalty answer was kept", penalty_stage);
   if (DemandMet(problem, solution->u, options_.demand_tolerance)) return Status::kExact;
   solution->diagnostics.closest_attainable = true;
   solution->AppendMessage("%stau unattainable: groups met in priority order, then least effort",

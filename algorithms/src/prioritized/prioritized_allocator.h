@@ -55,6 +55,11 @@ class PrioritizedAllocator final : public Allocator {
   // Stage k > 1's problem: rows of the groups above at their achieved B·u, then group k's rows
   // with their slacks. `u` is the previous stage's answer (n).
   void SetUpSlackStage(const EffectiveProblem& problem, Stage& stage, const Eigen::VectorXd& u) const;
+  // usable_inverse_weight_: W⁻¹, 0 for an actuator whose effort weight exceeds kUnusableWeight⁻¹
+  // times the least one (a fault priority beyond 1e100): held at u_p in every stage, as the
+  // least-effort stage would hold it; else the groups above could lean on it and leave that
+  // stage an equality its D cannot keep.
+  void SetUpUsableInverseWeights(const EffectiveProblem& problem);
   // Runs one stage's SlsSolver from its start (cold) or its last answer (warm).
   Status SolveStage(Stage& stage, double force_scale, int* iterations);
 
@@ -64,6 +69,8 @@ class PrioritizedAllocator final : public Allocator {
   std::vector<std::unique_ptr<Stage>> stages_;  // one per group, then the least-effort stage
   int built_axes_ = -1, built_actuators_ = -1;
   bool has_start_ = false;
+  Eigen::VectorXd usable_inverse_weight_;       // n, see SetUpUsableInverseWeights
+  static constexpr double kUnusableWeight = 1e-100;
 };
 
 }  // namespace ftalloc
