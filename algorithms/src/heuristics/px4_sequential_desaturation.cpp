@@ -52,6 +52,13 @@ double Px4SequentialDesaturationAllocator::DesaturationGain(const Eigen::Ref<con
   return k_min + k_max;
 }
 
+bool Px4SequentialDesaturationAllocator::WithinBox(const Eigen::VectorXd& u) const {
+  for (Eigen::Index j = 0; j < u.size(); ++j) {
+    if (!(u[j] >= lower_[j] && u[j] <= upper_[j])) return false;
+  }
+  return true;
+}
+
 void Px4SequentialDesaturationAllocator::Desaturate(int axis, double reduce_only, const Eigen::VectorXd& upper,
                                                     Eigen::VectorXd& u) const {
   if (axis < 0) return;
@@ -76,11 +83,18 @@ Status Px4SequentialDesaturationAllocator::DoAllocate(const EffectiveProblem& pr
   // PX4's trim: the preferred command u_p and the τ it produces, B u_p.
   residual_ = problem.tau;
   residual_.noalias() -= problem.B * problem.preferred;
-  double yaw_demand = 0.0;
-  if (axes.yaw >= 0) std::swap(yaw_demand, residual_[axes.yaw]);
   Eigen::VectorXd& u = solution->u;
   u = problem.preferred;
   u.noalias() += pseudo_inverse_.matrix() * residual_;
+  solution->iterations = 1;
+  if (WithinBox(u)) {  // nothing saturates: nothing to desaturate
+    return internal::PseudoInverseStatus(problem, u, options_.demand_tolerance, pseudo_inverse_.rank(), solution);
+  }
+  double yaw_demand = 0.0;
+  if (axes.yaw >= 0) {
+    std::swap(yaw_demand, residual_[axes.yaw]);
+    u.noalias() -= yaw_demand * pseudo_inverse_.matrix().col(axes.yaw);  // the mix without yaw
+  }
   // Thrust may only be reduced (back towards trim), never raised to unsaturate a motor.
   const double thrust_sign = axes.thrust >= 0 ? (residual_[axes.thrust] >= 0.0 ? 1.0 : -1.0) : 0.0;
   Desaturate(axes.thrust, thrust_sign, upper_, u);
@@ -93,7 +107,6 @@ Status Px4SequentialDesaturationAllocator::DoAllocate(const EffectiveProblem& pr
     Desaturate(axes.thrust, thrust_sign, upper_, u);
   }
   solution->diagnostics.clipped = internal::ClampIntoBox(problem, u);
-  solution->iterations = 1;
   return internal::PseudoInverseStatus(problem, u, options_.demand_tolerance, pseudo_inverse_.rank(), solution);
 }
 

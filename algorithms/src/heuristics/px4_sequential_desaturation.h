@@ -28,7 +28,8 @@ struct Px4DesaturationOptions {
   double demand_tolerance = 1e-9;   // status exact when τ is met to this
 };
 
-// u = u_p + B⁺(τ − Bu_p) without yaw (B⁺ the fault-weighted pseudo-inverse of eq. 37), then
+// u = u_p + B⁺(τ − Bu_p) (B⁺ the fault-weighted pseudo-inverse of eq. 37), kept if inside the
+// box; else that without yaw, then
 // desaturated along B⁺'s columns: thrust (reduced only), roll, pitch; then yaw added and
 // desaturated along its own column, once with 15 % headroom above ū, and thrust reduced again;
 // finally clipped into the box. A heuristic: no optimality claim.
@@ -47,6 +48,7 @@ class Px4SequentialDesaturationAllocator final : public Allocator {
   // for the most saturated on the other side: k_min + k_max over the actuators outside [lower, upper].
   static double DesaturationGain(const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd& u, const Eigen::VectorXd& lower,
                                  const Eigen::VectorXd& upper);
+  bool WithinBox(const Eigen::VectorXd& u) const;  // u̲ ≤ u ≤ ū (this cycle's box)
   // u += k v, then u += ½k' v (k' the gain after the first step) to balance the saturations;
   // `reduce_only` ≠ 0: only gains k with k·reduce_only < 0 (moving that axis back towards trim).
   void Desaturate(int axis, double reduce_only, const Eigen::VectorXd& upper, Eigen::VectorXd& u) const;

@@ -19,7 +19,7 @@ struct PrioritizedOptions {
   // With axis_priority empty and m ≥ 3: the last axis (yaw, N, in ftalloc's X Y Z K M N order)
   // in a group of its own after all the others — "attitude and thrust before yaw".
   bool yaw_last = false;
-  SlsOptions sls;
+  SlsOptions sls = SlsOptionsFor<double>();
   // Stages below the first: ε of the penalty ε Σ_j ((u_j − u_p,j)/range_j)² set beside the
   // group's miss Σ_i (w_v,i (Bu − τ)_i)² / max_i (w_v,i s_i)² (s_i the axis force scale);
   // shifts the group's achieved τ by about ε of its force scale.
