@@ -109,8 +109,8 @@ std::optional<LongVector> LexicographicOracle(const oracle::OracleProblem& p, co
                                  root_weight.cwiseProduct(p.preferred.cast<long double>()));
 }
 
-// A small problem (m ≤ 4, n ≤ 5: 3⁵ working sets per stage) with weights, a preferred command
-// and weight-only faults, as GenerateSmallProblem makes them.
+// A small problem (m ≤ 4, n ≤ 5: 3⁵ working sets per stage, cond(B) ≤ 1e3) with weights, a
+// preferred command and weight-only faults, as GenerateSmallProblem makes them.
 oracle::OracleProblem SmallPrioritizedProblem() {
   oracle::OracleProblem p = GenerateSmallProblem(false);
   const int m = std::min<int>(static_cast<int>(p.B.rows()), 4), n = std::min<int>(static_cast<int>(p.B.cols()), 5);
@@ -127,6 +127,10 @@ oracle::OracleProblem SmallPrioritizedProblem() {
     p.demand_weight = Eigen::VectorXd::Ones(2);
   }
   SetDemand(p, Pick(0, 3) == 0);
+  // Compared where the answer is well determined: the allocators meet τ to 1e-9 of the force
+  // scale, which moves u (and the effort) by that times cond(B).
+  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(p.B).singularValues();
+  RC_PRE(sigma[sigma.size() - 1] > 1e-3 * sigma[0]);
   return p;
 }
 
@@ -143,7 +147,8 @@ std::vector<std::vector<int>> GroupsOf(const std::vector<int>& levels) {
 }
 
 // Each group's achieved τ equals the oracle's to 1e-7 of the force scale, and the effort is not
-// larger than the oracle's beyond 1e-7 of the effort of the largest command.
+// larger than the oracle's beyond 1e-7 of the effort of the largest command plus what the τ
+// difference can buy.
 void CheckAgainstOracle(const oracle::OracleProblem& p, const std::vector<std::vector<int>>& groups,
                         const Solution& s) {
   const std::optional<LongVector> expected = LexicographicOracle(p, groups);
@@ -159,7 +164,14 @@ void CheckAgainstOracle(const oracle::OracleProblem& p, const std::vector<std::v
   const double effort = w.cwiseProduct((s.u - p.preferred).cwiseAbs2()).sum();
   const double oracle_effort = w.cwiseProduct((u - p.preferred).cwiseAbs2()).sum();
   const double effort_scale = w.cwiseProduct((reach + p.preferred.cwiseAbs()).cwiseAbs2()).sum();
-  RC_ASSERT(effort <= oracle_effort + 1e-7 * effort_scale);
+  // The effort the τ difference alone can buy, to first order: 2‖W(u − u_p)‖·‖B⁺‖·‖Δτ‖.
+  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(p.B).singularValues();
+  const double bought = 2.0 * w.cwiseProduct(u - p.preferred).norm() * (allocator_tau - oracle_tau).norm() /
+                        sigma[sigma.size() - 1];
+  RC_LOG() << "tau apart " << (allocator_tau - oracle_tau).lpNorm<Eigen::Infinity>() / force_scale << " of the force scale; "
+           << "effort " << effort << ", oracle's " << oracle_effort << " (" << effort - oracle_effort << ")" << ", scale " << effort_scale << "; "
+           << ToString(s.status) << " (" << s.message() << ")\n";
+  RC_ASSERT(effort <= oracle_effort + 1e-7 * effort_scale + bought);
   RC_CLASSIFY(s.status == Status::kBestEffort, "unattainable");
   RC_CLASSIFY(groups.size() > 1, "several groups");
 }

@@ -149,7 +149,7 @@ void PrioritizedAllocator::SetUpSlackStage(const EffectiveProblem& problem, Stag
     const bool mobile = usable_inverse_weight_[j] > 0.0 && range > 0.0;
     stage.lower[j] = problem.lower[j];
     stage.upper[j] = problem.upper[j];
-    stage.preferred[j] = problem.preferred[j];
+    stage.preferred[j] = std::clamp(problem.preferred[j], problem.lower[j], problem.upper[j]);
     stage.inverse_weight[j] = mobile ? range * range / options_.stage_regularization : 0.0;
   }
 }

@@ -20,10 +20,10 @@ struct PrioritizedOptions {
   // in a group of its own after all the others — "attitude and thrust before yaw".
   bool yaw_last = false;
   SlsOptions sls = SlsOptionsFor<double>();
-  // Stages below the first: ε of the penalty ε Σ_j ((u_j − u_p,j)/range_j)² set beside the
-  // group's miss Σ_i (w_v,i (Bu − τ)_i)² / max_i (w_v,i s_i)² (s_i the axis force scale);
+  // Stages below the first: ε of the penalty ε Σ_j ((u_j − clamp(u_p,j))/range_j)² set beside
+  // the group's miss Σ_i (w_v,i (Bu − τ)_i)² / max_i (w_v,i s_i)² (s_i the axis force scale);
   // shifts the group's achieved τ by about ε of its force scale.
-  double stage_regularization = 1e-10;
+  double stage_regularization = 1e-12;
   double demand_tolerance = 1e-9;  // status exact when τ is met to this (every axis)
 };
 
