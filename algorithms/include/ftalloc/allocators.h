@@ -5,6 +5,7 @@
 
 #include <limits>
 #include <memory>
+#include <vector>
 #include <string_view>
 #include <type_traits>
 
@@ -205,6 +206,27 @@ struct RedistributedPseudoInverseOptions {
   int max_passes = 0;
 };
 
+struct PrioritizedOptions {
+  // m entries, each axis's priority level: lower levels are met first (0 before 1); axes of
+  // one level form a group. Empty: one group, the SLS problem.
+  std::vector<int> axis_priority;
+  // With axis_priority empty and m ≥ 3: the last axis (yaw, N, in ftalloc's X Y Z K M N order)
+  // in a group of its own after all the others — "attitude and thrust before yaw".
+  bool yaw_last = false;
+  SlsOptions sls = SlsOptionsFor<double>();
+  // Stages below the first: ε of the penalty ε Σ_j ((u_j − clamp(u_p,j))/range_j)² set beside
+  // the group's miss Σ_i (w_v,i (Bu − τ)_i)² / max_i (w_v,i s_i)² (s_i the axis force scale);
+  // shifts the group's achieved τ by about ε of its force scale.
+  double stage_regularization = 1e-12;
+  double demand_tolerance = 1e-9;  // status exact when τ is met to this (every axis)
+};
+
+struct Px4DesaturationOptions {
+  double rank_tolerance = 1e-10;    // eigenvalues of B W⁻¹ Bᵀ kept above this × the largest (eq. 37's B⁺)
+  double yaw_headroom = 0.15;       // the yaw step's upper bounds widened by this × range (PX4's 15 %)
+  double demand_tolerance = 1e-9;   // status exact when τ is met to this
+};
+
 // Factories, for Scalar = double or float (the "-f32" allocators: normalised and solved in
 // float, status and τ_achieved in double; docs/float32.md). Each returns the allocator the
 // Registry names, built with `options`.
@@ -225,5 +247,9 @@ std::unique_ptr<Allocator> MakeRedistributedPseudoInverse(const RedistributedPse
 // The paper's two-stage method (eqs. 37–42): eq. 37, clipped, then the QP correction.
 template <typename Scalar>
 std::unique_ptr<Allocator> MakePseudoInverseQp(const ActiveSetSlsOptions& options = ActiveSetSlsOptionsFor<Scalar>());
+// Axis groups in priority order, then least effort (docs/prioritized.md); double only.
+std::unique_ptr<Allocator> MakePrioritized(WarmStart warm_start, const PrioritizedOptions& options = {});
+// PX4's multicopter sequential desaturation (docs/px4-sequential-desaturation.md); double only.
+std::unique_ptr<Allocator> MakePx4SequentialDesaturation(const Px4DesaturationOptions& options = {});
 
 }  // namespace ftalloc

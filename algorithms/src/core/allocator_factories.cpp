@@ -1,8 +1,10 @@
 // The factories of allocators.h: each builds the class that implements a registered name.
 #include "active_set.h"
 #include "ftalloc/allocators.h"
+#include "prioritized_allocator.h"
 #include "pseudo_inverse.h"
 #include "pseudo_inverse_qp.h"
+#include "px4_sequential_desaturation.h"
 
 namespace ftalloc {
 
@@ -36,6 +38,14 @@ std::unique_ptr<Allocator> MakeRedistributedPseudoInverse(const RedistributedPse
 template <typename Scalar>
 std::unique_ptr<Allocator> MakePseudoInverseQp(const ActiveSetSlsOptions& options) {
   return std::make_unique<BasicPseudoInverseQpAllocator<Scalar>>(options);
+}
+
+std::unique_ptr<Allocator> MakePrioritized(WarmStart warm_start, const PrioritizedOptions& options) {
+  return std::make_unique<PrioritizedAllocator>(warm_start, options);
+}
+
+std::unique_ptr<Allocator> MakePx4SequentialDesaturation(const Px4DesaturationOptions& options) {
+  return std::make_unique<Px4SequentialDesaturationAllocator>(options);
 }
 
 #define FTALLOC_INSTANTIATE_FACTORIES(Scalar)                                                              \

@@ -45,6 +45,12 @@ void RegisterBuiltinAllocators(Registry& registry) {
   // The plain pseudo-inverse (W = I) in float32: B⁺ by the SVD, formed once while B stays, as
   // "pseudo-inverse" keeps its B⁺ (and with the orthogonal floor 64 ε_f below the family's 1e-5).
   registry.Add([] { return MakePseudoInverse<float>(Method::kPrecomputed, Weights::kUnit, Caching::kWhileSameActuators); });
+  // What autopilots run today: axis-priority allocation (one group by default: SLS; yaw after
+  // the other axes) and PX4's multicopter sequential desaturation.
+  registry.Add([] { return MakePrioritized(WarmStart::kCold); });
+  registry.Add([] { return MakePrioritized(WarmStart::kWarm); });
+  registry.Add([] { return MakePrioritized(WarmStart::kCold, PrioritizedOptions{.yaw_last = true}); });
+  registry.Add([] { return MakePx4SequentialDesaturation(); });
 }
 
 }  // namespace ftalloc
