@@ -13,8 +13,8 @@ endif()
 
 # What every benchmark binary shares: problem sets, baselines, the census, the slowdown switch.
 add_library(ftalloc_bench_support STATIC
-  problem_families.cpp baselines.cpp bench_allocator.cpp cycle_census.cpp)
-target_include_directories(ftalloc_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  support/problem_families.cpp support/baselines.cpp support/bench_allocator.cpp support/cycle_census.cpp)
+target_include_directories(ftalloc_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(ftalloc_bench_support PUBLIC ftalloc::reference ftalloc_allocation_counter)
 
 #   taskset -c 1 build/release/bench/allocator_latency --benchmark_min_time=0.2 --benchmark_out=out.json

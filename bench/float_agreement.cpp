@@ -1,6 +1,6 @@
 // The float32 active sets, the two-stage method and the plain / clipped / redistributed
 // pseudo-inverses ("-f32") against their double counterparts on the benchmark's problem
-// sets (bench/problem_families.h: the random WLS families and every vehicle × fault case): the
+// sets (bench/support/problem_families.h: the random WLS families and every vehicle × fault case): the
 // largest command difference relative to each actuator's range, the largest achieved-τ
 // difference relative to the force scale, the mean working-set changes of each, and how often
 // the status differs. Prints a markdown table; the latency ratio comes from allocator_latency.

@@ -1,19 +1,21 @@
 # The ftalloc command: thin; the work is done in ftalloc::reference and ftalloc::algorithms.
 add_executable(ftalloc
-  accuracy_command.cpp
-  campaign_command.cpp
-  compare_command.cpp
-  list_command.cpp
+  commands/accuracy_command.cpp
+  commands/campaign_command.cpp
+  commands/compare_command.cpp
+  commands/list_command.cpp
   main.cpp
-  margins_command.cpp
-  recommend_command.cpp
+  commands/margins_command.cpp
+  commands/recommend_command.cpp
   register_allocators.cpp
-  report_command.cpp
+  commands/report_command.cpp
   report_producers.cpp
-  simulate_command.cpp
-  solve_command.cpp
-  vehicle_command.cpp
+  commands/simulate_command.cpp
+  commands/solve_command.cpp
+  commands/vehicle_command.cpp
 )
+# commands/: one file per subcommand; here: main, the registry's wiring, the shared option helpers.
+target_include_directories(ftalloc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ftalloc PRIVATE ftalloc::reference CLI11::CLI11)
 # ftalloc report finds its page generator (scripts/report/make_report.py) here; --generator overrides.
 target_compile_definitions(ftalloc PRIVATE FTALLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

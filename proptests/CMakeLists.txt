@@ -7,7 +7,7 @@
 # 300 in release (about 11 s for the suites); the asan preset sets 100 (Debug + ASan runs
 # the same code 10-30x slower).
 set(FTALLOC_PROPERTY_CASES 300 CACHE STRING "rapidcheck cases per property in ctest")
-add_library(ftalloc_proptest_main OBJECT property_main.cpp)
+add_library(ftalloc_proptest_main OBJECT support/property_main.cpp)
 target_link_libraries(ftalloc_proptest_main PRIVATE GTest::gtest)
 foreach(suite conformance_properties exact_demand_properties exact_float_properties exact_kkt_properties
               exact_oracle_properties exact_warm_start_properties metamorphic_properties
@@ -16,7 +16,8 @@ foreach(suite conformance_properties exact_demand_properties exact_float_propert
   target_link_libraries(${suite} PRIVATE ftalloc_proptest_main ftalloc::reference rapidcheck rapidcheck_gtest GTest::gtest)
   # random_problems.h: the test support's independent fault model (ModelB, AdjustedBounds).
   # float_tolerance.h: the float32-vs-double tolerances the vehicle and regression suites use.
-  target_include_directories(${suite} PRIVATE ${PROJECT_SOURCE_DIR}/algorithms/tests/support
+  target_include_directories(${suite} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+                             ${PROJECT_SOURCE_DIR}/algorithms/tests/support
                              ${PROJECT_SOURCE_DIR}/reference/tests)
   target_compile_definitions(${suite} PRIVATE FTALLOC_COUNTEREXAMPLE_DIR="${CMAKE_CURRENT_BINARY_DIR}/counterexamples")
   gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Moves a counterexample written by a failing property (proptests/counterexample.h) into
+# Moves a counterexample written by a failing property (proptests/support/counterexample.h) into
 # data/regressions/, where reference/tests/regression_replay_test replays it against every
 # allocator. The file already holds the seed, the rapidcheck parameters and the failure.
 #   scripts/keep-counterexample.sh build/release/proptests/counterexamples/Suite.Property.json \

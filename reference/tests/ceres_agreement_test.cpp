@@ -37,7 +37,7 @@ double WlsObjective(const EffectiveProblem& e, const Eigen::VectorXd& u) {
   return effort + e.gamma * e.demand_weight.cwiseProduct(e.B * u - e.tau).squaredNorm();
 }
 
-// The magnitude objectives are compared against (as WlsScale in proptests/small_problems.h):
+// The magnitude objectives are compared against (as WlsScale in proptests/support/small_problems.h):
 // the cost of the largest command plus the cost of ignoring the demand.
 double WlsScale(const EffectiveProblem& e) {
   double effort = 0.0;
@@ -135,7 +135,7 @@ TEST(CeresAgreement, CeresWlsMatchesActiveSetWlsOnEveryVehicleFaultAndDemand) {
   std::cout << tally.Report() << "\n";
 }
 
-// Random problems in the families of proptests/small_problems.h, larger (n up to 12) and
+// Random problems in the families of proptests/support/small_problems.h, larger (n up to 12) and
 // with faults: m 1..6, n m..12, B ∈ U[−1,1], bounds with push-only actuators, actuator and
 // demand weights, a preferred command, γ ∈ {1e2, 1e4, 1e6}.
 TEST(CeresAgreement, CeresWlsMatchesActiveSetWlsOnRandomProblems) {
