@@ -10,6 +10,7 @@ add_library(ftalloc_reference
   vehicles/actuators.cpp
   vehicles/auv_model.cpp
   vehicles/demand_sets.cpp
+  vehicles/generated_fault_cases.cpp
   vehicles/vehicle.cpp
   # simulation: the closed loop, its controllers, reference, faults and metrics; scenario runs
   simulation/controller.cpp

@@ -12,6 +12,7 @@
 #include "ftalloc/reference/campaign_merge.h"
 #include "option_checks.h"
 #include "progress_bar.h"
+#include "fault_arguments.h"
 #include "vehicle_arguments.h"
 
 namespace ftalloc::cli {
@@ -23,6 +24,8 @@ struct CampaignArguments {
   std::string shard = "0/1";
   std::string fault_model = "effectiveness-aware";
   bool progress = false;
+  std::string faults;  // "", all-single or all-pairs
+  int max_fault_cases = kDefaultMaxFaultCases;
   reference::CampaignOptions campaign;
   // merge
   std::string merge_output;
@@ -76,6 +79,11 @@ int RunCampaign(CampaignArguments& arguments) {
   }
   std::vector<reference::Vehicle> vehicles;
   if (int code = LoadVehicleArguments("campaign", arguments.vehicles, &vehicles); code != kExitOk) return code;
+  if (!arguments.faults.empty()) {
+    const int code = ApplyGeneratedFaults("campaign", arguments.faults, arguments.max_fault_cases, &vehicles);
+    if (code != kExitOk) return code;
+    arguments.campaign.draw_fault_cases = true;
+  }
   reference::CampaignRunner runner;
   std::string error;
   if (!runner.Init(std::move(vehicles), arguments.campaign, Registry::Global(), &error)) {
@@ -177,6 +185,11 @@ void AddCampaignCommand(CLI::App& app, int* exit_code) {
                        "Probability that an actuator is faulted in a case")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  campaign->add_option("--faults", arguments->faults,
+                       "all-single or all-pairs: each case draws one generated failure of its vehicle (every\n"
+                       "single, or every single and double, actuator failure; uniform) instead of a fault per\n"
+                       "actuator; --fault-probability is then unused");
+  AddMaxFaultCasesOption(campaign, &arguments->max_fault_cases);
   AddFaultModelOption(campaign, &arguments->fault_model);
   campaign->add_option("--output,-o", arguments->output, "JSON Lines file to write or resume")->capture_default_str();
   campaign->add_option("--shard", arguments->shard,

@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "fault_arguments.h"
 #include "option_checks.h"
 #include "ftalloc/reference/fault_margins.h"
 #include "output_option.h"
@@ -13,12 +14,18 @@ namespace {
 struct MarginsArguments {
   VehicleArguments vehicles;
   std::string json_file;
+  std::string faults;  // "", all-single or all-pairs
+  int max_fault_cases = kDefaultMaxFaultCases;
   reference::MarginOptions margins;
 };
 
 int RunMargins(const MarginsArguments& arguments) {
   std::vector<reference::Vehicle> vehicles;
   if (int code = LoadVehicleArguments("margins", arguments.vehicles, &vehicles); code != kExitOk) return code;
+  if (!arguments.faults.empty()) {
+    const int code = ApplyGeneratedFaults("margins", arguments.faults, arguments.max_fault_cases, &vehicles);
+    if (code != kExitOk) return code;
+  }
   std::vector<reference::VehicleMargins> margins;
   for (const reference::Vehicle& vehicle : vehicles) {
     reference::VehicleMargins m;
@@ -52,6 +59,10 @@ void AddMarginsCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::Range(1, 1000000));
   margins->add_option("--seed", arguments->margins.seed, "Seed of the demand sets")->capture_default_str()
       ->check(kSeed);
+  margins->add_option("--faults", arguments->faults,
+                      "all-single: every single actuator failure ('m3-failed'); all-pairs: those and every\n"
+                      "double failure ('m1-and-m4-failed'); replaces the vehicle file's fault cases");
+  AddMaxFaultCasesOption(margins, &arguments->max_fault_cases);
   margins->add_option("--json", arguments->json_file, "Write the margins, with provenance, to this JSON file");
   margins->callback([arguments, exit_code] { *exit_code = RunMargins(*arguments); });
 }

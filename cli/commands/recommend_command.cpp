@@ -1,7 +1,9 @@
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
+#include "fault_arguments.h"
 #include "option_checks.h"
 #include "output_option.h"
 #include "ftalloc/reference/recommendation.h"
@@ -14,8 +16,29 @@ struct RecommendArguments {
   std::string vehicle_file = std::string(FTALLOC_DATA_DIR) + "/vehicles/paper_auv.json";
   std::string json_file;
   std::string fault_model = "effectiveness-aware";
+  int max_fault_cases = kDefaultMaxFaultCases;
   reference::RecommendOptions recommend;
 };
+
+// --faults all-single / all-pairs (given alone): the generated cases replace the file's, and all
+// of them (with healthy) are assessed.
+int GenerateRequestedFaults(RecommendArguments* arguments, reference::Vehicle* vehicle) {
+  std::vector<std::string>& names = arguments->recommend.fault_cases;
+  reference::GeneratedFaults kind;
+  const bool generated = std::any_of(names.begin(), names.end(), [&](const std::string& name) {
+    return reference::ParseGeneratedFaults(name, &kind);
+  });
+  if (!generated) return kExitOk;
+  if (names.size() != 1) {
+    std::cerr << "ftalloc recommend: --faults: all-single and all-pairs are given alone\n";
+    return kExitInvalidInput;
+  }
+  std::vector<reference::Vehicle> vehicles = {std::move(*vehicle)};
+  const int code = ApplyGeneratedFaults("recommend", names[0], arguments->max_fault_cases, &vehicles);
+  *vehicle = std::move(vehicles[0]);
+  names.clear();
+  return code;
+}
 
 int RunRecommend(RecommendArguments& arguments) {
   reference::Vehicle vehicle;
@@ -27,6 +50,7 @@ int RunRecommend(RecommendArguments& arguments) {
     std::cerr << "ftalloc recommend: --vehicle: " << error << '\n';
     return kExitInvalidInput;
   }
+  if (int code = GenerateRequestedFaults(&arguments, &vehicle); code != kExitOk) return code;
   if (int code = ParseFaultModelOption("recommend", arguments.fault_model, &arguments.recommend.fault_model);
       code != kExitOk) {
     return code;
@@ -59,8 +83,11 @@ void AddRecommendCommand(CLI::App& app, int* exit_code) {
       ->check(kPositiveFinite);
   recommend->add_option("--faults", arguments->recommend.fault_cases,
                         "A fault case to assess, by its name in the vehicle file or 'healthy'; repeat the flag for\n"
-                        "more (one name each, taken whole: names may contain commas; default: healthy and all)")
+                        "more (one name each, taken whole: names may contain commas; default: healthy and all); or alone\n"
+                        "all-single (every single actuator failure, 'm3-failed') or all-pairs (those and every double\n"
+                        "failure, 'm1-and-m4-failed'), which replace the file's cases")
       ->allow_extra_args(false);
+  AddMaxFaultCasesOption(recommend, &arguments->max_fault_cases);
   recommend->add_option("--allocators", arguments->recommend.allocators, "Allocators to rank (default: all)")
       ->delimiter(',');
   recommend->add_option("--demands", arguments->recommend.demands_per_set, "Demands per fault case and kind")

@@ -47,7 +47,13 @@ CampaignCase MakeCampaignCase(const std::vector<Vehicle>& vehicles, const Campai
   c.vehicle = static_cast<int>(std::uniform_int_distribution<std::size_t>(0, vehicles.size() - 1)(random));
   const Vehicle& vehicle = vehicles[static_cast<std::size_t>(c.vehicle)];
   c.health.resize(static_cast<std::size_t>(vehicle.actuator_count()));
-  for (int j = 0; j < vehicle.actuator_count(); ++j) {
+  if (options.draw_fault_cases && !vehicle.fault_cases.empty()) {
+    const FaultCase& fault = vehicle.fault_cases[std::uniform_int_distribution<std::size_t>(
+        0, vehicle.fault_cases.size() - 1)(random)];
+    c.fault_case = fault.name;
+    c.health = fault.health;
+  }
+  for (int j = 0; !options.draw_fault_cases && j < vehicle.actuator_count(); ++j) {
     ActuatorHealth& h = c.health[static_cast<std::size_t>(j)];
     // Draw every number whether used or not, so that one actuator's fault leaves the others'.
     const double faulted = unit(random), kind = unit(random), value = unit(random);
@@ -76,13 +82,18 @@ nlohmann::json CampaignIdentity(const std::vector<Vehicle>& vehicles, const Camp
   for (const Vehicle& v : vehicles) {
     vehicle_list.push_back({{"name", v.name}, {"B", ToJson(v.Effectiveness())}, {"lower", ToJson(v.Lower())},
                             {"upper", ToJson(v.Upper())}});
+    if (!options.draw_fault_cases) continue;
+    nlohmann::json& cases = vehicle_list.back()["fault_cases"] = nlohmann::json::array();
+    for (const FaultCase& f : v.fault_cases) cases.push_back({{"name", f.name}, {"health", HealthToJson(f.health)}});
   }
-  return {{"seed", options.seed},
+  nlohmann::json identity = {{"seed", options.seed},
           {"cases", options.cases},
           {"allocators", options.allocators},
           {"fault_model", std::string(ToString(options.fault_model))},
           {"fault_probability", options.fault_probability},
           {"vehicles", vehicle_list}};
+  if (options.draw_fault_cases) identity["draw_fault_cases"] = true;
+  return identity;
 }
 
 nlohmann::json CampaignHeader(const nlohmann::json& identity, int shard_index, int shard_count) {
@@ -138,6 +149,7 @@ std::vector<nlohmann::json> CampaignRunner::Run(std::int64_t index, const std::v
                              {"tau", ToJson(c.tau)},
                              {"allocator", entries_[a]->name},
                              {"status", std::string(ToString(status))}};
+    if (!c.fault_case.empty()) record["fault_case"] = c.fault_case;
     if (solution.IsUsable()) {
       if (!built) {
         faulted.Build(problem);  // valid: the allocator accepted it

@@ -23,6 +23,9 @@ struct CampaignOptions {
   // Each actuator is faulted with this probability, the kind uniform over: failed (f = 0),
   // effectiveness f ~ U[0.05, 1), range r ~ U[0.2, 1), stuck at u ~ U[lower, upper].
   double fault_probability = 0.25;
+  // Instead: each case draws one of its vehicle's fault cases, uniform (e.g. the generated
+  // single and double failures of --faults all-pairs); fault_probability is then unused.
+  bool draw_fault_cases = false;
 };
 
 // What case k is: drawn from (seed, k) only.
@@ -30,6 +33,7 @@ struct CampaignCase {
   std::int64_t index = 0;
   int vehicle = 0;                        // index into the campaign's vehicles (uniform)
   std::vector<ActuatorHealth> health;     // one per actuator
+  std::string fault_case;                 // its name, with draw_fault_cases; else empty
   std::string demand_kind;                // attainable | boundary | unattainable (uniform)
   Eigen::VectorXd tau;                    // MakeDemands of that kind for the faulted problem
 };
