@@ -30,6 +30,21 @@ TEST(CliGeneratedFaults, MarginsAllSingleReplacesTheFilesCases) {
   EXPECT_EQ(run.out.find("m1 at 50 % effectiveness"), std::string::npos) << "the file's own cases are replaced";
 }
 
+// Survivable: after any one motor, the hexarotor still holds its weight (2.5 kg, 24.5 N) with
+// zero roll, pitch and yaw moments (the pure Z margin).
+TEST(CliGeneratedFaults, HexarotorHoversAfterEverySingleMotorFailure) {
+  const std::string json = TempPath("hexarotor.json");
+  const CommandRun run =
+      Ftalloc("margins --vehicle " + Library("hexarotor_x") + " --faults all-single --demands 10 --json " + json);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json cases = nlohmann::json::parse(ReadAll(json))["vehicles"][0]["cases"];
+  ASSERT_EQ(cases.size(), 7u);
+  for (const nlohmann::json& c : cases) {
+    ASSERT_EQ(c["axes"][0]["axis"], "Z");
+    EXPECT_LT(c["axes"][0]["pure_min"].get<double>(), -24.5) << c["fault_case"];
+  }
+}
+
 TEST(CliGeneratedFaults, RecommendAllPairsOnTheOctorotorAssessesOnePlusEightPlusTwentyEight) {
   const std::string json = TempPath("recommend.json");
   const CommandRun run = Ftalloc("recommend --vehicle " + Library("octorotor_coaxial") +
