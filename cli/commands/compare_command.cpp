@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "fault_arguments.h"
 #include "option_checks.h"
 #include "ftalloc/reference/comparison.h"
 #include "output_option.h"
@@ -14,12 +15,18 @@ struct CompareOptions {
   VehicleArguments vehicles;
   std::string json_file, csv_file;
   std::string fault_model = "effectiveness-aware";
+  std::string faults;  // "", all-single or all-pairs
+  int max_fault_cases = kDefaultMaxFaultCases;
   reference::ComparisonOptions comparison;
 };
 
 int RunCompare(CompareOptions& options) {
   std::vector<reference::Vehicle> vehicles;
   if (int code = LoadVehicleArguments("compare", options.vehicles, &vehicles); code != kExitOk) return code;
+  if (!options.faults.empty()) {
+    const int code = ApplyGeneratedFaults("compare", options.faults, options.max_fault_cases, &vehicles);
+    if (code != kExitOk) return code;
+  }
   if (int code = ParseFaultModelOption("compare", options.fault_model, &options.comparison.fault_model);
       code != kExitOk) {
     return code;
@@ -64,6 +71,10 @@ void AddCompareCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::Range(1, 1000000));
   compare->add_option("--seed", options->comparison.seed, "Seed of the demand sets")->capture_default_str()
       ->check(kSeed);
+  compare->add_option("--faults", options->faults,
+                      "all-single (every single actuator failure) or all-pairs (those and every double failure):\n"
+                      "generated fault cases that replace each vehicle file's own (healthy still runs)");
+  AddMaxFaultCasesOption(compare, &options->max_fault_cases);
   AddFaultModelOption(compare, &options->fault_model);
   compare->add_option("--json", options->json_file, "Write every row, with provenance, to this JSON file");
   compare->add_option("--csv", options->csv_file, "Write every row to this CSV file");

@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 
@@ -55,6 +57,12 @@ int RunRecommend(RecommendArguments& arguments) {
       code != kExitOk) {
     return code;
   }
+  const auto start = std::chrono::steady_clock::now();
+  arguments.recommend.on_fault_case = [start](int done, int total, const std::string& fault_case) {
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr, "ftalloc recommend: fault case %d/%d done: %s (%.1f s)\n", done, total, fault_case.c_str(),
+                 seconds);
+  };
   reference::Recommendation recommendation;
   if (!reference::Recommend(vehicle, arguments.recommend, Registry::Global(), &recommendation, &error)) {
     std::cerr << "ftalloc recommend: " << error << '\n';
@@ -75,7 +83,8 @@ void AddRecommendCommand(CLI::App& app, int* exit_code) {
       "Rank the allocators for one vehicle: by exactness (miss beyond the least attainable, healthy), fault\n"
       "robustness (the same under the fault cases) and latency (each allocate() timed in-process over the\n"
       "demand sets; median and p99). Allocators whose p99 exceeds --latency-budget-us, or that leave their\n"
-      "bounds, are listed as excluded with the reason. Exit 2 on a bad vehicle, fault case or allocator.");
+      "bounds, are listed as excluded with the reason. A line on standard error per fault case assessed.\n"
+      "Exit 2 on a bad vehicle, fault case or allocator.");
   recommend->add_option("--vehicle", arguments->vehicle_file, "Vehicle file")->capture_default_str();
   recommend->add_option("--latency-budget-us", arguments->recommend.latency_budget_us,
                         "Largest p99 latency of one allocate() allowed, µs")

@@ -1,7 +1,9 @@
-// --faults all-single / all-pairs and --max-fault-cases on margins, recommend and campaign; and
+// --faults all-single / all-pairs and --max-fault-cases on margins, recommend, compare and
+// campaign; and
 // margins, recommend and compare on a library vehicle (data/vehicles/library).
 #include <gtest/gtest.h>
 
+#include <set>
 #include <sstream>
 
 #include "cli_runner.h"
@@ -58,6 +60,20 @@ TEST(CliGeneratedFaults, RecommendAllPairsOnTheOctorotorAssessesOnePlusEightPlus
   EXPECT_EQ(names[3], "m3-failed");
   EXPECT_EQ(names[9], "m1-and-m2-failed");
   EXPECT_EQ(names[36], "m7-and-m8-failed");
+  EXPECT_NE(run.err.find("fault case 1/37 done: healthy ("), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("fault case 10/37 done: m1-and-m2-failed ("), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("fault case 37/37 done: m7-and-m8-failed ("), std::string::npos) << run.err;
+}
+
+TEST(CliGeneratedFaults, CompareAllSingleRunsHealthyAndEveryFailure) {
+  const std::string json = TempPath("compare.json");
+  const CommandRun run = Ftalloc("compare --vehicle " + Library("quadrotor_x") +
+                                 " --faults all-single --demands 2 --allocators active-set-sls --json " + json);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json out = nlohmann::json::parse(ReadAll(json));
+  std::set<std::string> cases;
+  for (const nlohmann::json& row : out["rows"]) cases.insert(row["fault_case"]);
+  EXPECT_EQ(cases, (std::set<std::string>{"healthy", "m1-failed", "m2-failed", "m3-failed", "m4-failed"}));
 }
 
 TEST(CliGeneratedFaults, CampaignDrawsOneGeneratedFailurePerCase) {
@@ -87,7 +103,8 @@ TEST(CliGeneratedFaults, CampaignDrawsOneGeneratedFailurePerCase) {
 }
 
 TEST(CliGeneratedFaults, BadKindAndTooManyCasesExitTwoNamingTheOption) {
-  for (const std::string& command : {"margins --vehicle ", "campaign --cases 2 -o /dev/null --vehicle "}) {
+  for (const std::string& command :
+       {"margins --vehicle ", "compare --vehicle ", "campaign --cases 2 -o /dev/null --vehicle "}) {
     const CommandRun bad = Ftalloc(command + Library("quadrotor_x") + " --faults all-triples");
     EXPECT_EQ(bad.exit_code, 2) << command;
     EXPECT_NE(bad.err.find("--faults: expected all-single or all-pairs"), std::string::npos) << bad.err;

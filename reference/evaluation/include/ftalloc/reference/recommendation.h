@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -19,6 +20,8 @@ struct RecommendOptions {
   std::vector<std::string> fault_cases;  // names in the vehicle file, or "healthy"; empty: all
   FaultModel fault_model = FaultModel::kEffectivenessAware;
   std::vector<std::string> allocators;   // empty: every registered allocator
+  // Called after each fault case is assessed by every allocator: (done, total, its name).
+  std::function<void(int done, int total, const std::string& fault_case)> on_fault_case;
 };
 
 struct AllocatorAssessment {
