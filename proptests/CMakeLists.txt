@@ -9,7 +9,7 @@
 set(FTALLOC_PROPERTY_CASES 300 CACHE STRING "rapidcheck cases per property in ctest")
 add_library(ftalloc_proptest_main OBJECT support/property_main.cpp)
 target_link_libraries(ftalloc_proptest_main PRIVATE GTest::gtest)
-foreach(suite conformance_properties exact_demand_properties exact_float_properties exact_kkt_properties
+foreach(suite azimuth_properties conformance_properties exact_demand_properties exact_float_properties exact_kkt_properties
               exact_oracle_properties exact_warm_start_properties metamorphic_properties
               prioritized_properties warm_start_properties weight_properties)
   add_executable(${suite} ${suite}.cpp)

@@ -1,6 +1,7 @@
 #include "actuator_json.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "ftalloc/reference/json_reader.h"
 #include "ftalloc/reference/vehicle_format.h"
@@ -104,38 +105,81 @@ bool ParseControlSurface(const json& value, const std::string& path, Actuator* a
   return true;
 }
 
-// Fx and Fy as two thrusters at the same point; the disc |F| ≤ F_max becomes a box: the
-// inscribed square |Fx|, |Fy| ≤ F_max/√2 (never beyond the disc) or the circumscribed one.
+// The azimuth's commands: fixed-direction thrusters at `position` with bounds ±half_side.
+// inscribed_square / circumscribed_box: Fx and Fy ("<name>.Fx", "<name>.Fy"), half_side F/√2
+// or F. inscribed_polygon with `sides` = 2p: p commands "<name>.F<θ>" along θ_k = k·180°/p, each
+// ±F·sin(π/2p); their sum spans the regular 2p-gon inscribed in the disc |F| ≤ max_thrust.
+struct AzimuthCommands {
+  std::vector<double> angles_deg;
+  bool named_xy = true;
+  double half_side = 0.0;
+};
+
+bool ReadAzimuthApproximation(const json& value, const std::string& path, double max_thrust, AzimuthCommands* out,
+                              std::string* error) {
+  std::string approximation = "inscribed_square";
+  if (value.contains("approximation") &&
+      !ReadString(value["approximation"], JsonPath(path, "approximation"), &approximation, error)) {
+    return false;
+  }
+  if (approximation != "inscribed_polygon" && value.contains("sides")) {
+    *error = JsonPath(path, "sides") + ": only with \"approximation\": \"inscribed_polygon\"";
+    return false;
+  }
+  if (approximation == "inscribed_square" || approximation == "circumscribed_box") {
+    out->angles_deg = {0.0, 90.0};
+    out->half_side = approximation == "inscribed_square" ? max_thrust / std::sqrt(2.0) : max_thrust;
+    return true;
+  }
+  if (approximation != "inscribed_polygon") {
+    *error = JsonPath(path, "approximation") + ": \"" + approximation +
+             "\" is not inscribed_square, inscribed_polygon or circumscribed_box";
+    return false;
+  }
+  double sides = 8.0;
+  if (value.contains("sides") && !ReadFiniteNumber(value["sides"], JsonPath(path, "sides"), &sides, error)) return false;
+  if (sides != std::floor(sides) || sides < 4 || sides > 36 || static_cast<int>(sides) % 2 != 0) {
+    *error = JsonPath(path, "sides") + ": must be an even whole number from 4 to 36";
+    return false;
+  }
+  const int commands = static_cast<int>(sides) / 2;
+  for (int k = 0; k < commands; ++k) out->angles_deg.push_back(180.0 * k / commands);
+  out->named_xy = false;
+  out->half_side = max_thrust * std::sin(M_PI / sides);
+  return true;
+}
+
+std::string AzimuthCommandName(const std::string& name, const AzimuthCommands& commands, std::size_t k) {
+  if (commands.named_xy) return name + (k == 0 ? ".Fx" : ".Fy");
+  char angle[32];
+  std::snprintf(angle, sizeof angle, ".F%g", commands.angles_deg[k]);
+  return name + angle;
+}
+
 bool ParseAzimuthThruster(const json& value, const std::string& path, const std::string& name,
                           std::vector<Actuator>* out, std::string* error) {
   Eigen::Vector3d position;
   double max_thrust = 0.0;
-  std::string approximation = "inscribed_square";
+  AzimuthCommands commands;
   if (!ReadVector3(value["position"], JsonPath(path, "position"), &position, error) ||
       !ReadPositive(value["max_thrust"], JsonPath(path, "max_thrust"), &max_thrust, error) ||
-      (value.contains("approximation") &&
-       !ReadString(value["approximation"], JsonPath(path, "approximation"), &approximation, error))) {
+      !ReadAzimuthApproximation(value, path, max_thrust, &commands, error)) {
     return false;
   }
-  double half_side = 0.0;
-  if (approximation == "inscribed_square") {
-    half_side = max_thrust / std::sqrt(2.0);
-  } else if (approximation == "circumscribed_box") {
-    half_side = max_thrust;
-  } else {
-    *error = JsonPath(path, "approximation") + ": \"" + approximation +
-             "\" is not inscribed_square or circumscribed_box";
-    return false;
-  }
-  for (int component = 0; component < 2; ++component) {
+  for (std::size_t k = 0; k < commands.angles_deg.size(); ++k) {
+    const double angle = commands.angles_deg[k] * M_PI / 180.0;
     Actuator a;
-    a.name = name + (component == 0 ? ".Fx" : ".Fy");
+    a.name = AzimuthCommandName(name, commands, k);
+    a.physical_actuator = name;
     a.type = ActuatorType::kThruster;
     a.unit = "N";
     a.position = position;
-    a.direction = component == 0 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-    a.lower = -half_side;
-    a.upper = half_side;
+    // Exact axis directions at 0° and 90°, so the square's columns are e_x and e_y.
+    a.direction = k == 0 ? Eigen::Vector3d::UnitX()
+                  : commands.angles_deg[k] == 90.0 ? Eigen::Vector3d::UnitY()
+                                                   : Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.0);
+    a.lower = -commands.half_side;
+    a.upper = commands.half_side;
     out->push_back(a);
   }
   return true;

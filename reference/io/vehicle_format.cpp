@@ -20,7 +20,7 @@ const std::vector<FormatObject>& VehicleFormatObjects() {
        {"name", "type", "position", "axis", "thrust_coefficient", "moment_coefficient", "lower", "upper"}},
       {"control_surface", {"name", "type", "torque", "force", "lower", "upper"},
        {"name", "type", "torque", "lower", "upper"}},
-      {"azimuth_thruster", {"name", "type", "position", "max_thrust", "approximation"},
+      {"azimuth_thruster", {"name", "type", "position", "max_thrust", "approximation", "sides"},
        {"name", "type", "position", "max_thrust"}},
       {"fault_case", {"name", "health"}, {"name", "health"}},
       {"health", {"effectiveness", "range", "stuck"}, {}},

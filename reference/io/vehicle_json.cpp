@@ -171,6 +171,16 @@ bool ParseHealth(const json& value, const std::string& path, ActuatorHealth* h, 
   return true;
 }
 
+// The columns a health entry names: one command, or every command of an azimuth thruster.
+std::vector<int> HealthColumns(const Vehicle& vehicle, const std::string& name) {
+  if (const int index = vehicle.ActuatorIndex(name); index >= 0) return {index};
+  std::vector<int> columns;
+  for (int j = 0; j < vehicle.actuator_count(); ++j) {
+    if (vehicle.actuators[static_cast<std::size_t>(j)].physical_actuator == name) columns.push_back(j);
+  }
+  return columns;
+}
+
 bool ParseFaultCase(const json& value, const std::string& path, const Vehicle& vehicle, FaultCase* out,
                     std::string* error) {
   if (!value.is_object()) {
@@ -189,12 +199,14 @@ bool ParseFaultCase(const json& value, const std::string& path, const Vehicle& v
   }
   for (const auto& [actuator, entry] : health.items()) {
     const std::string entry_path = JsonPath(path, "health." + actuator);
-    const int index = vehicle.ActuatorIndex(actuator);
-    if (index < 0) {
+    const std::vector<int> columns = HealthColumns(vehicle, actuator);
+    if (columns.empty()) {
       *error = entry_path + ": no actuator of that name";
       return false;
     }
-    if (!ParseHealth(entry, entry_path, &fault.health[static_cast<std::size_t>(index)], error)) return false;
+    for (int column : columns) {
+      if (!ParseHealth(entry, entry_path, &fault.health[static_cast<std::size_t>(column)], error)) return false;
+    }
   }
   *out = std::move(fault);
   return true;

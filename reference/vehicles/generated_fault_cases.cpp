@@ -3,14 +3,6 @@
 namespace ftalloc::reference {
 namespace {
 
-// "<name>.Fx" / "<name>.Fy" → "<name>" (the azimuth thruster's two commands); else "".
-std::string AzimuthName(const std::string& column_name) {
-  const std::size_t n = column_name.size();
-  if (n < 4 || column_name[n - 3] != '.' || column_name[n - 2] != 'F') return "";
-  if (column_name[n - 1] != 'x' && column_name[n - 1] != 'y') return "";
-  return column_name.substr(0, n - 3);
-}
-
 FaultCase FailedCase(const Vehicle& vehicle, const std::vector<const PhysicalActuator*>& failed) {
   FaultCase fault;
   fault.health.resize(static_cast<std::size_t>(vehicle.actuator_count()));
@@ -38,12 +30,11 @@ bool ParseGeneratedFaults(const std::string& name, GeneratedFaults* out) {
 std::vector<PhysicalActuator> PhysicalActuators(const Vehicle& vehicle) {
   std::vector<PhysicalActuator> out;
   for (int j = 0; j < vehicle.actuator_count(); ++j) {
-    const std::string& name = vehicle.actuators[static_cast<std::size_t>(j)].name;
-    const std::string azimuth = AzimuthName(name);
-    if (!azimuth.empty() && !out.empty() && out.back().name == azimuth) {
+    const Actuator& a = vehicle.actuators[static_cast<std::size_t>(j)];
+    if (!a.physical_actuator.empty() && !out.empty() && out.back().name == a.physical_actuator) {
       out.back().columns.push_back(j);
     } else {
-      out.push_back({azimuth.empty() ? name : azimuth, {j}});
+      out.push_back({a.physical_actuator.empty() ? a.name : a.physical_actuator, {j}});
     }
   }
   return out;

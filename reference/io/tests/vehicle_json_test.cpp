@@ -175,7 +175,55 @@ TEST(VehicleJson, AzimuthThrusterIsTwoCommandsBoxedInsideOrAroundItsDisc) {
   ASSERT_TRUE(ParseVehicle(j, "v.json", &v, &error)) << error;
   EXPECT_DOUBLE_EQ(v.actuators[0].upper, 100.0);
   j["actuators"][0]["approximation"] = "octagon";
-  EXPECT_REFUSED(j, "actuators[0].approximation: \"octagon\" is not inscribed_square or circumscribed_box");
+  EXPECT_REFUSED(j, "actuators[0].approximation: \"octagon\" is not inscribed_square, inscribed_polygon or "
+                    "circumscribed_box");
+  j["actuators"][0]["approximation"] = "circumscribed_box";
+  j["actuators"][0]["sides"] = 8;
+  EXPECT_REFUSED(j, "actuators[0].sides: only with \"approximation\": \"inscribed_polygon\"");
+}
+
+// sides = 2p: p commands along θ_k = k·180°/p, each ±F sin(π/2p); their sum is the regular
+// 2p-gon with its vertices on the disc (circumradius F, inradius F cos(π/2p)).
+TEST(VehicleJson, AzimuthInscribedPolygonIsHalfAsManyCommandsAsSides) {
+  json azimuth = {{"name", "az"},       {"type", "azimuth_thruster"},       {"position", {-30, -5, 0}},
+                  {"max_thrust", 100.0}, {"approximation", "inscribed_polygon"}};
+  json j = {{"name", "v"}, {"axes", {"X", "Y", "N"}}, {"actuators", {azimuth}}};
+  Vehicle v;
+  std::string error;
+  ASSERT_TRUE(ParseVehicle(j, "v.json", &v, &error)) << error;  // default: an octagon
+  ASSERT_EQ(v.actuator_count(), 4);
+  const char* names[] = {"az.F0", "az.F45", "az.F90", "az.F135"};
+  const Eigen::MatrixXd B = v.Effectiveness();
+  for (int k = 0; k < 4; ++k) {
+    const Actuator& a = v.actuators[static_cast<std::size_t>(k)];
+    EXPECT_EQ(a.name, names[k]);
+    EXPECT_EQ(a.physical_actuator, "az");
+    EXPECT_DOUBLE_EQ(a.upper, 100.0 * std::sin(M_PI / 8));
+    EXPECT_DOUBLE_EQ(a.lower, -a.upper);
+    const double angle = k * M_PI / 4;
+    EXPECT_NEAR(B(0, k), std::cos(angle), 1e-15);
+    EXPECT_NEAR(B(1, k), std::sin(angle), 1e-15);
+    EXPECT_NEAR(B(2, k), -30.0 * std::sin(angle) + 5.0 * std::cos(angle), 1e-13);  // r_x d_y − r_y d_x
+  }
+  // A vertex of the octagon (every command at its bound, signs of cos(θ_k − 22.5°)) is on the disc.
+  Eigen::Vector2d vertex = Eigen::Vector2d::Zero();
+  for (int k = 0; k < 4; ++k) vertex += v.actuators[static_cast<std::size_t>(k)].upper * B.block<2, 1>(0, k) *
+                                        (std::cos(k * M_PI / 4 - M_PI / 8) > 0 ? 1.0 : -1.0);
+  EXPECT_NEAR(vertex.norm(), 100.0, 1e-12);
+  j["actuators"][0]["sides"] = 12;
+  ASSERT_TRUE(ParseVehicle(j, "v.json", &v, &error)) << error;
+  EXPECT_EQ(v.actuator_count(), 6);
+  EXPECT_EQ(v.actuators[1].name, "az.F30");
+  for (const json sides : {json(7), json(2), json(38), json(8.5), json("8")}) {
+    j["actuators"][0]["sides"] = sides;
+    EXPECT_FALSE(ParseVehicle(j, "v.json", &v, &error)) << sides;
+    EXPECT_NE(error.find("actuators[0].sides: "), std::string::npos) << error;
+  }
+  // A health entry may name the azimuth: it applies to every one of its commands.
+  j["actuators"][0]["sides"] = 8;
+  j["fault_cases"] = {{{"name", "az failed"}, {"health", {{"az", {{"effectiveness", 0.0}}}}}}};
+  ASSERT_TRUE(ParseVehicle(j, "v.json", &v, &error)) << error;
+  for (const ActuatorHealth& h : v.fault_cases[0].health) EXPECT_EQ(h.effectiveness, 0.0);
 }
 
 TEST(VehicleJson, RawMatrixGivesBBoundsAndNamesAsWritten) {

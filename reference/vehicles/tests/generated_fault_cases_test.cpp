@@ -60,6 +60,23 @@ TEST(GeneratedFaultCases, AnAzimuthsTwoCommandsFailTogether) {
   EXPECT_EQ(cases[14].name, "azimuth-forward-and-azimuth-aft-failed");
 }
 
+TEST(GeneratedFaultCases, AnInscribedPolygonAzimuthsCommandsFailTogether) {
+  Vehicle v;
+  std::string error;
+  const nlohmann::json j = {{"name", "v"},
+                            {"axes", {"X", "Y", "N"}},
+                            {"actuators",
+                             {{{"name", "bow"}, {"type", "thruster"}, {"position", {30, 0, 0}}, {"direction", {0, 1, 0}},
+                               {"lower", -1}, {"upper", 1}},
+                              {{"name", "az"}, {"type", "azimuth_thruster"}, {"position", {-30, 0, 0}},
+                               {"max_thrust", 2}, {"approximation", "inscribed_polygon"}, {"sides", 12}}}}};
+  ASSERT_TRUE(ParseVehicle(j, "v.json", &v, &error)) << error;
+  const std::vector<PhysicalActuator> physical = PhysicalActuators(v);
+  ASSERT_EQ(physical.size(), 2u);
+  EXPECT_EQ(physical[1].name, "az");
+  EXPECT_EQ(physical[1].columns, (std::vector<int>{1, 2, 3, 4, 5, 6}));
+}
+
 TEST(GeneratedFaultCases, RefusesMoreThanTheLimitNamingTheCount) {
   const Vehicle v = Library("octorotor_coaxial");
   std::vector<FaultCase> cases;

@@ -13,8 +13,9 @@ enum class GeneratedFaults { kAllSingle, kAllPairs };
 // "all-single" or "all-pairs"; false for any other name.
 bool ParseGeneratedFaults(const std::string& name, GeneratedFaults* out);
 
-// The physical actuators: an azimuth thruster's two commands <name>.Fx and <name>.Fy are one
-// actuator (both fail together); every other column is one. Names and column indices.
+// The physical actuators: an azimuth thruster's commands (<name>.Fx and <name>.Fy, or the
+// polygon's <name>.F<θ>; Actuator::physical_actuator) are one actuator and fail together; every
+// other column is one. Names and column indices.
 struct PhysicalActuator {
   std::string name;
   std::vector<int> columns;

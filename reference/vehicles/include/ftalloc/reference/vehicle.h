@@ -40,6 +40,9 @@ struct Actuator {
   Eigen::Matrix<double, 6, 1> column = Eigen::Matrix<double, 6, 1>::Zero();  // kFixedColumn only
   double lower = 0.0, upper = 0.0;  // command bounds (N or rad)
   const char* unit = "N";           // "N", "rad", or "1" (normalized commands)
+  // The physical actuator this column is one command of (an azimuth thruster's name on each of
+  // its commands: they fail together); empty: the column is an actuator of its own.
+  std::string physical_actuator;
 };
 
 struct FaultCase {
