@@ -1,6 +1,6 @@
 // Per-solve latency of every registered allocator on the problem sets of problem_families.h
-// (random WLS families, cold sets and warm trajectories; the vehicles of data/ with their fault
-// cases), beside the in-run baselines of baselines.h, with the deterministic counters of
+// (random WLS families, cold sets and warm trajectories; the vehicles of data/vehicles and of
+// the library, data/vehicles/library, with their fault cases), beside the in-run baselines of baselines.h, with the deterministic counters of
 // cycle_census.h. Counters (state.counters, so in the JSON):
 //   p50_ns p90_ns p99_ns p999_ns max_ns   per-solve latency percentiles (ns)
 //   <baseline>_p50_ns, <baseline>_p99_ns  the baselines, timed interleaved with the allocator
@@ -173,6 +173,7 @@ void RegisterAll(bool short_mode) {
     }
   }
   for (ProblemSet& set : VehicleSets()) sets.push_back(std::make_shared<const ProblemSet>(std::move(set)));
+  for (ProblemSet& set : LibraryVehicleSets()) sets.push_back(std::make_shared<const ProblemSet>(std::move(set)));
   for (const auto& entry : reference::AllAllocators().entries()) {
     for (const auto& set : sets) {
       const std::string name = entry.name + "/" + set->name;

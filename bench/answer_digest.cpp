@@ -73,6 +73,7 @@ std::vector<Sequence> BenchmarkSequences() {
     for (bool trajectory : {false, true}) sets.push_back(RandomFamily(size.axes, size.actuators, trajectory));
   }
   for (ProblemSet& set : VehicleSets()) sets.push_back(std::move(set));
+  for (ProblemSet& set : LibraryVehicleSets()) sets.push_back(std::move(set));
   std::vector<Sequence> sequences;
   for (const ProblemSet& set : sets) {
     Sequence sequence{set.name, {}};
@@ -129,24 +130,29 @@ std::map<std::string, std::string> Digests(const std::vector<Sequence>& sequence
   return digests;
 }
 
-// The entries of `recorded` that `now` differs from, lacks or adds; 0 when none.
-int ReportChanges(const std::map<std::string, std::string>& recorded, const std::map<std::string, std::string>& now) {
-  int changes = 0;
+struct Changes {
+  int changed = 0, missing = 0, added = 0;
+  int total() const { return changed + missing + added; }
+};
+
+// The entries of `recorded` that `now` differs from or lacks, and those it adds, each printed.
+Changes ReportChanges(const std::map<std::string, std::string>& recorded,
+                      const std::map<std::string, std::string>& now) {
+  Changes changes;
   for (const auto& [key, digest] : recorded) {
     const auto found = now.find(key);
     if (found == now.end()) {
       std::cout << "missing  " << key << "\n";
+      ++changes.missing;
     } else if (found->second != digest) {
       std::cout << "changed  " << key << "\n";
-    } else {
-      continue;
+      ++changes.changed;
     }
-    ++changes;
   }
   for (const auto& [key, digest] : now) {
     if (recorded.count(key) == 0) {
       std::cout << "new      " << key << "\n";
-      ++changes;
+      ++changes.added;
     }
   }
   return changes;
@@ -194,9 +200,10 @@ int Run(int argc, char** argv) {
       previous[key] = digest.get<std::string>();
     }
   }
-  const int changes = ReportChanges(previous, digests);
-  std::cout << changes << " of " << previous.size() << " recorded sequences changed\n";
-  return changes == 0 ? 0 : 1;
+  const Changes changes = ReportChanges(previous, digests);
+  std::cout << changes.changed << " of " << previous.size() << " recorded sequences changed, " << changes.missing
+            << " missing, " << changes.added << " new\n";
+  return changes.total() == 0 ? 0 : 1;
 }
 
 }  // namespace

@@ -88,4 +88,10 @@ std::vector<ProblemSet> VehicleSets(int demands_per_kind, const std::string& veh
   return sets;
 }
 
+std::vector<ProblemSet> LibraryVehicleSets(int demands_per_kind) {
+  std::vector<ProblemSet> sets = VehicleSets(demands_per_kind, std::string(FTALLOC_DATA_DIR) + "/vehicles/library");
+  for (ProblemSet& set : sets) set.name.replace(0, std::string("vehicle/").size(), "library/");
+  return sets;
+}
+
 }  // namespace ftalloc::bench

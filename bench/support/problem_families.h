@@ -9,6 +9,7 @@
 //   fault model, γ = 1e6): demands interleaved attainable / boundary / unattainable
 //   (reference::MakeDemands). Seed: kVehicleSeed + 1000·vehicle + 10·fault case + demand kind
 //   (std::mt19937_64), vehicle and fault case numbered from 0 in file order, "healthy" first.
+//   The library (data/vehicles/library) likewise, its vehicles numbered from 0 among themselves.
 #pragma once
 
 #include <Eigen/Core>
@@ -51,5 +52,7 @@ ProblemSet RandomFamily(int axes, int actuators, bool trajectory, int demands = 
 // Throws std::runtime_error when a vehicle file does not load: the benchmark cannot run then.
 std::vector<ProblemSet> VehicleSets(int demands_per_kind = kVehicleDemandsPerKind,
                                     const std::string& vehicles_directory = "");
+// The same for the vehicle library (data/vehicles/library), named "library/<vehicle>/<case>".
+std::vector<ProblemSet> LibraryVehicleSets(int demands_per_kind = kVehicleDemandsPerKind);
 
 }  // namespace ftalloc::bench
