@@ -16,6 +16,7 @@
 #include "ftalloc/reference/paper_claims.h"
 #include "ftalloc/reference/recommendation.h"
 #include "ftalloc/reference/scenario_runner.h"
+#include "vehicle_arguments.h"
 
 namespace ftalloc::cli {
 namespace {
@@ -141,11 +142,19 @@ ProducerResult ProduceAccuracy(const ReportInputs& inputs, const Registry& regis
 
 ProducerResult ProduceSimulations(const ReportInputs& inputs, const Registry& registry, const std::string& out,
                                   nlohmann::json* manifest) {
+  if (inputs.scenario_files.empty()) {  // not asked for: no simulation/, no claims
+    (*manifest)["options"]["figure_scenarios"] = nlohmann::json::array();
+    (*manifest)["files"]["scenarios"] = nlohmann::json::array();
+    (*manifest)["files"]["claims"] = nullptr;
+    std::fprintf(stderr, "ftalloc report: simulate: no scenarios asked for (--scenarios); skipped\n");
+    return {};
+  }
   std::vector<reference::Scenario> scenarios;
   for (const std::string& file : inputs.scenario_files) {
     reference::Scenario s;
     std::string error;
     if (!reference::LoadScenario(file, registry, &s, &error)) return Fail(kExitInvalidInput, "--scenarios: " + error);
+    PrintVehicleWarnings("report", s.vehicle_warnings);
     scenarios.push_back(std::move(s));
   }
   std::vector<std::string> figure_scenarios;

@@ -15,7 +15,7 @@ namespace ftalloc::cli {
 
 struct ReportInputs {
   std::vector<reference::Vehicle> vehicles;
-  std::vector<std::string> scenario_files;
+  std::vector<std::string> scenario_files;  // empty: no closed-loop section
   // Scenario names whose figure runs get CSV time series. Unless figure_scenarios_given, only
   // those of the list that are simulated (by scenario name).
   std::vector<std::string> figure_scenarios;
@@ -49,7 +49,8 @@ ProducerResult ProduceRecommendations(const ReportInputs& inputs, const Registry
 ProducerResult ProduceAccuracy(const ReportInputs& inputs, const Registry& registry, const std::string& out,
                                nlohmann::json* manifest);
 // Every run of every scenario (metrics JSON per scenario), CSVs of the figure runs of the figure
-// scenarios, and the paper-claims table (claims.md, claims.json).
+// scenarios, and the paper-claims table (claims.md, claims.json). No scenario files: nothing is
+// run and the manifest records files.scenarios = [] and files.claims = null.
 ProducerResult ProduceSimulations(const ReportInputs& inputs, const Registry& registry, const std::string& out,
                                   nlohmann::json* manifest);
 

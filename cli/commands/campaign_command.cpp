@@ -122,8 +122,10 @@ int RunCampaign(CampaignArguments& arguments) {
     std::cerr << "ftalloc campaign: " << error << '\n';
     return kExitInternalFailure;
   }
-  std::cout << "shard " << shard_index << "/" << shard_count << ": " << writer.written() << " record(s) written, "
-            << records.size() << " in " << path << '\n'
+  std::string names;
+  for (const reference::Vehicle& v : runner.vehicles()) names += (names.empty() ? "" : ", ") + v.name;
+  std::cout << "vehicle(s) " << names << "; shard " << shard_index << "/" << shard_count << ": " << writer.written()
+            << " record(s) written, " << records.size() << " in " << path << '\n'
             << reference::CampaignSummary(records, runner.options().allocators);
   if (violations > 0) {
     std::cerr << "ftalloc campaign: " << violations << " command(s) outside their bounds\n";

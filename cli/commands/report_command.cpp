@@ -31,7 +31,8 @@ const std::vector<std::string> kPaperFigureRuns = {"no-ft", "pi-unconstrained", 
 struct ReportArguments {
   std::string out = "reports/out";
   VehicleArguments vehicles;
-  std::vector<std::string> scenario_files;  // default: every data/scenarios/*.json
+  bool vehicles_given = false;              // --vehicle or --vehicles on the command line
+  std::vector<std::string> scenario_files;  // default: every data/scenarios/*.json unless vehicles_given
   std::vector<std::string> figure_scenarios;
   bool figure_scenarios_given = false;
   std::string bench_json;
@@ -72,6 +73,21 @@ int RunProcess(const std::vector<std::string>& argv) {
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
 
+// What the page says of each vehicle: its name, axes, actuators and fault cases.
+nlohmann::json VehiclesToJson(const std::vector<reference::Vehicle>& vehicles) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const reference::Vehicle& v : vehicles) {
+    nlohmann::json axes = nlohmann::json::array(), actuators = nlohmann::json::array(),
+                   fault_cases = nlohmann::json::array();
+    for (reference::Axis axis : v.axes) axes.push_back(reference::AxisName(axis));
+    for (const reference::Actuator& actuator : v.actuators) actuators.push_back(actuator.name);
+    for (const reference::FaultCase& c : v.fault_cases) fault_cases.push_back(c.name);
+    list.push_back({{"name", v.name}, {"description", v.description}, {"axes", axes}, {"actuators", actuators},
+                    {"fault_cases", fault_cases}});
+  }
+  return list;
+}
+
 int Invalid(const std::string& message) {
   std::cerr << "ftalloc report: " << message << '\n';
   return kExitInvalidInput;
@@ -92,8 +108,15 @@ int RunReport(ReportArguments& a) {
     return Invalid("--bench-json: " + a.bench_json + " is not a file");
   }
   if (int code = LoadVehicleArguments("report", a.vehicles, &a.inputs.vehicles); code != kExitOk) return code;
-  a.inputs.scenario_files = a.scenario_files.empty() ? ShippedScenarios() : a.scenario_files;
-  if (a.inputs.scenario_files.empty()) return Invalid("--scenarios: no scenario files in " FTALLOC_DATA_DIR "/scenarios");
+  // The paper's closed-loop scenarios simulate its AUV: on other vehicles they run only when asked.
+  if (!a.scenario_files.empty()) {
+    a.inputs.scenario_files = a.scenario_files;
+  } else if (!a.vehicles_given) {
+    a.inputs.scenario_files = ShippedScenarios();
+    if (a.inputs.scenario_files.empty()) return Invalid("--scenarios: no scenario files in " FTALLOC_DATA_DIR "/scenarios");
+  } else if (a.figure_scenarios_given) {
+    return Invalid("--figure-scenarios: no scenarios are simulated (with --vehicle or --vehicles, name them with --scenarios)");
+  }
   a.inputs.figure_runs = kPaperFigureRuns;
   a.inputs.figure_scenarios_given = a.figure_scenarios_given;
   a.inputs.figure_scenarios = a.figure_scenarios_given ? a.figure_scenarios : kPaperFigureScenarios;
@@ -117,6 +140,7 @@ int RunReport(ReportArguments& a) {
                                {"figure_scenarios", a.inputs.figure_scenarios},
                                {"figure_runs", a.inputs.figure_runs},
                                {"scenario_files", a.inputs.scenario_files}}},
+                             {"vehicles", VehiclesToJson(a.inputs.vehicles)},
                              {"files", nlohmann::json::object()}};
   const Registry& registry = Registry::Global();
   // Scenarios first: a bad scenario file or figure scenario fails before minutes of other work.
@@ -162,15 +186,18 @@ void AddReportCommand(CLI::App& app, int* exit_code, int argc, char** argv) {
   for (int i = 0; i < argc; ++i) a->command_line.emplace_back(argv[i]);
   CLI::App* report = app.add_subcommand(
       "report",
-      "Run compare, margins, recommend (per vehicle), the pseudo-inverse accuracy study and the closed-loop\n"
-      "scenarios on the shipped data, write their result files (JSON with provenance, CSV time series of the\n"
-      "figure runs) into --out, then draw\n"
+      "Run compare, margins, recommend (per vehicle) and the pseudo-inverse accuracy study on the vehicles\n"
+      "(default: the shipped ones) and the closed-loop scenarios with the paper's claims (default: the paper's,\n"
+      "data/scenarios/*.json; with --vehicle or --vehicles only those given with --scenarios), write their\n"
+      "result files (JSON with provenance, CSV time series of the figure runs) into --out, then draw\n"
       "report.html, report.md and the figures from those files (scripts/report/make_report.py, matplotlib).\n"
       "Progress on standard error. Exit 2 on bad arguments or inputs, 1 when a result cannot be written or\n"
       "the generator fails; no page is left behind on failure.");
   report->add_option("--out", a->out, "Output directory")->capture_default_str();
   AddVehicleOptions(report, &a->vehicles);
-  report->add_option("--scenarios", a->scenario_files, "Scenario files to simulate (default: data/scenarios/*.json)")
+  report->add_option("--scenarios", a->scenario_files,
+                     "Closed-loop scenario files to simulate, with the paper's claims (default: data/scenarios/*.json,\n"
+                     "the paper's AUV, when neither --vehicle nor --vehicles is given; none otherwise)")
       ->check(CLI::ExistingFile);
   report->add_option("--figure-scenarios", a->figure_scenarios,
                      "Scenarios drawn as figures, by name (comma-separated; default: thruster_abrupt,\n"
@@ -199,7 +226,10 @@ void AddReportCommand(CLI::App& app, int* exit_code, int argc, char** argv) {
                      "latency percentiles and tables go into the page (default: none; compare's timings)");
   report->add_option("--python", a->python, "Python with matplotlib")->capture_default_str();
   report->add_option("--generator", a->generator, "The page generator")->capture_default_str();
-  report->callback([a, exit_code] { *exit_code = RunReport(*a); });
+  report->callback([a, exit_code, report] {
+    a->vehicles_given = report->count("--vehicle") + report->count("--vehicles") > 0;
+    *exit_code = RunReport(*a);
+  });
 }
 
 }  // namespace ftalloc::cli

@@ -13,6 +13,7 @@
 #include "ftalloc/reference/paper_claims.h"
 #include "ftalloc/reference/scenario_runner.h"
 #include "output_option.h"
+#include "vehicle_arguments.h"
 
 namespace ftalloc::cli {
 namespace {
@@ -87,6 +88,7 @@ int RunSimulate(const SimulateOptions& options) {
       std::cerr << "ftalloc simulate: " << error << '\n';
       return kExitInvalidInput;
     }
+    PrintVehicleWarnings("simulate", s.vehicle_warnings);
     scenarios.push_back(std::move(s));
   }
   const auto start = std::chrono::steady_clock::now();

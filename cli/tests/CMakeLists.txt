@@ -9,6 +9,15 @@ foreach(test_name cli_test simulate_cli_test cli_campaign_test cli_margins_test 
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# Every command on every library and example vehicle: one test per vehicle file and kind of check.
+add_executable(cli_every_vehicle_test cli_every_vehicle_test.cpp)
+target_link_libraries(cli_every_vehicle_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(cli_every_vehicle_test PRIVATE FTALLOC_BINARY="$<TARGET_FILE:ftalloc>"
+                                                          FTALLOC_DATA_DIR="${FTALLOC_DATA_DIR}"
+                                                          FTALLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(cli_every_vehicle_test ftalloc)
+gtest_discover_tests(cli_every_vehicle_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 300)
+
 # ftalloc report: one small run (fixture report_small) that the tests below read.
 set(FTALLOC_REPORT_SMALL_DIR ${CMAKE_CURRENT_BINARY_DIR}/report_small)
 add_test(NAME report_small_run

@@ -75,6 +75,23 @@ TEST(CliSimulate, BadScenarioExitsTwoAndNamesTheField) {
   EXPECT_NE(run.err.find("runs[1].allocator"), std::string::npos) << run.err;
 }
 
+TEST(CliSimulate, PrintsTheVehicleLoadersWarningsAndRuns) {
+  nlohmann::json vehicle = nlohmann::json::parse(ReadAll(std::string(FTALLOC_DATA_DIR) + "/vehicles/paper_auv.json"));
+  nlohmann::json spare = vehicle["actuators"][4];  // a rudder fin that lifts nothing: a zero column of B
+  spare["name"] = "spare-fin";
+  spare["lift_coefficient"] = 0.0;
+  vehicle["actuators"].push_back(spare);
+  vehicle["fault_cases"] = nlohmann::json::array();
+  nlohmann::json j = ShortScenario();
+  j["vehicle"] = Write("spare_fin_vehicle.json", vehicle);
+  j["duration"] = 4.0;
+  j["faults"][0]["start"] = 3.0;
+  const CommandRun run = Ftalloc("simulate --quiet " + Write("spare_fin.json", j));
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("ftalloc simulate: warning: "), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("actuator \"spare-fin\": its column of B is zero"), std::string::npos) << run.err;
+}
+
 TEST(CliSimulate, MissingFileAndMalformedJsonExitTwo) {
   EXPECT_EQ(Ftalloc("simulate /nonexistent/scenario.json").exit_code, 2);
   const std::string path = TempPath("malformed.json");

@@ -263,7 +263,7 @@ bool ParseScenario(const json& value, const std::string& directory, const Regist
   if (!ReadString(value["vehicle"], path + ".vehicle", &vehicle, error)) return false;
   s.vehicle_file = std::filesystem::path(vehicle).is_absolute() ? vehicle
                                                                  : (std::filesystem::path(directory) / vehicle).string();
-  if (!LoadVehicle(s.vehicle_file, &s.vehicle, error)) {
+  if (!LoadVehicle(s.vehicle_file, &s.vehicle, error, &s.vehicle_warnings)) {
     *error = path + ".vehicle: " + *error;
     return false;
   }

@@ -43,14 +43,25 @@ def _allocator_colors(allocators):
     return {a: cmap(i % 20) for i, a in enumerate(sorted(allocators))}
 
 
+def _panels(count, width, height, per_row=3):
+    """One panel per vehicle, at most per_row to a row; returns (figure, panels in order); spare ones hidden."""
+    columns = min(count, per_row)
+    rows = (count + columns - 1) // columns
+    fig, grid = plt.subplots(rows, columns, figsize=(width * columns, height * rows), squeeze=False)
+    panels = [ax for row in grid for ax in row]
+    for ax in panels[count:]:
+        ax.set_visible(False)
+    return fig, panels[:count]
+
+
 def latency_cdf_compare(inputs, out_dir):
     rows = inputs.compare["rows"]
     vehicles = list(dict.fromkeys(r["vehicle"] for r in rows))
     allocators = sorted({r["allocator"] for r in rows})
     colors = _allocator_colors(allocators)
-    fig, axes = plt.subplots(1, len(vehicles), figsize=(6.5 * len(vehicles), 5.0), squeeze=False)
+    fig, panels = _panels(len(vehicles), 6.5, 5.0)
     counts = {}
-    for ax, vehicle in zip(axes[0], vehicles):
+    for ax, vehicle in zip(panels, vehicles):
         top = 0.5
         for a in allocators:
             samples = np.sort([s for r in rows if r["vehicle"] == vehicle and r["allocator"] == a
@@ -69,7 +80,7 @@ def latency_cdf_compare(inputs, out_dir):
     if not counts:
         plt.close(fig)
         return None
-    axes[0][-1].legend(fontsize=7, loc="lower right")
+    panels[-1].legend(fontsize=7, loc="lower right")
     fig.tight_layout()
     n = min(counts.values())
     caption = ("Latency CDF per allocator from the compare run: compare.json rows[].latency_samples_us "
@@ -146,8 +157,8 @@ def allocation_error(inputs, out_dir):
 
 def margins(inputs, out_dir):
     vehicles = inputs.margins["vehicles"]
-    fig, axes = plt.subplots(1, len(vehicles), figsize=(6.0 * len(vehicles), 4.6), squeeze=False)
-    for ax, vehicle in zip(axes[0], vehicles):
+    fig, panels = _panels(len(vehicles), 6.0, 4.6)
+    for ax, vehicle in zip(panels, vehicles):
         cases = [c["fault_case"] for c in vehicle["cases"]]
         y = np.arange(len(cases))
         ax.barh(y - 0.2, [100 * c["attainable_share"] for c in vehicle["cases"]], height=0.4, label="attainable set")
@@ -159,7 +170,7 @@ def margins(inputs, out_dir):
         ax.set_xlabel("healthy demands still attainable, %")
         ax.set_title(vehicle["vehicle"])
         ax.grid(True, axis="x", alpha=0.3)
-    axes[0][0].legend(fontsize=8, loc="lower right")
+    panels[0].legend(fontsize=8, loc="lower right")
     fig.tight_layout()
     caption = ("Fault-tolerance margins: margins.json vehicles[].cases[].attainable_share and boundary_share "
                "(decided by active-set-sls, status exact).")

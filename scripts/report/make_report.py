@@ -4,7 +4,8 @@
   /usr/bin/python3 scripts/report/make_report.py reports/out
 
 reads DIR/report_inputs.json and every file it names (compare, margins, recommend per vehicle,
-simulation metrics and time series, paper claims, the accuracy study, optionally a benchmark run), checks them, and
+simulation metrics and time series and the paper claims when scenarios were simulated, the accuracy study,
+optionally a benchmark run), checks them, and
 writes DIR/figures/*.png, DIR/report.html and DIR/report.md. Nothing is computed that is not in
 those files; every table and figure names its source. Exit 0 on success; 2 with the file named
 when an input is missing or malformed (no page is written then); 1 on a failure to write.
@@ -37,7 +38,7 @@ def load_vehicle(scenario):
 
 
 def build_sections(inputs, figure_dir):
-    sections = []
+    sections = [("vehicles", "Vehicles", "", [("table", tables.vehicles_table(inputs))])]
     selection = tables.selection_tables(inputs)
     sections.append(("selection", "Which allocator: the selection per vehicle",
                      "From ftalloc recommend on each vehicle: ranked by exactness when healthy, then under the fault "
@@ -70,6 +71,27 @@ def build_sections(inputs, figure_dir):
                      [("figure", figures.margins(inputs, figure_dir))] + [("table", t)
                                                                           for t in tables.margins_tables(inputs)]))
 
+    sections += closed_loop_sections(inputs, figure_dir)
+    sections.append(("accuracy", "Deployment numerics: which pseudo-inverse, in which precision",
+                     "ftalloc accuracy: each implementation of eq. 37 (eigen-decomposition, SVD, COD, Cholesky, "
+                     "precomputed; double and float32) from well-conditioned B to near singular, and on each vehicle "
+                     "and its fault cases, some of which remove an axis.",
+                     [("figure", figures.accuracy(inputs, figure_dir)), ("table", tables.accuracy_table(inputs))]))
+    if inputs.bench is not None:
+        sections.append(("bench", "Benchmark tables", "", [("table", t) for t in tables.bench_tables(inputs)]))
+    sections.append(("sources", "Sources", "Every number above is in one of these files, beside this page; each "
+                     "carries the ftalloc version, git commit, machine and its inputs (bench.json: Google "
+                     "Benchmark's context).", [("table", tables.sources_table(inputs))]))
+    return sections
+
+
+def closed_loop_sections(inputs, figure_dir):
+    """The paper's closed loop: its figure scenarios, then its claims; one line when none was run."""
+    if not inputs.scenarios:
+        return [("scenarios", "Closed-loop scenarios: not run",
+                 "The closed-loop scenarios (the paper's AUV, data/scenarios/*.json) and the paper's claims were not "
+                 "run: with --vehicle or --vehicles, ftalloc report simulates only the scenario files given with "
+                 "--scenarios (e.g. --scenarios data/scenarios/*.json).", [])]
     figure_runs = inputs.manifest["options"].get("figure_runs", [])
     scenario_items = []
     by_name = {s["name"]: s for s in inputs.scenarios if s["figures"]}
@@ -80,25 +102,16 @@ def build_sections(inputs, figure_dir):
                            ("figure", figures.scenario_commands(scenario, figure_runs, vehicle, figure_dir)),
                            ("figure", figures.scenario_tracking(scenario, figure_runs, figure_dir)),
                            ("table", tables.scenario_table(scenario, figure_runs))]
-    sections.append(("scenarios", "The paper's scenarios (its Figures 5–13)",
-                     "Closed loop of the paper's Section 5 (REMUS 100 plant, T-S fuzzy PDC or SMC, allocator in the "
-                     "loop). Per fault scenario: τ demanded vs achieved, actuator commands, tracking error; the paper's "
-                     "variants: no-ft (pseudo-inverse + QP never told the fault), pi-unconstrained, pi-constrained "
-                     "(eq. 38), pi-qp (eqs. 39–42), pi-qp-smc. W_u = I as in the paper's eq. 37.",
-                     scenario_items))
-    sections.append(("claims", "The paper's claims", "Each claim of the paper against what the simulation measured.",
-                     [("table", tables.claims_table(inputs))]))
-    sections.append(("accuracy", "Deployment numerics: which pseudo-inverse, in which precision",
-                     "ftalloc accuracy: each implementation of eq. 37 (eigen-decomposition, SVD, COD, Cholesky, "
-                     "precomputed; double and float32) from well-conditioned B to near singular, and on the vehicles' "
-                     "fault cases, some of which remove an axis.",
-                     [("figure", figures.accuracy(inputs, figure_dir)), ("table", tables.accuracy_table(inputs))]))
-    if inputs.bench is not None:
-        sections.append(("bench", "Benchmark tables", "", [("table", t) for t in tables.bench_tables(inputs)]))
-    sections.append(("sources", "Sources", "Every number above is in one of these files, beside this page; each "
-                     "carries the ftalloc version, git commit, machine and its inputs (bench.json: Google "
-                     "Benchmark's context).", [("table", tables.sources_table(inputs))]))
-    return sections
+    intro = ("Closed loop of the paper's Section 5 (REMUS 100 plant, T-S fuzzy PDC or SMC, allocator in the loop). Per "
+             "fault scenario: τ demanded vs achieved, actuator commands, tracking error; the paper's variants: no-ft "
+             "(pseudo-inverse + QP never told the fault), pi-unconstrained, pi-constrained (eq. 38), pi-qp (eqs. "
+             "39–42), pi-qp-smc. W_u = I as in the paper's eq. 37.")
+    if not scenario_items:
+        intro += (f" Simulated: {', '.join(s['name'] for s in inputs.scenarios)}; none is drawn (--figure-scenarios "
+                  "names those to draw); their metrics are in the sources below.")
+    return [("scenarios", "The paper's scenarios (its Figures 5–13)", intro, scenario_items),
+            ("claims", "The paper's claims", "Each claim of the paper against what the simulation measured.",
+             [("table", tables.claims_table(inputs))])]
 
 
 def write_atomically(path, text):
@@ -132,7 +145,7 @@ def main(argv):
     p = inputs.manifest["provenance"]
     provenance = (f"ftalloc {p['ftalloc_version']}, commit {p['git_commit']}, {p['machine']}, {p['created_utc']}. "
                   f"Command: {' '.join(inputs.manifest['command'])}.")
-    title = "ftalloc report: fault-tolerant control allocation"
+    title = "ftalloc report: fault-tolerant control allocation for " + ", ".join(v["name"] for v in inputs.vehicles)
     html_sections = []
     for anchor, heading, intro, items in sections:
         fragments = [tables_html(item) if kind == "table" else html_page.figure_html(item) for kind, item in items]

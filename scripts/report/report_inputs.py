@@ -57,18 +57,22 @@ class Inputs:
         self.manifest_name = "report_inputs.json"
         self.manifest = load_json(directory, self.manifest_name)
         path = os.path.join(directory, self.manifest_name)
-        require(self.manifest, ["format", "provenance", "options", "files", "command"], path)
+        require(self.manifest, ["format", "provenance", "options", "files", "command", "vehicles"], path)
         if self.manifest["format"] != "ftalloc-report-inputs/1":
             raise InputError(f"{path}: format: expected ftalloc-report-inputs/1, got {self.manifest['format']!r}")
         files = self.manifest["files"]
         require(files, ["compare", "margins", "recommend", "scenarios", "claims", "accuracy"], path, "files")
         self.files = [("report inputs", self.manifest_name)]
+        self.vehicles = self._vehicles(self.manifest["vehicles"], path)
         self.compare = self._compare(files["compare"])
         self.margins = self._margins(files["margins"])
         self.recommend_files = list(files["recommend"])
         self.recommend = [self._recommend(name) for name in self.recommend_files]
-        self.claims = self._claims(files["claims"])
+        # No closed-loop section when no scenario was simulated (files.scenarios = [], claims = null).
+        self.claims = self._claims(files["claims"]) if files["claims"] is not None else None
         self.scenarios = [self._scenario(entry, path) for entry in files["scenarios"]]
+        if bool(self.scenarios) != (self.claims is not None):
+            raise InputError(f"{path}: files.claims: expected with scenarios and null without them")
         self.accuracy_file = files["accuracy"]
         self.accuracy = self._accuracy(files["accuracy"])
         if files.get("accuracy_csv"):
@@ -79,6 +83,13 @@ class Inputs:
 
     def path(self, name):
         return os.path.join(self.directory, name)
+
+    def _vehicles(self, vehicles, path):
+        if not isinstance(vehicles, list) or not vehicles:
+            raise InputError(f"{path}: vehicles: expected a non-empty array")
+        for i, vehicle in enumerate(vehicles):
+            require(vehicle, ["name", "description", "axes", "actuators", "fault_cases"], path, f"vehicles[{i}]")
+        return vehicles
 
     def _compare(self, name):
         document = load_json(self.directory, name)

@@ -33,6 +33,17 @@ def percent(fraction):
     return f"{100.0 * float(fraction):.1f}"
 
 
+def vehicles_table(inputs):
+    rows = [[v["name"], " ".join(v["axes"]), f"{len(v['actuators'])}: {', '.join(v['actuators'])}",
+             f"{len(v['fault_cases'])}: {', '.join(v['fault_cases'])}" if v["fault_cases"] else "0",
+             v["description"] or "—"] for v in inputs.vehicles]
+    return Table("vehicles", "The vehicles of this report", "report_inputs.json: vehicles[].name, axes, actuators, "
+                 "fault_cases, description",
+                 ["vehicle", "axes allocated", "actuators", "fault cases in the file", "description"], rows,
+                 "Axes: X Y Z forces (N), K M N moments about x, y, z (N·m), body frame. Every section below "
+                 "covers these vehicles, each with its own axes and fault cases.")
+
+
 def selection_tables(inputs):
     tables = []
     for document, name in zip(inputs.recommend, inputs.recommend_files):
@@ -89,16 +100,32 @@ def margins_tables(inputs):
         rows = []
         for case in vehicle["cases"]:
             row = [case["fault_case"], percent(case["attainable_share"]), percent(case["boundary_share"])]
-            for axis in case["axes"]:
-                row.append(f"{number(axis['pure_min'])} … {number(axis['pure_max'])}")
+            row += [span(axis["pure_min"], axis["pure_max"], axis) for axis in case["axes"]]
+            row += [span(axis["support_min"], axis["support_max"], axis) for axis in case["axes"]]
             rows.append(row)
         tables.append(Table(
             f"margins-{vehicle['vehicle']}", f"Fault-tolerance margins: {vehicle['vehicle']}",
-            "margins.json: vehicles[].cases[].attainable_share, boundary_share, axes[].pure_min, pure_max",
-            ["fault case", "attainable %", "boundary %"] + [f"pure {a}" for a in axes], rows,
+            "margins.json: vehicles[].cases[].attainable_share, boundary_share, axes[].pure_min, pure_max, "
+            "support_min, support_max",
+            ["fault case", "attainable %", "boundary %"] + [f"pure {a}" for a in axes] + [f"reach {a}" for a in axes],
+            rows,
             "Share of the healthy vehicle's attainable / boundary demands still attainable; per axis the largest "
-            "pure force (N) or moment (N·m) with every other axis at 0 (bisection on exact attainability)."))
+            "pure force (N) or moment (N·m) with every other axis at 0 (bisection on exact attainability), and its "
+            "reach: the extremes over the attainable set with the other axes free. Pure 0 … 0 beside a non-zero "
+            "reach: the axis moves only together with another (a rotor that only pushes yields no moment without "
+            "thrust)."))
     return tables
+
+
+def span(low, high, axis):
+    """"low … high", values within 1e-6 of the axis' reach shown as 0 (bisection noise)."""
+    reach = max(abs(float(axis["support_min"] or 0.0)), abs(float(axis["support_max"] or 0.0)))
+
+    def cell(value):
+        if value is None or math.isnan(float(value)):
+            return number(value)
+        return "0" if abs(float(value)) <= 1e-6 * reach else number(value)
+    return f"{cell(low)} … {cell(high)}"
 
 
 def claims_table(inputs):
@@ -196,7 +223,7 @@ def accuracy_table(inputs):
         f"Max ‖u − u_ref‖/‖u_ref‖ over {options['cases_per_family']} cases per family against a long-double "
         f"truncated SVD that drops σ ≤ {options['rank_threshold']:g} σ_max; [k/n]: cases where the implementation "
         f"kept another rank than the reference. Families: 6×{options['actuators']} B with σ_i = κ^(−i/5); vehicles: "
-        "every shipped vehicle nominal and per fault case. Where an implementation keeps the reference's rank but "
+        f"{', '.join(v['name'] for v in inputs.vehicles)}, nominal and per fault case. Where an implementation keeps the reference's rank but "
         "differs by far more than rounding (κ beyond the threshold), it truncated another subspace (a pivoted QR or "
         "Cholesky drops pivots, not singular directions). ns: median per allocate(), unpinned (bench/ for pinned "
         "latency).")

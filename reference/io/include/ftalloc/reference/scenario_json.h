@@ -18,6 +18,7 @@ struct Scenario {
   std::string description;
   std::string vehicle_file;  // as resolved (relative paths are relative to the scenario file)
   Vehicle vehicle;
+  std::vector<std::string> vehicle_warnings;  // the vehicle loader's (unreached axes, zero columns)
   SimulationConfig config;
   std::vector<AllocationRun> runs;  // "allocator": "*" already expanded to every registered one
   nlohmann::json input;             // the scenario as read, for the outputs' provenance
