@@ -44,14 +44,25 @@ def _allocator_colors(allocators):
 
 
 def _panels(count, width, height, per_row=3):
-    """One panel per vehicle, at most per_row to a row; returns (figure, panels in order); spare ones hidden."""
+    """One panel per vehicle, at most per_row to a row; returns (figure, panels in order, spare panels hidden)."""
     columns = min(count, per_row)
     rows = (count + columns - 1) // columns
     fig, grid = plt.subplots(rows, columns, figsize=(width * columns, height * rows), squeeze=False)
     panels = [ax for row in grid for ax in row]
     for ax in panels[count:]:
         ax.set_visible(False)
-    return fig, panels[:count]
+    return fig, panels[:count], panels[count:]
+
+
+def _legend(panels, spare, **options):
+    """The last panel's legend, in the first spare panel when there is one (not over a plot)."""
+    if not spare:
+        panels[-1].legend(**options)
+        return
+    handles, labels = panels[-1].get_legend_handles_labels()
+    spare[0].set_visible(True)
+    spare[0].axis("off")
+    spare[0].legend(handles, labels, loc="center", ncol=2, fontsize=options.get("fontsize", 7))
 
 
 def latency_cdf_compare(inputs, out_dir):
@@ -59,7 +70,7 @@ def latency_cdf_compare(inputs, out_dir):
     vehicles = list(dict.fromkeys(r["vehicle"] for r in rows))
     allocators = sorted({r["allocator"] for r in rows})
     colors = _allocator_colors(allocators)
-    fig, panels = _panels(len(vehicles), 6.5, 5.0)
+    fig, panels, spare = _panels(len(vehicles), 6.5, 5.0)
     counts = {}
     for ax, vehicle in zip(panels, vehicles):
         top = 0.5
@@ -80,7 +91,7 @@ def latency_cdf_compare(inputs, out_dir):
     if not counts:
         plt.close(fig)
         return None
-    panels[-1].legend(fontsize=7, loc="lower right")
+    _legend(panels, spare, fontsize=7, loc="lower right")
     fig.tight_layout()
     n = min(counts.values())
     caption = ("Latency CDF per allocator from the compare run: compare.json rows[].latency_samples_us "
@@ -157,7 +168,7 @@ def allocation_error(inputs, out_dir):
 
 def margins(inputs, out_dir):
     vehicles = inputs.margins["vehicles"]
-    fig, panels = _panels(len(vehicles), 6.0, 4.6)
+    fig, panels, _ = _panels(len(vehicles), 6.0, 4.6)
     for ax, vehicle in zip(panels, vehicles):
         cases = [c["fault_case"] for c in vehicle["cases"]]
         y = np.arange(len(cases))
