@@ -127,8 +127,8 @@ TEST_P(LibraryVehicle, ReportShowsThisVehicleAndLeavesThePaperClosedLoopOut) {
 INSTANTIATE_TEST_SUITE_P(Files, EveryVehicle, ::testing::ValuesIn(VehicleFiles({"library", "examples"})), TestName);
 INSTANTIATE_TEST_SUITE_P(Files, LibraryVehicle, ::testing::ValuesIn(VehicleFiles({"library"})), TestName);
 
-// With --vehicle, the closed loop runs only when named: --scenarios brings it back; drawing
-// figure scenarios with none simulated is refused.
+// With --vehicle or --vehicles, the closed loop runs only when named: --scenarios brings it back;
+// drawing figure scenarios with none simulated is refused. Without either, the paper's run.
 TEST(CliReportOnAVehicle, ScenariosRunOnlyWhenAskedFor) {
   const std::string out = TempPath("asked");
   const std::string fast = " --compare-demands 1 --margin-demands 2 --recommend-demands 1 --accuracy-cases 1"
@@ -138,6 +138,14 @@ TEST(CliReportOnAVehicle, ScenariosRunOnlyWhenAskedFor) {
   EXPECT_NE(run.err.find("--figure-scenarios: no scenarios are simulated"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("--scenarios"), std::string::npos) << run.err;
   EXPECT_FALSE(fs::exists(out + "/report.html"));
+  run = Ftalloc("report --out " + out + " --vehicles " + std::string(FTALLOC_DATA_DIR) +
+                "/vehicles/library --figure-scenarios thruster_abrupt");
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("--figure-scenarios: no scenarios are simulated"), std::string::npos) << run.err;
+  // Without --vehicle/--vehicles the paper's scenarios are loaded (and refused here before any run).
+  run = Ftalloc("report --out " + out + " --figure-scenarios no_such_scenario");
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("'no_such_scenario' is not one of the simulated scenarios"), std::string::npos) << run.err;
 
   nlohmann::json scenario =
       nlohmann::json::parse(ReadAll(std::string(FTALLOC_SOURCE_DIR) + "/cli/tests/data/report_thruster_abrupt.json"));

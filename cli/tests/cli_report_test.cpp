@@ -66,11 +66,14 @@ TEST(CliReport, SmallRunWritesThePageTheSummaryAndEveryFigureTheyReference) {
     EXPECT_NE(std::find(images.begin(), images.end(), name), images.end()) << name;
   }
   for (const std::string& name : images) EXPECT_TRUE(IsPng(kReport + "/figures/" + name)) << name;
-  for (const std::string id : {"selection-bluerov2-heavy", "selection-paper-auv", "allocation-error",
+  for (const std::string id : {"vehicles", "selection-bluerov2-heavy", "selection-paper-auv", "allocation-error",
                                 "margins-paper-auv", "paper-claims", "scenario-thruster_abrupt", "accuracy", "sources"}) {
     EXPECT_NE(html.find("<table id=\"" + id + "\""), std::string::npos) << id;
   }
   EXPECT_NE(html.find("Latency source: the compare run"), std::string::npos);
+  EXPECT_NE(html.find("<title>ftalloc report: fault-tolerant control allocation for bluerov2-heavy, paper-auv</title>"),
+            std::string::npos);
+  EXPECT_EQ(html.find("Closed-loop scenarios: not run"), std::string::npos);
 }
 
 TEST(CliReport, EveryNumberComesFromResultFilesWithProvenance) {
@@ -192,6 +195,23 @@ TEST(CliReport, GeneratorNamesAMissingFileOrFieldOrBadTimeSeries) {
   run = Generator(copy);
   EXPECT_EQ(run.exit_code, 2) << run.err;
   EXPECT_NE(run.err.find("claims.json: claims[0].verdict: missing"), std::string::npos) << run.err;
+
+  copy = CopyOfReport("vehicles");
+  nlohmann::json manifest = nlohmann::json::parse(ReadAll(copy + "/report_inputs.json"));
+  manifest.erase("vehicles");
+  WriteAll(copy + "/report_inputs.json", manifest.dump());
+  run = Generator(copy);
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("report_inputs.json: vehicles: missing"), std::string::npos) << run.err;
+
+  copy = CopyOfReport("claims_without_scenarios");
+  manifest = nlohmann::json::parse(ReadAll(copy + "/report_inputs.json"));
+  manifest["files"]["claims"] = nullptr;  // scenarios listed, claims not
+  WriteAll(copy + "/report_inputs.json", manifest.dump());
+  run = Generator(copy);
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("files.claims: expected with scenarios and null without them"), std::string::npos)
+      << run.err;
 
   copy = CopyOfReport("accuracy");
   nlohmann::json accuracy = nlohmann::json::parse(ReadAll(copy + "/accuracy.json"));
