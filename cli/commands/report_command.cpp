@@ -98,6 +98,20 @@ int Internal(const std::string& message) {
   return kExitInternalFailure;
 }
 
+// The paper's closed-loop scenarios simulate its AUV: with --vehicle or --vehicles they run only
+// when named with --scenarios.
+int ChooseScenarios(ReportArguments& a) {
+  if (!a.scenario_files.empty()) {
+    a.inputs.scenario_files = a.scenario_files;
+  } else if (!a.vehicles_given) {
+    a.inputs.scenario_files = ShippedScenarios();
+    if (a.inputs.scenario_files.empty()) return Invalid("--scenarios: no scenario files in " FTALLOC_DATA_DIR "/scenarios");
+  } else if (a.figure_scenarios_given) {
+    return Invalid("--figure-scenarios: no scenarios are simulated (with --vehicle or --vehicles, name them with --scenarios)");
+  }
+  return kExitOk;
+}
+
 int RunReport(ReportArguments& a) {
   const auto start = std::chrono::steady_clock::now();
   if (access(a.python.c_str(), X_OK) != 0) {
@@ -108,15 +122,7 @@ int RunReport(ReportArguments& a) {
     return Invalid("--bench-json: " + a.bench_json + " is not a file");
   }
   if (int code = LoadVehicleArguments("report", a.vehicles, &a.inputs.vehicles); code != kExitOk) return code;
-  // The paper's closed-loop scenarios simulate its AUV: on other vehicles they run only when asked.
-  if (!a.scenario_files.empty()) {
-    a.inputs.scenario_files = a.scenario_files;
-  } else if (!a.vehicles_given) {
-    a.inputs.scenario_files = ShippedScenarios();
-    if (a.inputs.scenario_files.empty()) return Invalid("--scenarios: no scenario files in " FTALLOC_DATA_DIR "/scenarios");
-  } else if (a.figure_scenarios_given) {
-    return Invalid("--figure-scenarios: no scenarios are simulated (with --vehicle or --vehicles, name them with --scenarios)");
-  }
+  if (int code = ChooseScenarios(a); code != kExitOk) return code;
   a.inputs.figure_runs = kPaperFigureRuns;
   a.inputs.figure_scenarios_given = a.figure_scenarios_given;
   a.inputs.figure_scenarios = a.figure_scenarios_given ? a.figure_scenarios : kPaperFigureScenarios;
