@@ -37,6 +37,8 @@ add_library(ftalloc_reference
   io/json_reader.cpp
   io/output_file.cpp
   io/problem_json.cpp
+  io/px4_params.cpp
+  io/px4_vehicle.cpp
   io/scenario_json.cpp
   io/actuator_json.cpp
   io/vehicle_csv.cpp

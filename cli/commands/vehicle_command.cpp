@@ -1,4 +1,4 @@
-// ftalloc vehicle check FILE... / ftalloc vehicle from-csv FILE -o vehicle.json
+// ftalloc vehicle check FILE... / from-csv FILE -o vehicle.json / import --px4 FILE -o vehicle.json
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "ftalloc/reference/px4_params.h"
 #include "ftalloc/reference/vehicle_csv.h"
 #include "ftalloc/reference/vehicle_json.h"
 #include "output_option.h"
@@ -19,6 +20,12 @@ struct FromCsvArguments {
   std::string csv_file;
   std::string out_file;
   reference::CsvVehicleOptions options;
+};
+
+struct ImportArguments {
+  std::string px4_file;
+  std::string out_file;
+  std::string name;
 };
 
 int RunCheck(const std::vector<std::string>& files) {
@@ -73,10 +80,38 @@ int RunFromCsv(FromCsvArguments arguments) {
                             [&](std::ostream& out) { out << vehicle.dump(2) << '\n'; });
 }
 
+// The written file is checked by the strict loader first: nothing is written unless it loads.
+int RunImport(const ImportArguments& arguments) {
+  std::ifstream file(arguments.px4_file);
+  if (!file) {
+    std::cerr << "ftalloc vehicle import: " << arguments.px4_file << ": cannot open\n";
+    return kExitInvalidInput;
+  }
+  std::stringstream text;
+  text << file.rdbuf();
+  reference::Px4ImportOptions options;
+  options.source = arguments.px4_file;
+  options.name = arguments.name.empty() ? std::filesystem::path(arguments.px4_file).stem().string() : arguments.name;
+  nlohmann::json vehicle;
+  std::string error;
+  std::vector<std::string> warnings;
+  reference::Vehicle checked;
+  const bool imported = reference::VehicleFromPx4(text.str(), options, &vehicle, &error, &warnings);
+  PrintVehicleWarnings("vehicle import", warnings);
+  warnings.clear();
+  if (!imported || !reference::ParseVehicle(vehicle, arguments.px4_file, &checked, &error, &warnings)) {
+    std::cerr << "ftalloc vehicle import: " << error << '\n';
+    return kExitInvalidInput;
+  }
+  PrintVehicleWarnings("vehicle import", warnings);
+  return WriteRequestedFile("vehicle import", "-o", arguments.out_file,
+                            [&](std::ostream& out) { out << vehicle.dump(2) << '\n'; });
+}
+
 }  // namespace
 
 void AddVehicleCommand(CLI::App& app, int* exit_code) {
-  CLI::App* vehicle = app.add_subcommand("vehicle", "Check vehicle files, or write one from a matrix B in CSV");
+  CLI::App* vehicle = app.add_subcommand("vehicle", "Check vehicle files, or write one from a matrix B in CSV or from PX4 parameters");
   vehicle->require_subcommand(1);
 
   auto files = std::make_shared<std::vector<std::string>>();
@@ -104,6 +139,19 @@ void AddVehicleCommand(CLI::App& app, int* exit_code) {
       ->delimiter(',')
       ->capture_default_str();
   from_csv->callback([arguments, exit_code] { *exit_code = RunFromCsv(*arguments); });
+
+  auto import_arguments = std::make_shared<ImportArguments>();
+  CLI::App* import = vehicle->add_subcommand(
+      "import",
+      "Write a vehicle file from PX4 parameters: a QGroundControl parameter export or an airframe script's\n"
+      "param set lines (CA_AIRFRAME 0 multirotor, 1 fixed-wing, 2 standard VTOL; docs/vehicles.md). Exit 2 on a\n"
+      "bad file, naming the line and the parameter.");
+  import->add_option("--px4", import_arguments->px4_file, "The PX4 parameter file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  import->add_option("-o,--out", import_arguments->out_file, "The vehicle file to write")->required();
+  import->add_option("--name", import_arguments->name, "The vehicle's name (default: the file's stem)");
+  import->callback([import_arguments, exit_code] { *exit_code = RunImport(*import_arguments); });
 }
 
 }  // namespace ftalloc::cli
