@@ -1,6 +1,7 @@
 // Vehicle files through the command line: every class of mistake exits 2 naming the file and
 // the JSON path of the bad field; warnings go to standard error and the command runs; every
-// example kind runs through margins; from-csv writes a file that loads.
+// example kind runs through margins; from-csv and import --px4 write files that load, and every
+// imported PX4 test airframe runs through compare, margins and recommend.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -13,6 +14,7 @@ namespace {
 using nlohmann::json;
 
 const std::string kExamples = std::string(FTALLOC_DATA_DIR) + "/vehicles/examples/";
+const std::string kPx4 = std::string(FTALLOC_DATA_DIR) + "/vehicles/px4/";
 
 json Valid() {
   json thruster = {{"name", "a"}, {"type", "thruster"}, {"position", {0, 1, 0}}, {"direction", {1, 0, 0}},
@@ -158,6 +160,92 @@ TEST(CliVehicle, FromCsvWritesAVehicleThatLoadsWithTheMatrixAndBounds) {
   EXPECT_NE(bad.err.find(csv + ":2, field 2: \"nope\" is not a finite number"), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(out));
   std::filesystem::remove(csv);
+}
+
+// Imports a PX4 test airframe to a temporary vehicle file; returns its path.
+std::string ImportPx4(const std::string& file) {
+  const std::string out = TempPath(file + ".json");
+  const CommandRun run = Ftalloc("vehicle import --px4 " + kPx4 + file + " -o " + out);
+  EXPECT_EQ(run.exit_code, 0) << file << "\n" << run.err;
+  EXPECT_TRUE(run.err.empty()) << file << ": " << run.err;
+  return out;
+}
+
+const char* const kPx4Airframes[] = {"quadrotor_x.params", "hexarotor_x.sh", "octorotor_coaxial.sh",
+                                     "standard_vtol.params"};
+
+TEST(CliVehicleImport, EachPx4AirframeImportsAndChecks) {
+  for (const char* file : kPx4Airframes) {
+    const std::string out = ImportPx4(file);
+    const CommandRun check = Ftalloc("vehicle check " + out);
+    EXPECT_EQ(check.exit_code, 0) << file << "\n" << check.err;
+    EXPECT_NE(check.out.find(" m1 "), std::string::npos) << check.out;
+    std::filesystem::remove(out);
+  }
+}
+
+TEST(CliVehicleImport, ImportIsDeterministicAndTakesTheName) {
+  const std::string first = ImportPx4("standard_vtol.params"), second = TempPath("vtol2.json");
+  ASSERT_EQ(Ftalloc("vehicle import --px4 " + kPx4 + "standard_vtol.params --name quadplane -o " + second).exit_code,
+            0);
+  json a = json::parse(ReadAll(first)), b = json::parse(ReadAll(second));
+  EXPECT_EQ(a["name"], "standard_vtol");
+  EXPECT_EQ(b["name"], "quadplane");
+  b["name"] = a["name"];
+  EXPECT_EQ(a.dump(), b.dump());
+  const std::string first_text = ReadAll(first);
+  EXPECT_EQ(first_text, ReadAll(ImportPx4("standard_vtol.params")));  // the same path, written again
+  std::filesystem::remove(first);
+  std::filesystem::remove(second);
+}
+
+TEST(CliVehicleImport, EachImportedAirframeRunsThroughCompareMarginsAndRecommend) {
+  for (const char* file : kPx4Airframes) {
+    const std::string out = ImportPx4(file);
+    for (const std::string command : {"compare --demands 2", "margins --demands 4 --faults all-single",
+                                      "recommend --demands 2"}) {
+      const CommandRun run = Ftalloc(command + " --vehicle " + out);
+      EXPECT_EQ(run.exit_code, 0) << file << ": " << command << "\n" << run.err;
+      EXPECT_FALSE(run.out.empty()) << file << ": " << command;
+    }
+    std::filesystem::remove(out);
+  }
+}
+
+// Exit 2 naming the line and the parameter; nothing is written.
+void ExpectImportRefused(const std::string& text, const std::string& named, const std::string& file_name = "p.sh") {
+  const std::string file = TempPath(file_name), out = TempPath("imported.json");
+  WriteAll(file, text);
+  const CommandRun run = Ftalloc("vehicle import --px4 " + file + " -o " + out);
+  EXPECT_EQ(run.exit_code, 2) << text << "\n" << run.err;
+  EXPECT_NE(run.err.find(file + named), std::string::npos) << "expected '" << named << "' in\n" << run.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove(file);
+}
+
+TEST(CliVehicleImport, BadPx4FilesExitTwoNamingLineAndParameter) {
+  ExpectImportRefused("param set CA_ROTOR_COUNT 4\nparam set CA_AIRFRAME 4\n",
+                      ":2: CA_AIRFRAME 4 (tailsitter VTOL) is not supported");
+  ExpectImportRefused("param set CA_ROTOR0_PX 0.2\n", ": CA_ROTOR_COUNT: not set");
+  ExpectImportRefused("1\t1\tCA_ROTOR_COUNT\t4\t6\n1\t1\tCA_ROTOR2_PY\tnan\t9\n",
+                      ":2: CA_ROTOR2_PY: \"nan\" is not a finite number", "p.params");
+  ExpectImportRefused("param set CA_ROTOR_COUNT 1\nparam set CA_ROTOR0_AZ 0\n",
+                      ":2: CA_ROTOR0_AX/AY/AZ: rotor 0's thrust axis is zero");
+  ExpectImportRefused("", ": empty: no parameters");
+  ExpectImportRefused("X, 1, 0\nN, 0, 1\n", ": neither a QGroundControl parameter file");
+}
+
+TEST(CliVehicleImport, ScriptIndexBeyondTheCountWarns) {
+  const std::string file = TempPath("beyond.sh"), out = TempPath("beyond.json");
+  WriteAll(file, "param set CA_ROTOR_COUNT 1\nparam set CA_ROTOR3_KM -0.05\n");
+  const CommandRun run = Ftalloc("vehicle import --px4 " + file + " -o " + out);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("ftalloc vehicle import: warning: " + file +
+                         ":2: CA_ROTOR3_KM: index 3 is beyond CA_ROTOR_COUNT 1; ignored"),
+            std::string::npos)
+      << run.err;
+  std::filesystem::remove(file);
+  std::filesystem::remove(out);
 }
 
 }  // namespace
