@@ -14,7 +14,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr int kMaxRotors = 12;   // PX4's NUM_ROTORS_MAX (8 before v1.14)
+constexpr int kMaxRotors = 12;   // PX4's NUM_ROTORS_MAX (8 in older releases)
 constexpr int kMaxSurfaces = 8;  // PX4's control surfaces MAX_COUNT
 
 enum Airframe { kMultirotor = 0, kFixedWing = 1, kStandardVtol = 2 };
