@@ -1,6 +1,8 @@
-// Every command on every vehicle of data/vehicles/library and data/vehicles/examples: compare,
-// margins, recommend, campaign and (library vehicles) report, each with a few demands, exit 0 and
-// an output that names the vehicle; the report is that vehicle's, without the paper's closed loop.
+// Every command on every vehicle of data/vehicles/library and data/vehicles/examples, and on each
+// PX4 airframe of data/vehicles/px4 as `vehicle import --px4` writes it: compare, margins,
+// recommend, campaign and (library and imported vehicles) report, each with a few demands, exit 0
+// and an output that names the vehicle; the report is that vehicle's, without the paper's
+// closed loop.
 // One ctest per vehicle file (gtest_discover_tests), so ctest -j runs them side by side.
 #include <gtest/gtest.h>
 
@@ -18,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct VehicleFile {
-  std::string kind;  // "library" or "examples"
+  std::string kind;  // "library", "examples" or "px4" (a parameter file, imported first)
   std::string path;
 };
 
@@ -27,7 +29,9 @@ std::vector<VehicleFile> VehicleFiles(const std::vector<std::string>& kinds) {
   for (const std::string& kind : kinds) {
     std::vector<std::string> paths;
     for (const auto& entry : fs::directory_iterator(std::string(FTALLOC_DATA_DIR) + "/vehicles/" + kind)) {
-      if (entry.path().extension() == ".json") paths.push_back(entry.path().string());
+      const std::string extension = entry.path().extension().string();
+      const bool wanted = kind == "px4" ? extension == ".params" || extension == ".sh" : extension == ".json";
+      if (wanted) paths.push_back(entry.path().string());
     }
     std::sort(paths.begin(), paths.end());
     for (const std::string& path : paths) files.push_back({kind, path});
@@ -44,8 +48,14 @@ std::string TestName(const ::testing::TestParamInfo<VehicleFile>& info) {
 class EveryVehicle : public ::testing::TestWithParam<VehicleFile> {
  protected:
   void SetUp() override {
-    name_ = nlohmann::json::parse(ReadAll(GetParam().path))["name"].get<std::string>();
-    vehicle_ = " --vehicle " + GetParam().path;
+    std::string path = GetParam().path;
+    if (GetParam().kind == "px4") {
+      path = TempPath(fs::path(path).stem().string() + ".imported.json");
+      const CommandRun run = Ftalloc("vehicle import --px4 " + GetParam().path + " -o " + path);
+      ASSERT_EQ(run.exit_code, 0) << run.err;
+    }
+    name_ = nlohmann::json::parse(ReadAll(path))["name"].get<std::string>();
+    vehicle_ = " --vehicle " + path;
   }
   // The run succeeded without a loader warning (the shipped files have none).
   void ExpectClean(const CommandRun& run, const std::string& command) {
@@ -124,8 +134,9 @@ TEST_P(LibraryVehicle, ReportShowsThisVehicleAndLeavesThePaperClosedLoopOut) {
   fs::remove_all(out);
 }
 
-INSTANTIATE_TEST_SUITE_P(Files, EveryVehicle, ::testing::ValuesIn(VehicleFiles({"library", "examples"})), TestName);
-INSTANTIATE_TEST_SUITE_P(Files, LibraryVehicle, ::testing::ValuesIn(VehicleFiles({"library"})), TestName);
+INSTANTIATE_TEST_SUITE_P(Files, EveryVehicle, ::testing::ValuesIn(VehicleFiles({"library", "examples", "px4"})),
+                         TestName);
+INSTANTIATE_TEST_SUITE_P(Files, LibraryVehicle, ::testing::ValuesIn(VehicleFiles({"library", "px4"})), TestName);
 
 // With --vehicle or --vehicles, the closed loop runs only when named: --scenarios brings it back;
 // drawing figure scenarios with none simulated is refused. Without either, the paper's run.
