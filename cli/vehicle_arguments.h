@@ -8,12 +8,14 @@
 
 #include "commands.h"
 #include "ftalloc/reference/vehicle_json.h"
+#include "priority_option.h"
 
 namespace ftalloc::cli {
 
 struct VehicleArguments {
   std::string directory = std::string(FTALLOC_DATA_DIR) + "/vehicles";
   std::vector<std::string> files;  // when given, replace the directory
+  std::string priorities;          // --priorities, for the commands that add it (AddPriorityOption)
 };
 
 inline void AddVehicleOptions(CLI::App* command, VehicleArguments* arguments) {
@@ -30,7 +32,8 @@ inline void PrintVehicleWarnings(const std::string& command, const std::vector<s
 }
 
 // Loads the files, or every vehicle of the directory when there are none, printing the loader's
-// warnings. Returns kExitOk, or kExitInvalidInput after printing "ftalloc <command>: --vehicle…: <reason>".
+// warnings, then applies --priorities. Returns kExitOk, or kExitInvalidInput after printing
+// "ftalloc <command>: --vehicle…: <reason>" (or the --priorities error).
 inline int LoadVehicleArguments(const std::string& command, const VehicleArguments& arguments,
                                 std::vector<reference::Vehicle>* vehicles) {
   std::string error;
@@ -48,7 +51,7 @@ inline int LoadVehicleArguments(const std::string& command, const VehicleArgumen
                 << '\n';
       return kExitInvalidInput;
     }
-    return kExitOk;
+    return ApplyPriorityOption(command, arguments.priorities, vehicles);
   }
   for (const std::string& file : arguments.files) {
     reference::Vehicle v;
@@ -61,7 +64,7 @@ inline int LoadVehicleArguments(const std::string& command, const VehicleArgumen
     }
     vehicles->push_back(std::move(v));
   }
-  return kExitOk;
+  return ApplyPriorityOption(command, arguments.priorities, vehicles);
 }
 
 }  // namespace ftalloc::cli

@@ -33,6 +33,7 @@ add_library(ftalloc_reference
   evaluation/paper_claims.cpp
   evaluation/recommendation.cpp
   # io: the JSON formats, output files that are complete or absent, provenance
+  io/axis_priorities.cpp
   io/build_info.cpp
   io/json_reader.cpp
   io/output_file.cpp

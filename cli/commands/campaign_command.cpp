@@ -174,6 +174,7 @@ void AddCampaignCommand(CLI::App& app, int* exit_code) {
       "or an --output of another campaign; 1 if a command leaves its bounds.\n"
       "`ftalloc campaign merge OUT IN...` combines shard files.");
   AddVehicleOptions(campaign, &arguments->vehicles);
+  AddPriorityOption(campaign, &arguments->vehicles.priorities);
   campaign->add_option("--allocators", arguments->campaign.allocators, "Allocators to run (default: all)")
       ->delimiter(',');
   campaign->add_option("--cases", arguments->campaign.cases, "Number of cases of the whole campaign")

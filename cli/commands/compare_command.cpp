@@ -57,6 +57,7 @@ void AddCompareCommand(CLI::App& app, int* exit_code) {
       "and demand set (attainable, boundary, unattainable); print a summary and optionally write\n"
       "every row with provenance to JSON and CSV. Exits 1 if any command leaves its bounds.");
   AddVehicleOptions(compare, &options->vehicles);
+  AddPriorityOption(compare, &options->vehicles.priorities);
   compare->add_option("--allocators", options->comparison.allocators, "Allocators to compare (default: all)")
       ->delimiter(',');
   compare->add_option("--demands", options->comparison.demands_per_set, "Demands per set")

@@ -6,6 +6,7 @@
 #include "fault_arguments.h"
 #include "option_checks.h"
 #include "output_option.h"
+#include "priority_option.h"
 #include "ftalloc/reference/recommendation.h"
 #include "ftalloc/reference/vehicle_json.h"
 
@@ -15,6 +16,7 @@ namespace {
 struct RecommendArguments {
   std::string vehicle_file = std::string(FTALLOC_DATA_DIR) + "/vehicles/paper_auv.json";
   std::string json_file;
+  std::string priorities;
   std::string fault_model = "effectiveness-aware";
   int max_fault_cases = kDefaultMaxFaultCases;
   reference::RecommendOptions recommend;
@@ -51,6 +53,9 @@ int RunRecommend(RecommendArguments& arguments) {
     return kExitInvalidInput;
   }
   if (int code = GenerateRequestedFaults(&arguments, &vehicle); code != kExitOk) return code;
+  std::vector<reference::Vehicle> prioritized = {std::move(vehicle)};
+  if (int code = ApplyPriorityOption("recommend", arguments.priorities, &prioritized); code != kExitOk) return code;
+  vehicle = std::move(prioritized[0]);
   if (int code = ParseFaultModelOption("recommend", arguments.fault_model, &arguments.recommend.fault_model);
       code != kExitOk) {
     return code;
@@ -77,6 +82,7 @@ void AddRecommendCommand(CLI::App& app, int* exit_code) {
       "demand sets; median and p99). Allocators whose p99 exceeds --latency-budget-us, or that leave their\n"
       "bounds, are listed as excluded with the reason. Exit 2 on a bad vehicle, fault case or allocator.");
   recommend->add_option("--vehicle", arguments->vehicle_file, "Vehicle file")->capture_default_str();
+  AddPriorityOption(recommend, &arguments->priorities);
   recommend->add_option("--latency-budget-us", arguments->recommend.latency_budget_us,
                         "Largest p99 latency of one allocate() allowed, µs")
       ->capture_default_str()

@@ -170,6 +170,7 @@ void AddReportCommand(CLI::App& app, int* exit_code, int argc, char** argv) {
       "the generator fails; no page is left behind on failure.");
   report->add_option("--out", a->out, "Output directory")->capture_default_str();
   AddVehicleOptions(report, &a->vehicles);
+  AddPriorityOption(report, &a->vehicles.priorities);
   report->add_option("--scenarios", a->scenario_files, "Scenario files to simulate (default: data/scenarios/*.json)")
       ->check(CLI::ExistingFile);
   report->add_option("--figure-scenarios", a->figure_scenarios,

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "ftalloc/reference/axis_priorities.h"
 #include "ftalloc/reference/json_reader.h"
 #include "ftalloc/reference/problem_json.h"
 #include "ftalloc/registry.h"
@@ -13,12 +14,26 @@ namespace {
 struct SolveOptions {
   std::string allocator;
   std::string file;
+  std::string priorities;  // --priorities, replacing each problem's "priorities"
   bool compact = false;
 };
 
+// Each problem's AllocatorConfig: its "priorities", or --priorities read against its rows.
+bool ConfigsFor(const SolveOptions& options, const std::vector<Problem>& problems,
+                std::vector<std::vector<int>>* axis_priorities, std::string* error) {
+  for (std::size_t i = 0; i < problems.size() && !options.priorities.empty(); ++i) {
+    const auto rows = reference::ProblemPriorityRows(static_cast<int>(problems[i].B.rows()));
+    if (!reference::ParseAxisPriorityText(options.priorities, "--priorities", rows, &(*axis_priorities)[i], error)) {
+      if (problems.size() > 1) *error = "problems[" + std::to_string(i) + "]: " + *error;
+      return false;
+    }
+  }
+  return true;
+}
+
 int RunSolve(const SolveOptions& options) {
-  std::unique_ptr<Allocator> allocator = Registry::Global().Create(options.allocator);
-  if (allocator == nullptr) {
+  const RegisteredAllocator* entry = Registry::Global().Find(options.allocator);
+  if (entry == nullptr) {
     std::cerr << "ftalloc solve: --allocator: unknown allocator '" << options.allocator
               << "'; `ftalloc list` shows the registered ones\n";
     return kExitInvalidInput;
@@ -26,16 +41,23 @@ int RunSolve(const SolveOptions& options) {
   nlohmann::json input;
   std::string error;
   std::vector<Problem> problems;
+  std::vector<std::vector<int>> axis_priorities;
   bool was_array = false;
   if (!reference::LoadJsonFile(options.file, &input, &error) ||
-      !reference::ParseProblems(input, &problems, &was_array, &error)) {
+      !reference::ParseProblems(input, &problems, &was_array, &error, &axis_priorities) ||
+      !ConfigsFor(options, problems, &axis_priorities, &error)) {
     std::cerr << "ftalloc solve: " << error << '\n';
     return kExitInvalidInput;
   }
   int exit_code = kExitOk;
   nlohmann::json results = nlohmann::json::array();
   Solution solution;  // reused: a warm-starting allocator keeps its state across the array
+  std::unique_ptr<Allocator> allocator;
   for (std::size_t i = 0; i < problems.size(); ++i) {
+    // A new allocator (warm start lost) only where the priorities change along the array.
+    if (allocator == nullptr || axis_priorities[i] != axis_priorities[i - 1]) {
+      allocator = entry->Create({axis_priorities[i]});
+    }
     const Status status = allocator->allocate(problems[i], &solution);
     results.push_back(reference::SolutionToJson(allocator->name(), solution));
     const std::string where = was_array ? "problems[" + std::to_string(i) + "]" : "problem";
@@ -72,11 +94,17 @@ void AddSolveCommand(CLI::App& app, int* exit_code) {
       "Output per problem: {\"allocator\", \"status\": exact|best-effort|max-iterations|invalid-input|\n"
       "numerical-failure, \"u\", \"tau_achieved\", \"iterations\", \"message\", \"rank\",\n"
       "\"unreachable_axes\"}, an array when the input is an array. A warm-starting allocator keeps\n"
-      "its state across the problems of one array, in order.\n"
+      "its state across the problems of one array, in order (anew where \"priorities\" change).\n"
+      "priorities (prioritized-allocation, warm-prioritized-allocation; others ignore it): groups of\n"
+      "rows, highest priority first, each row by index or, with 6 rows, by X Y Z K M N:\n"
+      "[[\"Z\",\"K\",\"M\"],[\"N\"]], or a level per row {\"Z\": 0, \"N\": 1}; rows named nowhere come last.\n"
       "Exit status: 0 when every problem was processed (best-effort counts as processed), 2 on\n"
       "invalid input (reason on standard error), 1 on an internal numerical failure.");
   solve->add_option("--allocator,-a", options->allocator, "Allocator name (see `ftalloc list`)")->required();
   solve->add_option("file", options->file, "Problem file (JSON); - reads standard input")->required();
+  solve->add_option("--priorities", options->priorities,
+                    "Row groups for the prioritized allocators, highest first: ';' between groups, ',' between\n"
+                    "rows (indices, or X..N with 6 rows), e.g. \"Z,K,M;N\"; replaces the problems' \"priorities\"");
   solve->add_flag("--compact", options->compact, "Print the result on one line");
   solve->callback([options, exit_code] { *exit_code = RunSolve(*options); });
 }

@@ -1,5 +1,6 @@
 foreach(test_name cli_test simulate_cli_test cli_campaign_test cli_margins_test cli_recommend_test cli_output_test
-                  cli_hostile_input_test cli_input_validation_test cli_vehicle_test cli_generated_faults_test)
+                  cli_hostile_input_test cli_input_validation_test cli_vehicle_test cli_generated_faults_test
+                  cli_priorities_test)
   add_executable(${test_name} ${test_name}.cpp)
   target_link_libraries(${test_name} PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(${test_name} PRIVATE FTALLOC_BINARY="$<TARGET_FILE:ftalloc>"

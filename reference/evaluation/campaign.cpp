@@ -82,6 +82,7 @@ nlohmann::json CampaignIdentity(const std::vector<Vehicle>& vehicles, const Camp
   for (const Vehicle& v : vehicles) {
     vehicle_list.push_back({{"name", v.name}, {"B", ToJson(v.Effectiveness())}, {"lower", ToJson(v.Lower())},
                             {"upper", ToJson(v.Upper())}});
+    if (!v.axis_priority.empty()) vehicle_list.back()["axis_priority"] = v.axis_priority;  // shards must agree
     if (!options.draw_fault_cases) continue;
     nlohmann::json& cases = vehicle_list.back()["fault_cases"] = nlohmann::json::array();
     for (const FaultCase& f : v.fault_cases) cases.push_back({{"name", f.name}, {"health", HealthToJson(f.health)}});
@@ -136,7 +137,7 @@ std::vector<nlohmann::json> CampaignRunner::Run(std::int64_t index, const std::v
   bool built = false;
   for (std::size_t a = 0; a < entries_.size(); ++a) {
     if (a < skip_allocator.size() && skip_allocator[a]) continue;
-    std::unique_ptr<Allocator> allocator = entries_[a]->create();
+    std::unique_ptr<Allocator> allocator = entries_[a]->Create({vehicle.axis_priority});
     Solution solution;
     const auto start = std::chrono::steady_clock::now();
     const Status status = allocator->allocate(problem, &solution);

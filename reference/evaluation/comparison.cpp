@@ -17,11 +17,12 @@ namespace {
 
 constexpr DemandKind kKinds[] = {DemandKind::kAttainable, DemandKind::kBoundary, DemandKind::kUnattainable};
 
-ComparisonRow MeasureSet(const std::string& allocator_name, const RegisteredAllocator& entry, Problem problem,
-                         const std::vector<Eigen::VectorXd>& demands, bool keep_latency_samples) {
+ComparisonRow MeasureSet(const std::string& allocator_name, const RegisteredAllocator& entry,
+                         const AllocatorConfig& config, Problem problem, const std::vector<Eigen::VectorXd>& demands,
+                         bool keep_latency_samples) {
   ComparisonRow row;
   row.allocator = allocator_name;
-  std::unique_ptr<Allocator> allocator = entry.create();  // fresh warm-start state per set
+  std::unique_ptr<Allocator> allocator = entry.Create(config);  // fresh warm-start state per set
   EffectiveProblemBuilder faulted;
   faulted.Build(problem);
   Solution solution;
@@ -81,7 +82,8 @@ bool RunComparison(const std::vector<Vehicle>& vehicles, const ComparisonOptions
             options.seed ^ std::hash<std::string>{}(vehicle.name + "/" + fault_name + "/" + DemandKindName(kind));
         const auto demands = MakeDemands(problem, kind, options.demands_per_set, seed);
         for (const std::string& name : names) {
-          ComparisonRow row = MeasureSet(name, *registry.Find(name), problem, demands, options.keep_latency_samples);
+          ComparisonRow row = MeasureSet(name, *registry.Find(name), {vehicle.axis_priority}, problem, demands,
+                                         options.keep_latency_samples);
           row.vehicle = vehicle.name;
           row.fault_case = fault_name;
           row.demand_kind = DemandKindName(kind);

@@ -103,7 +103,7 @@ bool Recommend(const Vehicle& vehicle, const RecommendOptions& options, const Re
     double healthy_sum = 0.0, fault_sum = 0.0;
     int healthy_count = 0, fault_count = 0;
     for (DemandSet& set : sets) {
-      auto allocator = registry.Create(name);
+      auto allocator = registry.Create(name, {vehicle.axis_priority});
       EffectiveProblemBuilder faulted;
       faulted.Build(set.problem);
       Solution solution;

@@ -4,6 +4,7 @@
 #include <limits>
 #include <set>
 
+#include "ftalloc/reference/axis_priorities.h"
 #include "ftalloc/reference/json_reader.h"
 
 namespace ftalloc::reference {
@@ -56,7 +57,8 @@ bool ReadRateLimits(const json& value, const std::string& path, Eigen::VectorXd*
 
 }  // namespace
 
-bool ParseProblem(const json& value, const std::string& path, Problem* out, std::string* error) {
+bool ParseProblem(const json& value, const std::string& path, Problem* out, std::string* error,
+                  std::vector<int>* axis_priority) {
   if (!value.is_object()) {
     *error = path + ": expected a problem object, got " + std::string(value.type_name());
     return false;
@@ -114,6 +116,8 @@ bool ParseProblem(const json& value, const std::string& path, Problem* out, std:
         }
         p.fault_model = *model;
       }
+    } else if (key == "priorities") {
+      // read below, once B gives the number of rows
     } else if (key == "name" || key == "comment" || key == "notes" || key == "seed" || key == "source" ||
                key == "open_defect" || key == "open_exactness_defect") {
       // Descriptive fields kept by regression files; not part of the problem.
@@ -123,21 +127,29 @@ bool ParseProblem(const json& value, const std::string& path, Problem* out, std:
     }
     if (!ok) return false;
   }
+  std::vector<int> levels;
+  if (value.contains("priorities") &&
+      !ParseAxisPriorities(value["priorities"], path + ".priorities", ProblemPriorityRows(static_cast<int>(p.B.rows())),
+                           &levels, error)) {
+    return false;
+  }
+  if (axis_priority != nullptr) *axis_priority = std::move(levels);
   *out = std::move(p);
   return true;
 }
 
-bool ParseProblems(const json& value, std::vector<Problem>* out, bool* was_array, std::string* error) {
+bool ParseProblems(const json& value, std::vector<Problem>* out, bool* was_array, std::string* error,
+                   std::vector<std::vector<int>>* axis_priorities) {
   out->clear();
   *was_array = value.is_array();
-  if (!value.is_array()) {
-    out->emplace_back();
-    return ParseProblem(value, "problem", &out->back(), error);
+  const std::size_t count = value.is_array() ? value.size() : 1;
+  out->resize(count);
+  std::vector<std::vector<int>> levels(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::string path = *was_array ? "problems[" + std::to_string(i) + "]" : "problem";
+    if (!ParseProblem(*was_array ? value[i] : value, path, &(*out)[i], error, &levels[i])) return false;
   }
-  out->resize(value.size());
-  for (std::size_t i = 0; i < value.size(); ++i) {
-    if (!ParseProblem(value[i], "problems[" + std::to_string(i) + "]", &(*out)[i], error)) return false;
-  }
+  if (axis_priorities != nullptr) *axis_priorities = std::move(levels);
   return true;
 }
 

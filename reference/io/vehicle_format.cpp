@@ -10,7 +10,7 @@ const std::vector<FormatObject>& VehicleFormatObjects() {
   static const std::vector<FormatObject> kObjects = {
       {"vehicle",
        {"$schema", "name", "description", "sources", "notes", "axes", "nominal_speed", "actuators", "B", "lower",
-        "upper", "actuator_names", "fault_cases", "published_effectiveness"},
+        "upper", "actuator_names", "fault_cases", "published_effectiveness", "priorities"},
        {"name", "axes"}},
       {"thruster", {"name", "type", "position", "direction", "lower", "upper"},
        {"name", "type", "position", "direction", "lower", "upper"}},

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "actuator_json.h"
+#include "ftalloc/reference/axis_priorities.h"
 #include "ftalloc/reference/json_reader.h"
 #include "ftalloc/reference/vehicle_format.h"
 
@@ -49,6 +50,12 @@ bool ParseAxes(const json& value, Vehicle* v, std::string* error) {
     v->axes.push_back(*axis);
   }
   return true;
+}
+
+bool ParsePriorities(const json& value, Vehicle* v, std::string* error) {
+  std::vector<std::string> names;
+  for (const Axis axis : v->axes) names.push_back(AxisName(axis));
+  return ParseAxisPriorities(value, "priorities", VehiclePriorityRows(names), &v->axis_priority, error);
 }
 
 bool ParseActuatorList(const json& value, Vehicle* v, std::string* error) {
@@ -264,7 +271,8 @@ bool ParseFields(const json& value, Vehicle* v, std::string* error) {
     return false;
   }
   if (!CheckKeys(value, VehicleFormatObject("vehicle"), "", error) || !ParseLabels(value, v, error) ||
-      !ParseAxes(value["axes"], v, error)) {
+      !ParseAxes(value["axes"], v, error) ||
+      (value.contains("priorities") && !ParsePriorities(value["priorities"], v, error))) {
     return false;
   }
   if (value.contains("nominal_speed")) {

@@ -76,7 +76,7 @@ bool RunAll(const Scenario& scenario, const Registry& registry, const std::strin
       controller = MakeController(run.controller, &controller_details[run.controller], error);
       if (!controller) return false;
     }
-    std::unique_ptr<Allocator> allocator = registry.Create(run.allocator);
+    std::unique_ptr<Allocator> allocator = registry.Create(run.allocator, {scenario.vehicle.axis_priority});
     if (!allocator) return *error = "allocator '" + run.allocator + "' is not registered", false;
     SimulationResult result;
     if (!Simulate(scenario.vehicle, scenario.config, run, *controller, *allocator, progress.within_run, &result,

@@ -47,8 +47,14 @@ void RegisterBuiltinAllocators(Registry& registry) {
   registry.Add([] { return MakePseudoInverse<float>(Method::kPrecomputed, Weights::kUnit, Caching::kWhileSameActuators); });
   // What autopilots run today: axis-priority allocation (one group by default: SLS; yaw after
   // the other axes) and PX4's multicopter sequential desaturation.
-  registry.Add([] { return MakePrioritized(WarmStart::kCold); });
-  registry.Add([] { return MakePrioritized(WarmStart::kWarm); });
+  // The vehicle's axis priorities, when it has them; prioritized-yaw-last is yaw last by name.
+  const auto prioritized = [](WarmStart warm_start) {
+    return [=](const AllocatorConfig& config) {
+      return MakePrioritized(warm_start, PrioritizedOptions{.axis_priority = config.axis_priority});
+    };
+  };
+  registry.Add([] { return MakePrioritized(WarmStart::kCold); }, prioritized(WarmStart::kCold));
+  registry.Add([] { return MakePrioritized(WarmStart::kWarm); }, prioritized(WarmStart::kWarm));
   registry.Add([] { return MakePrioritized(WarmStart::kCold, PrioritizedOptions{.yaw_last = true}); });
   registry.Add([] { return MakePx4SequentialDesaturation(); });
 }

@@ -11,12 +11,20 @@ Registry& Registry::Global() {
   return *registry;
 }
 
-bool Registry::Add(std::function<std::unique_ptr<Allocator>()> factory) {
+bool Registry::Add(std::function<std::unique_ptr<Allocator>()> factory) { return Add(std::move(factory), {}); }
+
+bool Registry::Add(std::function<std::unique_ptr<Allocator>()> factory,
+                   std::function<std::unique_ptr<Allocator>(const AllocatorConfig&)> configured_factory) {
   std::unique_ptr<Allocator> probe = factory();
   if (probe == nullptr || Find(probe->name()) != nullptr) return false;
   entries_.push_back({std::string(probe->name()), std::string(probe->summary()), probe->traits(),
-                      std::move(factory)});
+                      std::move(factory), std::move(configured_factory)});
   return true;
+}
+
+std::unique_ptr<Allocator> RegisteredAllocator::Create(const AllocatorConfig& config) const {
+  if (config.axis_priority.empty() || !create_configured) return create();
+  return create_configured(config);
 }
 
 const RegisteredAllocator* Registry::Find(std::string_view name) const {
@@ -29,6 +37,11 @@ const RegisteredAllocator* Registry::Find(std::string_view name) const {
 std::unique_ptr<Allocator> Registry::Create(std::string_view name) const {
   const RegisteredAllocator* entry = Find(name);
   return entry == nullptr ? nullptr : entry->create();
+}
+
+std::unique_ptr<Allocator> Registry::Create(std::string_view name, const AllocatorConfig& config) const {
+  const RegisteredAllocator* entry = Find(name);
+  return entry == nullptr ? nullptr : entry->Create(config);
 }
 
 std::vector<std::string> Registry::names() const {

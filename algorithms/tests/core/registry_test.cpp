@@ -1,5 +1,6 @@
 // The registry: every built-in allocator is registered under its name, created fresh on
-// request, and a name can be taken only once.
+// request, configured for a vehicle's axis priorities where it takes them, and a name can be
+// taken only once.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -78,6 +79,70 @@ TEST(Registry, ReturnsNullForAnUnknownName) {
   EXPECT_EQ(Registry::Global().Create("nope"), nullptr);
   EXPECT_EQ(Registry::Global().Find("nope"), nullptr);
   EXPECT_EQ(Registry::Global().Create(""), nullptr);
+}
+
+// Two rows that two actuators in [0, 1] cannot both meet: row 0 wants u1 + u2 = 2, row 1 u1 − u2 = 1.
+Problem ConflictingRows() {
+  Problem p;
+  p.B = (Eigen::MatrixXd(2, 2) << 1, 1, 1, -1).finished();
+  p.tau = Eigen::Vector2d(2, 1);
+  p.lower = Eigen::Vector2d::Zero();
+  p.upper = Eigen::Vector2d::Ones();
+  return p;
+}
+
+TEST(Registry, OnlyTheGroupPrioritizedAllocatorsTakeAxisPriorities) {
+  std::vector<std::string> takers;
+  for (const RegisteredAllocator& entry : Registry::Global().entries()) {
+    if (entry.takes_axis_priority()) takers.push_back(entry.name);
+  }
+  // prioritized-yaw-last is yaw last by definition: it keeps its groups whatever the vehicle says.
+  EXPECT_EQ(takers, (std::vector<std::string>{"prioritized-allocation", "warm-prioritized-allocation"}));
+}
+
+TEST(Registry, AxisPrioritiesConfigureThePrioritizedAllocator) {
+  const Problem p = ConflictingRows();
+  for (const std::string name : {"prioritized-allocation", "warm-prioritized-allocation"}) {
+    Solution by_default, row_0_first;
+    std::unique_ptr<Allocator> configured = Registry::Global().Create(name, {{0, 1}});
+    ASSERT_NE(configured, nullptr);
+    EXPECT_EQ(configured->name(), name);
+    EXPECT_EQ(configured->traits().solves, ProblemClass::kHeuristic) << "two groups: not the SLS problem";
+    configured->allocate(p, &row_0_first);
+    Registry::Global().Create(name)->allocate(p, &by_default);
+    EXPECT_NEAR(row_0_first.tau_achieved[0], 2.0, 1e-9) << name << ": row 0 met first, u = (1, 1)";
+    EXPECT_NEAR(row_0_first.tau_achieved[1], 0.0, 1e-9) << name;
+    EXPECT_LT(by_default.tau_achieved[0], 1.9) << name << ": one group, the SLS answer u = (1, 0.5)";
+  }
+}
+
+TEST(Registry, WithoutPrioritiesOrForOtherAllocatorsTheConfigChangesNothing) {
+  const Problem p = ConflictingRows();
+  for (const RegisteredAllocator& entry : Registry::Global().entries()) {
+    Solution plain, empty_config, with_priorities;
+    Registry::Global().Create(entry.name)->allocate(p, &plain);
+    entry.Create(AllocatorConfig{})->allocate(p, &empty_config);
+    EXPECT_EQ(plain.u, empty_config.u) << entry.name;
+    if (entry.takes_axis_priority()) continue;
+    Registry::Global().Create(entry.name, {{0, 1}})->allocate(p, &with_priorities);
+    EXPECT_EQ(plain.u, with_priorities.u) << entry.name << " ignores axis priorities";
+  }
+}
+
+TEST(Registry, AnEntryAddedWithAConfiguredFactoryTakesTheConfig) {
+  Registry local;
+  int configured_calls = 0;
+  EXPECT_TRUE(local.Add([] { return std::make_unique<ClippedPseudoInverseAllocator>(); },
+                        [&](const AllocatorConfig&) {
+                          ++configured_calls;
+                          return std::make_unique<ClippedPseudoInverseAllocator>();
+                        }));
+  ASSERT_TRUE(local.entries()[0].takes_axis_priority());
+  local.Create("clipped-pseudo-inverse", {});
+  EXPECT_EQ(configured_calls, 0) << "no priorities: the default factory";
+  local.Create("clipped-pseudo-inverse", {{0}});
+  EXPECT_EQ(configured_calls, 1);
+  EXPECT_EQ(local.Create("nope", {{0}}), nullptr);
 }
 
 TEST(Registry, ListsNamesInRegistrationOrder) {

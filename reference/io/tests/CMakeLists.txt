@@ -1,1 +1,1 @@
-ftalloc_reference_tests(problem_json_test scenario_json_test vehicle_format_test vehicle_json_test)
+ftalloc_reference_tests(axis_priorities_test problem_json_test scenario_json_test vehicle_format_test vehicle_json_test)

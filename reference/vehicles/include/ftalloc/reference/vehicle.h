@@ -52,6 +52,8 @@ struct Vehicle {
   std::string description;
   std::vector<std::string> sources;
   std::vector<Axis> axes;            // the rows of the wrench allocated, in order
+  // One priority level per axis, lower met first (the prioritized allocators'); empty: none given.
+  std::vector<int> axis_priority;
   std::vector<Actuator> actuators;   // the columns of B, in order
   double nominal_speed = 0.0;        // m/s, the forward speed at which fin columns are evaluated
   std::vector<FaultCase> fault_cases;
