@@ -18,10 +18,11 @@ struct SolveOptions {
   bool compact = false;
 };
 
-// Each problem's AllocatorConfig: its "priorities", or --priorities read against its rows.
-bool ConfigsFor(const SolveOptions& options, const std::vector<Problem>& problems,
-                std::vector<std::vector<int>>* axis_priorities, std::string* error) {
-  for (std::size_t i = 0; i < problems.size() && !options.priorities.empty(); ++i) {
+// --priorities, read against each problem's rows, replaces the problems' "priorities".
+bool ApplyPriorityOption(const SolveOptions& options, const std::vector<Problem>& problems,
+                         std::vector<std::vector<int>>* axis_priorities, std::string* error) {
+  if (options.priorities.empty()) return true;
+  for (std::size_t i = 0; i < problems.size(); ++i) {
     const auto rows = reference::ProblemPriorityRows(static_cast<int>(problems[i].B.rows()));
     if (!reference::ParseAxisPriorityText(options.priorities, "--priorities", rows, &(*axis_priorities)[i], error)) {
       if (problems.size() > 1) *error = "problems[" + std::to_string(i) + "]: " + *error;
@@ -45,7 +46,7 @@ int RunSolve(const SolveOptions& options) {
   bool was_array = false;
   if (!reference::LoadJsonFile(options.file, &input, &error) ||
       !reference::ParseProblems(input, &problems, &was_array, &error, &axis_priorities) ||
-      !ConfigsFor(options, problems, &axis_priorities, &error)) {
+      !ApplyPriorityOption(options, problems, &axis_priorities, &error)) {
     std::cerr << "ftalloc solve: " << error << '\n';
     return kExitInvalidInput;
   }
