@@ -21,20 +21,26 @@ inline void AddPriorityOption(CLI::App* command, std::string* priorities) {
                       "\"priorities\"");
 }
 
-// Sets every vehicle's axis_priority from `text` (nothing when it is empty). Returns kExitOk, or
+// Sets the vehicle's axis_priority from `text` (nothing when it is empty). Returns kExitOk, or
 // kExitInvalidInput after printing "ftalloc <command>: <vehicle>: --priorities…: <reason>".
+inline int ApplyPriorityOption(const std::string& command, const std::string& text, reference::Vehicle* vehicle) {
+  if (text.empty()) return kExitOk;
+  std::vector<std::string> names;
+  for (const reference::Axis axis : vehicle->axes) names.push_back(reference::AxisName(axis));
+  std::string error;
+  if (!reference::ParseAxisPriorityText(text, "--priorities", reference::VehiclePriorityRows(names),
+                                        &vehicle->axis_priority, &error)) {
+    std::cerr << "ftalloc " << command << ": " << vehicle->name << ": " << error << '\n';
+    return kExitInvalidInput;
+  }
+  return kExitOk;
+}
+
+// The same for every vehicle.
 inline int ApplyPriorityOption(const std::string& command, const std::string& text,
                                std::vector<reference::Vehicle>* vehicles) {
-  if (text.empty()) return kExitOk;
   for (reference::Vehicle& vehicle : *vehicles) {
-    std::vector<std::string> names;
-    for (const reference::Axis axis : vehicle.axes) names.push_back(reference::AxisName(axis));
-    std::string error;
-    if (!reference::ParseAxisPriorityText(text, "--priorities", reference::VehiclePriorityRows(names),
-                                          &vehicle.axis_priority, &error)) {
-      std::cerr << "ftalloc " << command << ": " << vehicle.name << ": " << error << '\n';
-      return kExitInvalidInput;
-    }
+    if (int code = ApplyPriorityOption(command, text, &vehicle); code != kExitOk) return code;
   }
   return kExitOk;
 }

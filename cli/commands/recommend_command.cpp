@@ -53,9 +53,7 @@ int RunRecommend(RecommendArguments& arguments) {
     return kExitInvalidInput;
   }
   if (int code = GenerateRequestedFaults(&arguments, &vehicle); code != kExitOk) return code;
-  std::vector<reference::Vehicle> prioritized = {std::move(vehicle)};
-  if (int code = ApplyPriorityOption("recommend", arguments.priorities, &prioritized); code != kExitOk) return code;
-  vehicle = std::move(prioritized[0]);
+  if (int code = ApplyPriorityOption("recommend", arguments.priorities, &vehicle); code != kExitOk) return code;
   if (int code = ParseFaultModelOption("recommend", arguments.fault_model, &arguments.recommend.fault_model);
       code != kExitOk) {
     return code;
