@@ -147,5 +147,18 @@ TEST(CliPriorities, CompareRunsTheLibraryHexarotorWithPriorities) {
   EXPECT_TRUE(differs);
 }
 
+TEST(CliPriorities, ACampaignWithOtherPrioritiesIsAnotherCampaign) {
+  const std::string path = TempPath("campaign.jsonl");
+  const std::string campaign = "campaign --vehicle " + Vehicle("library/quadrotor_x") +
+                               " --cases 6 --allocators prioritized-allocation,active-set-sls --output " + path;
+  ASSERT_EQ(Ftalloc(campaign).exit_code, 0);
+  const std::string header = ReadAll(path).substr(0, ReadAll(path).find('\n'));
+  EXPECT_NE(header.find("\"axis_priority\":[0,0,0,1]"), std::string::npos) << "the file's groups: " << header;
+  EXPECT_EQ(Ftalloc(campaign).exit_code, 0) << "the same campaign resumes";
+  const CommandRun other = Ftalloc(campaign + " --priorities 'Z,K,M,N'");
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("different campaign"), std::string::npos) << other.err;
+}
+
 }  // namespace
 }  // namespace ftalloc::cli_test
