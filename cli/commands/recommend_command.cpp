@@ -8,6 +8,7 @@
 #include "fault_arguments.h"
 #include "option_checks.h"
 #include "output_option.h"
+#include "priority_option.h"
 #include "ftalloc/reference/recommendation.h"
 #include "ftalloc/reference/vehicle_json.h"
 
@@ -17,6 +18,7 @@ namespace {
 struct RecommendArguments {
   std::string vehicle_file = std::string(FTALLOC_DATA_DIR) + "/vehicles/paper_auv.json";
   std::string json_file;
+  std::string priorities;
   std::string fault_model = "effectiveness-aware";
   int max_fault_cases = kDefaultMaxFaultCases;
   reference::RecommendOptions recommend;
@@ -53,6 +55,7 @@ int RunRecommend(RecommendArguments& arguments) {
     return kExitInvalidInput;
   }
   if (int code = GenerateRequestedFaults(&arguments, &vehicle); code != kExitOk) return code;
+  if (int code = ApplyPriorityOption("recommend", arguments.priorities, &vehicle); code != kExitOk) return code;
   if (int code = ParseFaultModelOption("recommend", arguments.fault_model, &arguments.recommend.fault_model);
       code != kExitOk) {
     return code;
@@ -86,6 +89,7 @@ void AddRecommendCommand(CLI::App& app, int* exit_code) {
       "bounds, are listed as excluded with the reason. A line on standard error per fault case assessed.\n"
       "Exit 2 on a bad vehicle, fault case or allocator.");
   recommend->add_option("--vehicle", arguments->vehicle_file, "Vehicle file")->capture_default_str();
+  AddPriorityOption(recommend, &arguments->priorities);
   recommend->add_option("--latency-budget-us", arguments->recommend.latency_budget_us,
                         "Largest p99 latency of one allocate() allowed, µs")
       ->capture_default_str()

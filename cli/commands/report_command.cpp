@@ -201,6 +201,7 @@ void AddReportCommand(CLI::App& app, int* exit_code, int argc, char** argv) {
       "the generator fails; no page is left behind on failure.");
   report->add_option("--out", a->out, "Output directory")->capture_default_str();
   AddVehicleOptions(report, &a->vehicles);
+  AddPriorityOption(report, &a->vehicles.priorities);
   report->add_option("--scenarios", a->scenario_files,
                      "Closed-loop scenario files to simulate, with the paper's claims (default: data/scenarios/*.json,\n"
                      "the paper's AUV, when neither --vehicle nor --vehicles is given; none otherwise)")

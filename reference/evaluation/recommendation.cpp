@@ -29,6 +29,7 @@ std::string Format(const char* format, double a, double b = 0.0, double c = 0.0)
 
 struct DemandSet {
   bool healthy;
+  const std::vector<int>* axis_priority;  // the vehicle's (AllocatorConfig)
   Problem problem;
   std::vector<Eigen::VectorXd> demands;
   std::vector<double> least_error;  // active-set-sls' miss per demand
@@ -74,7 +75,8 @@ std::vector<DemandSet> MakeCaseSets(const Vehicle& vehicle, const FaultCase* fau
                                     const RecommendOptions& options, const RegisteredAllocator& sls) {
   std::vector<DemandSet> sets;
   for (DemandKind kind : kKinds) {
-    DemandSet set{fault == nullptr, VehicleProblem(vehicle, fault, options.fault_model), {}, {}, kind};
+    DemandSet set{fault == nullptr, &vehicle.axis_priority, VehicleProblem(vehicle, fault, options.fault_model), {}, {},
+                  kind};
     const std::uint64_t seed =
         options.seed ^ std::hash<std::string>{}(vehicle.name + "/" + fault_name + "/" + DemandKindName(kind));
     set.demands = MakeDemands(set.problem, kind, options.demands_per_set, seed);
@@ -93,7 +95,7 @@ std::vector<DemandSet> MakeCaseSets(const Vehicle& vehicle, const FaultCase* fau
 // Runs a fresh allocator over one demand set (after one untimed warm-up solve) into *tally.
 void AssessOnSet(const Registry& registry, DemandSet& set, Tally* tally) {
   AllocatorAssessment& a = tally->assessment;
-  auto allocator = registry.Create(a.allocator);
+  auto allocator = registry.Create(a.allocator, {*set.axis_priority});
   EffectiveProblemBuilder faulted;
   faulted.Build(set.problem);
   Solution solution;
