@@ -4,13 +4,17 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <string>
+#include <utility>
 
 namespace ftalloc::cli {
 
 class ProgressBar {
  public:
-  // Draws nothing unless `enabled` (the caller decides: stderr is a TTY, or --progress).
-  ProgressBar(std::int64_t total, bool enabled) : total_(total), enabled_(enabled) {}
+  // Draws nothing unless `enabled` (the caller decides: stderr is a TTY, or --progress); `label`
+  // (e.g. "ftalloc report: simulate ") precedes the bar.
+  ProgressBar(std::int64_t total, bool enabled, std::string label = "")
+      : total_(total), enabled_(enabled), label_(std::move(label)) {}
 
   // Redraws at most every 0.2 s, and always for the last unit.
   void Update(std::int64_t done) {
@@ -27,7 +31,7 @@ class ProgressBar {
     const int filled = static_cast<int>(fraction * kWidth);
     for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '.';
     bar[kWidth] = '\0';
-    std::fprintf(stderr, "\r[%s] %lld/%lld %5.1f%%  %s elapsed  %s%s left ", bar, static_cast<long long>(done),
+    std::fprintf(stderr, "\r%s[%s] %lld/%lld %5.1f%%  %s elapsed  %s%s left ", label_.c_str(), bar, static_cast<long long>(done),
                  static_cast<long long>(total_), 100.0 * fraction, Clock_(elapsed).text, done > 0 ? "" : "~",
                  done > 0 ? Clock_(left).text : "--:--");
     if (done >= total_) std::fputc('\n', stderr);
@@ -45,6 +49,7 @@ class ProgressBar {
   };
   std::int64_t total_;
   bool enabled_;
+  std::string label_;
   Clock::time_point start_ = Clock::now();
   Clock::time_point last_draw_{};
 };

@@ -1,5 +1,7 @@
 #include "report_producers.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -8,6 +10,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "progress_bar.h"
 #include "ftalloc/reference/accuracy_study.h"
 #include "ftalloc/reference/build_info.h"
 #include "ftalloc/reference/comparison.h"
@@ -102,12 +105,16 @@ ProducerResult ProduceMargins(const ReportInputs& inputs, const Registry& regist
 ProducerResult ProduceRecommendations(const ReportInputs& inputs, const Registry& registry, const std::string& out,
                                       nlohmann::json* manifest) {
   (*manifest)["files"]["recommend"] = nlohmann::json::array();
+  const auto start = std::chrono::steady_clock::now();
+  std::int64_t total_cases = 0, done_cases = 0;  // healthy and every fault case of each vehicle
+  for (const reference::Vehicle& vehicle : inputs.vehicles) total_cases += 1 + vehicle.fault_cases.size();
+  ProgressBar bar(total_cases, isatty(STDERR_FILENO), "ftalloc report: recommend ");
   for (const reference::Vehicle& vehicle : inputs.vehicles) {
-    const auto start = std::chrono::steady_clock::now();
     reference::RecommendOptions options;
     options.demands_per_set = inputs.recommend_demands;
     options.seed = inputs.seed;
     options.latency_budget_us = inputs.latency_budget_us;
+    options.on_fault_case = [&](int, int, const std::string&) { bar.Update(++done_cases); };
     reference::Recommendation recommendation;
     std::string error;
     if (!reference::Recommend(vehicle, options, registry, &recommendation, &error)) {
@@ -118,9 +125,9 @@ ProducerResult ProduceRecommendations(const ReportInputs& inputs, const Registry
         WriteResult(out, name, reference::RecommendationToJson(recommendation, options).dump(1) + "\n");
     if (!written.ok) return written;
     (*manifest)["files"]["recommend"].push_back(name);
-    std::fprintf(stderr, "ftalloc report: recommend: %s in %.1f s -> %s\n", vehicle.name.c_str(), SecondsSince(start),
-                 name.c_str());
   }
+  std::fprintf(stderr, "ftalloc report: recommend: %zu vehicle(s), %lld fault case(s) in %.1f s -> recommend.*.json\n",
+               inputs.vehicles.size(), static_cast<long long>(done_cases), SecondsSince(start));
   return {};
 }
 
@@ -172,12 +179,12 @@ ProducerResult ProduceSimulations(const ReportInputs& inputs, const Registry& re
   std::size_t total_runs = 0, done_runs = 0;
   for (const auto& s : scenarios) total_runs += s.runs.size();
   const auto start = std::chrono::steady_clock::now();
+  ProgressBar bar(static_cast<std::int64_t>(total_runs), isatty(STDERR_FILENO), "ftalloc report: simulate ");
   for (const reference::Scenario& s : scenarios) {
     const bool figure = std::find(figure_scenarios.begin(), figure_scenarios.end(), s.name) != figure_scenarios.end();
     reference::ScenarioProgress progress;
-    progress.run_started = [&](std::size_t i, std::size_t n, const reference::AllocationRun& run) {
-      std::fprintf(stderr, "ftalloc report: simulate [%zu/%zu] %s %zu/%zu %s (%.0f s elapsed)\n", ++done_runs,
-                   total_runs, s.name.c_str(), i + 1, n, run.name.c_str(), SecondsSince(start));
+    progress.run_started = [&](std::size_t, std::size_t, const reference::AllocationRun&) {
+      bar.Update(static_cast<std::int64_t>(done_runs++));
     };
     std::vector<reference::RunOutcome> outcomes;
     nlohmann::json report;
@@ -192,6 +199,7 @@ ProducerResult ProduceSimulations(const ReportInputs& inputs, const Registry& re
                        {"vehicle_file", fs::absolute(s.vehicle_file).lexically_normal().string()}});
     all_outcomes[s.name] = std::move(outcomes);
   }
+  bar.Update(static_cast<std::int64_t>(done_runs));
   (*manifest)["files"]["scenarios"] = entries;
   const std::vector<reference::ClaimVerdict> verdicts = reference::EvaluatePaperClaims(all_outcomes);
   nlohmann::json claims = {{"provenance", reference::Provenance()},

@@ -169,6 +169,15 @@ TEST(CliReportOnAVehicle, ScenariosRunOnlyWhenAskedFor) {
   WriteAll(file, scenario.dump());
   run = Ftalloc("report" + fast + " --scenarios " + file);
   ASSERT_EQ(run.exit_code, 0) << run.err;
+  // Not a terminal: one line per stage, no progress bar.
+  EXPECT_EQ(run.err.find('\r'), std::string::npos) << run.err;
+  for (const std::string stage : {"simulate: 1 scenario(s), 1 runs in", "compare: ", "margins: 1 vehicle(s)",
+                                  "recommend: 1 vehicle(s), ", "accuracy: "}) {
+    const std::size_t first = run.err.find("ftalloc report: " + stage);
+    EXPECT_NE(first, std::string::npos) << stage << "\n" << run.err;
+    EXPECT_EQ(run.err.find("ftalloc report: " + stage.substr(0, stage.find(':')), first + 1), std::string::npos)
+        << stage << " more than once:\n" << run.err;
+  }
   const std::string html = ReadAll(out + "/report.html");
   EXPECT_NE(html.find("<table id=\"paper-claims\""), std::string::npos);
   EXPECT_NE(html.find("Simulated: tiny; none is drawn"), std::string::npos);
