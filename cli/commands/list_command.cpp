@@ -13,7 +13,8 @@ void AddListCommand(CLI::App& app, int* exit_code) {
   auto as_json = std::make_shared<bool>(false);
   list->add_flag("--json", *as_json,
                  "Print [{\"name\", \"solves\": min-norm|wls|sls|heuristic, \"warm_start\", "
-                 "\"allocation_free\", \"summary\"}]");
+                 "\"allocation_free\", \"axis_priorities\", \"summary\"}]; axis_priorities: the allocator takes the\n"
+                 "vehicle's \"priorities\" or --priorities");
   list->callback([as_json, exit_code] {
     const auto& entries = Registry::Global().entries();
     if (*as_json) {
@@ -21,15 +22,16 @@ void AddListCommand(CLI::App& app, int* exit_code) {
       for (const RegisteredAllocator& e : entries) {
         out.push_back({{"name", e.name}, {"solves", std::string(ToString(e.traits.solves))},
                        {"warm_start", e.traits.warm_start}, {"allocation_free", e.traits.allocation_free},
-                       {"summary", e.summary}});
+                       {"axis_priorities", e.takes_axis_priority()}, {"summary", e.summary}});
       }
       std::cout << out.dump(2) << '\n';
     } else {
-      std::printf("%-30s %-10s %-5s %-10s %s\n", "name", "solves", "warm", "alloc-free", "summary");
+      std::printf("%-30s %-10s %-5s %-10s %-10s %s\n", "name", "solves", "warm", "alloc-free", "priorities",
+                  "summary");
       for (const RegisteredAllocator& e : entries) {
-        std::printf("%-30s %-10s %-5s %-10s %s\n", e.name.c_str(), ToString(e.traits.solves).data(),
+        std::printf("%-30s %-10s %-5s %-10s %-10s %s\n", e.name.c_str(), ToString(e.traits.solves).data(),
                     e.traits.warm_start ? "yes" : "no", e.traits.allocation_free ? "yes" : "no",
-                    e.summary.c_str());
+                    e.takes_axis_priority() ? "yes" : "no", e.summary.c_str());
       }
     }
     *exit_code = kExitOk;

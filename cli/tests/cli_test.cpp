@@ -36,6 +36,8 @@ TEST(CliList, JsonListsEveryAllocatorWithWhatItSolves) {
     EXPECT_TRUE(solves == "min-norm" || solves == "wls" || solves == "sls" || solves == "heuristic") << solves;
     EXPECT_TRUE(entry["warm_start"].is_boolean());
     EXPECT_TRUE(entry["allocation_free"].is_boolean());
+    const bool prioritized = entry["name"] == "prioritized-allocation" || entry["name"] == "warm-prioritized-allocation";
+    EXPECT_EQ(entry["axis_priorities"], prioritized) << entry["name"];
   }
 }
 
