@@ -1,4 +1,5 @@
 // ftalloc vehicle check FILE... / from-csv FILE -o vehicle.json / import --px4 FILE -o vehicle.json
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -28,6 +29,22 @@ struct ImportArguments {
   std::string name;
 };
 
+// "priorities: Z K M, then N" (highest first), when the file gives them.
+void PrintPriorities(const reference::Vehicle& v) {
+  if (v.axis_priority.empty()) return;
+  const int last = *std::max_element(v.axis_priority.begin(), v.axis_priority.end());
+  std::printf("priorities:");
+  for (int level = 0; level <= last; ++level) {
+    bool first = true;
+    for (int i = 0; i < v.axis_count(); ++i) {
+      if (v.axis_priority[static_cast<std::size_t>(i)] != level) continue;
+      std::printf("%s %s", first ? (level == 0 ? "" : ", then") : "", reference::AxisName(v.axes[static_cast<std::size_t>(i)]));
+      first = false;
+    }
+  }
+  std::printf("\n");
+}
+
 int RunCheck(const std::vector<std::string>& files) {
   VehicleArguments arguments;
   arguments.files = files;
@@ -46,6 +63,7 @@ int RunCheck(const std::vector<std::string>& files) {
       for (int j = 0; j < v.actuator_count(); ++j) std::printf(" %12.6g", B(i, j));
       std::printf("\n");
     }
+    PrintPriorities(v);
     for (const char* bound : {"min", "max"}) {
       std::printf("%-4s", bound);
       for (const reference::Actuator& a : v.actuators) std::printf(" %12.6g", bound[1] == 'i' ? a.lower : a.upper);

@@ -139,6 +139,14 @@ TEST(CliVehicle, CheckPrintsTheQuadrotorsSignedYawRow) {
   const CommandRun run = Ftalloc("vehicle check " + kExamples + "rotor_quadrotor_x.json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("N           0.325        0.325       -0.325       -0.325"), std::string::npos) << run.out;
+  EXPECT_EQ(run.out.find("priorities:"), std::string::npos) << "the example gives none";
+}
+
+TEST(CliVehicle, CheckPrintsTheAxisPrioritiesHighestFirst) {
+  const CommandRun run =
+      Ftalloc("vehicle check " + std::string(FTALLOC_DATA_DIR) + "/vehicles/library/quadrotor_x.json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("\npriorities: Z K M, then N\n"), std::string::npos) << run.out;
 }
 
 TEST(CliVehicle, FromCsvWritesAVehicleThatLoadsWithTheMatrixAndBounds) {
