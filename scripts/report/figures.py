@@ -6,6 +6,10 @@ import os
 
 import matplotlib
 
+import answer_box
+import families
+from result_checks import EXACT
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
@@ -39,8 +43,48 @@ def _nines_axis(ax, top):
 
 
 def _allocator_colors(allocators):
-    cmap = plt.get_cmap("tab20")
-    return {a: cmap(i % 20) for i, a in enumerate(sorted(allocators))}
+    """Ten distinct colours for a few lines (in the order given), twenty for many."""
+    cmap = plt.get_cmap("tab10" if len(allocators) <= 10 else "tab20")
+    order = list(allocators) if len(allocators) <= 10 else sorted(allocators)
+    return {a: cmap(i % cmap.N) for i, a in enumerate(order)}
+
+
+def recommended(inputs):
+    """The allocator each vehicle's answer box names."""
+    return [a.allocator for a in answer_box.answers(inputs) if a.allocator]
+
+
+def line_style(allocator, chosen):
+    """Thick for a recommended allocator, dashed for float32."""
+    return {"linewidth": 3.0 if allocator in chosen else 1.3, "linestyle": "--" if allocator.endswith("-f32") else "-",
+            "zorder": 3 if allocator in chosen else 2}
+
+
+def line_label(allocator, chosen):
+    if allocator in chosen:
+        return f"{allocator} (recommended)"
+    kind = families.family(allocator)
+    return allocator if kind == allocator else f"{allocator} ({kind})"
+
+
+def shown(inputs, allocators, every):
+    """Every allocator, or one per family with the recommended ones."""
+    return sorted(allocators) if every else families.representatives(sorted(allocators), recommended(inputs))
+
+
+def figure_legend(fig, axes, columns=3, rows_reserved=None):
+    """One legend for the figure, below every panel (never over a panel or its title)."""
+    handles, labels = {}, []
+    for ax in axes:
+        for h, label in zip(*ax.get_legend_handles_labels()):
+            if label not in handles:
+                handles[label] = h
+                labels.append(label)
+    lines = rows_reserved or (len(labels) + columns - 1) // columns
+    bottom = min(0.45, (0.22 * lines + 0.15) / fig.get_figheight())
+    fig.tight_layout(rect=(0, bottom, 1, 1))
+    fig.legend([handles[label] for label in labels], labels, loc="lower center", ncol=columns, fontsize=8,
+               frameon=False, bbox_to_anchor=(0.5, 0.0))
 
 
 def _panels(count, width, height, per_row=3):
@@ -54,23 +98,22 @@ def _panels(count, width, height, per_row=3):
     return fig, panels[:count], panels[count:]
 
 
-def _legend(panels, spare, **options):
-    """The last panel's legend, in the first spare panel when there is one (not over a plot)."""
-    if not spare:
-        panels[-1].legend(**options)
-        return
-    handles, labels = panels[-1].get_legend_handles_labels()
-    spare[0].set_visible(True)
-    spare[0].axis("off")
-    spare[0].legend(handles, labels, loc="center", ncol=2, fontsize=options.get("fontsize", 7))
-
-
 def latency_cdf_compare(inputs, out_dir):
+    """One line per family (the recommended one thick), every allocator in a second figure, linked."""
+    one = _latency_cdf_compare(inputs, out_dir, every=False)
+    if one is None:
+        return None
+    every = _latency_cdf_compare(inputs, out_dir, every=True)
+    return one[0], one[1], (every[0], "The same with every allocator.")
+
+
+def _latency_cdf_compare(inputs, out_dir, every):
     rows = inputs.compare["rows"]
     vehicles = list(dict.fromkeys(r["vehicle"] for r in rows))
-    allocators = sorted({r["allocator"] for r in rows})
+    allocators = shown(inputs, {r["allocator"] for r in rows}, every)
+    chosen = recommended(inputs)
     colors = _allocator_colors(allocators)
-    fig, panels, spare = _panels(len(vehicles), 6.5, 5.0)
+    fig, panels, _ = _panels(len(vehicles), 6.5, 5.0)
     counts = {}
     for ax, vehicle in zip(panels, vehicles):
         top = 0.5
@@ -83,7 +126,7 @@ def latency_cdf_compare(inputs, out_dir):
             q = np.arange(1, samples.size + 1) / samples.size
             y = _nines(np.minimum(q, 1.0 - 0.5 / samples.size))
             top = max(top, y[-1])
-            ax.step(samples, y, where="post", color=colors[a], label=a, linewidth=1.2)
+            ax.step(samples, y, where="post", color=colors[a], label=line_label(a, chosen), **line_style(a, chosen))
         ax.set_xscale("log")
         ax.set_xlabel("wall time of one allocate(), µs (log scale, unpinned)")
         ax.set_title(f"{vehicle}: every fault case and demand set")
@@ -91,12 +134,12 @@ def latency_cdf_compare(inputs, out_dir):
     if not counts:
         plt.close(fig)
         return None
-    _legend(panels, spare, fontsize=7, loc="lower right")
-    fig.tight_layout()
+    figure_legend(fig, panels, columns=3 if not every else 4)
     n = min(counts.values())
-    caption = ("Latency CDF per allocator from the compare run: compare.json rows[].latency_samples_us "
+    which = "every allocator" if every else "one allocator per family, the recommended ones thick"
+    caption = (f"Latency CDF, {which} (float32 dashed), from the compare run: compare.json rows[].latency_samples_us "
                f"(steady_clock around each allocate(), unpinned, ≥ {n} solves per allocator and vehicle).")
-    return _save(fig, out_dir, "latency_cdf_compare.png"), caption
+    return _save(fig, out_dir, "latency_cdf_compare_all.png" if every else "latency_cdf_compare.png"), caption
 
 
 def latency_cdf_bench(inputs, out_dir):
@@ -109,7 +152,8 @@ def latency_cdf_bench(inputs, out_dir):
                 sets.append(set_name)
     if not sets:
         return None
-    allocators = sorted({k.partition("/")[0] for k in entries if not k.startswith("baseline/")})
+    allocators = shown(inputs, {k.partition("/")[0] for k in entries if not k.startswith("baseline/")}, False)
+    chosen = recommended(inputs)
     colors = _allocator_colors(allocators)
     fig, axes = plt.subplots(1, len(sets), figsize=(6.5 * len(sets), 5.0), squeeze=False)
     levels = [0.5, 0.9, 0.99, 0.999]
@@ -120,50 +164,83 @@ def latency_cdf_bench(inputs, out_dir):
                 continue
             x = [e["p50_ns"] / 1e3, e["p90_ns"] / 1e3, e["p99_ns"] / 1e3, e["p999_ns"] / 1e3, e["max_ns"] / 1e3]
             y = list(_nines(levels)) + [3.5]
-            ax.plot(x, y, marker="o", markersize=3, color=colors[a], label=a, linewidth=1.2)
+            ax.plot(x, y, marker="o", markersize=3, color=colors[a], label=line_label(a, chosen),
+                    **line_style(a, chosen))
         ax.set_xscale("log")
         ax.set_xlabel("latency of one solve, µs (log scale, pinned core)")
         ax.set_title(set_name)
         _nines_axis(ax, 3.8)
         ax.axhline(3.5, color="0.6", linewidth=0.5)
         ax.text(ax.get_xlim()[0], 3.55, " max", fontsize=7, color="0.4")
-    axes[0][-1].legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
-    caption = (f"Latency CDF per allocator from the benchmark: {inputs.bench['file']} benchmarks[].p50_ns, p90_ns, "
+    figure_legend(fig, axes[0])
+    caption = (f"Latency CDF, one allocator per family (the recommended ones thick), from the benchmark: {inputs.bench['file']} benchmarks[].p50_ns, p90_ns, "
                "p99_ns, p999_ns, max_ns of the healthy vehicle sets (the benchmark keeps percentiles, not samples: "
                "the points are those percentiles, joined).")
     return _save(fig, out_dir, "latency_cdf_bench.png"), caption
 
 
 def allocation_error(inputs, out_dir):
+    """The miss beyond the best allocator of each set, one family representative per row; every
+    allocator in a second figure, linked."""
+    one = _allocation_error(inputs, out_dir, every=False)
+    every = _allocation_error(inputs, out_dir, every=True)
+    return one[0], one[1], (every[0], "The same with every allocator.")
+
+
+def _excess_grids(inputs, vehicle, kind, allocators, cases):
+    """mean_error minus the least mean_error of the set (vehicle, case, kind): the miss beyond the best."""
+    rows = [r for r in inputs.compare["rows"] if r["vehicle"] == vehicle and r["demand_kind"] == kind]
+    best = {}
+    for r in rows:
+        best[r["fault_case"]] = min(best.get(r["fault_case"], math.inf), r["mean_error"])
+    grid = np.full((len(allocators), len(cases)), np.nan)
+    for r in rows:
+        if r["allocator"] in allocators:
+            grid[allocators.index(r["allocator"]), cases.index(r["fault_case"])] = r["mean_error"] - best[r["fault_case"]]
+    return grid
+
+
+def _annotate(ax, grid):
+    for (i, j), value in np.ndenumerate(grid):
+        if np.isfinite(value):
+            text = "0" if value <= EXACT else f"{value:.0e}".replace("e-0", "e-")
+            ax.text(j, i, text, ha="center", va="center", fontsize=7, color="w" if value < 1e-3 else "k")
+
+
+def _allocation_error(inputs, out_dir, every):
     rows = inputs.compare["rows"]
     vehicles = list(dict.fromkeys(r["vehicle"] for r in rows))
     kinds = list(dict.fromkeys(r["demand_kind"] for r in rows))
-    allocators = sorted({r["allocator"] for r in rows})
-    fig, axes = plt.subplots(len(vehicles), len(kinds), figsize=(5.2 * len(kinds), 3.6 * len(vehicles) + 1.2),
+    ranks = {d["vehicle"]: {a["allocator"]: a["rank"] for a in d["ranking"]} for d in inputs.recommend}
+    names = shown(inputs, {r["allocator"] for r in rows}, every)
+    height = 0.26 * len(names) + 1.6
+    fig, axes = plt.subplots(len(vehicles), len(kinds), figsize=(5.0 * len(kinds) + 2.6, height * len(vehicles) + 1.6),
                              squeeze=False)
     image = None
     for i, vehicle in enumerate(vehicles):
         cases = list(dict.fromkeys(r["fault_case"] for r in rows if r["vehicle"] == vehicle))
+        order = sorted(names, key=lambda a: (ranks.get(vehicle, {}).get(a, 10**9), a))
         for j, kind in enumerate(kinds):
-            grid = np.full((len(cases), len(allocators)), np.nan)
-            for r in rows:
-                if r["vehicle"] == vehicle and r["demand_kind"] == kind:
-                    grid[cases.index(r["fault_case"]), allocators.index(r["allocator"])] = r["mean_error"]
+            grid = _excess_grids(inputs, vehicle, kind, order, cases)
             ax = axes[i][j]
-            image = ax.imshow(np.log10(np.maximum(grid, 1e-12)), vmin=-12, vmax=0, cmap="viridis", aspect="auto")
-            ax.set_xticks(range(len(allocators)))
-            ax.set_xticklabels(allocators if i == len(vehicles) - 1 else [""] * len(allocators), rotation=60,
-                               ha="right", fontsize=7)
-            ax.set_yticks(range(len(cases)))
-            ax.set_yticklabels(cases if j == 0 else [""] * len(cases), fontsize=7)
+            image = ax.imshow(np.log10(np.maximum(grid, EXACT)), vmin=-6, vmax=0, cmap="viridis", aspect="auto")
+            if not every:
+                _annotate(ax, grid)
+            ax.set_xticks(range(len(cases)))
+            ax.set_xticklabels([c if len(c) <= 24 else c[:23] + "…" for c in cases], rotation=30, ha="right",
+                               fontsize=8)
+            ax.set_yticks(range(len(order)))
+            ax.set_yticklabels([f"{ranks.get(vehicle, {}).get(a, '–')}. {a}" for a in order] if j == 0 else [],
+                               fontsize=8)
             ax.set_title(f"{vehicle} — {kind} demands", fontsize=9)
-    fig.tight_layout(rect=(0, 0, 0.93, 1))
-    bar = fig.add_axes((0.945, 0.25, 0.012, 0.5))
-    fig.colorbar(image, cax=bar, label="log10 mean relative error (floor 1e-12)")
-    caption = ("Allocation error by fault case: compare.json rows[].mean_error, the mean over each set of "
-               "‖W_v(Bu − τ)‖/‖W_v(|τ| + r)‖ (r: each axis' reach; log10; 0 is a miss as large as demand plus reach).")
-    return _save(fig, out_dir, "allocation_error.png"), caption
+    fig.tight_layout(rect=(0, 0, 0.92, 1))
+    bar = fig.add_axes((0.935, 0.25, 0.012, 0.5))
+    fig.colorbar(image, cax=bar, label=f"log10 miss beyond the best of the set (0 ≤ {EXACT:g})")
+    caption = ("Allocation error beyond the best allocator of each set: compare.json rows[].mean_error minus the "
+               "least mean_error of that vehicle, fault case and demand kind (a fraction of ‖W_v(|τ| + r)‖, r: each "
+               "axis' reach; log10, dark is as good as the best, 0 printed below 1e-6). Rows by the vehicle's rank"
+               + ("; every allocator." if every else "; one allocator per family (the recommended ones included)."))
+    return _save(fig, out_dir, "allocation_error_all.png" if every else "allocation_error.png"), caption
 
 
 def margins(inputs, out_dir):
@@ -181,8 +258,7 @@ def margins(inputs, out_dir):
         ax.set_xlabel("healthy demands still attainable, %")
         ax.set_title(vehicle["vehicle"])
         ax.grid(True, axis="x", alpha=0.3)
-    panels[0].legend(fontsize=8, loc="lower right")
-    fig.tight_layout()
+    figure_legend(fig, panels[:1], columns=2)
     caption = ("Fault-tolerance margins: margins.json vehicles[].cases[].attainable_share and boundary_share "
                "(decided by active-set-sls, status exact).")
     return _save(fig, out_dir, "margins.png"), caption
@@ -214,7 +290,7 @@ def draw_accuracy(rows, rank_threshold):
     latency_axes.set_yticks(positions)
     latency_axes.set_yticklabels(allocators, fontsize=8)
     latency_axes.set_xlabel("ns per allocate() (median over cases; unpinned, indicative)")
-    latency_axes.legend(fontsize=8, loc="lower right")
+    latency_axes.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2)
     latency_axes.grid(True, axis="x", alpha=0.3)
     fig.tight_layout()
     return fig
@@ -258,9 +334,8 @@ def scenario_tau(scenario, runs, out_dir):
         axes[0][j].set_title(f"{run}: {scenario['runs'][run]['controller']} + {scenario['runs'][run]['allocator']}",
                              fontsize=9)
         axes[-1][j].set_xlabel("time, s")
-    axes[0][0].legend(fontsize=7, loc="upper right")
     fig.suptitle(f"{scenario['name']}: τ demanded vs achieved", fontsize=11)
-    fig.tight_layout()
+    figure_legend(fig, axes[0][:1], columns=3)
     caption = (f"{scenario['name']} ({scenario['document']['description']}): τ demanded (tau_d_*) vs achieved by the "
                f"actuators (tau_plant_*), without and with fault tolerance; fault at t_f = {t_fault:g} s (dotted). "
                f"From simulation/{scenario['name']}.{{{','.join(shown)}}}.csv.")
@@ -292,9 +367,8 @@ def scenario_commands(scenario, runs, vehicle, out_dir):
         ax.set_xlabel("time, s")
     for k in range(len(actuators), rows * columns):
         axes[k // columns][k % columns].set_visible(False)
-    axes[0][0].legend(fontsize=7, loc="upper right")
     fig.suptitle(f"{scenario['name']}: actuator commands (grey: bounds)", fontsize=11)
-    fig.tight_layout()
+    figure_legend(fig, axes[0][:1], columns=4)
     caption = (f"{scenario['name']}: actuator commands u (cmd_*; thrusters in N, fins in degrees) with their bounds, "
                f"for {', '.join(shown)}; fault at t_f = {t_fault:g} s.")
     return _save(fig, out_dir, f"{scenario['name']}_commands.png"), caption
@@ -324,10 +398,9 @@ def scenario_tracking(scenario, runs, out_dir):
         _mark_fault(ax, t_fault, label=(ax is axes[0]))
         ax.set_ylabel(label, fontsize=9)
         ax.grid(True, alpha=0.3)
-    axes[0].legend(fontsize=7, loc="upper right", ncol=3)
     axes[-1].set_xlabel("time, s")
     fig.suptitle(f"{scenario['name']}: tracking error", fontsize=11)
-    fig.tight_layout()
+    figure_legend(fig, axes[:1], columns=6)
     caption = (f"{scenario['name']}: tracking error (columns u, z, psi minus u_ref, z_ref, psi_ref) of each run; "
                f"fault at t_f = {t_fault:g} s.")
     if symlog:

@@ -18,9 +18,11 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
+import answer_box  # noqa: E402
 import figures  # noqa: E402
 import html_page  # noqa: E402
 import markdown_summary  # noqa: E402
+import result_checks  # noqa: E402
 import tables  # noqa: E402
 from report_inputs import InputError, Inputs  # noqa: E402
 
@@ -37,8 +39,17 @@ def load_vehicle(scenario):
     return vehicle
 
 
+def answer_section(inputs):
+    """The first screen: per vehicle the allocator to deploy, then every defective number."""
+    items = [("answer", a) for a in answer_box.answers(inputs)]
+    defects = result_checks.scan(inputs)
+    if defects:
+        items.append(("defects", defects))
+    return ("answer", "Which allocator to deploy", answer_box.DEFINITION, items)
+
+
 def build_sections(inputs, figure_dir):
-    sections = [("vehicles", "Vehicles", "", [("table", tables.vehicles_table(inputs))])]
+    sections = [answer_section(inputs), ("vehicles", "Vehicles", "", [("table", tables.vehicles_table(inputs))])]
     selection = tables.selection_tables(inputs)
     sections.append(("selection", "Which allocator: the selection per vehicle",
                      "From ftalloc recommend on each vehicle: ranked by exactness when healthy, then under the fault "
@@ -148,7 +159,7 @@ def main(argv):
     title = "ftalloc report: fault-tolerant control allocation for " + ", ".join(v["name"] for v in inputs.vehicles)
     html_sections = []
     for anchor, heading, intro, items in sections:
-        fragments = [tables_html(item) if kind == "table" else html_page.figure_html(item) for kind, item in items]
+        fragments = [FRAGMENTS[kind](item) for kind, item in items]
         html_sections.append((anchor, heading, intro, fragments))
     try:
         write_atomically(os.path.join(directory, "report.md"), markdown_summary.summary(title, provenance, sections))
@@ -161,8 +172,8 @@ def main(argv):
     return 0
 
 
-def tables_html(table):
-    return html_page.table_html(table)
+FRAGMENTS = {"table": html_page.table_html, "figure": html_page.figure_html, "answer": html_page.answer_html,
+             "defects": html_page.defects_html}
 
 
 if __name__ == "__main__":

@@ -84,6 +84,9 @@ class Inputs:
     def path(self, name):
         return os.path.join(self.directory, name)
 
+    def files_named(self, label):
+        return next(name for l, name in self.files if l == label)
+
     def _vehicles(self, vehicles, path):
         if not isinstance(vehicles, list) or not vehicles:
             raise InputError(f"{path}: vehicles: expected a non-empty array")

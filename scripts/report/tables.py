@@ -3,10 +3,13 @@ markdown_summary.py. Each table names the file and fields its numbers come from.
 
 import math
 
+from result_checks import EXACT, why_defect
+
 
 class Table:
-    def __init__(self, identifier, title, source, header, rows, note=""):
+    def __init__(self, identifier, title, source, header, rows, note="", open_rows=None):
         self.identifier = identifier
+        self.open_rows = open_rows  # rows shown before the fold (None: html_page's default)
         self.title = title
         self.source = source  # "file: fields" — where each number comes from
         self.header = header
@@ -20,13 +23,28 @@ def number(value, digits=3):
     if value is None:
         return "—"
     value = float(value)
-    if math.isnan(value):
-        return "nan"
+    if why_defect(value):
+        return flagged(value, why_defect(value))
     if value == 0.0:
         return "0"
     if abs(value) >= 1e4 or abs(value) < 1e-3:
         return f"{value:.{max(digits - 1, 1)}e}"
     return f"{value:.{digits}g}"
+
+
+def flagged(value, why):
+    """A number that cannot be right, shown as a defect rather than as a result."""
+    return f"⚠ defect ({why}): {value!r}"
+
+
+def excess(value, key="fault_excess_max"):
+    """A miss as a fraction of the force scale: 0 within the exact tier, 2 digits above it."""
+    if value is None:
+        return "—"
+    why = why_defect(value, key)
+    if why:
+        return flagged(value, why)
+    return "0" if float(value) <= EXACT else number(value, 2)
 
 
 def percent(fraction):
@@ -44,32 +62,43 @@ def vehicles_table(inputs):
                  "covers these vehicles, each with its own axes and fault cases.")
 
 
+def verdict(a):
+    """Every reason, or the exclusion first."""
+    reasons = "; ".join(a["reasons"])
+    return f"excluded: {a['exclusion']}" + (f"; {reasons}" if reasons else "") if a["excluded"] else reasons
+
+
 def selection_tables(inputs):
     tables = []
     for document, name in zip(inputs.recommend, inputs.recommend_files):
         budget = document["options"]["latency_budget_us"]
-        rows = []
-        for a in document["ranking"]:
-            exact = f"{a['attainable_exact']}/{a['attainable_solves']}"
-            verdict = f"excluded: {a['exclusion']}" if a["excluded"] else (a["reasons"][0] if a["reasons"] else "")
-            rows.append([str(a["rank"]), a["allocator"], exact, number(a["healthy_excess_max"]),
-                         number(a["fault_excess_max"]), number(a["latency_p50_us"]), number(a["latency_p99_us"]),
-                         verdict])
+        rows = [[str(a["rank"]), a["allocator"], f"{a['attainable_exact']}/{a['attainable_solves']}",
+                 excess(a["healthy_excess_max"], "healthy_excess_max"), excess(a["fault_excess_max"]),
+                 number(a["latency_p50_us"]), number(a["latency_p99_us"]), verdict(a)] for a in document["ranking"]]
         tables.append(Table(
             f"selection-{document['vehicle']}", f"Selection: {document['vehicle']}",
             f"{name}: ranking[].rank, allocator, attainable_exact/attainable_solves, healthy_excess_max, "
-            f"fault_excess_max, latency_p50_us, latency_p99_us, exclusion, reasons[0]",
+            f"fault_excess_max, latency_p50_us, latency_p99_us, exclusion, reasons[]",
             ["rank", "allocator", "exact / attainable+boundary", "healthy miss max", "fault miss max", "p50 µs", "p99 µs",
-             "verdict"], rows,
+             "verdict (every reason)"], rows,
             f"Fault cases: {', '.join(document['fault_cases'])}; {document['options']['demands_per_set']} demands per "
-            f"case and kind; latency budget {budget:g} µs (p99). Miss = (‖W(Bu−τ)‖ − ‖W(Bu_sls−τ)‖)⁺/‖Wτ‖, beyond the "
-            f"least attainable error."))
+            f"case and kind; latency budget {budget:g} µs (p99). Miss = (‖W(Bu−τ)‖ − ‖W(Bu_sls−τ)‖)⁺/‖W(|τ|+r)‖, beyond the "
+            f"least attainable error; 0: at most {EXACT:g} (the exact tier).", open_rows=5))
     return tables
+
+
+def rank_order(inputs, allocators):
+    """Allocators by their best rank over the vehicles (unranked ones last, by name)."""
+    best = {}
+    for document in inputs.recommend:
+        for a in document["ranking"]:
+            best[a["allocator"]] = min(best.get(a["allocator"], a["rank"]), a["rank"])
+    return sorted(allocators, key=lambda a: (best.get(a, 10**9), a))
 
 
 def error_table(inputs):
     rows_in = inputs.compare["rows"]
-    allocators = sorted({r["allocator"] for r in rows_in})
+    allocators = rank_order(inputs, {r["allocator"] for r in rows_in})
     cells = {}
     for r in rows_in:
         cells[(r["vehicle"], r["fault_case"], r["demand_kind"], r["allocator"])] = r
@@ -83,14 +112,14 @@ def error_table(inputs):
         row = [key[0], key[1], key[2]]
         for a in allocators:
             cell = cells.get(key + (a,))
-            row.append(number(cell["mean_error"], 2) if cell else "—")
+            row.append(excess(cell["mean_error"], "mean_error") if cell else "—")
         rows.append(row)
     return Table("allocation-error", "Allocation error by fault case",
                  "compare.json: rows[].mean_error (mean over the set of ‖W_v(Bu − τ)‖/‖W_v(|τ| + r)‖, r each axis' reach)",
                  ["vehicle", "fault case", "demands"] + allocators, rows,
                  f"{inputs.compare['options']['demands_per_set']} demands per set, seed "
                  f"{inputs.compare['options']['seed']}, fault model {inputs.compare['options']['fault_model']}. "
-                 "Unattainable demands cannot reach 0.")
+                 f"Unattainable demands cannot reach 0. Columns by rank; 0: at most {EXACT:g}.")
 
 
 def margins_tables(inputs):
