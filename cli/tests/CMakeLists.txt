@@ -38,6 +38,10 @@ add_dependencies(cli_report_test ftalloc)
 gtest_discover_tests(cli_report_test DISCOVERY_TIMEOUT 60
                      PROPERTIES FIXTURES_REQUIRED report_small TIMEOUT 300)
 
+# The report's Python side alone: answer box, defect scan, number formats, one allocator per family.
+add_test(NAME report_units_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_units_test.py)
+set_tests_properties(report_units_test PROPERTIES TIMEOUT 60)
+
 # The page in a real browser: Debian's headless chromium (scripts/setup.sh installs it; missing
 # chromium fails the test, it does not skip).
 add_test(NAME report_browser_test

@@ -47,6 +47,8 @@ window.addEventListener('load', function () {
     var rectangular = widths.length > 0 && widths.every(function (w) { return w === widths[0] && w > 0; });
     if (!rectangular || body === 0) result.broken_tables.push({id: table.id, rows: body, widths: widths});
   });
+  result.page_width = document.documentElement.scrollWidth;
+  result.view_width = window.innerWidth;
   result.answers = [];
   document.querySelectorAll('section.answer').forEach(function (box) {
     var name = box.getAttribute('data-allocator'), vehicle = box.getAttribute('data-vehicle');
@@ -78,6 +80,10 @@ def answer_html(answer):
             + (f'<p class="next">{code(answer.next_step)}</p>' if answer.next_step else "")
             + (f'<div class="defects"><b>Not shown as fact:</b><ul>{defects}</ul></div>' if defects else "")
             + "</section>")
+
+
+def note_html(text):
+    return f'<p class="note">{code(text)}</p>'
 
 
 def defects_html(defects):

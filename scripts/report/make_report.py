@@ -45,7 +45,7 @@ def answer_section(inputs):
     defects = result_checks.scan(inputs)
     if defects:
         items.append(("defects", defects))
-    return ("answer", "Which allocator to deploy", answer_box.DEFINITION, items)
+    return ("answer", "Which allocator to deploy", "", items + [("note", answer_box.DEFINITION)])
 
 
 def build_sections(inputs, figure_dir):
@@ -173,7 +173,7 @@ def main(argv):
 
 
 FRAGMENTS = {"table": html_page.table_html, "figure": html_page.figure_html, "answer": html_page.answer_html,
-             "defects": html_page.defects_html}
+             "defects": html_page.defects_html, "note": html_page.note_html}
 
 
 if __name__ == "__main__":

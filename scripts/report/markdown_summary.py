@@ -39,11 +39,11 @@ def defects_markdown(defects):
 
 def summary(title, provenance_line, sections):
     by_anchor = {anchor: (heading, intro, items) for anchor, heading, intro, items in sections}
-    heading, intro, items = by_anchor["answer"]
+    heading, _, items = by_anchor["answer"]
     out = [f"# {title}", "", f"## {heading}", ""]
-    for kind, item in items:
-        out.append(answer_markdown(item) if kind == "answer" else defects_markdown(item))
-    out += [intro, "", "## Top five of each ranking", ""]
+    render = {"answer": answer_markdown, "defects": defects_markdown, "note": lambda text: text + "\n"}
+    out += [render[kind](item) for kind, item in items]
+    out += ["## Top five of each ranking", ""]
     out += [table_markdown(t, t.rows[:TOP]) for kind, t in by_anchor["selection"][2] if kind == "table"]
     if "claims" in by_anchor:
         out += [table_markdown(t) for kind, t in by_anchor["claims"][2] if kind == "table"]

@@ -31,7 +31,7 @@ def why_defect(value, key=""):
     if "excess" in key or key in FRACTION_KEYS:
         if value > 1.0:
             return "a fraction of the force scale above 1"
-        if value < -1e-12:
+        if value < -EXACT:  # below 0 by more than the exact tier: not rounding
             return "a miss below 0"
     if "latency" in key and value < 0:
         return "a negative latency"

@@ -44,7 +44,7 @@ def excess(value, key="fault_excess_max"):
     why = why_defect(value, key)
     if why:
         return flagged(value, why)
-    return "0" if float(value) <= EXACT else number(value, 2)
+    return "0" if abs(float(value)) <= EXACT else number(value, 2)
 
 
 def percent(fraction):

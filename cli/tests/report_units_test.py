@@ -1,0 +1,109 @@
+#!/usr/bin/python3
+"""Unit tests of the report's Python side (scripts/report): the answer box, the defect scan, the
+number formats and the choice of one allocator per family for the figures.
+
+  report_units_test.py   (exit 0 when every test passes)
+"""
+
+import os
+import sys
+import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "report"))
+
+import answer_box  # noqa: E402
+import families  # noqa: E402
+import result_checks  # noqa: E402
+import tables  # noqa: E402
+
+EVERY = ["active-set-min-norm", "active-set-min-norm-f32", "active-set-sls", "active-set-sls-f32", "active-set-wls",
+         "active-set-wls-f32", "ceres-wls", "cholesky-pseudo-inverse", "clipped-pseudo-inverse",
+         "clipped-pseudo-inverse-f32", "pseudo-inverse", "pseudo-inverse-f32", "pseudo-inverse-qp",
+         "prioritized-allocation", "px4-sequential-desaturation", "redistributed-pseudo-inverse",
+         "warm-active-set-wls", "weighted-pseudo-inverse"]
+
+
+def entry(rank, name, healthy=0.0, fault=0.0, p50=1.0, p99=2.0, excluded=False):
+    return {"rank": rank, "allocator": name, "excluded": excluded, "exclusion": "over budget" if excluded else "",
+            "attainable_exact": 70, "attainable_solves": 70, "healthy_excess_max": healthy,
+            "fault_excess_max": fault, "fault_excess_mean": fault / 10, "latency_p50_us": p50, "latency_p99_us": p99,
+            "reasons": [f"reason one of {name}", f"reason two of {name}"]}
+
+
+def recommend(ranking):
+    return {"vehicle": "bluerov2-heavy", "fault_cases": ["healthy", "T1 failed"],
+            "options": {"latency_budget_us": 1000.0, "demands_per_set": 5}, "ranking": ranking}
+
+
+class AnswerBox(unittest.TestCase):
+    def test_names_rank_one_with_its_numbers_the_runners_up_and_what_clipping_loses(self):
+        a = answer_box.answer(recommend([
+            entry(1, "active-set-sls", p99=5.0), entry(2, "active-set-wls", fault=1e-5, p99=3.0),
+            entry(3, "active-set-sls-f32", fault=4e-7, p99=6.0), entry(4, "clipped-pseudo-inverse", 0.1, 0.28, p99=0.25)]),
+            "recommend.bluerov2-heavy.json")
+        self.assertEqual(a.allocator, "active-set-sls")
+        self.assertIn("exact under its 1 fault cases", a.deploy)
+        self.assertIn("p99 5 µs", a.deploy)
+        self.assertIn("budget of 1000 µs", a.deploy)
+        self.assertIn("`active-set-wls` (rank 2), p99 3 µs", a.options[0])
+        self.assertIn("`active-set-sls-f32` (rank 3)", a.options[1])
+        self.assertIn("up to 28 % of the force scale", a.baseline)
+        self.assertIn("20× faster", a.baseline)
+        self.assertIn("--benchmark_filter='^active-set-sls/", a.next_step)
+        self.assertEqual(a.defects, [])
+
+    def test_a_defective_number_is_not_recommended_and_is_said(self):
+        a = answer_box.answer(recommend([entry(1, "warm-active-set-wls-f32", fault=3.25e+296),
+                                         entry(2, "active-set-sls")]), "r.json")
+        self.assertEqual(a.allocator, "active-set-sls")
+        self.assertEqual(len(a.defects), 2)  # fault_excess_max and fault_excess_mean
+        self.assertIn("ranking[0] (warm-active-set-wls-f32).fault_excess_max = 3.25e+296", a.defects[0])
+
+    def test_excluded_ones_are_skipped_and_none_usable_is_said(self):
+        a = answer_box.answer(recommend([entry(1, "ceres-wls", excluded=True), entry(2, "active-set-wls")]), "r.json")
+        self.assertEqual(a.allocator, "active-set-wls")
+        a = answer_box.answer(recommend([entry(1, "ceres-wls", excluded=True)]), "r.json")
+        self.assertIsNone(a.allocator)
+        self.assertIn("No allocator is usable", a.deploy)
+
+
+class DefectScan(unittest.TestCase):
+    def test_finds_non_finite_absurd_and_out_of_range_numbers_with_their_path(self):
+        document = {"rows": [{"mean_error": 0.2, "max_error": 1.5}, {"latency_p99_us": float("inf")}],
+                    "ranking": [{"fault_excess_max": 3e296}, {"healthy_excess_max": -0.1}],
+                    "options": {"latency_budget_us": 1e9}, "other": 2e101}
+        found = {d.where: d.why for d in result_checks.scan_document(document, "f.json")}
+        self.assertEqual(set(found), {"rows[0].max_error", "rows[1].latency_p99_us", "ranking[0].fault_excess_max",
+                                      "ranking[1].healthy_excess_max", "other"})
+        self.assertEqual(found["rows[1].latency_p99_us"], "not finite")
+
+    def test_sound_numbers_pass(self):
+        self.assertEqual(result_checks.scan_document({"a": [0.0, 1.0, 1e-300], "fault_excess_max": 1.0}, "f"), [])
+
+
+class Numbers(unittest.TestCase):
+    def test_excess_is_zero_within_the_exact_tier_and_flagged_when_absurd(self):
+        self.assertEqual(tables.excess(-5.58e-07), "0")
+        self.assertEqual(tables.excess(4.6e-07), "0")
+        self.assertEqual(tables.excess(1.3e-05), "1.3e-05")
+        self.assertEqual(tables.excess(0.28), "0.28")
+        self.assertTrue(tables.excess(3.22e+296).startswith("⚠ defect"))
+        self.assertTrue(tables.number(float("nan")).startswith("⚠ defect"))
+        self.assertEqual(tables.number(5.23), "5.23")
+
+
+class Families(unittest.TestCase):
+    def test_one_per_family_with_the_recommended_one_and_no_unrecommended_f32(self):
+        shown = families.representatives(EVERY, ["active-set-sls-f32"])
+        self.assertEqual(shown, ["pseudo-inverse", "clipped-pseudo-inverse", "pseudo-inverse-qp", "active-set-wls",
+                                 "active-set-sls-f32", "prioritized-allocation"])
+        self.assertNotIn("pseudo-inverse-f32", families.representatives(EVERY, ["active-set-sls"]))
+
+    def test_family_and_docs(self):
+        self.assertEqual(families.family("warm-active-set-wls-f32"), "weighted least squares")
+        self.assertEqual(families.docs_page("active-set-sls"), "docs/min-norm-and-sls.md")
+        self.assertEqual(families.docs_page("active-set-sls-f32"), "docs/float32.md")
+
+
+if __name__ == "__main__":
+    unittest.main()
