@@ -105,6 +105,97 @@ TEST(CliReport, EveryNumberComesFromResultFilesWithProvenance) {
   EXPECT_GT(metrics["runs"].size(), manifest["options"]["figure_runs"].size());
 }
 
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(CliReport, FirstScreenAnswersWhichAllocatorPerVehicleWithItsNumbers) {
+  const nlohmann::json manifest = nlohmann::json::parse(ReadAll(kReport + "/report_inputs.json"));
+  const std::string html = ReadAll(kReport + "/report.html");
+  ASSERT_LT(html.find("<section class=\"answer\""), html.find("<h2 id=\"vehicles\""));
+  for (const auto& f : manifest["files"]["recommend"]) {
+    const nlohmann::json r = nlohmann::json::parse(ReadAll(kReport + "/" + f.get<std::string>()));
+    const std::string vehicle = r["vehicle"], first = r["ranking"][0]["allocator"];
+    const std::size_t box = html.find("<section class=\"answer\" id=\"answer-" + vehicle + "\"");
+    ASSERT_NE(box, std::string::npos) << vehicle;
+    const std::string text = html.substr(box, html.find("</section>", box) - box);
+    EXPECT_NE(text.find("data-allocator=\"" + first + "\""), std::string::npos) << text;  // budget 1e9: rank 1
+    for (const std::string& part : std::vector<std::string>{"Deploy <code>" + first + "</code> on " + vehicle,
+                                   "against the budget of 1e+09 µs",
+                                   "Fastest within a miss of 0.001", "For a single-precision FPU",
+                                   "What the pseudo-inverse with clipping (<code>clipped-pseudo-inverse</code>",
+                                   "of the force scale", "Next: benchmark it pinned"}) {
+      EXPECT_NE(text.find(part), std::string::npos) << vehicle << ": " << part << "\n" << text;
+    }
+    // The ranking: five rows open, every reason of each shown; the rest folded in a second table.
+    const std::size_t open = html.find("<table id=\"selection-" + vehicle + "\"");
+    const std::string top = html.substr(open, html.find("</table>", open) - open);
+    EXPECT_EQ(Count(top, "<tr>") - 1, 5) << vehicle;
+    std::string reasons;
+    for (const auto& reason : r["ranking"][0]["reasons"]) {
+      reasons += (reasons.empty() ? "" : "; ") + reason.get<std::string>();
+    }
+    EXPECT_NE(top.find(reasons), std::string::npos) << reasons;
+    const std::size_t rest = html.find("<table id=\"selection-" + vehicle + "-rest\"");
+    ASSERT_NE(rest, std::string::npos);
+    EXPECT_EQ(Count(html.substr(rest, html.find("</table>", rest) - rest), "<tr>") - 1,
+              static_cast<int>(r["ranking"].size()) - 5);
+  }
+  // Every result file scanned: no number that cannot be right on the fixture's page.
+  EXPECT_EQ(html.find("id=\"defects\""), std::string::npos);
+  EXPECT_EQ(html.find("⚠ defect"), std::string::npos);
+  // One line per allocator family by default; every allocator in the linked figures.
+  for (const std::string name : {"latency_cdf_compare_all.png", "allocation_error_all.png"}) {
+    EXPECT_NE(html.find("<a href=\"figures/" + name + "\">"), std::string::npos) << name;
+    EXPECT_TRUE(IsPng(kReport + "/figures/" + name)) << name;
+  }
+}
+
+TEST(CliReport, SummaryMarkdownIsAShortJobSummaryWithTheAnswerFirst) {
+  const std::string md = ReadAll(kReport + "/report.md");
+  std::vector<std::string> lines;
+  for (std::size_t at = 0, end; at < md.size(); at = end + 1) {
+    end = md.find('\n', at);
+    if (end == std::string::npos) end = md.size();
+    lines.push_back(md.substr(at, end - at));
+  }
+  ASSERT_GT(lines.size(), 6u);
+  EXPECT_EQ(lines[2], "## Which allocator to deploy");
+  EXPECT_EQ(lines[4].rfind("### bluerov2-heavy: deploy `", 0), 0u) << lines[4];
+  EXPECT_EQ(lines[6].rfind("Deploy `", 0), 0u) << lines[6];
+  EXPECT_LT(lines.size(), 120u);  // a summary, not the page: top five rows per vehicle, figures linked
+  EXPECT_LT(md.size(), 40000u);
+  EXPECT_EQ(md.find("<table"), std::string::npos);
+  EXPECT_NE(md.find("more rows in report.html"), std::string::npos);
+}
+
+TEST(CliReport, AnAbsurdNumberIsFlaggedAsADefectAndNotRecommended) {
+  const std::string copy = CopyOfReport("absurd");
+  const std::string file = copy + "/recommend.bluerov2-heavy.json";
+  nlohmann::json r = nlohmann::json::parse(ReadAll(file));
+  r["ranking"][0]["fault_excess_max"] = 3.25e+296;  // the issue's 3.22e+296: a floor of 1e-300 in a denominator
+  WriteAll(file, r.dump());
+  nlohmann::json compare = nlohmann::json::parse(ReadAll(copy + "/compare.json"));
+  compare["rows"][0]["mean_error"] = 1.5;  // a miss above the force scale
+  WriteAll(copy + "/compare.json", compare.dump());
+  const CommandRun run = Generator(copy);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string html = ReadAll(copy + "/report.html"), md = ReadAll(copy + "/report.md");
+  const std::string second = r["ranking"][1]["allocator"];
+  EXPECT_NE(html.find("id=\"answer-bluerov2-heavy\" data-vehicle=\"bluerov2-heavy\" data-allocator=\"" + second),
+            std::string::npos);
+  EXPECT_NE(html.find("id=\"defects\""), std::string::npos);
+  EXPECT_NE(html.find("recommend.bluerov2-heavy.json: ranking[0].fault_excess_max = 3.25e+296: larger than 1e+100"),
+            std::string::npos);
+  EXPECT_NE(html.find("compare.json: rows[0].mean_error = 1.5: a fraction of the force scale above 1"),
+            std::string::npos);
+  EXPECT_NE(html.find("<td>⚠ defect (larger than 1e+100): 3.25e+296</td>"), std::string::npos);
+  EXPECT_EQ(html.find("3.2e+296"), std::string::npos);  // never printed as a result
+  EXPECT_NE(md.find("cannot be right"), std::string::npos);
+}
+
 TEST(CliReport, BadArgumentsExitTwoNamingTheArgument) {
   const std::string out = " --out " + TempPath("bad_out");
   struct Case {
