@@ -204,7 +204,7 @@ def _annotate(ax, grid):
     for (i, j), value in np.ndenumerate(grid):
         if np.isfinite(value):
             text = "0" if value <= EXACT else f"{value:.0e}".replace("e-0", "e-")
-            ax.text(j, i, text, ha="center", va="center", fontsize=7, color="w" if value < 1e-3 else "k")
+            ax.text(j, i, text, ha="center", va="center", fontsize=8, color="w" if value < 1e-3 else "k")
 
 
 def _allocation_error(inputs, out_dir, every):
@@ -213,8 +213,8 @@ def _allocation_error(inputs, out_dir, every):
     kinds = list(dict.fromkeys(r["demand_kind"] for r in rows))
     ranks = {d["vehicle"]: {a["allocator"]: a["rank"] for a in d["ranking"]} for d in inputs.recommend}
     names = shown(inputs, {r["allocator"] for r in rows}, every)
-    height = 0.26 * len(names) + 1.6
-    fig, axes = plt.subplots(len(vehicles), len(kinds), figsize=(5.0 * len(kinds) + 2.6, height * len(vehicles) + 1.6),
+    height = 0.3 * len(names) + 1.7
+    fig, axes = plt.subplots(len(vehicles), len(kinds), figsize=(4.6 * len(kinds) + 2.8, height * len(vehicles) + 1.0),
                              squeeze=False)
     image = None
     for i, vehicle in enumerate(vehicles):
@@ -227,12 +227,12 @@ def _allocation_error(inputs, out_dir, every):
             if not every:
                 _annotate(ax, grid)
             ax.set_xticks(range(len(cases)))
-            ax.set_xticklabels([c if len(c) <= 24 else c[:23] + "…" for c in cases], rotation=30, ha="right",
-                               fontsize=8)
+            ax.set_xticklabels([c if len(c) <= 22 else c[:21] + "…" for c in cases], rotation=30, ha="right",
+                               fontsize=9)
             ax.set_yticks(range(len(order)))
             ax.set_yticklabels([f"{ranks.get(vehicle, {}).get(a, '–')}. {a}" for a in order] if j == 0 else [],
-                               fontsize=8)
-            ax.set_title(f"{vehicle} — {kind} demands", fontsize=9)
+                               fontsize=9)
+            ax.set_title(f"{vehicle} — {kind} demands", fontsize=10)
     fig.tight_layout(rect=(0, 0, 0.92, 1))
     bar = fig.add_axes((0.935, 0.25, 0.012, 0.5))
     fig.colorbar(image, cax=bar, label=f"log10 miss beyond the best of the set (0 ≤ {EXACT:g})")

@@ -19,6 +19,7 @@ h3 { margin-bottom: 0.3em; }
 table { border-collapse: collapse; font-size: 0.8em; margin: 0.4em 0 0.3em 0; }
 th, td { border: 1px solid #ccc; padding: 2px 6px; text-align: right; white-space: nowrap; }
 th { background: #eef2f7; } td:first-child, th:first-child { text-align: left; }
+table[id^="selection-"] td:nth-child(2) { text-align: left; font-family: monospace; }
 td.text { text-align: left; white-space: normal; min-width: 14em; max-width: 44em; }
 tr.agrees td.verdict { color: #17692d; } tr.disagrees td.verdict { color: #a11; font-weight: bold; }
 figure { margin: 0.8em 0 1.2em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
