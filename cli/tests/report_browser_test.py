@@ -60,7 +60,8 @@ def check_page(directory, screenshot=None):
         problems.append("no tables")
     problems += [f"broken table: {t}" for t in result["broken_tables"]]
     if result["page_width"] > result["view_width"]:
-        problems.append(f"the page scrolls sideways: {result['page_width']} px wide in a {result['view_width']} px window")
+        problems.append(f"the page scrolls sideways: {result['page_width']} px wide in a "
+                        f"{result['view_width']} px window")
     problems += answer_problems(page, result["answers"])
     if screenshot:
         chromium([f"--screenshot={screenshot}", f"--window-size={WIDTH},4000", url])

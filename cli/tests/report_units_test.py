@@ -39,7 +39,8 @@ class AnswerBox(unittest.TestCase):
     def test_names_rank_one_with_its_numbers_the_runners_up_and_what_clipping_loses(self):
         a = answer_box.answer(recommend([
             entry(1, "active-set-sls", p99=5.0), entry(2, "active-set-wls", fault=1e-5, p99=3.0),
-            entry(3, "active-set-sls-f32", fault=4e-7, p99=6.0), entry(4, "clipped-pseudo-inverse", 0.1, 0.28, p99=0.25)]),
+            entry(3, "active-set-sls-f32", fault=4e-7, p99=6.0),
+            entry(4, "clipped-pseudo-inverse", 0.1, 0.28, p99=0.25)]),
             "recommend.bluerov2-heavy.json")
         self.assertEqual(a.allocator, "active-set-sls")
         self.assertIn("exact under its 1 fault cases", a.deploy)
@@ -58,6 +59,12 @@ class AnswerBox(unittest.TestCase):
         self.assertEqual(a.allocator, "active-set-sls")
         self.assertEqual(len(a.defects), 2)  # fault_excess_max and fault_excess_mean
         self.assertIn("ranking[0] (warm-active-set-wls-f32).fault_excess_max = 3.25e+296", a.defects[0])
+
+    def test_when_every_allocator_is_approximate_no_fastest_within_the_miss_is_named(self):
+        a = answer_box.answer(recommend([entry(1, "active-set-sls", fault=0.01), entry(2, "pseudo-inverse", fault=0.2)]),
+                              "r.json")
+        self.assertIn("No allocator stays within a miss of 0.001", a.options[0])
+        self.assertIn("approximate under its 1 fault cases (worst miss 0.01)", a.deploy)
 
     def test_excluded_ones_are_skipped_and_none_usable_is_said(self):
         a = answer_box.answer(recommend([entry(1, "ceres-wls", excluded=True), entry(2, "active-set-wls")]), "r.json")

@@ -51,8 +51,10 @@ def deploy_sentence(a, document):
 def option_sentences(best, candidates):
     out = []
     within = [a for a in candidates if max(a["healthy_excess_max"], a["fault_excess_max"]) <= FAST_MISS]
-    fastest = min(within, key=lambda a: (a["latency_p99_us"], a["latency_p50_us"]))
-    if fastest is best:
+    fastest = min(within, key=lambda a: (a["latency_p99_us"], a["latency_p50_us"])) if within else None
+    if fastest is None:
+        out.append(f"No allocator stays within a miss of {FAST_MISS:g} of the force scale on this vehicle.")
+    elif fastest is best:
         out.append(f"Fastest within a miss of {FAST_MISS:g} of the force scale: `{best['allocator']}` itself.")
     else:
         out.append(f"Fastest within a miss of {FAST_MISS:g} of the force scale: `{fastest['allocator']}` (rank "
@@ -122,6 +124,6 @@ def answers(inputs):
     return [answer(document, name) for document, name in zip(inputs.recommend, inputs.recommend_files)]
 
 
-DEFINITION = ("Miss: (‖W_v(Bu−τ)‖ − ‖W_v(Bu_best−τ)‖)⁺ / ‖W_v(|τ| + r)‖, the error beyond the least attainable, as a "
-              f"fraction of the force scale (r: each axis' reach); exact ≤ {EXACT:g} (printed 0), near-exact ≤ "
+DEFINITION = ("Miss: (‖W_v(Bu−τ)‖ − ‖W_v(Bu_best−τ)‖)⁺ / ‖W_v(|τ| + r)‖, the error beyond the least "
+              f"attainable, as a fraction of the force scale (r: each axis' reach); exact ≤ {EXACT:g} (printed 0), near-exact ≤ "
               f"{NEAR:g}. Latency: recommend's in-process timings (unpinned).")

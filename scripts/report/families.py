@@ -16,7 +16,8 @@ FAMILIES = [
 ]
 
 DOCS = {"pseudo-inverse": "docs/pseudo-inverse.md", "pseudo-inverse with clipping": "docs/pseudo-inverse.md",
-        "pseudo-inverse + QP": "docs/two-stage-pseudo-inverse-qp.md", "weighted least squares": "docs/active-set-wls.md",
+        "pseudo-inverse + QP": "docs/two-stage-pseudo-inverse-qp.md",
+        "weighted least squares": "docs/active-set-wls.md",
         "SLS / min-norm": "docs/min-norm-and-sls.md", "prioritized / PX4": "docs/prioritized.md"}
 
 

@@ -173,7 +173,8 @@ def latency_cdf_bench(inputs, out_dir):
         ax.axhline(3.5, color="0.6", linewidth=0.5)
         ax.text(ax.get_xlim()[0], 3.55, " max", fontsize=7, color="0.4")
     figure_legend(fig, axes[0])
-    caption = (f"Latency CDF, one allocator per family (the recommended ones thick), from the benchmark: {inputs.bench['file']} benchmarks[].p50_ns, p90_ns, "
+    caption = (f"Latency CDF, one allocator per family (the recommended ones thick), from the benchmark: "
+               f"{inputs.bench['file']} benchmarks[].p50_ns, p90_ns, "
                "p99_ns, p999_ns, max_ns of the healthy vehicle sets (the benchmark keeps percentiles, not samples: "
                "the points are those percentiles, joined).")
     return _save(fig, out_dir, "latency_cdf_bench.png"), caption
@@ -196,7 +197,8 @@ def _excess_grids(inputs, vehicle, kind, allocators, cases):
     grid = np.full((len(allocators), len(cases)), np.nan)
     for r in rows:
         if r["allocator"] in allocators:
-            grid[allocators.index(r["allocator"]), cases.index(r["fault_case"])] = r["mean_error"] - best[r["fault_case"]]
+            miss = r["mean_error"] - best[r["fault_case"]]
+            grid[allocators.index(r["allocator"]), cases.index(r["fault_case"])] = miss
     return grid
 
 
@@ -237,8 +239,8 @@ def _allocation_error(inputs, out_dir, every):
     bar = fig.add_axes((0.935, 0.25, 0.012, 0.5))
     fig.colorbar(image, cax=bar, label=f"log10 miss beyond the best of the set (0 ≤ {EXACT:g})")
     caption = ("Allocation error beyond the best allocator of each set: compare.json rows[].mean_error minus the "
-               "least mean_error of that vehicle, fault case and demand kind (a fraction of ‖W_v(|τ| + r)‖, r: each "
-               "axis' reach; log10, dark is as good as the best, 0 printed below 1e-6). Rows by the vehicle's rank"
+               "least mean_error of that vehicle, fault case and demand kind (a fraction of ‖W_v(|τ| + r)‖, r: "
+               "each axis' reach; log10, dark is as good as the best, 0 printed below 1e-6). Rows by the vehicle's rank"
                + ("; every allocator." if every else "; one allocator per family (the recommended ones included)."))
     return _save(fig, out_dir, "allocation_error_all.png" if every else "allocation_error.png"), caption
 
