@@ -43,7 +43,7 @@ class AnswerBox(unittest.TestCase):
             entry(4, "clipped-pseudo-inverse", 0.1, 0.28, p99=0.25)]),
             "recommend.bluerov2-heavy.json")
         self.assertEqual(a.allocator, "active-set-sls")
-        self.assertIn("exact under its 1 fault cases", a.deploy)
+        self.assertIn("exact under its fault case", a.deploy)
         self.assertIn("p99 5 µs", a.deploy)
         self.assertIn("budget of 1000 µs", a.deploy)
         self.assertIn("`active-set-wls` (rank 2), p99 3 µs", a.options[0])
@@ -64,7 +64,7 @@ class AnswerBox(unittest.TestCase):
         a = answer_box.answer(recommend([entry(1, "active-set-sls", fault=0.01), entry(2, "pseudo-inverse", fault=0.2)]),
                               "r.json")
         self.assertIn("No allocator stays within a miss of 0.001", a.options[0])
-        self.assertIn("approximate under its 1 fault cases (worst miss 0.01)", a.deploy)
+        self.assertIn("approximate under its fault case (worst miss 0.01)", a.deploy)
 
     def test_excluded_ones_are_skipped_and_none_usable_is_said(self):
         a = answer_box.answer(recommend([entry(1, "ceres-wls", excluded=True), entry(2, "active-set-wls")]), "r.json")

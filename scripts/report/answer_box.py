@@ -39,13 +39,13 @@ def latency(a):
 
 
 def deploy_sentence(a, document):
-    cases = len([c for c in document["fault_cases"] if c != "healthy"])
+    count = len([c for c in document["fault_cases"] if c != "healthy"])
+    cases = "its fault case" if count == 1 else f"its {count} fault cases"
     budget = document["options"]["latency_budget_us"]
     return (f"Deploy `{a['allocator']}` on {document['vehicle']}: {tier(a['healthy_excess_max'])} when healthy "
-            f"(worst miss {excess(a['healthy_excess_max'])}) and {tier(a['fault_excess_max'])} under its {cases} "
-            f"fault cases (worst miss {excess(a['fault_excess_max'])}), {a['attainable_exact']}/"
-            f"{a['attainable_solves']} attainable and boundary demands met exactly; {latency(a)} against the "
-            f"budget of {budget:g} µs.")
+            f"(worst miss {excess(a['healthy_excess_max'])}) and {tier(a['fault_excess_max'])} under {cases} "
+            f"(worst miss {excess(a['fault_excess_max'])}), {a['attainable_exact']}/{a['attainable_solves']} "
+            f"attainable and boundary demands met exactly; {latency(a)} against the budget of {budget:g} µs.")
 
 
 def option_sentences(best, candidates):
