@@ -123,7 +123,7 @@ TEST(CliReport, FirstScreenAnswersWhichAllocatorPerVehicleWithItsNumbers) {
     const std::string text = html.substr(box, html.find("</section>", box) - box);
     EXPECT_NE(text.find("data-allocator=\"" + first + "\""), std::string::npos) << text;  // budget 1e9: rank 1
     for (const std::string& part : std::vector<std::string>{"Deploy <code>" + first + "</code> on " + vehicle,
-                                   "against the budget of 1e+09 µs",
+                                   "against the budget of <span class=\"num\">1e+09</span>\u00a0µs",
                                    "Fastest within a miss of 0.001", "For a single-precision FPU",
                                    "What the pseudo-inverse with clipping (<code>clipped-pseudo-inverse</code>",
                                    "of the force scale", "Next: benchmark it pinned"}) {

@@ -107,6 +107,11 @@ def defect_sentences(ranking, name):
             for i, a in enumerate(ranking) for field, value, why in allocator_defects(a)]
 
 
+def unbroken(text):
+    """No line break inside a number and its unit."""
+    return text.replace(" µs", "\u00a0µs").replace(" %", "\u00a0%")
+
+
 def answer(document, name):
     ranking = document["ranking"]
     vehicle = document["vehicle"]
@@ -116,8 +121,9 @@ def answer(document, name):
         return Answer(vehicle, None, f"No allocator is usable on {vehicle}: every one is excluded or has a defective "
                       "number (see the ranking).", [], "", "", defects)
     best = candidates[0]
-    return Answer(vehicle, best["allocator"], deploy_sentence(best, document), option_sentences(best, candidates),
-                  baseline_sentence(best, ranking), next_sentence(best, vehicle), defects)
+    return Answer(vehicle, best["allocator"], unbroken(deploy_sentence(best, document)),
+                  [unbroken(o) for o in option_sentences(best, candidates)], unbroken(baseline_sentence(best, ranking)),
+                  next_sentence(best, vehicle), defects)
 
 
 def answers(inputs):

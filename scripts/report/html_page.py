@@ -11,6 +11,7 @@ body { font-family: "DejaVu Sans", Arial, sans-serif; margin: 1.5em auto; max-wi
 .answer { border: 2px solid #2a6; background: #f3fbf5; border-radius: 6px; padding: 0.4em 1em; margin: 0.8em 0; }
 .answer h3 { margin: 0.3em 0; } .answer p, .answer li { margin: 0.25em 0; } .answer .next { color: #333; }
 .defects { border: 2px solid #c33; background: #fdf2f2; border-radius: 6px; padding: 0.4em 1em; margin: 0.8em 0; }
+.num { white-space: nowrap; }
 code { background: #eef; padding: 0 3px; border-radius: 3px; font-size: 0.92em; }
 h1 { font-size: 1.7em; margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #ccc; margin-top: 1.8em; }
 h3 { margin-bottom: 0.3em; }
@@ -68,7 +69,8 @@ def _e(text):
 
 def code(text):
     """Plain text with `backticks` as HTML with <code>."""
-    return re.sub(r"`([^`]+)`", r"<code>\1</code>", _e(text))
+    text = re.sub(r"`([^`]+)`", r"<code>\1</code>", _e(text))
+    return re.sub(r"(?<![\w.])(\d+(?:\.\d+)?e[-+]\d+)", r'<span class="num">\1</span>', text)
 
 
 def answer_html(answer):
