@@ -84,7 +84,7 @@ bool RunAll(const Scenario& scenario, const Registry& registry, const std::strin
       *error = "run '" + run.name + "': " + *error;
       return false;
     }
-    RunOutcome outcome{run, ComputeMetrics(result, scenario.config), {}};
+    RunOutcome outcome{run, ComputeMetrics(result, scenario.config, scenario.vehicle), {}};
     const bool write_csv =
         csv_for_every_run || std::find(csv_runs.begin(), csv_runs.end(), run.name) != csv_runs.end();
     if (!output_directory.empty() && write_csv) {

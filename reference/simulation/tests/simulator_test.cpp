@@ -142,6 +142,82 @@ TEST(Simulator, LogsEveryCycleWithThePlantsTrueEffectiveness) {
   EXPECT_NE(csv.find("cmd_rudder-upper"), std::string::npos);
 }
 
+// Command rates: rate_k = (u_k − u_{k−1}) / T; RMS before the fault (after settling) and after
+// it; total variation Σ|Δu|; the CSV's fin_rate_rms is the RMS over the fins of one cycle's rate.
+TEST(Simulator, CommandRatesAreTheRmsOfTheCommandsChangePerPeriod) {
+  const Scenario s = Load(ShortScenario());
+  SimulationResult r;
+  SimulationConfig config = s.config;  // period 0.05 s
+  config.settle_time = 0.1;
+  for (int k = 0; k < 6; ++k) {
+    CycleRecord c;
+    c.time = 0.05 * k;
+    c.state = AuvState::Zero();
+    c.tau_demanded = c.tau_allocated = c.tau_commanded = c.tau_plant = Wrench5::Zero();
+    c.command = Eigen::VectorXd::Zero(8);
+    c.command[0] = 2.0 * k;                         // stern-port thruster ramps 2 N per cycle
+    c.command[6] = (k % 2 == 0 ? 0.01 : -0.01);     // a stern plane chatters ±0.01 rad
+    r.cycles.push_back(c);
+  }
+  const CommandRates rates = ComputeCommandRates(r, config, s.vehicle, /*fault_time=*/0.2);
+  EXPECT_EQ(rates.names[6], "stern-plane-port");
+  EXPECT_TRUE(rates.fin[6]);
+  EXPECT_FALSE(rates.fin[0]);
+  EXPECT_NEAR(rates.rms_before_fault[0], 40.0, 1e-9);  // 2 N / 0.05 s, cycles at 0.1 and 0.15 s
+  EXPECT_NEAR(rates.rms_after_fault[6], 0.4, 1e-9);    // 0.02 rad / 0.05 s, cycles 0.2 … 0.25 s
+  EXPECT_NEAR(rates.total_variation[6], 5 * 0.02, 1e-12);
+  EXPECT_NEAR(rates.fins_rms_after_fault, 0.4 / 2.0, 1e-9);  // one of four fins moves
+  EXPECT_NEAR(rates.fins_total_variation, 0.1, 1e-12);
+  const std::string csv = Csv(r, s.vehicle);
+  EXPECT_NE(csv.find(",saturated,fin_rate_rms\n"), std::string::npos);
+  std::istringstream lines(csv);
+  std::string header, first, second;
+  std::getline(lines, header);
+  std::getline(lines, first);
+  std::getline(lines, second);
+  EXPECT_EQ(first.substr(first.rfind(',') + 1), "0");
+  EXPECT_NEAR(std::stod(second.substr(second.rfind(',') + 1)), 0.2, 1e-9);
+  const nlohmann::json json = ToJson(rates);
+  EXPECT_NEAR(json["per_actuator"]["stern-plane-port"]["rms_after_fault"].get<double>(), 0.4, 1e-9);
+  EXPECT_NEAR(json["fins_rms_after_fault_rad_per_s"].get<double>(), 0.2, 1e-9);
+}
+
+// The fin chatter is measurement noise through the controller's feedback gains, not the
+// controller's switching nor the allocator's: in steady cruise without the noise the T-S PDC
+// (no switching term) and pseudo-inverse-qp (no active bound) barely move the fins.
+TEST(Simulator, FinChatterIsTheMeasurementNoiseThroughTheGains) {
+  nlohmann::json j = ShortScenario();
+  j.erase("faults");
+  j["reference"]["depth"].erase("changes");
+  j["reference"]["yaw"].erase("changes");
+  j["runs"] = nlohmann::json::array({j["runs"][0]});
+  const Scenario noisy = Load(j);
+  j["plant"]["measurement_noise"] = {0, 0, 0, 0, 0};
+  const Scenario quiet = Load(j);
+  const SimulationMetrics a = ComputeMetrics(RunOne(noisy, 0), noisy.config, noisy.vehicle);
+  const SimulationMetrics b = ComputeMetrics(RunOne(quiet, 0), quiet.config, quiet.vehicle);
+  ASSERT_TRUE(a.command_rates && b.command_rates);
+  EXPECT_GT(a.command_rates->fins_rms_before_fault, 0.1);  // rad/s: about 0.35 on the 300 s scenario
+  EXPECT_GT(a.command_rates->fins_rms_before_fault, 20.0 * b.command_rates->fins_rms_before_fault);
+}
+
+// With W_u = I (newtons and radians alike) the pseudo-inverse gives the pitch moment to the
+// stern planes, whose radians cost little in ‖u‖²; clipped at 13.6° they leave the thrusters
+// about 1 % of it, and the healthy vehicle loses depth. Range-normalised weights hold depth.
+TEST(Simulator, ClippedPseudoInverseWithUnitWeightsLosesDepthBeforeAnyFault) {
+  nlohmann::json j = ShortScenario();
+  j.erase("faults");
+  j["runs"] = nlohmann::json::parse(R"([
+      {"name": "pi-constrained", "controller": "ts-fuzzy", "allocator": "clipped-pseudo-inverse"},
+      {"name": "pi-constrained-range-normalised", "controller": "ts-fuzzy", "allocator": "clipped-pseudo-inverse",
+       "actuator_weights": "range-normalised"}])");
+  const Scenario s = Load(j);
+  const SimulationMetrics unit = ComputeMetrics(RunOne(s, 0), s.config);
+  const SimulationMetrics normalised = ComputeMetrics(RunOne(s, 1), s.config);
+  EXPECT_GT(unit.after_fault.depth, 1.0);  // m; no fault: the whole settled run
+  EXPECT_LT(normalised.after_fault.depth, 0.1);
+}
+
 TEST(Simulator, RejectsAControlPeriodThatIsNotAMultipleOfTheStep) {
   Scenario s = Load(ShortScenario());
   s.config.control_period = 0.055;  // the parser refuses it too: Simulate checks on its own
