@@ -32,6 +32,8 @@ struct Claim {
   std::string first, second;  // the two runs compared
   // From the two runs' metrics: the numbers as text and whether they support the claim.
   std::function<std::pair<std::string, bool>(const SimulationMetrics&, const SimulationMetrics&)> judge;
+  // A claim about the fault's consequences needs runs that tracked while healthy.
+  bool judged_after_fault = true;
 };
 
 std::string Recovery(const SimulationMetrics& m) {
@@ -43,6 +45,16 @@ std::string Recovery(const SimulationMetrics& m) {
 
 }  // namespace
 
+std::optional<std::string> HealthyPhaseFailure(const SimulationMetrics& m) {
+  const TrackingError& e = m.before_fault;
+  if (e.samples == 0) return std::nullopt;
+  char text[96];
+  if (e.depth > kHealthyDepthLimit) return std::snprintf(text, sizeof text, "depth RMS %.3g m", e.depth), text;
+  if (e.surge > kHealthySurgeLimit) return std::snprintf(text, sizeof text, "surge RMS %.3g m/s", e.surge), text;
+  if (e.yaw > kHealthyYawLimit) return std::snprintf(text, sizeof text, "yaw RMS %.3g rad", e.yaw), text;
+  return std::nullopt;
+}
+
 std::vector<ClaimVerdict> EvaluatePaperClaims(const Outcomes& all) {
   std::vector<Claim> claims;
   for (const char* suffix : {"", "-range-normalised"}) {
@@ -51,7 +63,7 @@ std::vector<ClaimVerdict> EvaluatePaperClaims(const Outcomes& all) {
                       std::string("pi-qp") + suffix, [](const SimulationMetrics& a, const SimulationMetrics& b) {
                         return std::pair{Format("%.4g vs %.4g", a.allocation_error_rms, b.allocation_error_rms),
                                          a.allocation_error_rms <= 1.5 * b.allocation_error_rms + 1e-3};
-                      }});
+                      }, /*judged_after_fault=*/false});
   }
   for (const char* scenario : {"thruster_abrupt", "thruster_slow", "rudder_abrupt", "rudder_slow"}) {
     claims.push_back({"Without fault tolerance the actuator fault degrades the allocation and the tracking",
@@ -115,6 +127,12 @@ std::vector<ClaimVerdict> EvaluatePaperClaims(const Outcomes& all) {
       const auto [numbers, holds] = c.judge(*a, *b);
       v.measured = numbers;
       v.verdict = holds ? "agrees" : "disagrees";
+      for (const auto& [run, m] : {std::pair{c.first, a}, std::pair{c.second, b}}) {
+        const std::optional<std::string> failure = c.judged_after_fault ? HealthyPhaseFailure(*m) : std::nullopt;
+        if (!failure || v.verdict == "inconclusive") continue;
+        v.measured += "; " + run + " failed before the fault (" + *failure + ")";
+        v.verdict = "inconclusive";
+      }
     }
     verdicts.push_back(std::move(v));
   }

@@ -27,6 +27,36 @@ TEST(PaperClaims, VerdictFollowsTheNumbersAndMissingRunsSayNotRun) {
   EXPECT_NE(table.find("not run"), std::string::npos);
 }
 
+TEST(PaperClaims, AFaultClaimOnARunThatFailedWhileHealthyIsInconclusive) {
+  RunOutcome lost = Outcome("pi-constrained", 84.7);  // as W_u = I's clipped pseudo-inverse does
+  lost.metrics.before_fault = {0.0753, 43.7, 0.004, 2600};
+  RunOutcome tracking = Outcome("pi-qp", 0.35);
+  tracking.metrics.before_fault = {0.0249, 0.0084, 0.002, 2600};
+  std::map<std::string, std::vector<RunOutcome>> outcomes;
+  outcomes["thruster_abrupt"] = {lost, tracking};
+  RunOutcome nominal_lost = lost;
+  nominal_lost.metrics.allocation_error_rms = 82.6;
+  RunOutcome nominal_tracking = tracking;
+  nominal_tracking.metrics.allocation_error_rms = 0.0095;
+  outcomes["nominal"] = {nominal_lost, nominal_tracking};
+  int inconclusive = 0;
+  for (const ClaimVerdict& v : EvaluatePaperClaims(outcomes)) {
+    if (v.scenario == "thruster_abrupt" && v.runs == "pi-constrained vs pi-qp") {
+      EXPECT_EQ(v.verdict, "inconclusive");  // 84.7 > 1.5 × 0.35 would have said "agrees"
+      EXPECT_NE(v.measured.find("pi-constrained failed before the fault (depth RMS 43.7 m)"), std::string::npos)
+          << v.measured;
+      ++inconclusive;
+    }
+    // The baseline is about the healthy phase itself: its failure is the finding, not a caveat.
+    if (v.scenario == "nominal" && v.runs == "pi-constrained vs pi-qp") EXPECT_EQ(v.verdict, "disagrees");
+  }
+  EXPECT_EQ(inconclusive, 1);
+  EXPECT_FALSE(HealthyPhaseFailure(tracking.metrics).has_value());
+  RunOutcome slow = tracking;
+  slow.metrics.before_fault.surge = 1.01 * kHealthySurgeLimit;
+  EXPECT_EQ(HealthyPhaseFailure(slow.metrics).value_or(""), "surge RMS 0.253 m/s");
+}
+
 TEST(PaperClaims, JsonHasTheTablesRowsAndVerdicts) {
   std::map<std::string, std::vector<RunOutcome>> outcomes;
   outcomes["thruster_abrupt"] = {Outcome("no-ft", 5.0), Outcome("pi-qp", 0.3)};
