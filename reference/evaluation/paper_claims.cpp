@@ -55,6 +55,29 @@ std::optional<std::string> HealthyPhaseFailure(const SimulationMetrics& m) {
   return std::nullopt;
 }
 
+namespace {
+
+// One claim's row: the judge's numbers and verdict, "inconclusive" when a run failed while healthy.
+ClaimVerdict Judge(const Claim& c, const Outcomes& all) {
+  const SimulationMetrics* a = Find(all, c.scenario, c.first);
+  const SimulationMetrics* b = Find(all, c.scenario, c.second);
+  ClaimVerdict v{c.claim, c.scenario, c.measure, c.first == c.second ? c.first : c.first + " vs " + c.second,
+                 "—", "not run"};
+  if (a == nullptr || b == nullptr) return v;
+  const auto [numbers, holds] = c.judge(*a, *b);
+  v.measured = numbers;
+  v.verdict = holds ? "agrees" : "disagrees";
+  for (const auto& [run, m] : {std::pair{c.first, a}, std::pair{c.second, b}}) {
+    const std::optional<std::string> failure = c.judged_after_fault ? HealthyPhaseFailure(*m) : std::nullopt;
+    if (!failure || v.verdict == "inconclusive") continue;
+    v.measured += "; " + run + " failed before the fault (" + *failure + ")";
+    v.verdict = "inconclusive";
+  }
+  return v;
+}
+
+}  // namespace
+
 std::vector<ClaimVerdict> EvaluatePaperClaims(const Outcomes& all) {
   std::vector<Claim> claims;
   for (const char* suffix : {"", "-range-normalised"}) {
@@ -118,24 +141,7 @@ std::vector<ClaimVerdict> EvaluatePaperClaims(const Outcomes& all) {
                       }});
   }
   std::vector<ClaimVerdict> verdicts;
-  for (const Claim& c : claims) {
-    const SimulationMetrics* a = Find(all, c.scenario, c.first);
-    const SimulationMetrics* b = Find(all, c.scenario, c.second);
-    ClaimVerdict v{c.claim, c.scenario, c.measure, c.first == c.second ? c.first : c.first + " vs " + c.second,
-                   "—", "not run"};
-    if (a != nullptr && b != nullptr) {
-      const auto [numbers, holds] = c.judge(*a, *b);
-      v.measured = numbers;
-      v.verdict = holds ? "agrees" : "disagrees";
-      for (const auto& [run, m] : {std::pair{c.first, a}, std::pair{c.second, b}}) {
-        const std::optional<std::string> failure = c.judged_after_fault ? HealthyPhaseFailure(*m) : std::nullopt;
-        if (!failure || v.verdict == "inconclusive") continue;
-        v.measured += "; " + run + " failed before the fault (" + *failure + ")";
-        v.verdict = "inconclusive";
-      }
-    }
-    verdicts.push_back(std::move(v));
-  }
+  for (const Claim& c : claims) verdicts.push_back(Judge(c, all));
   return verdicts;
 }
 
