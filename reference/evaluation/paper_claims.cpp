@@ -32,6 +32,8 @@ struct Claim {
   std::string first, second;  // the two runs compared
   // From the two runs' metrics: the numbers as text and whether they support the claim.
   std::function<std::pair<std::string, bool>(const SimulationMetrics&, const SimulationMetrics&)> judge;
+  // A claim about the fault's consequences needs runs that tracked while healthy.
+  bool judged_after_fault = true;
 };
 
 std::string Recovery(const SimulationMetrics& m) {
@@ -39,6 +41,39 @@ std::string Recovery(const SimulationMetrics& m) {
   char text[64];
   std::snprintf(text, sizeof text, "%.1f s", *m.recovery_time);
   return text;
+}
+
+}  // namespace
+
+std::optional<std::string> HealthyPhaseFailure(const SimulationMetrics& m) {
+  const TrackingError& e = m.before_fault;
+  if (e.samples == 0) return std::nullopt;
+  char text[96];
+  if (e.depth > kHealthyDepthLimit) return std::snprintf(text, sizeof text, "depth RMS %.3g m", e.depth), text;
+  if (e.surge > kHealthySurgeLimit) return std::snprintf(text, sizeof text, "surge RMS %.3g m/s", e.surge), text;
+  if (e.yaw > kHealthyYawLimit) return std::snprintf(text, sizeof text, "yaw RMS %.3g rad", e.yaw), text;
+  return std::nullopt;
+}
+
+namespace {
+
+// One claim's row: the judge's numbers and verdict, "inconclusive" when a run failed while healthy.
+ClaimVerdict Judge(const Claim& c, const Outcomes& all) {
+  const SimulationMetrics* a = Find(all, c.scenario, c.first);
+  const SimulationMetrics* b = Find(all, c.scenario, c.second);
+  ClaimVerdict v{c.claim, c.scenario, c.measure, c.first == c.second ? c.first : c.first + " vs " + c.second,
+                 "—", "not run"};
+  if (a == nullptr || b == nullptr) return v;
+  const auto [numbers, holds] = c.judge(*a, *b);
+  v.measured = numbers;
+  v.verdict = holds ? "agrees" : "disagrees";
+  for (const auto& [run, m] : {std::pair{c.first, a}, std::pair{c.second, b}}) {
+    const std::optional<std::string> failure = c.judged_after_fault ? HealthyPhaseFailure(*m) : std::nullopt;
+    if (!failure || v.verdict == "inconclusive") continue;
+    v.measured += "; " + run + " failed before the fault (" + *failure + ")";
+    v.verdict = "inconclusive";
+  }
+  return v;
 }
 
 }  // namespace
@@ -51,7 +86,7 @@ std::vector<ClaimVerdict> EvaluatePaperClaims(const Outcomes& all) {
                       std::string("pi-qp") + suffix, [](const SimulationMetrics& a, const SimulationMetrics& b) {
                         return std::pair{Format("%.4g vs %.4g", a.allocation_error_rms, b.allocation_error_rms),
                                          a.allocation_error_rms <= 1.5 * b.allocation_error_rms + 1e-3};
-                      }});
+                      }, /*judged_after_fault=*/false});
   }
   for (const char* scenario : {"thruster_abrupt", "thruster_slow", "rudder_abrupt", "rudder_slow"}) {
     claims.push_back({"Without fault tolerance the actuator fault degrades the allocation and the tracking",
@@ -106,18 +141,7 @@ std::vector<ClaimVerdict> EvaluatePaperClaims(const Outcomes& all) {
                       }});
   }
   std::vector<ClaimVerdict> verdicts;
-  for (const Claim& c : claims) {
-    const SimulationMetrics* a = Find(all, c.scenario, c.first);
-    const SimulationMetrics* b = Find(all, c.scenario, c.second);
-    ClaimVerdict v{c.claim, c.scenario, c.measure, c.first == c.second ? c.first : c.first + " vs " + c.second,
-                   "—", "not run"};
-    if (a != nullptr && b != nullptr) {
-      const auto [numbers, holds] = c.judge(*a, *b);
-      v.measured = numbers;
-      v.verdict = holds ? "agrees" : "disagrees";
-    }
-    verdicts.push_back(std::move(v));
-  }
+  for (const Claim& c : claims) verdicts.push_back(Judge(c, all));
   return verdicts;
 }
 
