@@ -389,7 +389,10 @@ def scenario_tracking(scenario, runs, out_dir):
             color, style = RUN_STYLES.get(run, (None, "-"))
             error = (np.asarray(data[value]) - np.asarray(data[reference])) * scale
             spans.append(float(np.max(np.abs(error))))
-            ax.plot(data["t"], error, color=color, linestyle=style, linewidth=1.0, label=run)
+            # pi-unconstrained is the same run as pi-constrained (the plant clamps the commands):
+            # drawn last, dotted, so that both show.
+            ax.plot(data["t"], error, color=color, linestyle=style, linewidth=1.0, label=run,
+                    zorder=3 if run == "pi-unconstrained" else 2)
         # One run far off (e.g. a depth lost for good) would flatten the others to a line: then a
         # symmetric log scale, linear within the typical run's range.
         typical = float(np.median(spans))

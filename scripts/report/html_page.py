@@ -23,6 +23,7 @@ th { background: #eef2f7; } td:first-child, th:first-child { text-align: left; }
 table[id^="selection-"] td:nth-child(2) { text-align: left; font-family: monospace; }
 td.text { text-align: left; white-space: normal; min-width: 14em; max-width: 44em; }
 tr.agrees td.verdict { color: #17692d; } tr.disagrees td.verdict { color: #a11; font-weight: bold; }
+tr.inconclusive td.verdict { color: #8a6d00; font-style: italic; }
 figure { margin: 0.8em 0 1.2em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
 figcaption { font-size: 0.85em; color: #444; }
 nav a { margin-right: 1em; }

@@ -116,7 +116,13 @@ def closed_loop_sections(inputs, figure_dir):
     intro = ("Closed loop of the paper's Section 5 (REMUS 100 plant, T-S fuzzy PDC or SMC, allocator in the loop). Per "
              "fault scenario: τ demanded vs achieved, actuator commands, tracking error; the paper's variants: no-ft "
              "(pseudo-inverse + QP never told the fault), pi-unconstrained, pi-constrained (eq. 38), pi-qp (eqs. "
-             "39–42), pi-qp-smc. W_u = I as in the paper's eq. 37.")
+             "39–42), pi-qp-smc. W_u = I as in the paper's eq. 37. Reading them "
+             "(docs/simulation.md, \"Reading the paper's scenarios\"): pi-unconstrained and pi-constrained are one "
+             "run, since the plant clamps every command to its bounds (its dotted line lies on the other); "
+             "pi-constrained with W_u = I gives the pitch moment to the stern planes, which clip from t ≈ 0.1 s, and "
+             "loses depth before any fault, so its claims about the fault are inconclusive; the fins' ±2° chatter is "
+             "the heave-speed measurement noise through the controller's gains (fin_rate_rms in the CSVs), and the "
+             "healthy surge error is the sway-speed noise met by differential stern thrust.")
     if not scenario_items:
         intro += (f" Simulated: {', '.join(s['name'] for s in inputs.scenarios)}; none is drawn (--figure-scenarios "
                   "names those to draw); their metrics are in the sources below.")
