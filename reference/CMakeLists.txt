@@ -30,8 +30,12 @@ add_library(ftalloc_reference
   evaluation/campaign_merge.cpp
   evaluation/comparison.cpp
   evaluation/fault_margins.cpp
+  evaluation/least_miss.cpp
   evaluation/paper_claims.cpp
+  evaluation/pinned_latency.cpp
   evaluation/recommendation.cpp
+  evaluation/recommendation_output.cpp
+  evaluation/recommendation_ranking.cpp
   # io: the JSON formats, output files that are complete or absent, provenance
   io/axis_priorities.cpp
   io/build_info.cpp

@@ -84,9 +84,12 @@ void AddRecommendCommand(CLI::App& app, int* exit_code) {
   CLI::App* recommend = app.add_subcommand(
       "recommend",
       "Rank the allocators for one vehicle: by exactness (miss beyond the least attainable, healthy), fault\n"
-      "robustness (the same under the fault cases) and latency (each allocate() timed in-process over the\n"
-      "demand sets; median and p99). Allocators whose p99 exceeds --latency-budget-us, or that leave their\n"
-      "bounds, are listed as excluded with the reason. A line on standard error per fault case assessed.\n"
+      "robustness (the same under the fault cases), both in tiers of the excess over the least attainable miss\n"
+      "(an independent long-double solve), then latency (each allocate() timed on a pinned thread over\n"
+      "--latency-repeats passes of the demand sets; p99 = median of the passes' p99). Allocators whose p99\n"
+      "exceeds --latency-budget-us, or that leave their bounds, are listed as excluded with the reason; a\n"
+      "non-finite excess, one above 1 or one below the reference is listed as a defect. A line on standard\n"
+      "error per fault case assessed.\n"
       "Exit 2 on a bad vehicle, fault case or allocator.");
   recommend->add_option("--vehicle", arguments->vehicle_file, "Vehicle file")->capture_default_str();
   AddPriorityOption(recommend, &arguments->priorities);
@@ -106,6 +109,11 @@ void AddRecommendCommand(CLI::App& app, int* exit_code) {
   recommend->add_option("--demands", arguments->recommend.demands_per_set, "Demands per fault case and kind")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
+  recommend->add_option("--latency-repeats", arguments->recommend.latency_repeats,
+                        "Timed passes over every demand set per allocator; the p99 that ranks and excludes is the\n"
+                        "median of the passes' p99")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
   recommend->add_option("--seed", arguments->recommend.seed, "Seed of the demand sets")->capture_default_str()
       ->check(kSeed);
   AddFaultModelOption(recommend, &arguments->fault_model);

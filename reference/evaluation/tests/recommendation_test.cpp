@@ -3,7 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <tuple>
+
 #include "ftalloc/reference/all_allocators.h"
+#include "ftalloc/reference/demand_sets.h"
+#include "ftalloc/reference/least_miss.h"
+#include "ftalloc/reference/solve_metrics.h"
 #include "ftalloc/reference/vehicle_json.h"
 #include "tiny_vehicle_fixture.h"
 
@@ -78,6 +84,142 @@ TEST(Recommend, UnknownFaultCaseOrAllocatorIsNamed) {
   options.allocators = {"nope"};
   EXPECT_FALSE(Recommend(TinyVehicle(), options, AllAllocators(), &r, &error));
   EXPECT_NE(error.find("'nope'"), std::string::npos) << error;
+}
+
+TEST(Recommend, TierBoundsAreTheStatedTolerances) {
+  EXPECT_EQ(ExcessTier(0.0), 0);
+  EXPECT_EQ(ExcessTier(kTieExcess), 0);  // a tie with 0
+  EXPECT_EQ(ExcessTier(1.5e-9), 1);
+  EXPECT_EQ(ExcessTier(1e-6), 1);
+  EXPECT_EQ(ExcessTier(2e-4), 2);
+  EXPECT_EQ(ExcessTier(0.05), 3);
+  EXPECT_EQ(ExcessTier(1.0), 4);
+  EXPECT_EQ(ExcessTier(1.0000001), 5);
+  EXPECT_EQ(ExcessTier(std::nan("")), 5);
+  EXPECT_EQ(ExcessTier(INFINITY), 5);
+  EXPECT_STREQ(ExcessTierName(5), "defect");
+}
+
+// The ranking is the lexicographic order of (excluded, healthy tier, fault tier, p99, name); the
+// reference is the least-miss solve, whose KKT check holds on every demand, and active-set-sls
+// ties with it.
+TEST(Recommend, RanksByTiersThenP99AgainstAnIndependentReference) {
+  RecommendOptions options;
+  options.demands_per_set = 12;
+  options.latency_repeats = 3;
+  options.latency_budget_us = 1e9;
+  options.allocators = {"active-set-sls", "active-set-sls-f32", "active-set-min-norm", "active-set-wls",
+                        "pseudo-inverse", "clipped-pseudo-inverse", "redistributed-pseudo-inverse"};
+  Recommendation r;
+  std::string error;
+  ASSERT_TRUE(Recommend(TinyVehicle(), options, AllAllocators(), &r, &error)) << error;
+  EXPECT_EQ(r.reference_demands, 3 * 3 * 12);
+  EXPECT_EQ(r.reference_kkt_failures, 0);
+  EXPECT_LE(r.reference_worst_kkt, kLeastMissKktTolerance);
+  EXPECT_GT(r.reference_us_per_demand, 0.0);
+  EXPECT_EQ(r.samples_per_pass, 3 * 3 * 12);
+  EXPECT_EQ(r.defect_total, 0);
+  const AllocatorAssessment& sls = Find(r, "active-set-sls");
+  EXPECT_LE(sls.healthy_excess_max, kTieExcess);
+  EXPECT_LE(sls.fault_excess_max, kTieExcess);
+  for (std::size_t i = 0; i < r.ranking.size(); ++i) {
+    const AllocatorAssessment& a = r.ranking[i];
+    EXPECT_EQ(a.healthy_tier, ExcessTier(a.healthy_excess_max)) << a.allocator;
+    EXPECT_EQ(a.fault_tier, ExcessTier(a.fault_excess_max)) << a.allocator;
+    EXPECT_EQ(a.latency_pass_p99_us.size(), 3u) << a.allocator;
+    std::vector<double> passes = a.latency_pass_p99_us;
+    std::sort(passes.begin(), passes.end());
+    EXPECT_EQ(a.latency_p99_us, passes[1]) << a.allocator << ": the median of the passes' p99";
+    if (i == 0) continue;
+    const AllocatorAssessment& b = r.ranking[i - 1];
+    EXPECT_LE(std::make_tuple(b.excluded, b.healthy_tier, b.fault_tier, b.latency_p99_us, b.allocator),
+              std::make_tuple(a.excluded, a.healthy_tier, a.fault_tier, a.latency_p99_us, a.allocator))
+        << b.allocator << " ranked above " << a.allocator;
+  }
+  const nlohmann::json json = RecommendationToJson(r, options);
+  EXPECT_EQ(json["method"]["reference"]["kkt_failures"], 0);
+  EXPECT_EQ(json["method"]["tiers"]["tie_excess"], kTieExcess);
+  EXPECT_EQ(json["defects"].size(), 0u);
+  EXPECT_EQ(json["ranking"][0]["latency_pass_p99_us"].size(), 3u);
+  EXPECT_EQ(json["method"]["latency"]["pinned"], r.pinned_cpu >= 0);
+}
+
+// The BlueROV2 Heavy with every horizontal thruster failed, τ = 0 after two demands on the warm
+// float WLS (../shared/repro/warm_f32_zero_demand_min.json): a 3.2e-4 N miss once read
+// 3.2e+296 (÷ max(‖W_v τ‖, 1e-300)); on the force scale it is small and finite.
+TEST(Recommend, ZeroDemandAfterAWarmStartHasASmallFiniteExcess) {
+  Vehicle vehicle;
+  std::string error;
+  ASSERT_TRUE(LoadVehicle(std::string(FTALLOC_DATA_DIR) + "/vehicles/bluerov2_heavy.json", &vehicle, &error)) << error;
+  const FaultCase* horizontal = nullptr;
+  for (const FaultCase& f : vehicle.fault_cases) {
+    if (f.name.rfind("all horizontal", 0) == 0) horizontal = &f;
+  }
+  ASSERT_NE(horizontal, nullptr);
+  Problem p = VehicleProblem(vehicle, horizontal, FaultModel::kEffectivenessAware);
+  auto warm = AllAllocators().Create("warm-active-set-wls-f32");
+  Solution solution;
+  EffectiveProblemBuilder faulted;
+  using Tau = Eigen::Matrix<double, 6, 1>;
+  for (const Tau& tau : {Tau(0, 0, -91.7, 19.995185, -11.004, 0), Tau(0, 0, 0, 0, 22.008, 0), Tau::Zero().eval()}) {
+    p.tau = tau;
+    warm->allocate(p, &solution);
+    ASSERT_TRUE(solution.IsUsable());
+  }
+  faulted.Build(p);
+  const LeastMiss least = LeastMissSolver().Solve(faulted.effective());
+  EXPECT_TRUE(least.kkt_holds);
+  EXPECT_EQ(least.miss, 0.0);
+  const double excess = RelativeExcess(p, faulted.effective(), solution.tau_achieved, least.miss);
+  EXPECT_TRUE(std::isfinite(excess));
+  EXPECT_LE(excess, 1e-3) << "miss " << AllocationError(p, solution.tau_achieved);
+}
+
+// An allocator that commands ten times past the bound against the demand: its excess is above
+// 1, listed as a defect naming it, the case and the demand, and it is excluded for its bounds.
+class OutOfBox final : public Allocator {
+ public:
+  std::string_view name() const noexcept override { return "out-of-box"; }
+  std::string_view summary() const noexcept override { return "test: commands outside its box"; }
+  AllocatorTraits traits() const noexcept override { return {}; }
+
+ protected:
+  Status DoAllocate(const EffectiveProblem& e, Solution* solution) override {
+    for (int j = 0; j < e.actuators(); ++j) {
+      solution->u[j] = e.B.col(j).dot(e.tau) >= 0.0 ? 10.0 * e.lower[j] - 1.0 : 10.0 * e.upper[j] + 1.0;
+    }
+    return Status::kBestEffort;
+  }
+};
+
+TEST(Recommend, AnExcessAboveOneIsADefectListedNotAveragedSilently) {
+  Registry registry;
+  registry.Add(AllAllocators().Find("active-set-sls")->create);
+  registry.Add([] { return std::make_unique<OutOfBox>(); });
+  RecommendOptions options;
+  options.demands_per_set = 4;
+  options.latency_budget_us = 1e9;
+  options.fault_cases = {"port failed"};
+  Recommendation r;
+  std::string error;
+  ASSERT_TRUE(Recommend(TinyVehicle(), options, registry, &r, &error)) << error;
+  const AllocatorAssessment& bad = Find(r, "out-of-box");
+  EXPECT_GT(bad.defect_count, 0);
+  EXPECT_EQ(bad.fault_tier, ExcessTier(bad.fault_excess_max));
+  EXPECT_TRUE(std::isfinite(bad.fault_excess_max));
+  EXPECT_TRUE(bad.excluded);
+  EXPECT_EQ(Find(r, "active-set-sls").defect_count, 0);
+  ASSERT_FALSE(r.defects.empty());
+  EXPECT_EQ(r.defect_total, bad.defect_count);
+  EXPECT_EQ(r.defects[0].kind, "above-1");
+  EXPECT_EQ(r.defects[0].allocator, "out-of-box");
+  EXPECT_EQ(r.defects[0].fault_case, "port failed");
+  EXPECT_GT(r.defects[0].excess, 1.0);
+  EXPECT_NE(bad.reasons[0].find("defect"), std::string::npos) << bad.reasons[0];
+  const nlohmann::json json = RecommendationToJson(r, options);
+  EXPECT_EQ(json["defects"][0]["allocator"], "out-of-box");
+  EXPECT_EQ(json["defects"][0]["demand_kind"], r.defects[0].demand_kind);
+  EXPECT_NE(RecommendationTable(r, options).find("DEFECTS"), std::string::npos);
 }
 
 }  // namespace
