@@ -35,6 +35,40 @@ TEST(CliRecommend, RanksEveryAllocatorWithReasons) {
   EXPECT_EQ(out["ranking"][0]["attainable_exact"], out["ranking"][0]["attainable_solves"]);
 }
 
+// The BlueROV2 Heavy with every horizontal thruster failed, where a τ ≈ 0 once read 3.2e+296:
+// every excess in the file is finite and at most 1, no defect is listed, the reference's KKT
+// checks all hold, and the latency method (pinning, passes) is stated.
+TEST(CliRecommend, EveryExcessFiniteAndTheMethodStated) {
+  const std::string json = TempPath("recommend-horizontal.json");
+  const CommandRun run = Ftalloc("recommend --vehicle " + Vehicle("bluerov2_heavy") +
+                                 " --faults 'all horizontal thrusters failed (X, Y, N unreachable)' --demands 6"
+                                 " --latency-repeats 3 --latency-budget-us 1e9 --json " + json);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json out = nlohmann::json::parse(ReadAll(json));
+  for (const auto& entry : out["ranking"]) {
+    for (const char* key : {"healthy_excess_max", "healthy_excess_mean", "fault_excess_max", "fault_excess_mean"}) {
+      ASSERT_TRUE(entry[key].is_number()) << entry["allocator"] << " " << key;
+      const double excess = entry[key].get<double>();
+      EXPECT_TRUE(excess >= 0.0 && excess <= 1.0) << entry["allocator"] << " " << key << " = " << excess;
+    }
+    EXPECT_EQ(entry["defect_count"], 0) << entry["allocator"];
+    EXPECT_EQ(entry["latency_pass_p99_us"].size(), 3u) << entry["allocator"];
+    EXPECT_TRUE(entry["fault_tier"].is_string());
+  }
+  EXPECT_EQ(out["defects"].size(), 0u);
+  EXPECT_EQ(out["defect_total"], 0);
+  EXPECT_EQ(out["options"]["latency_repeats"], 3);
+  EXPECT_TRUE(out["method"]["latency"]["pinned"].is_boolean());
+  EXPECT_EQ(out["method"]["latency"]["samples_per_pass"], 3 * 6);
+  EXPECT_EQ(out["method"]["reference"]["demands"], 3 * 6);
+  EXPECT_EQ(out["method"]["reference"]["kkt_failures"], 0);
+  EXPECT_EQ(out["method"]["tiers"]["tie_excess"], 1e-9);
+  EXPECT_NE(run.out.find("p99 = median of the passes' p99"), std::string::npos) << run.out;
+  const CommandRun repeats = Ftalloc("recommend --vehicle " + Vehicle("paper_auv") + " --latency-repeats 0");
+  EXPECT_EQ(repeats.exit_code, 2);
+  EXPECT_NE(repeats.err.find("--latency-repeats"), std::string::npos) << repeats.err;
+}
+
 TEST(CliRecommend, LatencyBudgetAndFaultSelection) {
   const CommandRun run = Ftalloc("recommend --vehicle " + Vehicle("paper_auv") +
                                  " --demands 3 --latency-budget-us 0.0001 --allocators active-set-sls,pseudo-inverse"
