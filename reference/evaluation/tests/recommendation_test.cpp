@@ -144,10 +144,11 @@ TEST(Recommend, RanksByTiersThenP99AgainstAnIndependentReference) {
   EXPECT_EQ(json["method"]["latency"]["pinned"], r.pinned_cpu >= 0);
 }
 
-// The BlueROV2 Heavy with every horizontal thruster failed, τ = 0 after two demands on the warm
-// float WLS (../shared/repro/warm_f32_zero_demand_min.json): a 3.2e-4 N miss once read
-// 3.2e+296 (÷ max(‖W_v τ‖, 1e-300)); on the force scale it is small and finite.
-TEST(Recommend, ZeroDemandAfterAWarmStartHasASmallFiniteExcess) {
+// The BlueROV2 Heavy with every horizontal thruster failed and τ = 0 (after two demands on the
+// warm float WLS, ../shared/repro/warm_f32_zero_demand_min.json): a 3.2e-4 N miss once read
+// 3.2e+296 (÷ max(‖W_v τ‖, 1e-300)). On the force scale it is small and finite; the warm
+// allocator's own answer on that sequence is judged the same way.
+TEST(Recommend, ZeroDemandMissHasASmallFiniteExcess) {
   Vehicle vehicle;
   std::string error;
   ASSERT_TRUE(LoadVehicle(std::string(FTALLOC_DATA_DIR) + "/vehicles/bluerov2_heavy.json", &vehicle, &error)) << error;
@@ -159,20 +160,23 @@ TEST(Recommend, ZeroDemandAfterAWarmStartHasASmallFiniteExcess) {
   Problem p = VehicleProblem(vehicle, horizontal, FaultModel::kEffectivenessAware);
   auto warm = AllAllocators().Create("warm-active-set-wls-f32");
   Solution solution;
-  EffectiveProblemBuilder faulted;
   using Tau = Eigen::Matrix<double, 6, 1>;
   for (const Tau& tau : {Tau(0, 0, -91.7, 19.995185, -11.004, 0), Tau(0, 0, 0, 0, 22.008, 0), Tau::Zero().eval()}) {
     p.tau = tau;
     warm->allocate(p, &solution);
     ASSERT_TRUE(solution.IsUsable());
   }
+  EffectiveProblemBuilder faulted;
   faulted.Build(p);
   const LeastMiss least = LeastMissSolver().Solve(faulted.effective());
   EXPECT_TRUE(least.kkt_holds);
   EXPECT_EQ(least.miss, 0.0);
-  const double excess = RelativeExcess(p, faulted.effective(), solution.tau_achieved, least.miss);
-  EXPECT_TRUE(std::isfinite(excess));
-  EXPECT_LE(excess, 1e-3) << "miss " << AllocationError(p, solution.tau_achieved);
+  const Eigen::VectorXd reported_miss = Tau(0, 0, 3.2231302459064334e-4, 0, 0, 0);  // the report's row
+  for (const Eigen::VectorXd& tau_achieved : {reported_miss, solution.tau_achieved}) {
+    const double excess = RelativeExcess(p, faulted.effective(), tau_achieved, least.miss);
+    EXPECT_TRUE(std::isfinite(excess));
+    EXPECT_LE(excess, 1e-5) << "miss " << AllocationError(p, tau_achieved);
+  }
 }
 
 // An allocator that commands ten times past the bound against the demand: its excess is above
