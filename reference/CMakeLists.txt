@@ -34,8 +34,10 @@ add_library(ftalloc_reference
   evaluation/paper_claims.cpp
   evaluation/pinned_latency.cpp
   evaluation/recommendation.cpp
+  evaluation/recommendation_judging.cpp
   evaluation/recommendation_output.cpp
   evaluation/recommendation_ranking.cpp
+  evaluation/recommendation_trajectory.cpp
   # io: the JSON formats, output files that are complete or absent, provenance
   io/axis_priorities.cpp
   io/build_info.cpp

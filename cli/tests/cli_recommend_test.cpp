@@ -54,13 +54,18 @@ TEST(CliRecommend, EveryExcessFiniteAndTheMethodStated) {
     EXPECT_EQ(entry["defect_count"], 0) << entry["allocator"];
     EXPECT_EQ(entry["latency_pass_p99_us"].size(), 3u) << entry["allocator"];
     EXPECT_TRUE(entry["fault_tier"].is_string());
+    for (const char* key : {"excess_max", "excess_mean"}) {
+      const double excess = entry["trajectory"][key].get<double>();
+      EXPECT_TRUE(excess >= 0.0 && excess <= 1.0) << entry["allocator"] << " trajectory " << key << " = " << excess;
+    }
   }
   EXPECT_EQ(out["defects"].size(), 0u);
   EXPECT_EQ(out["defect_total"], 0);
   EXPECT_EQ(out["options"]["latency_repeats"], 3);
   EXPECT_TRUE(out["method"]["latency"]["pinned"].is_boolean());
   EXPECT_EQ(out["method"]["latency"]["samples_per_pass"], 3 * 6);
-  EXPECT_EQ(out["method"]["reference"]["demands"], 3 * 6);
+  EXPECT_EQ(out["method"]["reference"]["demands"], 3 * 6 + 2 * 6);  // the sets and the trajectory
+  EXPECT_EQ(out["method"]["latency"]["trajectory_samples_per_pass"], 2 * 6);
   EXPECT_EQ(out["method"]["reference"]["kkt_failures"], 0);
   EXPECT_EQ(out["method"]["tiers"]["tie_excess"], 1e-9);
   EXPECT_NE(run.out.find("p99 = median of the passes' p99"), std::string::npos) << run.out;

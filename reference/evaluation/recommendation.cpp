@@ -20,11 +20,6 @@ using detail::Tally;
 
 constexpr DemandKind kKinds[] = {DemandKind::kAttainable, DemandKind::kBoundary, DemandKind::kUnattainable};
 
-void AddDefect(ExcessDefect defect, Recommendation* out) {
-  if (static_cast<int>(out->defects.size()) < kMaxListedDefects) out->defects.push_back(std::move(defect));
-  ++out->defect_total;
-}
-
 // The fault cases to assess, nullptr for healthy; false with *error for a name the vehicle lacks.
 bool SelectFaultCases(const Vehicle& vehicle, const std::vector<std::string>& wanted_cases,
                       std::vector<const FaultCase*>* cases, std::string* error) {
@@ -51,22 +46,6 @@ bool SelectFaultCases(const Vehicle& vehicle, const std::vector<std::string>& wa
   return true;
 }
 
-// The least attainable miss of the set's current demand by LeastMissSolver; when its KKT check
-// fails, the least of its miss and active-set-sls' (both are feasible), flagged as a defect.
-double LeastError(DemandSet& set, int d, const EffectiveProblem& faulted, LeastMissSolver& solver,
-                  const RegisteredAllocator& sls, Recommendation* out) {
-  const LeastMiss least = solver.Solve(faulted);
-  ++out->reference_demands;
-  out->reference_worst_kkt = std::max(out->reference_worst_kkt, least.kkt_violation);
-  if (least.kkt_holds) return least.miss;
-  ++out->reference_kkt_failures;
-  AddDefect({"reference-kkt", "least-miss reference", set.fault_case, DemandKindName(set.kind), d,
-             least.kkt_violation}, out);
-  Solution solution;
-  sls.create()->allocate(set.problem, &solution);
-  return solution.IsUsable() ? std::min(least.miss, AllocationError(set.problem, solution.tau_achieved)) : least.miss;
-}
-
 // One fault case's three demand sets, with the least attainable miss of each demand.
 std::vector<DemandSet> MakeCaseSets(const Vehicle& vehicle, const FaultCase* fault, const std::string& fault_name,
                                     const RecommendOptions& options, const RegisteredAllocator& sls,
@@ -85,30 +64,14 @@ std::vector<DemandSet> MakeCaseSets(const Vehicle& vehicle, const FaultCase* fau
     for (std::size_t d = 0; d < set.demands.size(); ++d) {
       set.problem.tau = set.demands[d];
       faulted.UpdateDemand(set.problem);
-      set.least_error.push_back(LeastError(set, static_cast<int>(d), faulted.effective(), solver, sls, out));
+      const ExcessDefect where{"", "", fault_name, DemandKindName(kind), static_cast<int>(d), 0.0};
+      set.least_error.push_back(detail::LeastError(set.problem, faulted.effective(), where, solver, sls, out));
     }
     out->reference_us_per_demand +=
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     sets.push_back(std::move(set));
   }
   return sets;
-}
-
-// The excess of one usable answer, with the defects it shows: non-finite (counted as 1), above
-// 1, or a miss below the reference's by more than the tie tolerance.
-double JudgedExcess(const DemandSet& set, int d, const EffectiveProblem& faulted, const Solution& solution,
-                    Tally* tally, Recommendation* out) {
-  const double least = set.least_error[static_cast<std::size_t>(d)];
-  double excess = RelativeExcess(set.problem, faulted, solution.tau_achieved, least);
-  const double below = (least - AllocationError(set.problem, solution.tau_achieved)) / MissScale(faulted);
-  const char* kind = !std::isfinite(excess) ? "non-finite" : excess > 1.0 ? "above-1"
-                     : below > kTieExcess   ? "below-reference" : nullptr;
-  if (kind != nullptr) {
-    AddDefect({kind, tally->assessment.allocator, set.fault_case, DemandKindName(set.kind), d,
-               kind[0] == 'b' ? -below : excess}, out);
-    ++tally->assessment.defect_count;
-  }
-  return std::isfinite(excess) ? excess : 1.0;
 }
 
 // One untimed pass judging every answer, then latency_repeats timed passes (pass 0 is the judged
@@ -140,7 +103,9 @@ void AssessOnSet(const Registry& registry, const RecommendOptions& options, Dema
       }
       if (solution.IsUsable()) {
         faulted.UpdateDemand(set.problem);
-        excess = JudgedExcess(set, static_cast<int>(d), faulted.effective(), solution, tally, out);
+        excess = detail::JudgedExcess(set.problem, faulted.effective(), solution, set.least_error[d],
+                                      {"", "", set.fault_case, DemandKindName(set.kind), static_cast<int>(d), 0.0},
+                                      tally, out);
         a.bound_violations += CountBoundViolations(faulted, solution.u);
       } else {
         ++a.unusable;
@@ -177,19 +142,26 @@ bool Recommend(const Vehicle& vehicle, const RecommendOptions& options, const Re
   out->pinned_cpu = pinned.cpu();
 
   std::vector<Tally> tallies(names.size());
-  for (std::size_t k = 0; k < names.size(); ++k) tallies[k].assessment.allocator = names[k];
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    tallies[k].assessment.allocator = names[k];
+    tallies[k].assessment.warm_start = registry.Find(names[k])->traits.warm_start;
+  }
   for (std::size_t c = 0; c < cases.size(); ++c) {
     const std::string fault_name = cases[c] ? cases[c]->name : "healthy";
     out->fault_cases.push_back(fault_name);
     std::vector<DemandSet> sets = MakeCaseSets(vehicle, cases[c], fault_name, options, *sls, out);
+    detail::Trajectory trajectory = detail::MakeTrajectory(vehicle, cases[c], fault_name, options, *sls, out);
     for (Tally& tally : tallies) {
       for (DemandSet& set : sets) AssessOnSet(registry, options, set, &tally, out);
+      detail::AssessOnTrajectory(registry, options, trajectory, &tally, out);
     }
     if (options.on_fault_case) options.on_fault_case(static_cast<int>(c) + 1, static_cast<int>(cases.size()), fault_name);
   }
   out->reference_us_per_demand /= std::max(1, out->reference_demands);
-  out->samples_per_pass = tallies.empty() || tallies[0].latency_us.empty()
-                              ? 0 : static_cast<int>(tallies[0].latency_us[0].size());
+  if (!tallies.empty() && !tallies[0].latency_us.empty()) {
+    out->samples_per_pass = static_cast<int>(tallies[0].latency_us[0].size());
+    out->trajectory_samples_per_pass = static_cast<int>(tallies[0].trajectory.latency_us[0].size());
+  }
   for (Tally& tally : tallies) out->ranking.push_back(detail::Conclude(tally, options));
   detail::Rank(&out->ranking);
   return true;

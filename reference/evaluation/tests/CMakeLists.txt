@@ -2,3 +2,5 @@ ftalloc_reference_tests(campaign_test campaign_file_test fault_margins_test reco
                         least_miss_test)
 # The enumeration of every working set the least-miss reference is checked against.
 target_include_directories(least_miss_test PRIVATE ${PROJECT_SOURCE_DIR}/proptests/support)
+# recommendation_parts.h: the trajectories recommend judges warm-started allocators on.
+target_include_directories(recommendation_test PRIVATE ${PROJECT_SOURCE_DIR}/reference/evaluation)

@@ -11,6 +11,7 @@
 #include "ftalloc/reference/least_miss.h"
 #include "ftalloc/reference/solve_metrics.h"
 #include "ftalloc/reference/vehicle_json.h"
+#include "recommendation_parts.h"
 #include "tiny_vehicle_fixture.h"
 
 namespace ftalloc::reference {
@@ -100,7 +101,8 @@ TEST(Recommend, TierBoundsAreTheStatedTolerances) {
   EXPECT_STREQ(ExcessTierName(5), "defect");
 }
 
-// The ranking is the lexicographic order of (excluded, healthy tier, fault tier, p99, name); the
+// The ranking is the lexicographic order of (excluded, healthy tier, fault tier, p99, name) (the
+// ranking_ ones: a warm start's include its trajectories); the
 // reference is the least-miss solve, whose KKT check holds on every demand, and active-set-sls
 // ties with it.
 TEST(Recommend, RanksByTiersThenP99AgainstAnIndependentReference) {
@@ -113,7 +115,7 @@ TEST(Recommend, RanksByTiersThenP99AgainstAnIndependentReference) {
   Recommendation r;
   std::string error;
   ASSERT_TRUE(Recommend(TinyVehicle(), options, AllAllocators(), &r, &error)) << error;
-  EXPECT_EQ(r.reference_demands, 3 * 3 * 12);
+  EXPECT_EQ(r.reference_demands, 3 * (3 * 12 + 2 * 12));  // the sets and the trajectory per case
   EXPECT_EQ(r.reference_kkt_failures, 0);
   EXPECT_LE(r.reference_worst_kkt, kLeastMissKktTolerance);
   EXPECT_GT(r.reference_us_per_demand, 0.0);
@@ -132,8 +134,8 @@ TEST(Recommend, RanksByTiersThenP99AgainstAnIndependentReference) {
     EXPECT_EQ(a.latency_p99_us, passes[1]) << a.allocator << ": the median of the passes' p99";
     if (i == 0) continue;
     const AllocatorAssessment& b = r.ranking[i - 1];
-    EXPECT_LE(std::make_tuple(b.excluded, b.healthy_tier, b.fault_tier, b.latency_p99_us, b.allocator),
-              std::make_tuple(a.excluded, a.healthy_tier, a.fault_tier, a.latency_p99_us, a.allocator))
+    EXPECT_LE(std::make_tuple(b.excluded, b.healthy_tier, b.ranking_fault_tier, b.ranking_latency_p99_us, b.allocator),
+              std::make_tuple(a.excluded, a.healthy_tier, a.ranking_fault_tier, a.ranking_latency_p99_us, a.allocator))
         << b.allocator << " ranked above " << a.allocator;
   }
   const nlohmann::json json = RecommendationToJson(r, options);
@@ -224,6 +226,64 @@ TEST(Recommend, AnExcessAboveOneIsADefectListedNotAveragedSilently) {
   EXPECT_EQ(json["defects"][0]["allocator"], "out-of-box");
   EXPECT_EQ(json["defects"][0]["demand_kind"], r.defects[0].demand_kind);
   EXPECT_NE(RecommendationTable(r, options).find("DEFECTS"), std::string::npos);
+}
+
+// Each fault case's trajectory: 2 × demands steps, healthy until the middle one, then faulted;
+// consecutive demands close (a smooth path), and the healthy case never switches.
+TEST(Recommend, TrajectoriesSwitchTheFaultOnMidWaySmoothly) {
+  RecommendOptions options;
+  options.demands_per_set = 20;
+  const Vehicle vehicle = TinyVehicle();
+  const RegisteredAllocator& sls = *AllAllocators().Find("active-set-sls");
+  Recommendation r;
+  const detail::Trajectory t = detail::MakeTrajectory(vehicle, &vehicle.fault_cases[0], "port failed", options, sls, &r);
+  ASSERT_EQ(t.demands.size(), 40u);
+  EXPECT_EQ(t.switch_step, 20);
+  EXPECT_EQ(r.reference_demands, 40);
+  EXPECT_EQ(r.reference_kkt_failures, 0);
+  double largest = 0.0, step = 0.0;
+  for (std::size_t k = 0; k < t.demands.size(); ++k) {
+    largest = std::max(largest, t.demands[k].norm());
+    if (k > 0) step = std::max(step, (t.demands[k] - t.demands[k - 1]).norm());
+  }
+  EXPECT_LT(step, 0.5 * largest) << "not a smooth path";
+  auto failed = [](const Problem& p) {
+    return std::any_of(p.health.begin(), p.health.end(), [](const ActuatorHealth& h) { return h.effectiveness == 0.0; });
+  };
+  EXPECT_FALSE(failed(t.healthy));
+  EXPECT_TRUE(failed(t.faulted));
+  EXPECT_EQ(detail::MakeTrajectory(vehicle, nullptr, "healthy", options, sls, &r).switch_step, 40);
+}
+
+// Warm-started allocators rank and are excluded by their p99 along the trajectories, the others
+// by the independent sets'; both measurements are in the JSON for every allocator.
+TEST(Recommend, WarmAllocatorsAreJudgedOnTheTrajectories) {
+  RecommendOptions options;
+  options.demands_per_set = 10;
+  options.latency_repeats = 3;
+  options.latency_budget_us = 1e9;
+  options.allocators = {"active-set-sls", "warm-active-set-min-norm", "active-set-wls", "warm-active-set-wls"};
+  Recommendation r;
+  std::string error;
+  ASSERT_TRUE(Recommend(TinyVehicle(), options, AllAllocators(), &r, &error)) << error;
+  EXPECT_EQ(r.reference_demands, 3 * (3 * 10 + 2 * 10));
+  EXPECT_EQ(r.trajectory_samples_per_pass, 3 * 2 * 10);
+  for (const AllocatorAssessment& a : r.ranking) {
+    const bool warm = a.allocator.rfind("warm-", 0) == 0;
+    EXPECT_EQ(a.warm_start, warm) << a.allocator;
+    EXPECT_EQ(a.ranking_latency_p99_us, warm ? a.trajectory_latency_p99_us : a.latency_p99_us) << a.allocator;
+    EXPECT_EQ(a.ranking_fault_tier, warm ? std::max(a.fault_tier, a.trajectory_tier) : a.fault_tier) << a.allocator;
+    EXPECT_EQ(a.trajectory_latency_pass_p99_us.size(), 3u) << a.allocator;
+    EXPECT_GT(a.trajectory_latency_p99_us, 0.0) << a.allocator;
+  }
+  EXPECT_LE(Find(r, "active-set-sls").trajectory_excess_max, kTieExcess);
+  EXPECT_LE(Find(r, "warm-active-set-min-norm").trajectory_excess_max, kTieExcess);
+  const nlohmann::json json = RecommendationToJson(r, options);
+  for (const auto& entry : json["ranking"]) {
+    EXPECT_TRUE(entry["trajectory"].contains("latency_p99_us")) << entry["allocator"];
+    EXPECT_EQ(entry["judged_on"], entry["warm_start"].get<bool>() ? "trajectories" : "independent demands");
+  }
+  EXPECT_TRUE(json["method"]["demands"].contains("trajectories"));
 }
 
 }  // namespace

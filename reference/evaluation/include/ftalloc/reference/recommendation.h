@@ -46,6 +46,17 @@ struct AllocatorAssessment {
   // p50 of all samples; p99 the median of the passes' p99 (SummariseLatency).
   double latency_p50_us = 0.0, latency_p99_us = 0.0;
   std::vector<double> latency_pass_p99_us;
+  // The same on the trajectories (one per fault case: smooth demands, the fault switched on at
+  // the middle step, run without reset), what a warm-started allocator is used on.
+  double trajectory_excess_max = 0.0, trajectory_excess_mean = 0.0;
+  int trajectory_tier = 0;
+  double trajectory_latency_p50_us = 0.0, trajectory_latency_p99_us = 0.0;
+  std::vector<double> trajectory_latency_pass_p99_us;
+  // Warm-started allocators are judged on the trajectories (their fault tier is the worse of
+  // the two, their p99 the trajectories'), the others on the independent demand sets.
+  bool warm_start = false;
+  int ranking_fault_tier = 0;
+  double ranking_latency_p99_us = 0.0;  // what ranks and excludes
   bool excluded = false;
   std::string exclusion;              // why, when excluded
   int rank = 0;                       // 1 = recommended; excluded ones ranked after the others
@@ -74,6 +85,7 @@ struct Recommendation {
   double reference_worst_kkt = 0.0, reference_us_per_demand = 0.0;
   int pinned_cpu = -1;        // the CPU latency was measured on, −1: pinning failed (unpinned)
   int samples_per_pass = 0;   // allocate() calls per allocator and pass (what each p99 is over)
+  int trajectory_samples_per_pass = 0;  // the same along the trajectories
 };
 
 inline constexpr int kMaxListedDefects = 200;
