@@ -123,9 +123,10 @@ double PrioritizedFaultExcess(const std::string& vehicle, const std::string& pri
 }
 
 TEST(CliPriorities, RecommendAssessesThePrioritizedAllocatorWithTheGivenGroups) {
-  // One group is SLS, bit for bit: no miss beyond it. Yaw last gives up yaw where SLS would share
-  // the miss, so its total miss exceeds the least (by 1e-5 of the reach here).
-  EXPECT_EQ(PrioritizedFaultExcess("library/quadrotor_x", "Z,K,M,N"), 0.0);
+  // One group is SLS, bit for bit: its miss ties with the independent least miss (≤ 1e-9, the
+  // tie tolerance; rounding of 1e-16 remains). Yaw last gives up yaw where SLS would share the
+  // miss, so its total miss exceeds the least (by 1e-5 of the reach here).
+  EXPECT_LE(PrioritizedFaultExcess("library/quadrotor_x", "Z,K,M,N"), 1e-9);
   EXPECT_GT(PrioritizedFaultExcess("library/quadrotor_x", "Z,K,M;N"), 1e-6);
 }
 

@@ -30,9 +30,10 @@ nlohmann::json MethodToJson(const Recommendation& r, const RecommendOptions& opt
                      {"names", {"exact", "near-exact", "close", "approximate", "poor", "defect"}}}},
           {"demands", {{"independent", "per fault case: attainable, boundary and unattainable sets of "
                                        "demands_per_set independent draws (cold allocators are judged on them)"},
-                       {"trajectories", "per fault case: 2 x demands_per_set smooth steps through attainable "
-                                        "waypoints, healthy until the middle step, then faulted, without reset "
-                                        "(warm-started allocators are judged on them)"}}},
+                       {"trajectories", "per fault case: 2 x demands_per_set smooth steps through waypoints cycling "
+                                        "attainable, boundary and unattainable demands, healthy until the middle "
+                                        "step, then faulted, without reset (warm-started allocators are judged "
+                                        "on them)"}}},
           {"reference", {{"solver", "bounded-variable least squares (Stark-Parker), long double"},
                          {"kkt_tolerance", kLeastMissKktTolerance}, {"demands", r.reference_demands},
                          {"kkt_failures", r.reference_kkt_failures}, {"worst_kkt_violation", r.reference_worst_kkt},

@@ -32,7 +32,7 @@ struct AllocatorAssessment {
   int solves = 0;
   int attainable_solves = 0, attainable_exact = 0;  // attainable + boundary demands, status exact
   int unusable = 0;                                   // invalid-input or numerical-failure
-  int bound_violations = 0;
+  int bound_violations = 0;                           // on the sets and the trajectories
   // Excess error: (‖W_v(Bu − τ)‖ − least)⁺ / ‖W_v(|τ| + r)‖ (RelativeExcess), the miss beyond
   // the least attainable one (LeastMissSolver, no ranked allocator; 0 for attainable τ). An
   // unusable solve and a non-finite excess count as 1 (the latter also as a defect).
