@@ -90,8 +90,11 @@ class DefectScan(unittest.TestCase):
 
 class Numbers(unittest.TestCase):
     def test_excess_is_zero_within_the_exact_tier_and_flagged_when_absurd(self):
-        self.assertEqual(tables.excess(-5.58e-07), "0")
-        self.assertEqual(tables.excess(4.6e-07), "0")
+        # recommend's exact tier is 1e-9: rounding within it prints 0; a miss below 0 by more is a defect.
+        self.assertEqual(tables.excess(-5.58e-10), "0")
+        self.assertEqual(tables.excess(4.6e-10), "0")
+        self.assertTrue(tables.excess(-5.58e-07).startswith("⚠ defect"))
+        self.assertEqual(tables.excess(4.6e-07), "4.6e-07")
         self.assertEqual(tables.excess(1.3e-05), "1.3e-05")
         self.assertEqual(tables.excess(0.28), "0.28")
         self.assertTrue(tables.excess(3.22e+296).startswith("⚠ defect"))

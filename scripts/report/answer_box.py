@@ -9,7 +9,7 @@ from result_checks import EXACT, NEAR, allocator_defects
 from tables import excess, number
 
 BASELINE = "clipped-pseudo-inverse"  # the kind of allocator most vehicles fly today
-FAST_MISS = NEAR                     # "fastest within a miss of" this fraction of the force scale
+FAST_MISS = 1e-3                     # "fastest within a miss of" this fraction of the force scale (close tier)
 
 
 class Answer:
@@ -23,10 +23,16 @@ class Answer:
         self.defects = defects      # sentences: numbers not shown as fact
 
 
+# recommend's tiers (method.tiers of its JSON): the upper bound of each, then "defect".
+TIER_BOUNDS = (EXACT, NEAR, 1e-3, 0.1, 1.0)
+TIER_NAMES = ("exact", "near-exact", "close", "approximate", "poor", "defect")
+
+
 def tier(value):
-    if value <= EXACT:
-        return "exact"
-    return "near-exact" if value <= NEAR else "approximate"
+    for bound, name in zip(TIER_BOUNDS, TIER_NAMES):
+        if value <= bound:
+            return name
+    return TIER_NAMES[-1]
 
 
 def usable(ranking):
@@ -42,8 +48,10 @@ def deploy_sentence(a, document):
     count = len([c for c in document["fault_cases"] if c != "healthy"])
     cases = "its fault case" if count == 1 else f"its {count} fault cases"
     budget = document["options"]["latency_budget_us"]
-    return (f"Deploy `{a['allocator']}` on {document['vehicle']}: {tier(a['healthy_excess_max'])} when healthy "
-            f"(worst miss {excess(a['healthy_excess_max'])}) and {tier(a['fault_excess_max'])} under {cases} "
+    healthy = a.get("healthy_tier", tier(a["healthy_excess_max"]))
+    faults = a.get("fault_tier", tier(a["fault_excess_max"]))
+    return (f"Deploy `{a['allocator']}` on {document['vehicle']}: {healthy} when healthy "
+            f"(worst miss {excess(a['healthy_excess_max'])}) and {faults} under {cases} "
             f"(worst miss {excess(a['fault_excess_max'])}), {a['attainable_exact']}/{a['attainable_solves']} "
             f"attainable and boundary demands met exactly; {latency(a)} against the budget of {budget:g} µs.")
 
@@ -130,6 +138,16 @@ def answers(inputs):
     return [answer(document, name) for document, name in zip(inputs.recommend, inputs.recommend_files)]
 
 
-DEFINITION = ("Miss: (‖W_v(Bu−τ)‖ − ‖W_v(Bu_best−τ)‖)⁺ / ‖W_v(|τ| + r)‖, the error beyond the least "
-              f"attainable, as a fraction of the force scale (r: each axis' reach); exact ≤ {EXACT:g} (printed 0), near-exact ≤ "
-              f"{NEAR:g}. Latency: recommend's in-process timings (unpinned).")
+def definition(documents):
+    """The miss, the tiers and how latency was measured, from recommend's method."""
+    text = ("Miss: (‖W_v(Bu−τ)‖ − ‖W_v(Bu_best−τ)‖)⁺ / ‖W_v(|τ| + r)‖, the error beyond the least attainable "
+            "(Bu_best: an independent bounded least-squares solve in long double), as a fraction of the force scale "
+            "(r: each axis' reach). Tiers of the worst miss: " +
+            ", ".join(f"{n} ≤ {b:g}" for n, b in zip(TIER_NAMES, TIER_BOUNDS)) +
+            "; within a tier the faster p99 wins; 0 printed for at most " + f"{EXACT:g}.")
+    method = documents[0].get("method", {}).get("latency") if documents else None
+    if method:
+        where = f"pinned to CPU {method['cpu']}" if method.get("pinned") else "unpinned (pinning failed)"
+        text += (f" Latency: allocate() timed in-process, {where}, {method['repeats']} passes of "
+                 f"{method['samples_per_pass']} solves per fault case; p99 is the median of the passes' p99.")
+    return text

@@ -225,7 +225,7 @@ def _allocation_error(inputs, out_dir, every):
         for j, kind in enumerate(kinds):
             grid = _excess_grids(inputs, vehicle, kind, order, cases)
             ax = axes[i][j]
-            image = ax.imshow(np.log10(np.maximum(grid, EXACT)), vmin=-6, vmax=0, cmap="viridis", aspect="auto")
+            image = ax.imshow(np.log10(np.maximum(grid, EXACT)), vmin=np.log10(EXACT), vmax=0, cmap="viridis", aspect="auto")
             if not every:
                 _annotate(ax, grid)
             ax.set_xticks(range(len(cases)))

@@ -45,7 +45,7 @@ def answer_section(inputs):
     defects = result_checks.scan(inputs)
     if defects:
         items.append(("defects", defects))
-    return ("answer", "Which allocator to deploy", "", items + [("note", answer_box.DEFINITION)])
+    return ("answer", "Which allocator to deploy", "", items + [("note", answer_box.definition(inputs.recommend))])
 
 
 def build_sections(inputs, figure_dir):

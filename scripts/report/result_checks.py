@@ -5,8 +5,8 @@ outside [0, 1] or a negative latency is a defect of the allocator or of the metr
 
 import math
 
-EXACT = 1e-6    # recommend's exact tier: excess ≤ 1e-6 of the force scale (shown as 0 below it)
-NEAR = 1e-3     # recommend's near-exact tier
+EXACT = 1e-9    # recommend's exact tier and tie: excess ≤ 1e-9 of the force scale (shown as 0)
+NEAR = 1e-6     # recommend's near-exact tier
 ABSURD = 1e100  # no result of ftalloc is this large
 FRACTION_KEYS = ("mean_error", "max_error")  # compare.json: fractions of the force scale
 
