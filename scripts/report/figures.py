@@ -349,7 +349,8 @@ def scenario_commands(scenario, runs, vehicle, out_dir):
     actuators = vehicle["actuators"]
     shown = [r for r in ("no-ft", "pi-constrained", "pi-qp") if r in runs]
     columns = 2
-    rows = (len(actuators) + 1) // columns
+    rate = all("fin_rate_rms" in scenario["series"][run] for run in shown)
+    rows = (len(actuators) + 1) // columns + (1 if rate else 0)
     fig, axes = plt.subplots(rows, columns, figsize=(12.0, 2.2 * rows + 0.8), sharex=True, squeeze=False)
     for k, actuator in enumerate(actuators):
         ax = axes[k // columns][k % columns]
@@ -367,13 +368,38 @@ def scenario_commands(scenario, runs, vehicle, out_dir):
         ax.grid(True, alpha=0.3)
     for ax in axes[-1]:
         ax.set_xlabel("time, s")
-    for k in range(len(actuators), rows * columns):
+    slots = rows * columns
+    if rate:
+        _fin_rate_panel(axes[-1][0], scenario, shown, t_fault)
+        slots -= columns
+    for k in range(len(actuators), slots):
         axes[k // columns][k % columns].set_visible(False)
+    if rate:
+        axes[-1][1].set_visible(False)
     fig.suptitle(f"{scenario['name']}: actuator commands (grey: bounds)", fontsize=11)
     figure_legend(fig, axes[0][:1], columns=4)
     caption = (f"{scenario['name']}: actuator commands u (cmd_*; thrusters in N, fins in degrees) with their bounds, "
                f"for {', '.join(shown)}; fault at t_f = {t_fault:g} s.")
+    if rate:
+        caption += (" Last panel: the fins' command rate (fin_rate_rms, RMS over the fins of each cycle's change, "
+                    "averaged over 1 s): the chatter is heave-speed measurement noise through the controller's gains "
+                    "(docs/simulation.md, \"Reading the paper's scenarios\").")
     return _save(fig, out_dir, f"{scenario['name']}_commands.png"), caption
+
+
+def _fin_rate_panel(ax, scenario, runs, t_fault):
+    """The fins' RMS command rate, deg/s, as a 1 s moving RMS (one cycle's rate is noise on noise)."""
+    for run in runs:
+        data = scenario["series"][run]
+        t = np.asarray(data["t"])
+        rate = np.asarray(data["fin_rate_rms"]) * 180.0 / math.pi
+        window = max(1, int(round(1.0 / max(float(np.median(np.diff(t))), 1e-9)))) if t.size > 1 else 1
+        smooth = np.sqrt(np.convolve(rate ** 2, np.ones(window) / window, mode="same"))
+        color, style = RUN_STYLES[run]
+        ax.plot(t, smooth, color=color, linestyle=style, linewidth=1.0, label=run)
+    _mark_fault(ax, t_fault, label=False)
+    ax.set_ylabel("fins' rate, deg/s (1 s RMS)", fontsize=8)
+    ax.grid(True, alpha=0.3)
 
 
 def scenario_tracking(scenario, runs, out_dir):
