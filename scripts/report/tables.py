@@ -82,7 +82,8 @@ def selection_tables(inputs):
             ["rank", "allocator", "exact / attainable+boundary", "healthy miss max", "fault miss max", "p50 µs", "p99 µs",
              "verdict (every reason)"], rows,
             f"Fault cases: {', '.join(document['fault_cases'])}; {document['options']['demands_per_set']} demands per "
-            f"case and kind; latency budget {budget:g} µs (p99). Miss = (‖W(Bu−τ)‖ − ‖W(Bu_sls−τ)‖)⁺/‖W(|τ|+r)‖, "
+            f"case and kind; latency budget {budget:g} µs (p99). Miss = (‖W(Bu−τ)‖ − ‖W(Bu_best−τ)‖)⁺/‖W(|τ|+r)‖ "
+            "(Bu_best: the independent reference), "
             f"beyond the least attainable error; 0: at most {EXACT:g} (the exact tier).", open_rows=5))
     return tables
 
