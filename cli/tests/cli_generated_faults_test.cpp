@@ -103,7 +103,7 @@ TEST(CliGeneratedFaults, CampaignDrawsOneGeneratedFailurePerCase) {
 }
 
 TEST(CliGeneratedFaults, BadKindAndTooManyCasesExitTwoNamingTheOption) {
-  for (const std::string& command :
+  for (const std::string command :
        {"margins --vehicle ", "compare --vehicle ", "campaign --cases 2 -o /dev/null --vehicle "}) {
     const CommandRun bad = Ftalloc(command + Library("quadrotor_x") + " --faults all-triples");
     EXPECT_EQ(bad.exit_code, 2) << command;

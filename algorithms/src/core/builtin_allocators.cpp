@@ -55,7 +55,11 @@ void RegisterBuiltinAllocators(Registry& registry) {
   };
   registry.Add([] { return MakePrioritized(WarmStart::kCold); }, prioritized(WarmStart::kCold));
   registry.Add([] { return MakePrioritized(WarmStart::kWarm); }, prioritized(WarmStart::kWarm));
-  registry.Add([] { return MakePrioritized(WarmStart::kCold, PrioritizedOptions{.yaw_last = true}); });
+  registry.Add([] {
+    PrioritizedOptions yaw_last;
+    yaw_last.yaw_last = true;
+    return MakePrioritized(WarmStart::kCold, yaw_last);
+  });
   registry.Add([] { return MakePx4SequentialDesaturation(); });
 }
 

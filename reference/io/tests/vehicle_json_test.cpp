@@ -214,7 +214,7 @@ TEST(VehicleJson, AzimuthInscribedPolygonIsHalfAsManyCommandsAsSides) {
   ASSERT_TRUE(ParseVehicle(j, "v.json", &v, &error)) << error;
   EXPECT_EQ(v.actuator_count(), 6);
   EXPECT_EQ(v.actuators[1].name, "az.F30");
-  for (const json sides : {json(7), json(2), json(38), json(8.5), json("8")}) {
+  for (const json& sides : {json(7), json(2), json(38), json(8.5), json("8")}) {
     j["actuators"][0]["sides"] = sides;
     EXPECT_FALSE(ParseVehicle(j, "v.json", &v, &error)) << sides;
     EXPECT_NE(error.find("actuators[0].sides: "), std::string::npos) << error;
