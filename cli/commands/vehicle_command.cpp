@@ -73,57 +73,65 @@ int RunCheck(const std::vector<std::string>& files) {
   return kExitOk;
 }
 
-int RunFromCsv(FromCsvArguments arguments) {
-  std::ifstream file(arguments.csv_file);
+// The whole file; false, after "ftalloc <command>: <path>: cannot open", when it cannot be read.
+bool ReadInputFile(const char* command, const std::string& path, std::string* text) {
+  std::ifstream file(path);
   if (!file) {
-    std::cerr << "ftalloc vehicle from-csv: " << arguments.csv_file << ": cannot open\n";
+    std::cerr << "ftalloc " << command << ": " << path << ": cannot open\n";
+    return false;
+  }
+  std::stringstream contents;
+  contents << file.rdbuf();
+  *text = contents.str();
+  return true;
+}
+
+// Writes `vehicle` to -o once the strict loader accepts it, printing the loader's warnings.
+int WriteCheckedVehicle(const char* command, const nlohmann::json& vehicle, const std::string& source,
+                        const std::string& out_file) {
+  std::string error;
+  std::vector<std::string> warnings;
+  reference::Vehicle checked;
+  if (!reference::ParseVehicle(vehicle, source, &checked, &error, &warnings)) {
+    std::cerr << "ftalloc " << command << ": " << error << '\n';
     return kExitInvalidInput;
   }
-  std::stringstream text;
-  text << file.rdbuf();
+  PrintVehicleWarnings(command, warnings);
+  return WriteRequestedFile(command, "-o", out_file, [&](std::ostream& out) { out << vehicle.dump(2) << '\n'; });
+}
+
+int RunFromCsv(FromCsvArguments arguments) {
+  std::string text;
+  if (!ReadInputFile("vehicle from-csv", arguments.csv_file, &text)) return kExitInvalidInput;
   reference::CsvVehicleOptions& options = arguments.options;
   options.source = arguments.csv_file;
   if (options.name.empty()) options.name = std::filesystem::path(arguments.csv_file).stem().string();
   nlohmann::json vehicle;
   std::string error;
-  std::vector<std::string> warnings;
-  reference::Vehicle checked;
-  if (!reference::VehicleFromCsv(text.str(), options, &vehicle, &error) ||
-      !reference::ParseVehicle(vehicle, arguments.csv_file, &checked, &error, &warnings)) {
+  if (!reference::VehicleFromCsv(text, options, &vehicle, &error)) {
     std::cerr << "ftalloc vehicle from-csv: " << error << '\n';
     return kExitInvalidInput;
   }
-  PrintVehicleWarnings("vehicle from-csv", warnings);
-  return WriteRequestedFile("vehicle from-csv", "-o", arguments.out_file,
-                            [&](std::ostream& out) { out << vehicle.dump(2) << '\n'; });
+  return WriteCheckedVehicle("vehicle from-csv", vehicle, arguments.csv_file, arguments.out_file);
 }
 
 // The written file is checked by the strict loader first: nothing is written unless it loads.
 int RunImport(const ImportArguments& arguments) {
-  std::ifstream file(arguments.px4_file);
-  if (!file) {
-    std::cerr << "ftalloc vehicle import: " << arguments.px4_file << ": cannot open\n";
-    return kExitInvalidInput;
-  }
-  std::stringstream text;
-  text << file.rdbuf();
+  std::string text;
+  if (!ReadInputFile("vehicle import", arguments.px4_file, &text)) return kExitInvalidInput;
   reference::Px4ImportOptions options;
   options.source = arguments.px4_file;
   options.name = arguments.name.empty() ? std::filesystem::path(arguments.px4_file).stem().string() : arguments.name;
   nlohmann::json vehicle;
   std::string error;
   std::vector<std::string> warnings;
-  reference::Vehicle checked;
-  const bool imported = reference::VehicleFromPx4(text.str(), options, &vehicle, &error, &warnings);
+  const bool imported = reference::VehicleFromPx4(text, options, &vehicle, &error, &warnings);
   PrintVehicleWarnings("vehicle import", warnings);
-  warnings.clear();
-  if (!imported || !reference::ParseVehicle(vehicle, arguments.px4_file, &checked, &error, &warnings)) {
+  if (!imported) {
     std::cerr << "ftalloc vehicle import: " << error << '\n';
     return kExitInvalidInput;
   }
-  PrintVehicleWarnings("vehicle import", warnings);
-  return WriteRequestedFile("vehicle import", "-o", arguments.out_file,
-                            [&](std::ostream& out) { out << vehicle.dump(2) << '\n'; });
+  return WriteCheckedVehicle("vehicle import", vehicle, arguments.px4_file, arguments.out_file);
 }
 
 }  // namespace
