@@ -22,12 +22,13 @@ add_library(ftalloc_reference
   simulation/simulator.cpp
   simulation/sliding_mode_controller.cpp
   simulation/ts_fuzzy_controller.cpp
-  # evaluation: compare, margins, recommend, the accuracy study, paper claims, campaigns
+  # campaign: Monte Carlo campaigns, their JSON Lines files (plain or zstd), resume and merge
+  campaign/campaign.cpp
+  campaign/campaign_file.cpp
+  campaign/campaign_merge.cpp
+  # evaluation: compare, margins, recommend, the accuracy study, paper claims
   evaluation/accuracy_study.cpp
   evaluation/all_allocators.cpp
-  evaluation/campaign.cpp
-  evaluation/campaign_file.cpp
-  evaluation/campaign_merge.cpp
   evaluation/comparison.cpp
   evaluation/fault_margins.cpp
   evaluation/least_miss.cpp
@@ -55,9 +56,14 @@ add_library(ftalloc_reference
 add_library(ftalloc::reference ALIAS ftalloc_reference)
 target_include_directories(ftalloc_reference PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/vehicles/include ${CMAKE_CURRENT_SOURCE_DIR}/simulation/include
-  ${CMAKE_CURRENT_SOURCE_DIR}/evaluation/include ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
+  ${CMAKE_CURRENT_SOURCE_DIR}/evaluation/include ${CMAKE_CURRENT_SOURCE_DIR}/campaign/include
+  ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
 target_link_libraries(ftalloc_reference PUBLIC ftalloc::algorithms_internal ftalloc::ceres nlohmann_json::nlohmann_json
                                          PRIVATE CSDP::CSDP)
+if(TARGET PkgConfig::ZSTD)  # optional: campaign files compressed with --compress zstd
+  target_link_libraries(ftalloc_reference PRIVATE PkgConfig::ZSTD)
+  target_compile_definitions(ftalloc_reference PRIVATE FTALLOC_HAVE_ZSTD=1)
+endif()
 set(FTALLOC_BUILD_INFO_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_custom_target(ftalloc_build_info
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
@@ -82,6 +88,7 @@ if(FTALLOC_BUILD_TESTS)
   add_subdirectory(vehicles/tests)
   add_subdirectory(simulation/tests)
   add_subdirectory(evaluation/tests)
+  add_subdirectory(campaign/tests)
   add_subdirectory(io/tests)
   add_subdirectory(tests)
 endif()

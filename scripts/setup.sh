@@ -10,6 +10,8 @@ packages=(
   libbenchmark-dev libbenchmark-tools           # bench/ and compare.py
   python3-scipy            # compare.py imports scipy and numpy; libbenchmark-tools does not pull them
   nlohmann-json3-dev libcli11-dev               # data files and the command line
+  libzstd-dev pkg-config   # campaign files compressed with --compress zstd
+  python3-pandas python3-zstandard              # the test that pandas reads a compressed campaign
   libsdp-dev               # CSDP: the LMI design of the T-S fuzzy controller (reference/)
   python3-matplotlib       # report figures (system interpreter /usr/bin/python3)
   chromium                 # the report's browser test: headless rendering, screenshot, DOM checks

@@ -1,4 +1,4 @@
-ftalloc_reference_tests(campaign_test campaign_file_test fault_margins_test recommendation_test paper_claims_test
+ftalloc_reference_tests(fault_margins_test recommendation_test paper_claims_test
                         least_miss_test)
 # The enumeration of every working set the least-miss reference is checked against.
 target_include_directories(least_miss_test PRIVATE ${PROJECT_SOURCE_DIR}/proptests/support)

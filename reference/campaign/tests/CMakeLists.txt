@@ -1,0 +1,1 @@
+ftalloc_reference_tests(campaign_test campaign_file_test)
