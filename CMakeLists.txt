@@ -36,6 +36,7 @@ find_package(CLI11 REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(CSDP REQUIRED)    # libsdp-dev: the LMI design of the T-S fuzzy controller (reference/)
+find_package(Threads REQUIRED)  # campaign --jobs
 find_package(PkgConfig)        # libzstd-dev, optional: `ftalloc campaign --compress zstd`
 if(PkgConfig_FOUND)
   pkg_check_modules(ZSTD IMPORTED_TARGET libzstd)

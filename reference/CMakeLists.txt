@@ -26,6 +26,10 @@ add_library(ftalloc_reference
   campaign/campaign.cpp
   campaign/campaign_file.cpp
   campaign/campaign_merge.cpp
+  campaign/campaign_shard_run.cpp
+  campaign/campaign_summary.cpp
+  campaign/done_records.cpp
+  campaign/quantile_sketch.cpp
   # evaluation: compare, margins, recommend, the accuracy study, paper claims
   evaluation/accuracy_study.cpp
   evaluation/all_allocators.cpp
@@ -59,7 +63,7 @@ target_include_directories(ftalloc_reference PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/evaluation/include ${CMAKE_CURRENT_SOURCE_DIR}/campaign/include
   ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
 target_link_libraries(ftalloc_reference PUBLIC ftalloc::algorithms_internal ftalloc::ceres nlohmann_json::nlohmann_json
-                                         PRIVATE CSDP::CSDP)
+                                         PRIVATE CSDP::CSDP Threads::Threads)
 if(TARGET PkgConfig::ZSTD)  # optional: campaign files compressed with --compress zstd
   target_link_libraries(ftalloc_reference PRIVATE PkgConfig::ZSTD)
   target_compile_definitions(ftalloc_reference PRIVATE FTALLOC_HAVE_ZSTD=1)

@@ -10,6 +10,8 @@
 #include "ftalloc/reference/campaign.h"
 #include "ftalloc/reference/campaign_file.h"
 #include "ftalloc/reference/campaign_merge.h"
+#include "ftalloc/reference/campaign_shard_run.h"
+#include "ftalloc/reference/pinned_latency.h"
 #include "option_checks.h"
 #include "progress_bar.h"
 #include "fault_arguments.h"
@@ -26,6 +28,8 @@ struct CampaignArguments {
   bool progress = false;
   std::string faults;  // "", all-single or all-pairs
   int max_fault_cases = kDefaultMaxFaultCases;
+  int jobs = reference::AllowedCpuCount();
+  std::string compress = "none";
   reference::CampaignOptions campaign;
   // merge
   std::string merge_output;
@@ -61,10 +65,28 @@ std::string ResumeRefusal(const std::string& path, const reference::CampaignResu
     case Verdict::kOtherBuild:
       return path + " was written by " + resume.detail + ", this is " + resume.this_build +
              ": resuming would mix two builds' records; delete it or choose another --output";
+    case Verdict::kOtherCompression:
+      return path + " is " + (resume.detail == "none" ? std::string("not compressed") : "compressed with " + resume.detail) +
+             ": resume it with --compress " + resume.detail;
     case Verdict::kCannotCut:
       return "cannot cut the truncated last line of " + path + ": " + resume.detail;
   }
   return {};
+}
+
+// --compress: none or zstd (when this build has libzstd).
+int ParseCompressOption(const char* command, const std::string& text, reference::Compression* compression) {
+  const auto parsed = reference::ParseCompression(text);
+  if (!parsed) {
+    std::cerr << "ftalloc " << command << ": --compress: '" << text << "' is not none or zstd\n";
+    return kExitInvalidInput;
+  }
+  if (*parsed == reference::Compression::kZstd && !reference::ZstdAvailable()) {
+    std::cerr << "ftalloc " << command << ": --compress zstd: this ftalloc was built without libzstd (libzstd-dev)\n";
+    return kExitInvalidInput;
+  }
+  *compression = *parsed;
+  return kExitOk;
 }
 
 int RunCampaign(CampaignArguments& arguments) {
@@ -77,6 +99,8 @@ int RunCampaign(CampaignArguments& arguments) {
       code != kExitOk) {
     return code;
   }
+  reference::Compression compression = reference::Compression::kNone;
+  if (int code = ParseCompressOption("campaign", arguments.compress, &compression); code != kExitOk) return code;
   std::vector<reference::Vehicle> vehicles;
   if (int code = LoadVehicleArguments("campaign", arguments.vehicles, &vehicles); code != kExitOk) return code;
   if (!arguments.faults.empty()) {
@@ -92,72 +116,76 @@ int RunCampaign(CampaignArguments& arguments) {
   }
   const nlohmann::json identity = reference::CampaignIdentity(runner.vehicles(), runner.options());
   const std::string& path = arguments.output;
-  reference::CampaignResume resume = reference::ResumeCampaignFile(path, identity, shard_index, shard_count);
+  reference::CampaignResume resume =
+      reference::ResumeCampaignFile(path, identity, shard_index, shard_count, compression);
   if (!resume.appendable()) {
     std::cerr << "ftalloc campaign: --output: " << ResumeRefusal(path, resume) << '\n';
     return kExitInvalidInput;
   }
   if (resume.verdict == reference::CampaignResume::Verdict::kResume) {
-    std::cerr << "ftalloc campaign: resuming " << path << ": " << resume.existing.records.size() << " record(s) kept"
-              << (resume.existing.truncated_last_line ? ", a truncated last line dropped" : "") << '\n';
+    std::cerr << "ftalloc campaign: resuming " << path << ": " << resume.done.records() << " record(s) kept"
+              << (resume.truncated_last_line ? ", a truncated last line dropped" : "") << '\n';
   }
-  reference::CampaignShardWriter writer;
-  if (!writer.Open(path, std::move(resume), identity, shard_index, shard_count, &error)) {
+  reference::ShardRunOptions run;
+  run.shard_index = shard_index;
+  run.shard_count = shard_count;
+  run.jobs = arguments.jobs;
+  run.compression = compression;
+  ProgressBar progress(resume.done.CasesLeft(), arguments.progress || isatty(STDERR_FILENO));
+  run.on_case = [&progress](std::int64_t done, std::int64_t) { progress.Update(done); };
+  reference::ShardRunResult result;
+  if (!reference::RunCampaignShard(runner, path, std::move(resume), identity, run, &result, &error)) {
     std::cerr << "ftalloc campaign: --output: " << error << '\n';
-    return kExitInvalidInput;
-  }
-  const std::vector<std::int64_t> todo = writer.CasesToDo(runner);
-  ProgressBar progress(static_cast<std::int64_t>(todo.size()), arguments.progress || isatty(STDERR_FILENO));
-  std::int64_t done = 0;
-  for (const std::int64_t k : todo) {
-    if (!writer.RunCase(runner, k, &error)) {
-      std::cerr << "ftalloc campaign: --output: " << error << '\n';
-      return kExitInternalFailure;
-    }
-    progress.Update(++done);
-  }
-  std::vector<nlohmann::json> records;
-  int violations = 0;
-  if (!writer.Finish(&records, &violations, &error)) {
-    std::cerr << "ftalloc campaign: " << error << '\n';
     return kExitInternalFailure;
   }
+  if (!result.pinned) std::cerr << "ftalloc campaign: the worker threads could not be pinned: latency_us is unpinned\n";
   std::string names;
   for (const reference::Vehicle& v : runner.vehicles()) names += (names.empty() ? "" : ", ") + v.name;
-  std::cout << "vehicle(s) " << names << "; shard " << shard_index << "/" << shard_count << ": " << writer.written()
-            << " record(s) written, " << records.size() << " in " << path << '\n'
-            << reference::CampaignSummary(records, runner.options().allocators);
-  if (violations > 0) {
-    std::cerr << "ftalloc campaign: " << violations << " command(s) outside their bounds\n";
+  std::cout << "vehicle(s) " << names << "; shard " << shard_index << "/" << shard_count << ": " << result.written
+            << " record(s) written, " << result.summary.records() << " in " << path << '\n'
+            << result.summary.Table();
+  if (result.summary.bound_violations() > 0) {
+    std::cerr << "ftalloc campaign: " << result.summary.bound_violations() << " command(s) outside their bounds\n";
     return kExitInternalFailure;
   }
   return kExitOk;
 }
 
-int RunMerge(const CampaignArguments& arguments) {
+int RunMerge(CampaignArguments& arguments) {
+  if (int code = ParseCompressOption("campaign merge", arguments.compress, &arguments.merge.compression);
+      code != kExitOk) {
+    return code;
+  }
   reference::MergedCampaign merged;
   std::string error;
-  if (!reference::MergeCampaignFiles(arguments.merge_inputs, arguments.merge, &merged, &error)) {
+  if (!reference::MergeCampaignFiles(arguments.merge_inputs, arguments.merge_output, arguments.merge, &merged,
+                                     &error)) {
     std::cerr << "ftalloc campaign merge: " << error << '\n';
-    return kExitInvalidInput;
+    return error.rfind("cannot write " + arguments.merge_output, 0) == 0 ||
+                   error.rfind("writing ", 0) == 0
+               ? kExitInternalFailure
+               : kExitInvalidInput;
   }
-  if (!reference::WriteMergedCampaign(arguments.merge_output, merged, &error)) {
-    std::cerr << "ftalloc campaign merge: OUT: " << error << '\n';
-    return kExitInternalFailure;
-  }
-  const auto allocators = merged.header["campaign"]["allocators"].get<std::vector<std::string>>();
   std::cout << "merged " << arguments.merge_inputs.size() << " file(s) into " << arguments.merge_output << ": "
-            << merged.records.size() << " of " << merged.expected_records << " record(s), " << merged.duplicates
+            << merged.records << " of " << merged.expected_records << " record(s), " << merged.duplicates
             << " duplicate(s) dropped" << (merged.header["mixed_provenance"].get<bool>() ? ", mixed provenance" : "")
             << '\n'
-            << reference::CampaignSummary(merged.records, allocators);
+            << merged.summary.Table();
   if (!merged.complete()) {
-    std::cerr << "ftalloc campaign merge: incomplete: " << merged.header["missing_records"] << " record(s) missing, the first in case "
-              << merged.header["first_missing_case"] << " (a shard not run or not finished); " << arguments.merge_output
+    std::cerr << "ftalloc campaign merge: incomplete: " << merged.header["missing_records"]
+              << " record(s) missing, the first in case " << merged.header["first_missing_case"]
+              << " (a shard not run or not finished); " << arguments.merge_output
               << "'s header says \"complete\": false\n";
     return arguments.allow_incomplete ? kExitOk : kExitInternalFailure;
   }
   return kExitOk;
+}
+
+void AddCompressOption(CLI::App* command, std::string* compress) {
+  command->add_option("--compress", *compress,
+                      "none or zstd: write zstd frames (read back by merge, zstd -d and pandas'\n"
+                      "read_json(..., lines=True, compression=\"zstd\")); files are read either way")
+      ->capture_default_str();
 }
 
 }  // namespace
@@ -198,6 +226,12 @@ void AddCampaignCommand(CLI::App& app, int* exit_code) {
   campaign->add_option("--shard", arguments->shard,
                        "i/N: run the cases k with k mod N = i (e.g. $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT)")
       ->capture_default_str();
+  campaign->add_option("--jobs,-j", arguments->jobs,
+                       "Worker threads, each pinned to its own CPU (default: the CPUs this process may use);\n"
+                       "the records are the same, but for latency_us, whatever the number")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
+  AddCompressOption(campaign, &arguments->compress);
   campaign->add_flag("--progress", arguments->progress,
                      "Draw the progress bar on standard error even when it is not a terminal");
 
@@ -216,6 +250,7 @@ void AddCampaignCommand(CLI::App& app, int* exit_code) {
   merge->add_flag("--allow-mixed-provenance", arguments->merge.allow_mixed_provenance,
                   "Merge shards written by another ftalloc version or commit (each shard's provenance is kept\n"
                   "in OUT's header)");
+  AddCompressOption(merge, &arguments->compress);
   merge->callback([arguments, exit_code] { *exit_code = RunMerge(*arguments); });
   campaign->callback([arguments, exit_code, merge] {
     if (merge->parsed()) return;

@@ -10,6 +10,14 @@ foreach(test_name cli_test simulate_cli_test cli_campaign_test cli_margins_test 
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# Campaigns at scale: peak memory flat in the cases, 10⁵ cases killed, resumed and merged.
+add_executable(cli_campaign_scale_test cli_campaign_scale_test.cpp)
+target_link_libraries(cli_campaign_scale_test PRIVATE ftalloc::reference GTest::gtest_main)
+target_compile_definitions(cli_campaign_scale_test PRIVATE FTALLOC_BINARY="$<TARGET_FILE:ftalloc>"
+                                                           FTALLOC_DATA_DIR="${FTALLOC_DATA_DIR}")
+add_dependencies(cli_campaign_scale_test ftalloc)
+gtest_discover_tests(cli_campaign_scale_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
 # Every command on every library and example vehicle: one test per vehicle file and kind of check.
 add_executable(cli_every_vehicle_test cli_every_vehicle_test.cpp)
 target_link_libraries(cli_every_vehicle_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)

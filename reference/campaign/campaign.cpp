@@ -1,16 +1,12 @@
 #include "ftalloc/reference/campaign.h"
 
-#include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <random>
-#include <sstream>
 
 #include "ftalloc/effective_problem_builder.h"
 #include "ftalloc/reference/build_info.h"
 #include "ftalloc/reference/demand_sets.h"
 #include "ftalloc/reference/json_reader.h"
-#include "ftalloc/reference/percentile.h"
 #include "ftalloc/reference/solve_metrics.h"
 
 namespace ftalloc::reference {
@@ -102,6 +98,8 @@ nlohmann::json CampaignHeader(const nlohmann::json& identity, int shard_index, i
           {"format", "ftalloc-campaign/1"},
           {"campaign", identity},
           {"shard", {{"index", shard_index}, {"count", shard_count}}},
+          {"latency_us", "steady_clock wall time of one allocate() of a fresh allocator (cold), on a worker thread "
+                         "pinned to one CPU"},
           {"provenance", Provenance()}};
 }
 
@@ -126,7 +124,7 @@ bool CampaignRunner::Init(std::vector<Vehicle> vehicles, CampaignOptions options
   return true;
 }
 
-std::vector<nlohmann::json> CampaignRunner::Run(std::int64_t index, const std::vector<bool>& skip_allocator) {
+std::vector<nlohmann::json> CampaignRunner::Run(std::int64_t index, const std::vector<bool>& skip_allocator) const {
   const CampaignCase c = MakeCampaignCase(vehicles_, options_, index);
   const Vehicle& vehicle = vehicles_[static_cast<std::size_t>(c.vehicle)];
   Problem problem = VehicleProblem(vehicle, nullptr, options_.fault_model);
@@ -175,51 +173,6 @@ std::vector<nlohmann::json> CampaignRunner::Run(std::int64_t index, const std::v
     records.push_back(std::move(record));
   }
   return records;
-}
-
-std::string CampaignSummary(const std::vector<nlohmann::json>& records, const std::vector<std::string>& allocators) {
-  struct Total {
-    std::map<std::string, int> status;
-    std::vector<double> errors;
-    int violations = 0;
-    std::vector<double> latency;
-  };
-  // Per allocator and demand kind: the unattainable demands' errors would drown the others'.
-  std::map<std::pair<std::string, std::string>, Total> totals;
-  for (const nlohmann::json& r : records) {
-    Total& t = totals[{r["allocator"].get<std::string>(), r.value("demand_kind", "")}];
-    ++t.status[r["status"].get<std::string>()];
-    if (r["relative_error"].is_number()) t.errors.push_back(r["relative_error"].get<double>());
-    if (r["bound_violations"].is_number()) t.violations += r["bound_violations"].get<int>();
-    if (r["latency_us"].is_number()) t.latency.push_back(r["latency_us"].get<double>());
-  }
-  std::ostringstream out;
-  char line[320];
-  std::snprintf(line, sizeof line, "%-29s %-12s %7s %7s %7s %7s %9s %9s %9s %9s %5s %8s\n", "allocator", "demands",
-                "records", "exact", "best", "other", "err_p50", "err_p90", "err_p99", "err_max", "viol", "p99_us");
-  out << line;
-  for (const std::string& name : allocators) {
-    for (const char* kind : {"attainable", "boundary", "unattainable"}) {
-      const auto it = totals.find({name, kind});
-      if (it == totals.end()) continue;
-      const Total& t = it->second;
-      int count = 0;
-      for (const auto& [status, n] : t.status) count += n;
-      const int exact = t.status.count("exact") ? t.status.at("exact") : 0;
-      const int best = t.status.count("best-effort") ? t.status.at("best-effort") : 0;
-      const double max_error = t.errors.empty() ? 0.0 : *std::max_element(t.errors.begin(), t.errors.end());
-      std::snprintf(line, sizeof line, "%-29s %-12s %7d %7d %7d %7d %9.2e %9.2e %9.2e %9.2e %5d %8.2f\n",
-                    name.c_str(), kind, count, exact, best, count - exact - best, Percentile(t.errors, 0.5),
-                    Percentile(t.errors, 0.9), Percentile(t.errors, 0.99), max_error, t.violations,
-                    Percentile(t.latency, 0.99));
-      out << line;
-    }
-  }
-  out << "err: ‖W_v(Bu−τ)‖/‖W_v(|τ|+r)‖ (r: each axis' reach) per record (usable statuses; unattainable demands are 3 × a boundary one,\n"
-         "most of their miss is unavoidable: active-set-sls' is the least possible); other: max-iterations, invalid-input (e.g. every actuator\n"
-         "failed) or numerical-failure; viol: commands outside the faulted bounds; p99_us: unpinned wall time\n"
-         "of one allocate() on a fresh allocator (cold).\n";
-  return out.str();
 }
 
 }  // namespace ftalloc::reference

@@ -1,139 +1,171 @@
 #include "ftalloc/reference/campaign_merge.h"
 
-#include <algorithm>
-#include <map>
+#include <unistd.h>
+
+#include <filesystem>
+#include <memory>
+#include <queue>
 
 #include "ftalloc/reference/campaign.h"
 #include "ftalloc/reference/campaign_file.h"
-#include "ftalloc/reference/output_file.h"
 
 namespace ftalloc::reference {
 namespace {
 
-using RecordKey = std::pair<std::int64_t, std::string>;
+constexpr std::uint64_t kCommitBytes = 1 << 20;  // zstd frames of about this much text
 
-std::string Conflict(const std::string& file, const RecordKey& key, const std::string& other) {
-  return file + ": case " + std::to_string(key.first) + ", allocator " + key.second +
-         ": its record differs from the one in " + other + " (shards of different runs?)";
-}
-
-std::int64_t FirstMissingCase(const std::map<RecordKey, nlohmann::json>& records, std::int64_t cases,
-                              const std::vector<std::string>& allocators) {
-  for (std::int64_t k = 0; k < cases; ++k) {
-    for (const std::string& name : allocators) {
-      if (records.count({k, name}) == 0) return k;
-    }
-  }
-  return -1;
-}
-
-std::vector<nlohmann::json> Sorted(std::map<RecordKey, nlohmann::json>& records,
-                                   const std::vector<std::string>& allocators) {
-  std::map<std::string, std::size_t> order;
-  for (std::size_t a = 0; a < allocators.size(); ++a) order[allocators[a]] = a;
-  std::vector<std::pair<std::pair<std::int64_t, std::size_t>, nlohmann::json*>> keyed;
-  for (auto& [key, record] : records) {
-    const auto rank = order.count(key.second) ? order[key.second] : allocators.size();
-    keyed.push_back({{key.first, rank}, &record});
-  }
-  std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<nlohmann::json> sorted;
-  for (auto& [rank, record] : keyed) sorted.push_back(std::move(*record));
-  return sorted;
-}
-
-}  // namespace
-
-nlohmann::json CampaignBuild(const nlohmann::json& header) {
-  const nlohmann::json provenance = header.contains("provenance") && header["provenance"].is_object()
-                                        ? header["provenance"]
-                                        : nlohmann::json::object();
-  const auto text = [&](const char* key) {
-    return provenance.contains(key) && provenance[key].is_string() ? provenance[key].get<std::string>() : "unknown";
-  };
-  return {{"ftalloc_version", text("ftalloc_version")}, {"git_commit", text("git_commit")}};
-}
-
-std::string DescribeCampaignBuild(const nlohmann::json& build) {
-  return "ftalloc " + build["ftalloc_version"].get<std::string>() + ", commit " + build["git_commit"].get<std::string>();
-}
-
-bool SameCampaignRecord(const nlohmann::json& a, const nlohmann::json& b) {
-  nlohmann::json x = a, y = b;
-  x.erase("latency_us");
-  y.erase("latency_us");
-  return x == y;
-}
-
-bool MergeCampaignFiles(const std::vector<std::string>& inputs, const CampaignMergeOptions& options,
-                        MergedCampaign* out, std::string* error) {
-  nlohmann::json identity, first_build, shards = nlohmann::json::array();
-  std::map<RecordKey, nlohmann::json> records;
-  std::map<RecordKey, std::string> record_file;
+// Every input open, with its current record; all of one campaign and (unless allowed) one build.
+struct Inputs {
+  std::vector<std::unique_ptr<CampaignFileReader>> readers;
+  std::vector<CampaignRecord> current;
+  std::vector<bool> live;
   bool mixed = false;
-  *out = MergedCampaign{};
-  for (const std::string& input : inputs) {
-    CampaignFile file;
-    if (!ReadCampaignFile(input, &file, error)) return false;
-    const nlohmann::json build = CampaignBuild(file.header);
-    if (identity.is_null()) {
-      identity = file.header["campaign"];
-      first_build = build;
-    } else if (file.header["campaign"] != identity) {
-      *error = input + " belongs to a different campaign than " + inputs.front() +
-               " (the headers' seed, cases, allocators, fault model or vehicles differ)";
-      return false;
-    } else if (build != first_build) {
-      if (!options.allow_mixed_provenance) {
-        *error = input + " was written by " + DescribeCampaignBuild(build) + ", " + inputs.front() + " by " +
+};
+
+bool OpenInputs(const std::vector<std::string>& paths, const CampaignMergeOptions& options, Inputs* in,
+                std::string* error) {
+  for (const std::string& path : paths) {
+    auto reader = std::make_unique<CampaignFileReader>();
+    if (!reader->Open(path, error)) return false;
+    if (!in->readers.empty()) {
+      const CampaignFileReader& first = *in->readers.front();
+      const nlohmann::json build = CampaignBuild(reader->header()), first_build = CampaignBuild(first.header());
+      if (reader->header()["campaign"] != first.header()["campaign"]) {
+        *error = path + " belongs to a different campaign than " + first.path() +
+                 " (the headers' seed, cases, allocators, fault model or vehicles differ)";
+        return false;
+      }
+      if (build != first_build && !options.allow_mixed_provenance) {
+        *error = path + " was written by " + DescribeCampaignBuild(build) + ", " + first.path() + " by " +
                  DescribeCampaignBuild(first_build) + " (--allow-mixed-provenance merges them, recording both)";
         return false;
       }
-      mixed = true;
+      in->mixed = in->mixed || build != first_build;
     }
-    nlohmann::json shard = file.header["shard"];
-    shard["file"] = input;
-    shard["records"] = file.records.size();
-    shard["provenance"] = file.header.contains("provenance") ? file.header["provenance"] : nlohmann::json();
-    shards.push_back(std::move(shard));
-    out->duplicates += file.duplicates;
-    const auto& allocators = identity["allocators"];
-    for (auto& [key, record] : file.records) {
-      if (key.first < 0 || key.first >= identity["cases"].get<std::int64_t>() ||
-          std::find(allocators.begin(), allocators.end(), key.second) == allocators.end()) {
-        *error = input + ": case " + std::to_string(key.first) + ", allocator " + key.second +
-                 ": not a record of the campaign its header describes";
-        return false;
-      }
-      const auto [it, inserted] = records.try_emplace(key, std::move(record));  // moves only when inserted
-      if (inserted) {
-        record_file[key] = input;
-      } else if (!SameCampaignRecord(it->second, record)) {
-        return *error = Conflict(input, key, record_file[key]), false;
-      } else {
-        ++out->duplicates;
-      }
-    }
+    in->readers.push_back(std::move(reader));
   }
-  const auto allocators = identity["allocators"].get<std::vector<std::string>>();
-  const auto cases = identity["cases"].get<std::int64_t>();
-  out->expected_records = cases * static_cast<std::int64_t>(allocators.size());
-  out->header = CampaignHeader(identity, 0, 1);
-  out->header["shard"]["merged_from"] = std::move(shards);
-  out->header["mixed_provenance"] = mixed;
-  const std::int64_t missing = out->expected_records - static_cast<std::int64_t>(records.size());
-  out->header["complete"] = missing == 0;
-  out->header["missing_records"] = missing;
-  out->header["first_missing_case"] = missing == 0 ? -1 : FirstMissingCase(records, cases, allocators);
-  out->records = Sorted(records, allocators);
+  in->current.resize(in->readers.size());
+  in->live.assign(in->readers.size(), false);
+  for (std::size_t i = 0; i < in->readers.size(); ++i) {
+    in->live[i] = in->readers[i]->Next(&in->current[i], error);
+    if (!error->empty()) return false;
+  }
   return true;
 }
 
-bool WriteMergedCampaign(const std::string& path, const MergedCampaign& merged, std::string* error) {
-  OutputFile out(path);
-  out.stream() << merged.header.dump() << '\n';
-  for (const nlohmann::json& record : merged.records) out.stream() << record.dump() << '\n';
-  return out.Commit(error);
+using Key = std::pair<std::int64_t, int>;  // (case, allocator index)
+
+// The first (case, allocator) after `key` in the campaign's order.
+Key Following(const Key& key, int allocators) {
+  return key.second + 1 < allocators ? Key{key.first, key.second + 1} : Key{key.first + 1, 0};
+}
+
+std::string Conflict(const CampaignFileReader& file, const CampaignRecord& record, const std::string& other) {
+  return file.path() + ": case " + std::to_string(record.case_index) + ", allocator " +
+         file.allocators()[static_cast<std::size_t>(record.allocator)] + ": its record differs from the one in " +
+         other + " (shards of different runs?)";
+}
+
+// Writes every record once, in order, to `body`; fills merged's counts and summary.
+bool MergeRecords(Inputs& in, JsonLinesWriter& body, MergedCampaign* merged, std::int64_t* first_missing,
+                  std::string* error) {
+  const int allocators = static_cast<int>(in.readers.front()->allocators().size());
+  using Entry = std::pair<Key, std::size_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+  for (std::size_t i = 0; i < in.readers.size(); ++i) {
+    if (in.live[i]) heap.push({{in.current[i].case_index, in.current[i].allocator}, i});
+  }
+  Key expected{0, 0};
+  *first_missing = -1;
+  while (!heap.empty()) {
+    const auto [key, first] = heap.top();
+    if (key != expected && *first_missing < 0) *first_missing = expected.first;
+    const CampaignRecord chosen = in.current[first];
+    while (!heap.empty() && heap.top().first == key) {
+      const std::size_t i = heap.top().second;
+      heap.pop();
+      if (i != first) {
+        if (!SameCampaignRecord(in.current[i].value, chosen.value)) {
+          return *error = Conflict(*in.readers[i], in.current[i], in.readers[first]->path()), false;
+        }
+        ++merged->duplicates;
+      }
+      in.live[i] = in.readers[i]->Next(&in.current[i], error);
+      if (!error->empty()) return false;
+      if (in.live[i]) heap.push({{in.current[i].case_index, in.current[i].allocator}, i});
+    }
+    if (!body.Write(chosen.line)) return *error = "writing the merged records failed", false;
+    if (body.uncommitted_bytes() >= kCommitBytes && !body.Commit()) return *error = "writing the merged records failed", false;
+    merged->summary.Add(FactsOf(chosen.value, chosen.allocator));
+    ++merged->records;
+    expected = Following(key, allocators);
+  }
+  if (merged->records < merged->expected_records && *first_missing < 0) *first_missing = expected.first;
+  return true;
+}
+
+nlohmann::json MergedHeader(const Inputs& in, std::int64_t missing, std::int64_t first_missing) {
+  nlohmann::json shards = nlohmann::json::array();
+  for (const auto& reader : in.readers) {
+    nlohmann::json shard = reader->header().value("shard", nlohmann::json::object());
+    shard["file"] = reader->path();
+    shard["records"] = reader->records();
+    shard["provenance"] = reader->header().value("provenance", nlohmann::json());
+    shards.push_back(std::move(shard));
+  }
+  nlohmann::json header = CampaignHeader(in.readers.front()->header()["campaign"], 0, 1);
+  header["shard"]["merged_from"] = std::move(shards);
+  header["mixed_provenance"] = in.mixed;
+  header["complete"] = missing == 0;
+  header["missing_records"] = missing;
+  header["first_missing_case"] = missing == 0 ? -1 : first_missing;
+  return header;
+}
+
+// Removes its files unless released.
+struct TemporaryFiles {
+  std::vector<std::string> paths;
+  ~TemporaryFiles() {
+    std::error_code ignored;
+    for (const std::string& path : paths) std::filesystem::remove(path, ignored);
+  }
+};
+
+}  // namespace
+
+bool MergeCampaignFiles(const std::vector<std::string>& inputs, const std::string& output,
+                        const CampaignMergeOptions& options, MergedCampaign* merged, std::string* error) {
+  *merged = MergedCampaign{};
+  error->clear();
+  Inputs in;
+  if (inputs.empty()) return *error = "no shard files", false;
+  if (!OpenInputs(inputs, options, &in, error)) return false;
+  const CampaignFileReader& first = *in.readers.front();
+  merged->expected_records = first.cases() * static_cast<std::int64_t>(first.allocators().size());
+  merged->summary = CampaignSummary(first.allocators());
+  std::error_code fs_error;
+  if (std::filesystem::is_directory(output, fs_error)) return *error = "cannot write " + output + ": is a directory", false;
+  const std::string stem = output + "." + std::to_string(getpid());
+  TemporaryFiles temporary{{stem + ".records.partial", stem + ".partial"}};
+  const std::string& records_path = temporary.paths[0];
+  const std::string& whole_path = temporary.paths[1];
+  JsonLinesWriter body;
+  if (!body.Open(records_path, options.compression, true, error)) return false;
+  std::int64_t first_missing = -1;
+  if (!MergeRecords(in, body, merged, &first_missing, error)) return false;
+  if (!body.Close(error)) return false;
+  for (const auto& reader : in.readers) merged->duplicates += reader->duplicates();
+  merged->header = MergedHeader(in, merged->expected_records - merged->records, first_missing);
+  JsonLinesWriter whole;
+  if (!whole.Open(whole_path, options.compression, true, error) || !whole.Write(merged->header.dump()) ||
+      !whole.Close(error) || !AppendFileBytes(records_path, whole_path, error)) {
+    if (error->empty()) *error = "cannot write " + output;
+    return false;
+  }
+  std::filesystem::rename(whole_path, output, fs_error);
+  if (fs_error) return *error = "cannot write " + output + ": " + fs_error.message(), false;
+  temporary.paths.pop_back();  // renamed
+  return true;
 }
 
 }  // namespace ftalloc::reference

@@ -14,20 +14,28 @@ namespace ftalloc::reference {
 #if defined(__linux__)
 static_assert(sizeof(cpu_set_t) <= 128, "cpu_set_t fits PinnedThread::previous_");
 
-PinnedThread::PinnedThread() {
+PinnedThread::PinnedThread(int rank) {
   cpu_set_t allowed;
   CPU_ZERO(&allowed);
   if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) return;
   std::memcpy(previous_, &allowed, sizeof allowed);
-  int chosen = -1;
-  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
-    if (CPU_ISSET(cpu, &allowed)) chosen = cpu;
+  std::vector<int> cpus;  // highest first
+  for (int cpu = CPU_SETSIZE - 1; cpu >= 0; --cpu) {
+    if (CPU_ISSET(cpu, &allowed)) cpus.push_back(cpu);
   }
-  if (chosen < 0) return;
+  if (cpus.empty() || rank < 0) return;
+  const int chosen = cpus[static_cast<std::size_t>(rank) % cpus.size()];
   cpu_set_t one;
   CPU_ZERO(&one);
   CPU_SET(chosen, &one);
   if (sched_setaffinity(0, sizeof one, &one) == 0) cpu_ = chosen;
+}
+
+int AllowedCpuCount() {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) return 1;
+  return std::max(1, CPU_COUNT(&allowed));
 }
 
 PinnedThread::~PinnedThread() {
@@ -37,8 +45,9 @@ PinnedThread::~PinnedThread() {
   sched_setaffinity(0, sizeof previous, &previous);
 }
 #else
-PinnedThread::PinnedThread() {}
+PinnedThread::PinnedThread(int) {}
 PinnedThread::~PinnedThread() {}
+int AllowedCpuCount() { return 1; }
 #endif
 
 LatencySummary SummariseLatency(const std::vector<std::vector<double>>& samples) {

@@ -1,1 +1,1 @@
-ftalloc_reference_tests(campaign_test campaign_file_test)
+ftalloc_reference_tests(campaign_test campaign_file_test campaign_shard_run_test campaign_summary_test)

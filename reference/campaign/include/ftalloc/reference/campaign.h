@@ -5,7 +5,6 @@
 #pragma once
 
 #include <cstdint>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -45,14 +44,15 @@ CampaignCase MakeCampaignCase(const std::vector<Vehicle>& vehicles, const Campai
 // campaign exactly when their headers' "campaign" objects are equal.
 nlohmann::json CampaignIdentity(const std::vector<Vehicle>& vehicles, const CampaignOptions& options);
 // {"type": "header", "format": "ftalloc-campaign/1", "campaign", "shard": {"index", "count"},
-//  "provenance"}.
+//  "latency_us": how it is measured, "provenance"}.
 nlohmann::json CampaignHeader(const nlohmann::json& identity, int shard_index, int shard_count);
 
 // Runs case `c` on every allocator of options.allocators (each created fresh per case, so no
 // warm-start state crosses cases) and returns one record per allocator:
 // {"type": "case", "case", "vehicle", "health", "demand_kind", "tau", "allocator", "status",
 //  "error" (‖W_v(Bu − τ)‖, units of τ), "relative_error" (÷ ‖W_v(|τ| + r)‖, RelativeExcess), "effort" (‖u‖₂),
-//  "bound_violations", "iterations", "latency_us" (steady_clock around allocate(), unpinned), "u"}.
+//  "bound_violations", "iterations", "latency_us" (steady_clock around allocate(), on the calling
+//  thread: the shard run's workers are pinned), "u"}. Safe to call from several threads at once.
 // `skip(allocator)` true leaves that allocator out (already written).
 class CampaignRunner {
  public:
@@ -60,15 +60,12 @@ class CampaignRunner {
   bool Init(std::vector<Vehicle> vehicles, CampaignOptions options, const Registry& registry, std::string* error);
   const CampaignOptions& options() const { return options_; }
   const std::vector<Vehicle>& vehicles() const { return vehicles_; }
-  std::vector<nlohmann::json> Run(std::int64_t index, const std::vector<bool>& skip_allocator);
+  std::vector<nlohmann::json> Run(std::int64_t index, const std::vector<bool>& skip_allocator) const;
 
  private:
   std::vector<Vehicle> vehicles_;
   CampaignOptions options_;
   std::vector<const RegisteredAllocator*> entries_;
 };
-
-// Per allocator: record count, status counts and percentiles of the allocation error.
-std::string CampaignSummary(const std::vector<nlohmann::json>& records, const std::vector<std::string>& allocators);
 
 }  // namespace ftalloc::reference

@@ -1,35 +1,57 @@
-// A campaign's JSON Lines files: one read back (an interrupted write tolerated), and the shard
-// file a run appends to, case by case, resuming what an earlier run of the same campaign, shard
-// and build wrote.
+// A campaign's JSON Lines files (plain or zstd): read back record by record in bounded memory,
+// and checked before a shard run resumes one. A file holds a header line, then its records in
+// (case, allocator) order — the order ftalloc writes them in, which merge relies on.
 #pragma once
 
 #include <cstdint>
-#include <fstream>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <utility>
 #include <vector>
 
-#include "ftalloc/reference/campaign.h"
+#include "ftalloc/reference/campaign_summary.h"
+#include "ftalloc/reference/done_records.h"
+#include "ftalloc/reference/json_lines.h"
 
 namespace ftalloc::reference {
 
-// A campaign file read back: the header and the records, keyed by (case, allocator).
-struct CampaignFile {
-  nlohmann::json header;
-  std::map<std::pair<std::int64_t, std::string>, nlohmann::json> records;
-  std::int64_t duplicates = 0;  // records repeated identically (but for latency_us), dropped
-  // Bytes of the file up to the end of its last complete line; a resumed run truncates the
-  // file to this before appending. Less than the file's size when the last line is truncated.
-  std::uint64_t complete_bytes = 0;
-  bool truncated_last_line = false;
+struct CampaignRecord {
+  std::int64_t case_index = 0;
+  int allocator = 0;    // index into the header's campaign.allocators
+  nlohmann::json value;
+  std::string line;     // the record as read
 };
 
-// Reads a JSON Lines campaign file. The first line must be a header; a last line without its
-// newline, or that does not parse, is dropped (an interrupted write); any other bad line is an
-// error naming the file and line, and so is a second, different record of one (case, allocator).
-bool ReadCampaignFile(const std::string& path, CampaignFile* out, std::string* error);
+class CampaignFileReader {
+ public:
+  // Opens `path` and reads its header, which must name the campaign's allocators and cases.
+  // False with *error naming the file.
+  bool Open(const std::string& path, std::string* error);
+  // The next record. False at the end (*error empty) or with *error naming the file and line:
+  // a line that is not a record, a case outside [0, cases), an allocator the header does not
+  // list, a record before the previous one in (case, allocator) order, or a second record of
+  // one (case, allocator) that differs from the first. An identical repeat (all but latency_us)
+  // is skipped and counted. A last line cut off by an interruption is not a record.
+  bool Next(CampaignRecord* record, std::string* error);
+
+  const std::string& path() const { return path_; }
+  const nlohmann::json& header() const { return header_; }
+  const std::vector<std::string>& allocators() const { return allocators_; }
+  std::int64_t cases() const { return cases_; }
+  Compression compression() const { return lines_.compression(); }
+  std::int64_t records() const { return records_; }
+  std::int64_t duplicates() const { return duplicates_; }
+  bool truncated_last_line() const { return lines_.truncated(); }
+  std::uint64_t committed_bytes() const { return lines_.committed_bytes(); }
+
+ private:
+  JsonLinesReader lines_;
+  std::string path_;
+  nlohmann::json header_;
+  std::vector<std::string> allocators_;
+  std::int64_t cases_ = 0, records_ = 0, duplicates_ = 0;
+  CampaignRecord previous_;
+  bool has_previous_ = false;
+};
 
 // What a shard run finds at its output path, and whether it may append there.
 struct CampaignResume {
@@ -40,44 +62,36 @@ struct CampaignResume {
     kUnreadable,            // not a campaign file (detail: the reader's error)
     kOtherCampaignOrShard,  // its header's campaign or shard differs
     kOtherBuild,            // written by another version or commit (detail: its build)
+    kOtherCompression,      // compressed otherwise than asked (detail: the file's compression)
     kCannotCut,             // its truncated last line could not be cut off (detail: why)
   };
   Verdict verdict = Verdict::kNew;
-  CampaignFile existing;   // kResume: what the file holds (a truncated last line already cut)
   std::string detail;      // see the verdicts
   std::string this_build;  // kOtherBuild: the running build, as DescribeCampaignBuild says it
+  // kResume: the records the file holds (a truncated end already cut off), their summary.
+  DoneRecords done;
+  CampaignSummary summary;
+  bool truncated_last_line = false;
   bool appendable() const { return verdict == Verdict::kNew || verdict == Verdict::kResume; }
 };
 
 // Checks `path` for the shard (shard_index of shard_count) of the campaign `identity`
-// (CampaignIdentity) and, when resuming, cuts a truncated last line off the file.
+// (CampaignIdentity), to be written with `compression`, and when resuming cuts a truncated end
+// (a half-written line or zstd frame) off the file.
 CampaignResume ResumeCampaignFile(const std::string& path, const nlohmann::json& identity, int shard_index,
-                                  int shard_count);
+                                  int shard_count, Compression compression);
 
-// Appends one shard's records to its file, flushed after each case: an interruption loses at
-// most the case being written.
-class CampaignShardWriter {
- public:
-  // Opens `path` for appending after `resume` (appendable()); a new file gets the header
-  // CampaignHeader(identity, shard). False with *error ("cannot write <path>").
-  bool Open(const std::string& path, CampaignResume resume, const nlohmann::json& identity, int shard_index,
-            int shard_count, std::string* error);
-  // The shard's cases k (k mod count = index, k < cases) with some allocator's record missing.
-  std::vector<std::int64_t> CasesToDo(const CampaignRunner& runner) const;
-  // Runs case k for the allocators without a record and appends their records.
-  bool RunCase(CampaignRunner& runner, std::int64_t k, std::string* error);
-  std::int64_t written() const { return written_; }
-  // Closes the file and reads it back: every record by (case, allocator), and their
-  // bound_violations summed.
-  bool Finish(std::vector<nlohmann::json>* records, int* bound_violations, std::string* error);
+// Reads a campaign file (a shard or a merge, plain or zstd) through: its header and the summary
+// of its records. False with *error as CampaignFileReader says.
+bool SummariseCampaignFile(const std::string& path, nlohmann::json* header, CampaignSummary* summary,
+                           std::string* error);
 
- private:
-  std::string path_;
-  CampaignFile existing_;
-  int shard_index_ = 0, shard_count_ = 1;
-  std::ofstream out_;
-  std::vector<bool> skip_;
-  std::int64_t written_ = 0;
-};
+// {"ftalloc_version", "git_commit"} of a campaign file's header: what must agree for two files'
+// records to mix (a merge, or a run resuming a file).
+nlohmann::json CampaignBuild(const nlohmann::json& header);
+std::string DescribeCampaignBuild(const nlohmann::json& build);  // "ftalloc 0.1.0, commit 4f92d71…"
+
+// Two records of one (case, allocator) agree: equal but for the measured latency_us.
+bool SameCampaignRecord(const nlohmann::json& a, const nlohmann::json& b);
 
 }  // namespace ftalloc::reference

@@ -1,6 +1,7 @@
-// Merging the shard files of one campaign into one result set that cannot mix: shards of
-// another campaign, of another build (unless asked) or with conflicting records are refused,
-// and a merge with records missing says so in its header.
+// Merging the shard files of one campaign into one file that cannot mix: shards of another
+// campaign, of another build (unless asked) or with conflicting records are refused, and a merge
+// with records missing says so in its header. A streaming k-way merge of the shards' (case,
+// allocator)-ordered records: memory does not grow with the number of records.
 #pragma once
 
 #include <cstdint>
@@ -8,11 +9,15 @@
 #include <string>
 #include <vector>
 
+#include "ftalloc/reference/campaign_summary.h"
+#include "ftalloc/reference/json_lines.h"
+
 namespace ftalloc::reference {
 
 struct CampaignMergeOptions {
   // Accept shards whose headers record another ftalloc_version or git_commit.
   bool allow_mixed_provenance = false;
+  Compression compression = Compression::kNone;  // of the merged file
 };
 
 struct MergedCampaign {
@@ -20,24 +25,17 @@ struct MergedCampaign {
   // provenance}] (every shard's provenance), "mixed_provenance", "complete", "missing_records"
   // and "first_missing_case" (-1 when complete).
   nlohmann::json header;
-  std::vector<nlohmann::json> records;  // by case, then in the campaign's allocator order
-  std::int64_t expected_records = 0;    // cases × allocators
-  std::int64_t duplicates = 0;          // identical repeats dropped
-  bool complete() const { return static_cast<std::int64_t>(records.size()) == expected_records; }
+  std::int64_t records = 0;           // written, by case, then in the campaign's allocator order
+  std::int64_t expected_records = 0;  // cases × allocators
+  std::int64_t duplicates = 0;        // identical repeats dropped
+  CampaignSummary summary;
+  bool complete() const { return records == expected_records; }
 };
 
-// False with *error naming the file (and the case and allocator of a conflict).
-bool MergeCampaignFiles(const std::vector<std::string>& inputs, const CampaignMergeOptions& options,
-                        MergedCampaign* out, std::string* error);
-// The header line, then every record, to `path` through an OutputFile (complete or absent).
-bool WriteMergedCampaign(const std::string& path, const MergedCampaign& merged, std::string* error);
-
-// {"ftalloc_version", "git_commit"} of a campaign file's header: what must agree for two files'
-// records to mix (a merge, or a run resuming a file).
-nlohmann::json CampaignBuild(const nlohmann::json& header);
-std::string DescribeCampaignBuild(const nlohmann::json& build);  // "ftalloc 0.1.0, commit 4f92d71…"
-
-// Two records of one (case, allocator) agree: equal but for the measured latency_us.
-bool SameCampaignRecord(const nlohmann::json& a, const nlohmann::json& b);
+// Merges `inputs` into `output` (the header line, then every record; complete or absent: written
+// to a temporary file and renamed). False with *error naming the file (and the case and
+// allocator of a conflict); `output` is then left as it was.
+bool MergeCampaignFiles(const std::vector<std::string>& inputs, const std::string& output,
+                        const CampaignMergeOptions& options, MergedCampaign* merged, std::string* error);
 
 }  // namespace ftalloc::reference

@@ -6,11 +6,12 @@
 
 namespace ftalloc::reference {
 
-// Pins the calling thread to one CPU of its allowed set (the highest numbered: CPU 0 takes most
-// interrupts) for its lifetime, and restores the previous set after.
+// Pins the calling thread to one CPU of its allowed set for its lifetime, and restores the
+// previous set after: the highest numbered (CPU 0 takes most interrupts) for rank 0, the next
+// lower for rank 1, and so on round the set.
 class PinnedThread {
  public:
-  PinnedThread();
+  explicit PinnedThread(int rank = 0);
   ~PinnedThread();
   PinnedThread(const PinnedThread&) = delete;
   PinnedThread& operator=(const PinnedThread&) = delete;
@@ -22,6 +23,9 @@ class PinnedThread {
   alignas(8) unsigned char previous_[128];  // the cpu_set_t before pinning
   int cpu_ = -1;
 };
+
+// The number of CPUs the process may run on (sched_getaffinity; 1 when unknown).
+int AllowedCpuCount();
 
 struct LatencySummary {
   double p50_us = 0.0;  // median of every sample of every pass
