@@ -26,6 +26,7 @@ add_library(ftalloc_reference
   campaign/campaign.cpp
   campaign/campaign_file.cpp
   campaign/campaign_merge.cpp
+  campaign/json_lines.cpp
   # evaluation: compare, margins, recommend, the accuracy study, paper claims
   evaluation/accuracy_study.cpp
   evaluation/all_allocators.cpp

@@ -1,1 +1,1 @@
-ftalloc_reference_tests(campaign_test campaign_file_test)
+ftalloc_reference_tests(campaign_test campaign_file_test json_lines_test)
