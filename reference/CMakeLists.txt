@@ -29,6 +29,7 @@ add_library(ftalloc_reference
   campaign/campaign_shard_run.cpp
   campaign/campaign_summary.cpp
   campaign/done_records.cpp
+  campaign/json_lines.cpp
   campaign/quantile_sketch.cpp
   # evaluation: compare, margins, recommend, the accuracy study, paper claims
   evaluation/accuracy_study.cpp
