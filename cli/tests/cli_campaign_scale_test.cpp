@@ -35,10 +35,10 @@ struct Process {
 // Starts `ftalloc <arguments>` (standard output and error to files) without waiting.
 Process Start(const std::string& arguments) {
   Process process;
+  const std::string command = "exec " + std::string(FTALLOC_BINARY) + " " + arguments + " >/dev/null 2>" + TempPath("err");
   process.pid = fork();
   if (process.pid == 0) {
-    const std::string command = std::string(FTALLOC_BINARY) + " " + arguments + " >/dev/null 2>" + TempPath("err");
-    execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   return process;

@@ -116,6 +116,10 @@ bool IndexRecords(CampaignFileReader& reader, int shard_index, int shard_count, 
 CampaignResume ResumeCampaignFile(const std::string& path, const nlohmann::json& identity, int shard_index,
                                   int shard_count, Compression compression) {
   CampaignResume resume;
+  const auto allocators = identity["allocators"].get<std::vector<std::string>>();
+  resume.done = DoneRecords(identity["cases"].get<std::int64_t>(), shard_index, shard_count,
+                            static_cast<int>(allocators.size()));
+  resume.summary = CampaignSummary(allocators);
   std::error_code fs_error;
   if (std::filesystem::is_directory(path, fs_error)) return resume.verdict = Verdict::kIsDirectory, resume;
   const bool exists = std::filesystem::exists(path, fs_error) && std::filesystem::file_size(path, fs_error) > 0 &&

@@ -111,11 +111,6 @@ bool RunCampaignShard(const CampaignRunner& runner, const std::string& path, Cam
                       const nlohmann::json& identity, const ShardRunOptions& options, ShardRunResult* result,
                       std::string* error) {
   const bool fresh = resume.verdict != CampaignResume::Verdict::kResume;
-  if (fresh) {
-    resume.done = DoneRecords(runner.options().cases, options.shard_index, options.shard_count,
-                              static_cast<int>(runner.options().allocators.size()));
-    resume.summary = CampaignSummary(runner.options().allocators);
-  }
   JsonLinesWriter out;
   if (!out.Open(path, options.compression, /*truncate=*/fresh, error)) return false;
   if (fresh && !(out.Write(CampaignHeader(identity, options.shard_index, options.shard_count).dump()) && out.Commit())) {

@@ -54,6 +54,8 @@ double QuantileSketch::Quantile(double q) const {
   if (count_ == 0) return 0.0;
   const std::int64_t rank =
       std::min(count_ - 1, static_cast<std::int64_t>(q * static_cast<double>(count_)));
+  if (rank == count_ - 1) return max_;  // the extremes are kept exactly
+  if (rank == 0) return min_;
   if (rank < zeros_) return 0.0;
   std::int64_t seen = zeros_;
   for (std::size_t i = 0; i < counts_.size(); ++i) {

@@ -68,7 +68,8 @@ struct CampaignResume {
   Verdict verdict = Verdict::kNew;
   std::string detail;      // see the verdicts
   std::string this_build;  // kOtherBuild: the running build, as DescribeCampaignBuild says it
-  // kResume: the records the file holds (a truncated end already cut off), their summary.
+  // The shard's records already in the file (none unless kResume; a truncated end already cut
+  // off) and their summary.
   DoneRecords done;
   CampaignSummary summary;
   bool truncated_last_line = false;
