@@ -19,6 +19,8 @@ constexpr std::size_t kChunkBytes = 128 * 1024;
 // a kill are not returned. A larger frame (not written by JsonLinesWriter) releases its lines as
 // they are decoded.
 constexpr std::size_t kFrameHoldBytes = 32 * 1024 * 1024;
+// A 1 MiB window: each reader of a merge decodes into a buffer this size (level 3 would take 2 MiB).
+constexpr int kZstdWindowLog = 20;
 constexpr unsigned char kZstdMagic[4] = {0x28, 0xB5, 0x2F, 0xFD};
 constexpr int kZstdLevel = 3;
 
@@ -314,7 +316,8 @@ struct JsonLinesWriter::State {
 #if FTALLOC_HAVE_ZSTD
       cctx = ZSTD_createCCtx();
       if (cctx == nullptr || ZSTD_isError(ZSTD_CCtx_setParameter(cctx, ZSTD_c_compressionLevel, kZstdLevel)) ||
-          ZSTD_isError(ZSTD_CCtx_setParameter(cctx, ZSTD_c_checksumFlag, 1))) {
+          ZSTD_isError(ZSTD_CCtx_setParameter(cctx, ZSTD_c_checksumFlag, 1)) ||
+          ZSTD_isError(ZSTD_CCtx_setParameter(cctx, ZSTD_c_windowLog, kZstdWindowLog))) {
         error = "cannot write " + path + ": zstd: cannot create a compression context";
         return false;
       }
