@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
 """Campaigns at scale: wall time, peak resident memory and records per second of `ftalloc
-campaign` over 10^3, 10^4 and 10^5 cases with 1 and 2 worker threads, and of `campaign merge`
-over generated shards of 10^6 cases (every allocator: about 3.4·10^7 records).
+campaign` over 10^3, 10^4 and 10^5 cases (every allocator) with 1 and 2 worker threads, of a
+compressed shard of 10^6 cases (three allocators), and of `campaign merge` over generated shards
+of 10^6 cases (every allocator: about 3.4·10^7 records).
 
 Usage (from the repository root, after the release build; nothing else running):
     /usr/bin/python3 bench/campaign_scaling.py [--cases 1000,10000,100000] [--jobs 1,2]
-        [--merge-cases 1000000] [--shards 8] [--work DIR] [--json OUT]
+        [--shard-cases 1000000 [--shard-allocators a,b,c]] [--merge-cases 1000000] [--shards 8]
+        [--work DIR] [--json OUT]
 Prints a markdown table (bench/README.md keeps the last one). Standard library and the python3-
 zstandard package only. The generated shards are real records of a 200-case campaign whose case
 numbers are rewritten to cover the 10^6 cases: merge checks keys, order, duplicates and
@@ -44,22 +46,22 @@ def records_of(summary_line):
     raise ValueError(summary_line)
 
 
+def campaign_row(ftalloc, cases, jobs, work, extra=(), label="campaign"):
+    out = os.path.join(work, f"campaign_{cases}_{jobs}.jsonl")
+    if os.path.exists(out):
+        os.remove(out)
+    wall, peak, text = run([ftalloc, "campaign", "--cases", str(cases), "--seed", "1", "--jobs", str(jobs),
+                            "--output", out] + list(extra))
+    records = records_of(text.splitlines()[0])
+    row = {"command": label, "cases": cases, "jobs": jobs, "records": records, "wall_s": wall,
+           "peak_mib": peak, "records_per_s": records / wall, "bytes_per_record": os.path.getsize(out) / records}
+    print(f"{label} {cases} cases, {jobs} job(s): {wall:.1f} s, {peak:.0f} MiB", file=sys.stderr)
+    os.remove(out)
+    return row
+
+
 def campaign_rows(ftalloc, cases_list, jobs_list, work):
-    rows = []
-    for cases in cases_list:
-        for jobs in jobs_list:
-            out = os.path.join(work, f"campaign_{cases}_{jobs}.jsonl")
-            if os.path.exists(out):
-                os.remove(out)
-            wall, peak, text = run([ftalloc, "campaign", "--cases", str(cases), "--seed", "1",
-                                    "--jobs", str(jobs), "--output", out])
-            records = records_of(text.splitlines()[0])
-            rows.append({"command": "campaign", "cases": cases, "jobs": jobs, "records": records,
-                         "wall_s": wall, "peak_mib": peak, "records_per_s": records / wall,
-                         "bytes_per_record": os.path.getsize(out) / records})
-            print(f"campaign {cases} cases, {jobs} job(s): {wall:.1f} s, {peak:.0f} MiB", file=sys.stderr)
-            os.remove(out)
-    return rows
+    return [campaign_row(ftalloc, cases, jobs, work) for cases in cases_list for jobs in jobs_list]
 
 
 def generate_shards(ftalloc, cases, shards, work):
@@ -123,6 +125,9 @@ def main():
     parser.add_argument("--ftalloc", default=os.path.join(ROOT, "build/release/cli/ftalloc"))
     parser.add_argument("--cases", default="1000,10000,100000")
     parser.add_argument("--jobs", default="1,2")
+    parser.add_argument("--shard-cases", type=int, default=1000000,
+                        help="one more campaign row of this many cases with --shard-allocators (0: none)")
+    parser.add_argument("--shard-allocators", default="pseudo-inverse,redistributed-pseudo-inverse,active-set-wls")
     parser.add_argument("--merge-cases", type=int, default=1000000, help="0: no merge row")
     parser.add_argument("--shards", type=int, default=8)
     parser.add_argument("--work", default="/tmp/ftalloc_campaign_scaling")
@@ -131,6 +136,11 @@ def main():
     os.makedirs(args.work, exist_ok=True)
     rows = campaign_rows(args.ftalloc, [int(c) for c in args.cases.split(",") if c],
                          [int(j) for j in args.jobs.split(",")], args.work)
+    if args.shard_cases > 0:
+        jobs = max(int(j) for j in args.jobs.split(","))
+        rows.append(campaign_row(args.ftalloc, args.shard_cases, jobs, args.work,
+                                 ["--allocators", args.shard_allocators, "--compress", "zstd"],
+                                 f"campaign --compress zstd ({len(args.shard_allocators.split(','))} allocators)"))
     if args.merge_cases > 0:
         paths = generate_shards(args.ftalloc, args.merge_cases, args.shards, args.work)
         rows.append(merge_row(args.ftalloc, paths, args.merge_cases, args.work))

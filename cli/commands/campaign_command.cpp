@@ -1,5 +1,6 @@
 // ftalloc campaign [merge]: parses the options and runs a shard (reference/campaign_file.h) or
 // merges shard files (campaign_merge.h); the summary on standard output.
+#include <malloc.h>
 #include <unistd.h>
 
 #include <iostream>
@@ -89,7 +90,18 @@ int ParseCompressOption(const char* command, const std::string& text, reference:
   return kExitOk;
 }
 
+// Every record creates its allocator afresh, and glibc would hand each freed workspace back to
+// the system and fault it in again for the next: 110 page faults a record, half the run time.
+// Keeping freed memory (it is reused at once) leaves the peak unchanged.
+void KeepFreedMemory() {
+#if defined(__GLIBC__)
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+#endif
+}
+
 int RunCampaign(CampaignArguments& arguments) {
+  KeepFreedMemory();
   int shard_index = 0, shard_count = 1;
   if (!ParseShard(arguments.shard, &shard_index, &shard_count)) {
     std::cerr << "ftalloc campaign: --shard: '" << arguments.shard << "' is not i/N with 0 ≤ i < N\n";
