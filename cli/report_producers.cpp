@@ -13,6 +13,7 @@
 #include "progress_bar.h"
 #include "ftalloc/reference/accuracy_study.h"
 #include "ftalloc/reference/build_info.h"
+#include "ftalloc/reference/campaign_file.h"
 #include "ftalloc/reference/comparison.h"
 #include "ftalloc/reference/fault_margins.h"
 #include "ftalloc/reference/output_file.h"
@@ -216,6 +217,44 @@ ProducerResult ProduceSimulations(const ReportInputs& inputs, const Registry& re
   (*manifest)["files"]["claims"] = "claims.json";
   std::fprintf(stderr, "ftalloc report: simulate: %zu scenario(s), %zu runs in %.1f s -> simulation/, claims.json\n",
                scenarios.size(), total_runs, SecondsSince(start));
+  return {};
+}
+
+ProducerResult ProduceCampaigns(const ReportInputs& inputs, const Registry&, const std::string& out,
+                                nlohmann::json* manifest) {
+  nlohmann::json names = nlohmann::json::array();
+  for (std::size_t i = 0; i < inputs.campaign_files.size(); ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::string& file = inputs.campaign_files[i];
+    nlohmann::json header;
+    reference::CampaignSummary summary;
+    std::string error;
+    if (!reference::SummariseCampaignFile(file, &header, &summary, &error)) {
+      return Fail(kExitInvalidInput, "--campaign: " + error);
+    }
+    nlohmann::json campaign = header["campaign"];
+    nlohmann::json vehicles = nlohmann::json::array();
+    for (const nlohmann::json& v : campaign.value("vehicles", nlohmann::json::array())) {
+      vehicles.push_back({{"name", v.value("name", "")}});
+    }
+    campaign["vehicles"] = vehicles;  // names: the matrices are in the campaign file
+    const std::int64_t expected =
+        campaign["cases"].get<std::int64_t>() * static_cast<std::int64_t>(campaign["allocators"].size());
+    const nlohmann::json document = {{"provenance", reference::Provenance()},
+                                     {"file", file},
+                                     {"campaign", campaign},
+                                     {"campaign_provenance", header.value("provenance", nlohmann::json())},
+                                     {"records", summary.records()},
+                                     {"expected_records", expected},
+                                     {"complete", summary.records() == expected},
+                                     {"rows", summary.ToJson()}};
+    const std::string name = "campaign_" + std::to_string(i) + ".json";
+    if (ProducerResult r = WriteResult(out, name, document.dump(1) + '\n'); !r.ok) return r;
+    names.push_back(name);
+    std::fprintf(stderr, "ftalloc report: campaign %s: %lld record(s) read (%.1f s)\n", file.c_str(),
+                 static_cast<long long>(summary.records()), SecondsSince(start));
+  }
+  (*manifest)["files"]["campaigns"] = names;
   return {};
 }
 

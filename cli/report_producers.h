@@ -25,6 +25,7 @@ struct ReportInputs {
   int accuracy_cases = 40;  // accuracy: seeds per conditioned family, demands per vehicle case
   std::uint64_t seed = 1;
   double latency_budget_us = 1000.0;
+  std::vector<std::string> campaign_files;  // --campaign: summarised, not run
 };
 
 // Each writes its file(s) under `out` and records them in *manifest ("files"). On failure the
@@ -53,5 +54,10 @@ ProducerResult ProduceAccuracy(const ReportInputs& inputs, const Registry& regis
 // run and the manifest records files.scenarios = [] and files.claims = null.
 ProducerResult ProduceSimulations(const ReportInputs& inputs, const Registry& registry, const std::string& out,
                                   nlohmann::json* manifest);
+
+// Each campaign file (a shard or a merge, plain or zstd) read through: campaign_<i>.json with its
+// campaign (vehicles by name), record counts and CampaignSummary rows; files.campaigns lists them.
+ProducerResult ProduceCampaigns(const ReportInputs& inputs, const Registry& registry, const std::string& out,
+                                nlohmann::json* manifest);
 
 }  // namespace ftalloc::cli

@@ -145,13 +145,14 @@ int RunReport(ReportArguments& a) {
                                {"latency_budget_us", a.inputs.latency_budget_us},
                                {"figure_scenarios", a.inputs.figure_scenarios},
                                {"figure_runs", a.inputs.figure_runs},
-                               {"scenario_files", a.inputs.scenario_files}}},
+                               {"scenario_files", a.inputs.scenario_files},
+                               {"campaign_files", a.inputs.campaign_files}}},
                              {"vehicles", VehiclesToJson(a.inputs.vehicles)},
                              {"files", nlohmann::json::object()}};
   const Registry& registry = Registry::Global();
-  // Scenarios first: a bad scenario file or figure scenario fails before minutes of other work.
-  for (auto produce :
-       {ProduceSimulations, ProduceComparison, ProduceMargins, ProduceRecommendations, ProduceAccuracy}) {
+  // Campaign files and scenarios first: a bad one fails before minutes of other work.
+  for (auto produce : {ProduceCampaigns, ProduceSimulations, ProduceComparison, ProduceMargins,
+                       ProduceRecommendations, ProduceAccuracy}) {
     const ProducerResult result = produce(a.inputs, registry, a.out, &manifest);
     if (!result.ok) {
       std::cerr << "ftalloc report: " << result.error << '\n';
@@ -231,6 +232,10 @@ void AddReportCommand(CLI::App& app, int* exit_code, int argc, char** argv) {
   report->add_option("--bench-json", a->bench_json,
                      "A bench/allocator_latency JSON run (e.g. --ftalloc_mode=short --benchmark_out=F): its\n"
                      "latency percentiles and tables go into the page (default: none; compare's timings)");
+  report->add_option("--campaign", a->inputs.campaign_files,
+                     "A campaign file (`ftalloc campaign` shard or merge, plain or zstd): its summary per\n"
+                     "allocator and demand kind goes into the page; repeatable")
+      ->check(CLI::ExistingFile);
   report->add_option("--python", a->python, "Python with matplotlib")->capture_default_str();
   report->add_option("--generator", a->generator, "The page generator")->capture_default_str();
   report->callback([a, exit_code, report] {

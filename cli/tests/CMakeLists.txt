@@ -27,14 +27,21 @@ target_compile_definitions(cli_every_vehicle_test PRIVATE FTALLOC_BINARY="$<TARG
 add_dependencies(cli_every_vehicle_test ftalloc)
 gtest_discover_tests(cli_every_vehicle_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 300)
 
-# ftalloc report: one small run (fixture report_small) that the tests below read.
+# ftalloc report: one small run (fixture report_small) that the tests below read, with a small
+# compressed campaign file for its campaign section.
 set(FTALLOC_REPORT_SMALL_DIR ${CMAKE_CURRENT_BINARY_DIR}/report_small)
+set(FTALLOC_REPORT_CAMPAIGN ${CMAKE_CURRENT_BINARY_DIR}/report_small_campaign.jsonl.zst)
+add_test(NAME report_small_campaign
+         COMMAND sh -c "rm -f '${FTALLOC_REPORT_CAMPAIGN}' && exec '$<TARGET_FILE:ftalloc>' campaign --vehicle '${FTALLOC_DATA_DIR}/vehicles/paper_auv.json' --cases 30 --allocators active-set-sls,redistributed-pseudo-inverse --compress zstd --output '${FTALLOC_REPORT_CAMPAIGN}'")
+set_tests_properties(report_small_campaign PROPERTIES FIXTURES_SETUP report_small_campaign TIMEOUT 120)
 add_test(NAME report_small_run
          COMMAND ftalloc report --out ${FTALLOC_REPORT_SMALL_DIR} --compare-demands 5 --margin-demands 20
                  --recommend-demands 5 --accuracy-cases 4 --latency-budget-us 1e9
-                 --scenarios ${CMAKE_CURRENT_SOURCE_DIR}/data/report_thruster_abrupt.json)
+                 --scenarios ${CMAKE_CURRENT_SOURCE_DIR}/data/report_thruster_abrupt.json
+                 --campaign ${FTALLOC_REPORT_CAMPAIGN})
 # ~8 s in release, ~40 s under ASan (run-tests.sh runs both); the timeouts leave room for a loaded machine.
-set_tests_properties(report_small_run PROPERTIES FIXTURES_SETUP report_small TIMEOUT 300)
+set_tests_properties(report_small_run PROPERTIES FIXTURES_SETUP report_small FIXTURES_REQUIRED report_small_campaign
+                                                 TIMEOUT 300)
 
 add_executable(cli_report_test cli_report_test.cpp)
 target_link_libraries(cli_report_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
@@ -56,3 +63,9 @@ add_test(NAME report_browser_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.py ${FTALLOC_REPORT_SMALL_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/report_small_screenshot.png)
 set_tests_properties(report_browser_test PROPERTIES FIXTURES_REQUIRED report_small TIMEOUT 180)
+
+# pandas reads a compressed campaign (python3-pandas and python3-zstandard, scripts/setup.sh).
+add_test(NAME campaign_pandas_test
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_pandas_test.py $<TARGET_FILE:ftalloc>
+                 ${FTALLOC_DATA_DIR}/vehicles/bluerov2_heavy.json ${CMAKE_CURRENT_BINARY_DIR}/campaign_pandas)
+set_tests_properties(campaign_pandas_test PROPERTIES TIMEOUT 300)

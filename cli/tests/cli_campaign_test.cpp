@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <map>
+#include <regex>
 #include <sstream>
 
 #include "cli_runner.h"
@@ -105,6 +106,41 @@ TEST(CliCampaign, ShardsMergedEqualAnUnshardedRun) {
   const Records full = Read(Unsharded()), combined = Read(merged);
   EXPECT_EQ(combined.records, full.records);  // same records, same order (case, allocator)
   EXPECT_EQ(combined.header["campaign"], full.header["campaign"]);
+}
+
+// The file is the same whatever --jobs, byte for byte but for latency_us and the creation time.
+TEST(CliCampaign, AnyNumberOfWorkersWritesTheSameBytes) {
+  const std::regex measured(R"re("(latency_us|created_utc)":[^,}]*)re");
+  std::string expected;
+  for (const std::string jobs : {"1", "2", "5"}) {
+    const std::string path = TempPath("jobs" + jobs + ".jsonl");
+    std::remove(path.c_str());
+    const CommandRun run = Ftalloc(kCampaign + " --jobs " + jobs + " --output " + path);
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const std::string text = std::regex_replace(ReadAll(path), measured, "");
+    if (expected.empty()) expected = text;
+    EXPECT_EQ(text, expected) << "--jobs " << jobs;
+    EXPECT_NE(text.find("pinned to one CPU"), std::string::npos);  // the header says how latency_us is measured
+  }
+}
+
+TEST(CliCampaign, ACompressedShardResumesAndMergesIntoThePlainRecords) {
+  const std::string shard = TempPath("compressed.jsonl.zst");
+  std::remove(shard.c_str());
+  ASSERT_EQ(Ftalloc(kCampaign + " --compress zstd --output " + shard).exit_code, 0);
+  const std::string bytes = ReadAll(shard);
+  EXPECT_EQ(bytes.substr(0, 4), std::string("\x28\xb5\x2f\xfd"));
+  WriteAll(shard, bytes.substr(0, bytes.size() / 2));  // a kill inside the last frame
+  const CommandRun plain_resume = Ftalloc(kCampaign + " --output " + shard);  // no --compress
+  EXPECT_EQ(plain_resume.exit_code, 2);
+  EXPECT_NE(plain_resume.err.find("compressed with zstd: resume it with --compress zstd"), std::string::npos)
+      << plain_resume.err;
+  const CommandRun resumed = Ftalloc(kCampaign + " --compress zstd --output " + shard);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resuming"), std::string::npos) << resumed.err;
+  const std::string merged = TempPath("from_compressed.jsonl");
+  ASSERT_EQ(Ftalloc("campaign merge " + merged + " " + shard).exit_code, 0);
+  EXPECT_EQ(Read(merged).records, Read(Unsharded()).records);
 }
 
 TEST(CliCampaign, ResumesATruncatedFileToTheSameRecords) {
@@ -285,6 +321,15 @@ TEST(CliCampaign, BadArgumentsExitTwoNamingTheArgument) {
   const CommandRun merge = Ftalloc("campaign merge " + TempPath("m.jsonl") + " /nonexistent.jsonl");
   EXPECT_EQ(merge.exit_code, 2);
   EXPECT_NE(merge.err.find("nonexistent"), std::string::npos) << merge.err;
+  for (const char* option : {"--compress gzip", "--jobs 0", "--jobs x"}) {
+    const CommandRun run = Ftalloc(kCampaign + " " + option + " --output " + TempPath("bad.jsonl"));
+    EXPECT_EQ(run.exit_code, 2) << option;
+    EXPECT_NE(run.err.find(std::string(option).substr(0, std::string(option).find(' '))), std::string::npos)
+        << option << ": " << run.err;
+  }
+  const CommandRun merge_compress = Ftalloc("campaign merge --compress xz " + TempPath("m.jsonl") + " " + Unsharded());
+  EXPECT_EQ(merge_compress.exit_code, 2);
+  EXPECT_NE(merge_compress.err.find("--compress"), std::string::npos) << merge_compress.err;
 }
 
 TEST(CliCampaign, ProgressBarOnRequestAndHelp) {

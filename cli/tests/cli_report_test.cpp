@@ -67,7 +67,8 @@ TEST(CliReport, SmallRunWritesThePageTheSummaryAndEveryFigureTheyReference) {
   }
   for (const std::string& name : images) EXPECT_TRUE(IsPng(kReport + "/figures/" + name)) << name;
   for (const std::string id : {"vehicles", "selection-bluerov2-heavy", "selection-paper-auv", "allocation-error",
-                                "margins-paper-auv", "paper-claims", "scenario-thruster_abrupt", "accuracy", "sources"}) {
+                                "margins-paper-auv", "campaign-0", "paper-claims", "scenario-thruster_abrupt",
+                                "accuracy", "sources"}) {
     EXPECT_NE(html.find("<table id=\"" + id + "\""), std::string::npos) << id;
   }
   EXPECT_NE(html.find("Latency source: the compare run"), std::string::npos);
@@ -196,6 +197,35 @@ TEST(CliReport, AnAbsurdNumberIsFlaggedAsADefectAndNotRecommended) {
   EXPECT_NE(md.find("cannot be right"), std::string::npos);
 }
 
+// --campaign reads a compressed campaign file through; its rows are the summary of every record.
+TEST(CliReport, ACampaignFileIsSummarisedPerAllocatorAndDemandKind) {
+  const nlohmann::json campaign = nlohmann::json::parse(ReadAll(kReport + "/campaign_0.json"));
+  EXPECT_EQ(campaign["records"], 60);  // 30 cases × 2 allocators
+  EXPECT_EQ(campaign["expected_records"], 60);
+  EXPECT_TRUE(campaign["complete"].get<bool>());
+  std::int64_t records = 0;
+  for (const auto& row : campaign["rows"]) records += row["records"].get<std::int64_t>();
+  EXPECT_EQ(records, 60);
+  EXPECT_EQ(campaign["campaign"]["vehicles"][0]["name"], "paper-auv");
+  const std::string html = ReadAll(kReport + "/report.html");
+  EXPECT_NE(html.find("Monte Carlo campaigns"), std::string::npos);
+  EXPECT_NE(html.find("30 cases on paper-auv, seed 1 (complete)"), std::string::npos);
+}
+
+TEST(CliReport, ACampaignRecordOutsideItsBoundsIsFlaggedAsADefect) {
+  const std::string copy = CopyOfReport("campaign_violation");
+  const std::string file = copy + "/campaign_0.json";
+  nlohmann::json campaign = nlohmann::json::parse(ReadAll(file));
+  campaign["rows"][0]["bound_violations"] = 2;
+  WriteAll(file, campaign.dump());
+  const CommandRun run = Generator(copy);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string html = ReadAll(copy + "/report.html");
+  EXPECT_NE(html.find("campaign_0.json: rows[0].bound_violations = 2: commands outside their bounds"),
+            std::string::npos);
+  EXPECT_NE(html.find(">⚠ defect (commands outside their bounds): 2</td>"), std::string::npos);
+}
+
 TEST(CliReport, BadArgumentsExitTwoNamingTheArgument) {
   const std::string out = " --out " + TempPath("bad_out");
   struct Case {
@@ -207,6 +237,8 @@ TEST(CliReport, BadArgumentsExitTwoNamingTheArgument) {
       {"--python /nonexistent/python3", "--python"},
       {"--generator /nonexistent/make_report.py", "--generator"},
       {"--bench-json /nonexistent/bench.json", "--bench-json"},
+      {"--campaign /nonexistent/campaign.jsonl", "--campaign"},
+      {"--campaign " + std::string(FTALLOC_DATA_DIR) + "/vehicles/paper_auv.json", "--campaign: "},
       {"--latency-budget-us -1", "--latency-budget-us"},
       {"--no-such-option", "--no-such-option"},
   };

@@ -66,25 +66,27 @@ bool CampaignFileReader::Next(CampaignRecord* record, std::string* error) {
     }
     const int allocator = static_cast<int>(found - allocators_.begin());
     const auto key = std::make_pair(k, allocator);
-    const auto previous = std::make_pair(previous_.case_index, previous_.allocator);
-    if (has_previous_ && key == previous) {
-      if (!SameCampaignRecord(previous_.value, value)) {
+    if (key == previous_key_) {
+      if (!SameCampaignRecord(nlohmann::json::parse(previous_line_), value)) {
         return *error = where + ": " + RecordName(k, name) + ": a second record that differs from the first", false;
       }
       ++duplicates_;
       continue;
     }
-    if (has_previous_ && key < previous) {
+    if (key < previous_key_) {
       return *error = where + ": " + RecordName(k, name) + " after " +
-                      RecordName(previous_.case_index, allocators_[static_cast<std::size_t>(previous_.allocator)]) +
+                      RecordName(previous_key_.first, allocators_[static_cast<std::size_t>(previous_key_.second)]) +
                       ": records out of (case, allocator) order, as ftalloc never writes them (an edited or "
                       "concatenated file?)",
              false;
     }
-    previous_ = CampaignRecord{k, allocator, std::move(value), std::move(line)};
-    has_previous_ = true;
+    previous_key_ = key;
+    previous_line_ = line;
     ++records_;
-    *record = previous_;
+    record->case_index = k;
+    record->allocator = allocator;
+    record->value = std::move(value);
+    record->line = std::move(line);
     return true;
   }
   *error = lines_.error();

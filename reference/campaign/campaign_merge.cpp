@@ -77,28 +77,34 @@ bool MergeRecords(Inputs& in, JsonLinesWriter& body, MergedCampaign* merged, std
   }
   Key expected{0, 0};
   *first_missing = -1;
+  std::vector<std::size_t> same;  // the inputs whose current record has the smallest key
   while (!heap.empty()) {
-    const auto [key, first] = heap.top();
+    const Key key = heap.top().first;
     if (key != expected && *first_missing < 0) *first_missing = expected.first;
-    const CampaignRecord chosen = in.current[first];
+    same.clear();
     while (!heap.empty() && heap.top().first == key) {
-      const std::size_t i = heap.top().second;
+      same.push_back(heap.top().second);
       heap.pop();
-      if (i != first) {
-        if (!SameCampaignRecord(in.current[i].value, chosen.value)) {
-          return *error = Conflict(*in.readers[i], in.current[i], in.readers[first]->path()), false;
-        }
-        ++merged->duplicates;
+    }
+    const CampaignRecord& chosen = in.current[same.front()];
+    for (std::size_t s = 1; s < same.size(); ++s) {
+      const CampaignRecord& other = in.current[same[s]];
+      if (!SameCampaignRecord(other.value, chosen.value)) {
+        return *error = Conflict(*in.readers[same[s]], other, in.readers[same.front()]->path()), false;
       }
+      ++merged->duplicates;
+    }
+    if (!body.Write(chosen.line) || (body.uncommitted_bytes() >= kCommitBytes && !body.Commit())) {
+      return *error = "writing the merged records failed", false;
+    }
+    merged->summary.Add(FactsOf(chosen.value, chosen.allocator));
+    ++merged->records;
+    expected = Following(key, allocators);
+    for (const std::size_t i : same) {
       in.live[i] = in.readers[i]->Next(&in.current[i], error);
       if (!error->empty()) return false;
       if (in.live[i]) heap.push({{in.current[i].case_index, in.current[i].allocator}, i});
     }
-    if (!body.Write(chosen.line)) return *error = "writing the merged records failed", false;
-    if (body.uncommitted_bytes() >= kCommitBytes && !body.Commit()) return *error = "writing the merged records failed", false;
-    merged->summary.Add(FactsOf(chosen.value, chosen.allocator));
-    ++merged->records;
-    expected = Following(key, allocators);
   }
   if (merged->records < merged->expected_records && *first_missing < 0) *first_missing = expected.first;
   return true;

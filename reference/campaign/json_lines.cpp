@@ -16,9 +16,10 @@ namespace {
 
 constexpr std::size_t kChunkBytes = 128 * 1024;
 // Decoded bytes of one frame held back until the frame ends, so that lines of a frame cut off by
-// a kill are not returned. A larger frame (not written by JsonLinesWriter) releases its lines as
-// they are decoded.
-constexpr std::size_t kFrameHoldBytes = 32 * 1024 * 1024;
+// a kill are not returned. The campaign writers commit every MiB of text (plus at most one case);
+// a larger frame (another tool's) releases its lines as they are decoded, so that a merge of many
+// such files holds 4 MiB per input, not the frame.
+constexpr std::size_t kFrameHoldBytes = 4 * 1024 * 1024;
 // A 1 MiB window: each reader of a merge decodes into a buffer this size (level 3 would take 2 MiB).
 constexpr int kZstdWindowLog = 20;
 constexpr unsigned char kZstdMagic[4] = {0x28, 0xB5, 0x2F, 0xFD};

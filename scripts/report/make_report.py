@@ -82,6 +82,11 @@ def build_sections(inputs, figure_dir):
                      [("figure", figures.margins(inputs, figure_dir))] + [("table", t)
                                                                           for t in tables.margins_tables(inputs)]))
 
+    if inputs.campaigns:
+        sections.append(("campaigns", "Monte Carlo campaigns",
+                         "The campaign files given with --campaign: every record of each (a shard or a merge, "
+                         "plain or zstd) summed per allocator and demand kind.",
+                         [("table", t) for t in tables.campaign_tables(inputs)]))
     sections += closed_loop_sections(inputs, figure_dir)
     sections.append(("accuracy", "Deployment numerics: which pseudo-inverse, in which precision",
                      "ftalloc accuracy: each implementation of eq. 37 (eigen-decomposition, SVD, COD, Cholesky, "

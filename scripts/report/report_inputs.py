@@ -13,6 +13,11 @@ ACCURACY_FIELDS = ["family", "allocator", "cases", "reference_condition", "refer
                    "rank_mismatches", "varying_ns", "constant_ns"]
 
 
+# The fields of a campaign summary row (reference/campaign_summary.h, CampaignSummary::ToJson).
+CAMPAIGN_ROW_FIELDS = ["allocator", "demand_kind", "records", "exact", "best_effort", "other", "error_p50", "error_p90",
+                       "error_p99", "error_max", "bound_violations", "latency_p50_us", "latency_p99_us"]
+
+
 class InputError(Exception):
     """A missing, unreadable or malformed result file; the message names the file."""
 
@@ -80,6 +85,8 @@ class Inputs:
         self.bench = self._bench(files["bench"]) if files.get("bench") else None
         if files.get("compare_csv"):
             self.files.append(("compare rows (CSV)", files["compare_csv"]))
+        self.campaign_files = list(files.get("campaigns", []))
+        self.campaigns = [self._campaign(name) for name in self.campaign_files]
 
     def path(self, name):
         return os.path.join(self.directory, name)
@@ -110,6 +117,20 @@ class Inputs:
             for j, sample in enumerate(row.get("latency_samples_us", [])):
                 require_number(sample, path, f"{where}.latency_samples_us[{j}]")
         self.files.append(("compare", name))
+        return document
+
+    def _campaign(self, name):
+        """A campaign file read through by `ftalloc report --campaign` (campaign_<i>.json)."""
+        document = load_json(self.directory, name)
+        path = self.path(name)
+        check_provenance(document, path)
+        require(document, ["file", "campaign", "records", "expected_records", "complete", "rows"], path)
+        for i, row in enumerate(document["rows"]):
+            where = f"rows[{i}]"
+            require(row, CAMPAIGN_ROW_FIELDS, path, where)
+            for key in CAMPAIGN_ROW_FIELDS[2:]:
+                require_number(row[key], path, f"{where}.{key}")
+        self.files.append((f"campaign {document['file']}", name))
         return document
 
     def _margins(self, name):

@@ -1,14 +1,16 @@
 """Which result numbers cannot be right, so the page flags them as defects instead of printing
 them as fact. An excess or an allocation error is a fraction of ‖W_v(|τ| + r)‖ (the force scale):
 within bounds it lies in [0, 1]; anything non-finite, beyond 1e100 in size, an excess or error
-outside [0, 1] or a negative latency is a defect of the allocator or of the metric."""
+outside [0, 1], a negative latency or a command outside its bounds is a defect of the allocator or
+of the metric."""
 
 import math
 
 EXACT = 1e-9    # recommend's exact tier and tie: excess ≤ 1e-9 of the force scale (shown as 0)
 NEAR = 1e-6     # recommend's near-exact tier
 ABSURD = 1e100  # no result of ftalloc is this large
-FRACTION_KEYS = ("mean_error", "max_error")  # compare.json: fractions of the force scale
+# compare.json and campaign_<i>.json: fractions of the force scale
+FRACTION_KEYS = ("mean_error", "max_error", "error_p50", "error_p90", "error_p99", "error_max")
 
 
 class Defect:
@@ -35,6 +37,8 @@ def why_defect(value, key=""):
             return "a miss below 0"
     if "latency" in key and value < 0:
         return "a negative latency"
+    if key == "bound_violations" and value != 0:
+        return "commands outside their bounds"
     return None
 
 
@@ -62,6 +66,7 @@ def scan(inputs):
     if inputs.claims is not None:
         documents.append((inputs.claims, inputs.files_named("paper claims")))
     documents += [(s["document"], s["metrics_file"]) for s in inputs.scenarios]
+    documents += list(zip(inputs.campaigns, inputs.campaign_files))
     found = []
     for document, name in documents:
         found += scan_document({k: v for k, v in document.items() if k != "provenance"}, name)

@@ -259,6 +259,30 @@ def accuracy_table(inputs):
         "latency).")
 
 
+def campaign_tables(inputs):
+    """One table per campaign file given with --campaign: its summary per allocator and demand kind."""
+    tables = []
+    for i, c in enumerate(inputs.campaigns):
+        campaign = c["campaign"]
+        completeness = ("complete" if c["complete"] else
+                        f"incomplete: {c['records']:,} of {c['expected_records']:,} records")
+        rows = [[r["allocator"], r["demand_kind"], f"{int(r['records']):,}", f"{int(r['exact']):,}",
+                 f"{int(r['best_effort']):,}", f"{int(r['other']):,}", number(r["error_p50"], 2),
+                 number(r["error_p90"], 2), number(r["error_p99"], 2), number(r["error_max"], 2),
+                 flagged(int(r["bound_violations"]), "commands outside their bounds") if r["bound_violations"]
+                 else "0", number(r["latency_p99_us"], 3)] for r in c["rows"]]
+        vehicles = ", ".join(v["name"] for v in campaign.get("vehicles", []))
+        tables.append(Table(
+            f"campaign-{i}", f"Campaign {c['file']}: {campaign['cases']:,} cases on {vehicles}, seed "
+            f"{campaign['seed']} ({completeness})",
+            f"campaign_{i}.json: rows[] (ftalloc report --campaign, read through {c['file']})",
+            ["allocator", "demands", "records", "exact", "best-effort", "other", "err p50", "err p90", "err p99",
+             "err max", "bound violations", "p99 µs"], rows,
+            note="err: ‖W_v(Bu−τ)‖/‖W_v(|τ|+r)‖ per record (usable statuses); percentiles within 0.5 % (a quantile "
+                 "sketch), counts and err max exact; p99 µs: one cold allocate() on a pinned worker thread."))
+    return tables
+
+
 def sources_table(inputs):
     rows = [[label, name] for label, name in inputs.files]
     return Table("sources", "Result files behind this page", "report_inputs.json: files", ["what", "file"], rows)

@@ -413,9 +413,9 @@ TEST(JsonLines, AFrameEndingInsideALineCommitsOnceThatLineEnds) {
 
 TEST(JsonLines, AFrameLargerThanTheHoldLimitReleasesItsLinesWhenCut) {
   if (!ZstdAvailable()) GTEST_SKIP() << "this build has no libzstd";
-  // One 42 MB frame (more than the reader holds back) cut near its end: whole lines, never a partial one.
+  // One 10 MB frame (more than the reader holds back) cut near its end: whole lines, never a partial one.
   std::vector<std::string> lines;
-  for (int i = 0; i < 400000; ++i) lines.push_back(R"({"case":)" + std::to_string(i) + R"(,"pad":")" + std::string(80, 'p') + "\"}");
+  for (int i = 0; i < 100000; ++i) lines.push_back(R"({"case":)" + std::to_string(i) + R"(,"pad":")" + std::string(80, 'p') + "\"}");
   const std::string path = TempPath("huge_frame");
   WriteLines(path, Compression::kZstd, lines, 1 << 30);
   const std::string bytes = ReadAll(path);

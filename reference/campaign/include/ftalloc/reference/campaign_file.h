@@ -49,8 +49,9 @@ class CampaignFileReader {
   nlohmann::json header_;
   std::vector<std::string> allocators_;
   std::int64_t cases_ = 0, records_ = 0, duplicates_ = 0;
-  CampaignRecord previous_;
-  bool has_previous_ = false;
+  // The last record returned: its key, and its line (parsed again only to judge a repeat).
+  std::pair<std::int64_t, int> previous_key_{-1, -1};
+  std::string previous_line_;
 };
 
 // What a shard run finds at its output path, and whether it may append there.
