@@ -55,7 +55,8 @@ def campaign_row(ftalloc, cases, jobs, work, extra=(), label="campaign"):
     records = records_of(text.splitlines()[0])
     row = {"command": label, "cases": cases, "jobs": jobs, "records": records, "wall_s": wall,
            "peak_mib": peak, "records_per_s": records / wall, "bytes_per_record": os.path.getsize(out) / records}
-    print(f"{label} {cases} cases, {jobs} job(s): {wall:.1f} s, {peak:.0f} MiB", file=sys.stderr)
+    print(f"{label} {cases} cases, {jobs} job(s): {wall:.1f} s, {peak:.0f} MiB, {row['bytes_per_record']:.0f} B/record",
+          file=sys.stderr)
     os.remove(out)
     return row
 
