@@ -35,6 +35,8 @@ std::vector<ProblemSet> WorkloadSets() {
     for (bool trajectory : {false, true}) {
       sets.push_back(RandomFamily(size.axes, size.actuators, trajectory, kRandomDemands));
     }
+    sets.push_back(NewEffectivenessFamily(size.axes, size.actuators, kRandomDemands));
+    sets.push_back(FaultTrajectoryFamily(size.axes, size.actuators, kRandomDemands));
   }
   for (ProblemSet& set : VehicleSets(kVehicleDemandsPerKind)) sets.push_back(std::move(set));
   return sets;
@@ -48,14 +50,14 @@ int Run() {
     BenchAllocator allocator(entry.name);
     Solution solution;
     for (ProblemSet& set : sets) {
-      set.problem.tau = set.demands.front();
+      set.Apply(0, &set.problem);
       allocator.Solve(set.problem, &solution);  // sizes the workspace: not collected
       allocator.Reset();
       const std::size_t stride = entry.traits.allocation_free ? 1 : kReferenceAllocatorStride;
       std::size_t solves = 0;
       CALLGRIND_TOGGLE_COLLECT;
       for (std::size_t k = 0; k < set.demands.size(); k += stride, ++solves) {
-        set.problem.tau = set.demands[k];
+        set.Apply(k, &set.problem);
         allocator.Solve(set.problem, &solution);
       }
       CALLGRIND_TOGGLE_COLLECT;

@@ -1,6 +1,7 @@
 // Per-solve latency of every registered allocator on the problem sets of problem_families.h
-// (random WLS families, cold sets and warm trajectories; the vehicles of data/vehicles and of
-// the library, data/vehicles/library, with their fault cases), beside the in-run baselines of baselines.h, with the deterministic counters of
+// (random WLS families, cold sets and warm trajectories; B new every solve and a trajectory
+// through a fault; the vehicles of data/vehicles and of the library, data/vehicles/library,
+// with their fault cases), beside the in-run baselines of baselines.h, with the deterministic counters of
 // cycle_census.h. Counters (state.counters, so in the JSON):
 //   p50_ns p90_ns p99_ns p999_ns max_ns   per-solve latency percentiles (ns)
 //   <baseline>_p50_ns, <baseline>_p99_ns  the baselines, timed interleaved with the allocator
@@ -62,7 +63,7 @@ void BM_Allocator(benchmark::State& state, const std::string& name,
   const CycleCensus census = TakeCensus(allocator, set);
   Baselines baselines(set.problem);
   Solution solution;
-  set.problem.tau = set.demands.front();
+  set.Apply(0, &set.problem);
   allocator.Solve(set.problem, &solution);  // sizes this Solution
   allocator.Reset();
 
@@ -72,22 +73,25 @@ void BM_Allocator(benchmark::State& state, const std::string& name,
   const std::size_t count = set.demands.size();
   std::size_t k = 0;
   const std::uint64_t allocations_before = testing::AllocationCount();
+  // The baselines that mean something here, in turn (baselines.h).
+  const std::vector<BaselineKind> kinds =
+      set.changes_effectiveness() ? std::vector<BaselineKind>{BaselineKind::kLltFormFactorSolve}
+                                  : std::vector<BaselineKind>(kBaselineKinds.begin(), kBaselineKinds.end());
   for (auto _ : state) {
-    const Eigen::VectorXd& tau = set.demands[k % count];
-    set.problem.tau = tau;
+    set.Apply(k % count, &set.problem);
     const auto start = LatencyRecorder::Clock::now();
     allocator.Solve(set.problem, &solution);
     const auto stop = LatencyRecorder::Clock::now();
     benchmark::DoNotOptimize(solution.u.data());
     solves.Add(start, stop);
     state.SetIterationTime(std::chrono::duration<double>(stop - start).count());
-    // One baseline solve after each allocator solve, the three kinds in turn: both see the
-    // same machine state, so their ratio survives a noisy machine better than either time.
-    const int kind = static_cast<int>(k % kBaselineCount);
+    // One baseline solve after each allocator solve, the kinds in turn: both see the same
+    // machine state, so their ratio survives a noisy machine better than either time.
+    const BaselineKind kind = kinds[k % kinds.size()];
     const auto base_start = LatencyRecorder::Clock::now();
-    benchmark::DoNotOptimize(baselines.Solve(kBaselineKinds[kind], tau));
+    benchmark::DoNotOptimize(baselines.Solve(kind, set.problem));
     const auto base_stop = LatencyRecorder::Clock::now();
-    baseline[kind].Add(base_start, base_stop);
+    baseline[static_cast<int>(kind)].Add(base_start, base_stop);
     ++k;
   }
   const std::uint64_t timed_allocations = testing::AllocationCount() - allocations_before;
@@ -127,12 +131,13 @@ void BM_Allocator(benchmark::State& state, const std::string& name,
 
 void BM_Baseline(benchmark::State& state, BaselineKind kind, std::shared_ptr<const ProblemSet> set) {
   Baselines baselines(set->problem);
+  Problem problem = set->problem;
   LatencyRecorder solves(kSolveCapacity);
   std::size_t k = 0;
   for (auto _ : state) {
-    const Eigen::VectorXd& tau = set->demands[k % set->demands.size()];
+    set->Apply(k % set->demands.size(), &problem);
     const auto start = LatencyRecorder::Clock::now();
-    benchmark::DoNotOptimize(baselines.Solve(kind, tau));
+    benchmark::DoNotOptimize(baselines.Solve(kind, problem));
     const auto stop = LatencyRecorder::Clock::now();
     solves.Add(start, stop);
     state.SetIterationTime(std::chrono::duration<double>(stop - start).count());
@@ -167,11 +172,16 @@ void RegisterAll(bool short_mode) {
       sets.push_back(std::make_shared<const ProblemSet>(RandomFamily(size.axes, size.actuators, trajectory)));
     }
     const auto& cold = sets[sets.size() - 2];
-    for (BaselineKind kind : kBaselineKinds) {
+    for (BaselineKind kind : kFixedEffectivenessBaselines) {
       const std::string name = "baseline/" + std::string(BaselineName(kind)) + "/" + SizeTag(size.axes, size.actuators);
       fixed(benchmark::RegisterBenchmark(name.c_str(), BM_Baseline, kind, cold), *cold);
     }
+    const auto new_b = std::make_shared<const ProblemSet>(NewEffectivenessFamily(size.axes, size.actuators));
+    const std::string name = "baseline/" + std::string(BaselineName(BaselineKind::kLltFormFactorSolve)) + "/" +
+                             SizeTag(size.axes, size.actuators);
+    fixed(benchmark::RegisterBenchmark(name.c_str(), BM_Baseline, BaselineKind::kLltFormFactorSolve, new_b), *new_b);
   }
+  for (ProblemSet& set : ChangingProblemSets()) sets.push_back(std::make_shared<const ProblemSet>(std::move(set)));
   for (ProblemSet& set : VehicleSets()) sets.push_back(std::make_shared<const ProblemSet>(std::move(set)));
   for (ProblemSet& set : LibraryVehicleSets()) sets.push_back(std::make_shared<const ProblemSet>(std::move(set)));
   for (const auto& entry : reference::AllAllocators().entries()) {

@@ -74,12 +74,13 @@ std::vector<Sequence> BenchmarkSequences() {
   }
   for (ProblemSet& set : VehicleSets()) sets.push_back(std::move(set));
   for (ProblemSet& set : LibraryVehicleSets()) sets.push_back(std::move(set));
+  for (ProblemSet& set : ChangingProblemSets()) sets.push_back(std::move(set));
   std::vector<Sequence> sequences;
   for (const ProblemSet& set : sets) {
     Sequence sequence{set.name, {}};
-    for (const Eigen::VectorXd& tau : set.demands) {
+    for (std::size_t k = 0; k < set.demands.size(); ++k) {
       sequence.problems.push_back(set.problem);
-      sequence.problems.back().tau = tau;
+      set.Apply(k, &sequence.problems.back());
     }
     sequences.push_back(std::move(sequence));
   }

@@ -11,11 +11,12 @@ namespace ftalloc::bench {
 
 CycleCensus TakeCensus(BenchAllocator& allocator, ProblemSet& set) {
   EffectiveProblemBuilder builder;
-  builder.Build(set.problem);  // the fault-adjusted box; only τ changes along the set
+  set.Apply(0, &set.problem);
+  builder.Build(set.problem);  // the fault-adjusted box; rebuilt where the set changes B or health
   const EffectiveProblem& box = builder.effective();
+  const bool box_changes = set.changes_effectiveness() || !set.health.empty();
 
   Solution solution;
-  set.problem.tau = set.demands.front();
   allocator.Solve(set.problem, &solution);  // sizes every workspace: not counted
   allocator.Reset();
 
@@ -24,8 +25,9 @@ CycleCensus TakeCensus(BenchAllocator& allocator, ProblemSet& set) {
   iterations.reserve(set.demands.size());
   double allocations = 0;
   int saturated = 0, exact = 0, best_effort = 0, unusable = 0;
-  for (const Eigen::VectorXd& tau : set.demands) {
-    set.problem.tau = tau;
+  for (std::size_t k = 0; k < set.demands.size(); ++k) {
+    set.Apply(k, &set.problem);
+    if (box_changes) builder.Build(set.problem);
     const std::uint64_t before = testing::AllocationCount();
     const Status status = allocator.Solve(set.problem, &solution);
     const double allocated = static_cast<double>(testing::AllocationCount() - before);

@@ -53,6 +53,49 @@ ProblemSet RandomFamily(int axes, int actuators, bool trajectory, int demands) {
   return set;
 }
 
+void ProblemSet::Apply(std::size_t k, Problem* problem) const {
+  problem->tau = demands[k];
+  if (!effectiveness.empty()) problem->B = effectiveness[k];
+  if (!health.empty()) problem->health = health[k];
+}
+
+ProblemSet NewEffectivenessFamily(int axes, int actuators, int demands) {
+  std::mt19937 random(kNewBSeed + static_cast<unsigned>(100 * axes + actuators));
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  ProblemSet set = RandomFamily(axes, actuators, false, 1);
+  set.name = "cold-new-b/" + SizeTag(axes, actuators);
+  set.demands.clear();
+  for (int k = 0; k < demands; ++k) {
+    set.effectiveness.push_back(Eigen::MatrixXd::NullaryExpr(axes, actuators, [&] { return unit(random); }));
+    const Eigen::VectorXd u_star = Eigen::VectorXd::NullaryExpr(actuators, [&] { return 1.3 * unit(random); });
+    set.demands.push_back(set.effectiveness.back() * u_star);  // τ = B u*
+  }
+  set.problem.B = set.effectiveness.front();
+  set.problem.tau = set.demands.front();
+  return set;
+}
+
+ProblemSet FaultTrajectoryFamily(int axes, int actuators, int demands) {
+  ProblemSet set = RandomFamily(axes, actuators, true, demands);
+  set.name = "fault-trajectory/" + SizeTag(axes, actuators);
+  std::vector<ActuatorHealth> failed(static_cast<std::size_t>(actuators));
+  failed[0].effectiveness = 0.0;
+  for (int k = 0; k < demands; ++k) {
+    set.health.push_back(k < demands / 2 ? std::vector<ActuatorHealth>(static_cast<std::size_t>(actuators)) : failed);
+  }
+  set.problem.health = set.health.front();
+  return set;
+}
+
+std::vector<ProblemSet> ChangingProblemSets(int demands) {
+  std::vector<ProblemSet> sets;
+  for (const Size& size : kRandomSizes) {
+    sets.push_back(NewEffectivenessFamily(size.axes, size.actuators, demands));
+    sets.push_back(FaultTrajectoryFamily(size.axes, size.actuators, demands));
+  }
+  return sets;
+}
+
 std::vector<ProblemSet> VehicleSets(int demands_per_kind, const std::string& vehicles_directory) {
   const std::string directory =
       vehicles_directory.empty() ? std::string(FTALLOC_DATA_DIR) + "/vehicles" : vehicles_directory;

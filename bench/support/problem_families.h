@@ -10,6 +10,11 @@
 //   (reference::MakeDemands). Seed: kVehicleSeed + 1000·vehicle + 10·fault case + demand kind
 //   (std::mt19937_64), vehicle and fault case numbered from 0 in file order, "healthy" first.
 //   The library (data/vehicles/library) likewise, its vehicles numbered from 0 among themselves.
+// - The regimes where the problem itself changes between solves (the peers' harness's):
+//   "cold-new-b/(m,n)": every demand with its own B (U[−1,1]) and τ = B u*, u* ∈ U[−1.3,1.3]ⁿ,
+//   as for a vehicle whose B moves with speed (the paper's fins, B ∝ speed²). Seed kNewBSeed +
+//   100m + n (std::mt19937). "fault-trajectory/(m,n)": the warm trajectory of (m, n) with its
+//   actuator 0 failed (effectiveness 0) from the middle demand on.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,6 +27,7 @@
 namespace ftalloc::bench {
 
 constexpr unsigned kRandomSeed = 20261213u;
+constexpr unsigned kNewBSeed = 20261224u;
 constexpr std::uint64_t kVehicleSeed = 20261213u;
 constexpr int kRandomDemands = 512;       // demands per random family, cycled
 constexpr int kVehicleDemandsPerKind = 64;  // × 3 kinds per vehicle fault case
@@ -39,6 +45,14 @@ struct ProblemSet {
   Problem problem;                       // tau is overwritten with each demand
   std::vector<Eigen::VectorXd> demands;  // solved in this order, cycled
   bool trajectory = false;               // consecutive demands are close (warm start pays)
+  // Per demand, where the set changes them between solves (empty: the problem's, fixed).
+  std::vector<Eigen::MatrixXd> effectiveness;
+  std::vector<std::vector<ActuatorHealth>> health;
+
+  // Demand k into *problem: τ, and B and the health where the set changes them (no allocation
+  // once *problem has the set's sizes).
+  void Apply(std::size_t k, Problem* problem) const;
+  bool changes_effectiveness() const { return !effectiveness.empty(); }
 };
 
 // "(6,8)".
@@ -48,6 +62,11 @@ std::string SizeTag(int axes, int actuators);
 std::string Slug(const std::string& text);
 
 ProblemSet RandomFamily(int axes, int actuators, bool trajectory, int demands = kRandomDemands);
+// "cold-new-b/(m,n)" and "fault-trajectory/(m,n)" (above).
+ProblemSet NewEffectivenessFamily(int axes, int actuators, int demands = kRandomDemands);
+ProblemSet FaultTrajectoryFamily(int axes, int actuators, int demands = kRandomDemands);
+// Both, for every size of kRandomSizes.
+std::vector<ProblemSet> ChangingProblemSets(int demands = kRandomDemands);
 // Every vehicle in `vehicles_directory` (default data/vehicles) × {healthy, each fault case}.
 // Throws std::runtime_error when a vehicle file does not load: the benchmark cannot run then.
 std::vector<ProblemSet> VehicleSets(int demands_per_kind = kVehicleDemandsPerKind,
