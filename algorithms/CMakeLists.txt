@@ -3,6 +3,7 @@
 add_library(ftalloc_algorithms
   # core: the interface, registry, validation, the fault model, what `exact` means
   src/core/allocator.cpp
+  src/core/allocator_vehicle.cpp
   src/core/allocator_factories.cpp
   src/core/builtin_allocators.cpp
   src/core/demand_met.cpp

@@ -34,6 +34,7 @@ ftalloc_algorithms_test(core diagnostics)
 ftalloc_algorithms_test(core registry)
 ftalloc_algorithms_test(core per_cycle_path)
 ftalloc_algorithms_test(core allocation_free ftalloc_allocation_counter)
+ftalloc_algorithms_test(core per_cycle_interface ftalloc_allocation_counter)
 # pseudo_inverse: eq. 37 by every method, rank loss
 ftalloc_algorithms_test(pseudo_inverse pseudo_inverse)
 ftalloc_algorithms_test(pseudo_inverse eigen_matrix_pseudo_inverse)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string_view>
+#include <vector>
 
 #include "ftalloc/effective_problem_builder.h"
 #include "ftalloc/problem.h"
@@ -50,7 +51,23 @@ class Allocator {
   // Validates `problem`, applies its faults, runs the allocator and fills `solution`:
   // u within bounds, τ_achieved, status, iterations, message. Never throws. A rejected
   // problem returns kInvalidInput, leaves solution->u and any warm-start state as they were.
+  // A call whose problem equals the last one but for τ (and u(k−1)) validates only those; any
+  // other field is compared with the last call's to find out (the per-cycle calls below do not).
   Status allocate(const Problem& problem, Solution* solution) noexcept;
+
+  // The per-cycle interface, as autopilots call an allocator: the vehicle once (B, bounds,
+  // weights, γ, health, rate limits; its τ may be empty), then one demand per cycle, with
+  // changes of B or health announced by the caller. Each validates only what it is given
+  // (naming the field in solution's message, status kInvalidInput) and keeps the vehicle and
+  // any warm-start state as they were when it rejects it. Never throws; no heap allocation
+  // after the first call of each with given sizes. The answers equal allocate(Problem)'s, bit
+  // for bit, for the same sequence of problems. The setters return whether they accepted.
+  bool set_vehicle(const Problem& vehicle, Solution* solution) noexcept;
+  bool set_effectiveness(const Eigen::MatrixXd& B, Solution* solution) noexcept;            // m×n
+  bool set_health(const std::vector<ActuatorHealth>& health, Solution* solution) noexcept;  // n
+  // One cycle: τ (m); with rate limits also u(k−1) (n, Problem::previous_command).
+  Status allocate(const Eigen::VectorXd& tau, Solution* solution) noexcept;
+  Status allocate(const Eigen::VectorXd& tau, const Eigen::VectorXd& previous_command, Solution* solution) noexcept;
 
   // Forgets warm-start state.
   virtual void reset() noexcept {}
@@ -64,7 +81,20 @@ class Allocator {
   virtual Status DoAllocate(const EffectiveProblem& problem, Solution* solution) = 0;
 
  private:
+  // Runs DoAllocate on the built problem and completes `solution` (removed actuators' commands,
+  // the non-finite fallback, τ_achieved).
+  Status Solve(Solution* solution) noexcept;
+  // Validates candidate_ whole and, if it passes, builds it and makes it the vehicle; else
+  // puts candidate_ back to the vehicle.
+  bool AdoptCandidate(Solution* solution) noexcept;
+  Status Cycle(Solution* solution) noexcept;  // the demand in candidate_: validate, update, solve
+
   EffectiveProblemBuilder builder_;
+  // The per-cycle interface's vehicle (its τ the last accepted demand) and the copy a change
+  // is validated on; has_vehicle_ is false until set_vehicle and after allocate(Problem)
+  // builds another problem.
+  Problem vehicle_, candidate_;
+  bool has_vehicle_ = false;
 };
 
 }  // namespace ftalloc

@@ -38,6 +38,7 @@ Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept 
       builder_.UpdateDemand(problem);
     } else {
       builder_.Build(problem);
+      has_vehicle_ = false;  // the per-cycle interface's vehicle is no longer the one built
     }
     solution->u.resize(problem.actuators());
     solution->tau_achieved.resize(problem.axes());
@@ -47,6 +48,10 @@ Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept 
     solution->status = Status::kNumericalFailure;
     return solution->status;
   }
+  return Solve(solution);
+}
+
+Status Allocator::Solve(Solution* solution) noexcept {
   const EffectiveProblem& effective = builder_.effective();
   solution->ClearMessage();
   solution->diagnostics = Diagnostics{};
