@@ -52,8 +52,11 @@ void SetLatencyCounters(benchmark::State& state, const LatencyPercentiles& p) {
   state.counters["solves"] = static_cast<double>(p.samples);
 }
 
-void BM_Allocator(benchmark::State& state, const std::string& name,
-                  std::shared_ptr<const ProblemSet> source) {
+// per_cycle: through the per-cycle interface (BenchAllocator::Cycle: the set's changes
+// announced, then allocate(τ)) instead of allocate(Problem); the census is allocate(Problem)'s,
+// whose answers are the same bit for bit (algorithms.PerCycleInterface).
+void BM_Allocator(benchmark::State& state, const std::string& name, std::shared_ptr<const ProblemSet> source,
+                  bool per_cycle) {
   ProblemSet set = *source;
   BenchAllocator allocator(name);
   if (!allocator.ok()) {
@@ -65,6 +68,10 @@ void BM_Allocator(benchmark::State& state, const std::string& name,
   Solution solution;
   set.Apply(0, &set.problem);
   allocator.Solve(set.problem, &solution);  // sizes this Solution
+  if (per_cycle) {
+    allocator.SetVehicle(set.problem);
+    for (std::size_t i = 0; i < set.demands.size(); ++i) allocator.Cycle(set, i, &solution);  // sizes the announcements
+  }
   allocator.Reset();
 
   LatencyRecorder solves(kSolveCapacity);
@@ -80,7 +87,11 @@ void BM_Allocator(benchmark::State& state, const std::string& name,
   for (auto _ : state) {
     set.Apply(k % count, &set.problem);
     const auto start = LatencyRecorder::Clock::now();
-    allocator.Solve(set.problem, &solution);
+    if (per_cycle) {
+      allocator.Cycle(set, k % count, &solution);
+    } else {
+      allocator.Solve(set.problem, &solution);
+    }
     const auto stop = LatencyRecorder::Clock::now();
     benchmark::DoNotOptimize(solution.u.data());
     solves.Add(start, stop);
@@ -184,10 +195,20 @@ void RegisterAll(bool short_mode) {
   for (ProblemSet& set : ChangingProblemSets()) sets.push_back(std::make_shared<const ProblemSet>(std::move(set)));
   for (ProblemSet& set : VehicleSets()) sets.push_back(std::make_shared<const ProblemSet>(std::move(set)));
   for (ProblemSet& set : LibraryVehicleSets()) sets.push_back(std::make_shared<const ProblemSet>(std::move(set)));
+  // The per-cycle interface on the random families of two sizes: "<allocator>/per-cycle/<set>".
+  std::vector<std::shared_ptr<const ProblemSet>> per_cycle_sets;
+  for (const auto& set : sets) {
+    const bool random_family = set->name.find("vehicle/") == std::string::npos && set->name.find("library/") == std::string::npos;
+    if (random_family && (set->name.ends_with("(5,8)") || set->name.ends_with("(6,16)"))) per_cycle_sets.push_back(set);
+  }
   for (const auto& entry : reference::AllAllocators().entries()) {
     for (const auto& set : sets) {
       const std::string name = entry.name + "/" + set->name;
-      fixed(benchmark::RegisterBenchmark(name.c_str(), BM_Allocator, entry.name, set), *set);
+      fixed(benchmark::RegisterBenchmark(name.c_str(), BM_Allocator, entry.name, set, false), *set);
+    }
+    for (const auto& set : per_cycle_sets) {
+      const std::string name = entry.name + "/per-cycle/" + set->name;
+      fixed(benchmark::RegisterBenchmark(name.c_str(), BM_Allocator, entry.name, set, true), *set);
     }
   }
 }

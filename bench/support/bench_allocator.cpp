@@ -24,4 +24,18 @@ BenchAllocator::BenchAllocator(const std::string& name, bool extra_solve)
   if (allocator_ && extra_solve) shadow_ = reference::AllAllocators().Create(name);
 }
 
+void BenchAllocator::Announce(Allocator& allocator, const ProblemSet& set, std::size_t k, Solution* solution) noexcept {
+  if (set.changes_effectiveness()) allocator.set_effectiveness(set.effectiveness[k], solution);
+  if (set.health.empty()) return;
+  const auto& now = set.health[k];
+  const auto& before = set.health[(k + set.health.size() - 1) % set.health.size()];
+  for (std::size_t j = 0; j < now.size(); ++j) {
+    if (now[j].effectiveness != before[j].effectiveness || now[j].range != before[j].range ||
+        now[j].stuck != before[j].stuck) {
+      allocator.set_health(now, solution);
+      return;
+    }
+  }
+}
+
 }  // namespace ftalloc::bench

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "ftalloc/allocator.h"
+#include "problem_families.h"
 
 namespace ftalloc::bench {
 
@@ -31,13 +32,32 @@ class BenchAllocator {
     if (shadow_) shadow_->allocate(problem, &shadow_solution_);
     return allocator_->allocate(problem, solution);
   }
+  // The per-cycle interface (Allocator::set_vehicle, then per demand the set's changes
+  // announced and allocate(τ)): SetVehicle once, then Cycle(set, k) for demand k.
+  bool SetVehicle(const Problem& vehicle) noexcept {
+    if (shadow_) shadow_->set_vehicle(vehicle, &shadow_solution_);
+    return allocator_->set_vehicle(vehicle, &announce_solution_);
+  }
+  Status Cycle(const ProblemSet& set, std::size_t k, Solution* solution) noexcept {
+    if (shadow_) {
+      Announce(*shadow_, set, k, &shadow_solution_);
+      shadow_->allocate(set.demands[k], &shadow_solution_);
+    }
+    Announce(*allocator_, set, k, &announce_solution_);
+    return allocator_->allocate(set.demands[k], solution);
+  }
   void Reset() noexcept {
     allocator_->reset();
     if (shadow_) shadow_->reset();
   }
 
  private:
+  // Before demand k: set_effectiveness where the set changes B, set_health where the health
+  // differs from demand k − 1's (cyclically).
+  static void Announce(Allocator& allocator, const ProblemSet& set, std::size_t k, Solution* solution) noexcept;
+
   std::unique_ptr<Allocator> allocator_;
+  Solution announce_solution_;
   std::unique_ptr<Allocator> shadow_;  // set only with the deliberate slowdown
   Solution shadow_solution_;
 };
