@@ -75,9 +75,11 @@ endif()
 include(cmake/install.cmake)
 
 if(FTALLOC_BUILD_TESTS AND NOT FTALLOC_SANITIZE)
-  # The installed package works for a consumer that only has find_package(ftalloc).
+  # The installed package works for a consumer that only has find_package(ftalloc), built with
+  # the default flags and with -march=native under ASan+UBSan.
   add_test(NAME install.consumer_finds_installed_package
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK_DIR=${CMAKE_BINARY_DIR}/install_test
             -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/cmake/install_test/consumer
-            "-DGENERATOR=${CMAKE_GENERATOR}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/install_test/run.cmake)
+            "-DGENERATOR=${CMAKE_GENERATOR}" "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/install_test/run.cmake)
 endif()

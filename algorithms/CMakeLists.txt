@@ -7,6 +7,7 @@ add_library(ftalloc_algorithms
   src/core/builtin_allocators.cpp
   src/core/demand_met.cpp
   src/core/effective_problem_builder.cpp
+  src/core/eigen_abi.cpp
   src/core/health.cpp
   src/core/registry.cpp
   src/core/status.cpp
@@ -57,6 +58,10 @@ set(FTALLOC_ALGORITHMS_INTERNAL_INCLUDES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/prioritized ${CMAKE_CURRENT_SOURCE_DIR}/src/heuristics)
 target_include_directories(ftalloc_algorithms PRIVATE ${FTALLOC_ALGORITHMS_INTERNAL_INCLUDES})
 target_link_libraries(ftalloc_algorithms PUBLIC Eigen3::Eigen)
+# Eigen's ABI, the same in the library and in every target linking it (exported with the
+# package), whatever the -m flags: 64 is the largest alignment any SIMD level picks, so fixed-size
+# layouts and Eigen's heap allocator (EIGEN_DEFAULT_ALIGN_BYTES) agree too (docs/library.md).
+target_compile_definitions(ftalloc_algorithms PUBLIC EIGEN_MAX_ALIGN_BYTES=64 EIGEN_MAX_STATIC_ALIGN_BYTES=64)
 target_compile_features(ftalloc_algorithms PUBLIC cxx_std_20)
 
 add_library(ftalloc_algorithms_internal INTERFACE)

@@ -1,5 +1,7 @@
 # cmake --install exports ftalloc::algorithms with an ftallocConfig.cmake, for
-# find_package(ftalloc) in a consumer. Only the Eigen-only library is installed.
+# find_package(ftalloc) in a consumer. Only the Eigen-only library is installed. Its interface
+# carries Eigen's alignment settings (algorithms/CMakeLists.txt), so a consumer built with any
+# -m flags compiles Eigen with the library's ABI.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

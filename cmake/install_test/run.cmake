@@ -1,6 +1,8 @@
 # ctest driver: cmake --install the build into a fresh prefix, then configure, build and run
-# the consumer project against it with find_package(ftalloc).
-# Inputs: -DBUILD_DIR -DWORK_DIR -DCONSUMER_DIR -DGENERATOR
+# the consumer project against it with find_package(ftalloc): once with the default flags and
+# once with -march=native under ASan+UBSan (consumer/CMakeLists.txt), which a library and
+# consumer disagreeing on Eigen's alignment fail.
+# Inputs: -DBUILD_DIR -DWORK_DIR -DCONSUMER_DIR -DGENERATOR -DCXX_COMPILER
 file(REMOVE_RECURSE "${WORK_DIR}")
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -13,7 +15,12 @@ run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${WORK_DIR}/prefix")
 if(NOT EXISTS "${WORK_DIR}/prefix/lib/cmake/ftalloc/ftallocConfig.cmake")
   message(FATAL_ERROR "ftallocConfig.cmake was not installed")
 endif()
-run(${CMAKE_COMMAND} -S "${CONSUMER_DIR}" -B "${WORK_DIR}/build" -G "${GENERATOR}"
-    "-DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix" -DCMAKE_BUILD_TYPE=Release)
-run(${CMAKE_COMMAND} --build "${WORK_DIR}/build")
-run("${WORK_DIR}/build/consumer")
+foreach(native_asan OFF ON)
+  set(build "${WORK_DIR}/build-native-asan-${native_asan}")
+  run(${CMAKE_COMMAND} -S "${CONSUMER_DIR}" -B "${build}" -G "${GENERATOR}"
+      "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}" "-DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix"
+      -DCMAKE_BUILD_TYPE=Release -DCONSUMER_NATIVE_ASAN=${native_asan})
+  run(${CMAKE_COMMAND} --build "${build}")
+  run(${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+      UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 "${build}/consumer")
+endforeach()
