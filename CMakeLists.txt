@@ -13,6 +13,8 @@ option(FTALLOC_BUILD_TESTS "Build the tests and property suites" ON)
 option(FTALLOC_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(FTALLOC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FTALLOC_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; the fuzz preset)" OFF)
+# DAQP, qpmad, qpOASES and OSQP as allocators (peers/README.md); fetched at configure time.
+option(FTALLOC_PEERS "Build the peer QP solvers as allocators (FetchContent; peers/README.md)" OFF)
 
 if(FTALLOC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -29,7 +31,8 @@ if(FTALLOC_BUILD_FUZZERS)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Every dependency is a Debian package (scripts/setup.sh); nothing is downloaded at build time.
+# Every dependency is a Debian package (scripts/setup.sh); nothing is downloaded at build time
+# unless FTALLOC_PEERS fetches the peer solvers.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -59,10 +62,17 @@ set(FTALLOC_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 add_subdirectory(algorithms)   # the allocators; Eigen only
+if(FTALLOC_PEERS)
+  enable_language(C)           # DAQP, OSQP and qdldl are C
+  add_subdirectory(peers)      # ftalloc::peers, linked by the reference library's registry
+endif()
 add_subdirectory(reference)    # vehicles, JSON formats; depends on algorithms
 add_subdirectory(cli)          # the ftalloc command
 if(FTALLOC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+  if(FTALLOC_PEERS)  # the answer digest leaves the peers out (ftalloc::IsPeerAllocator)
+    target_link_libraries(answer_digest PRIVATE ftalloc::peers)
+  endif()
 endif()
 if(FTALLOC_BUILD_TESTS)
   add_subdirectory(proptests)

@@ -8,6 +8,7 @@
 //   build/release/bench/answer_digest --out digest.json            record
 //   build/release/bench/answer_digest --against digest.json        exit 1 naming every change
 //   [--sets REGEX] only the sets whose name matches, [--allocators REGEX] likewise
+// The peer solvers' allocators (-DFTALLOC_PEERS=ON, peers/) are not ftalloc's answers: left out.
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <cstdio>
@@ -24,6 +25,9 @@
 #include "ftalloc/reference/json_reader.h"
 #include "ftalloc/reference/problem_json.h"
 #include "problem_families.h"
+#ifdef FTALLOC_HAVE_PEERS
+#include "ftalloc/peers.h"
+#endif
 
 namespace ftalloc::bench {
 namespace {
@@ -115,6 +119,9 @@ std::map<std::string, std::string> Digests(const std::vector<Sequence>& sequence
   std::map<std::string, std::string> digests;
   for (const RegisteredAllocator& entry : reference::AllAllocators().entries()) {
     if (!std::regex_search(entry.name, allocator_filter)) continue;
+#ifdef FTALLOC_HAVE_PEERS
+    if (IsPeerAllocator(entry.name)) continue;
+#endif
     for (const Sequence& sequence : sequences) {
       if (!std::regex_search(sequence.name, set_filter)) continue;
       auto allocator = entry.create();

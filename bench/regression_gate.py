@@ -342,14 +342,43 @@ def run_callgrind(build, cpu):
     return entries
 
 
+def peer_allocators(build):
+    """The peer solvers' allocators of a -DFTALLOC_PEERS=ON build, whose names peers/CMakeLists.txt
+    writes into the build; empty otherwise. The gate covers ftalloc's own allocators only."""
+    try:
+        with open(os.path.join(build, "peers", "peer_allocators.txt")) as f:
+            return {line.strip() for line in f if line.strip()}
+    except FileNotFoundError:
+        return set()
+
+
+def allocator_of(key):
+    """The allocator of a gate key: "<allocator>/<set>/..." or "instructions/<allocator>/<set>"."""
+    parts = key.split("/")
+    return parts[1] if parts[0] == "instructions" and len(parts) > 1 else parts[0]
+
+
+def without_peers(run, peers):
+    """The run with the peers' entries left out (they have no baseline and are not gated)."""
+    run["benchmarks"] = [e for e in run["benchmarks"] if allocator_of(benchmark_key(e)) not in peers]
+    return run
+
+
 def measure(build, cpu=1, latency=True, callgrind=True, latency_args=()):
     started = time.monotonic()
+    peers = peer_allocators(build)
+    latency_args = list(latency_args)
+    if peers and not any(a.startswith("--benchmark_filter=") for a in latency_args):
+        # Google Benchmark's negative filter: the peers are not timed at all.
+        latency_args.append("--benchmark_filter=-^(" + "|".join(sorted(map(re.escape, peers))) + ")/")
     if latency:
-        run, where = run_latency(build, cpu, list(latency_args))
+        run, where = run_latency(build, cpu, latency_args)
     else:
         run, where = {"context": {}, "benchmarks": []}, "not run"
     if callgrind:
         run["benchmarks"] += run_callgrind(build, cpu)
+    if peers:
+        without_peers(run, peers)
     valgrind = "not run"
     if callgrind:
         valgrind = subprocess.run(["valgrind", "--version"], stdout=subprocess.PIPE,

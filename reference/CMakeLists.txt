@@ -65,6 +65,9 @@ target_include_directories(ftalloc_reference PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
 target_link_libraries(ftalloc_reference PUBLIC ftalloc::algorithms_internal ftalloc::ceres nlohmann_json::nlohmann_json
                                          PRIVATE CSDP::CSDP Threads::Threads)
+if(FTALLOC_PEERS)  # the peer solvers' allocators join reference::AllAllocators() (all_allocators.cpp)
+  target_link_libraries(ftalloc_reference PRIVATE ftalloc::peers)
+endif()
 if(TARGET PkgConfig::ZSTD)  # optional: campaign files compressed with --compress zstd
   target_link_libraries(ftalloc_reference PRIVATE PkgConfig::ZSTD)
   target_compile_definitions(ftalloc_reference PRIVATE FTALLOC_HAVE_ZSTD=1)

@@ -156,6 +156,21 @@ class Entries(unittest.TestCase):
         rows = gate.compare(entries(make_run()), entries(run))
         self.assertEqual([r[6] for r in rows], ["new"])
 
+    def test_the_peers_of_a_peers_build_are_left_out(self):
+        run = make_run()
+        run["benchmarks"].append(entry("daqp-wls/cold-set/(6,8)", iterations_mean=1))
+        run["benchmarks"].append(dict(run["benchmarks"][2], name="instructions/daqp-wls/cold-set/(6,8)",
+                                      run_name="instructions/daqp-wls/cold-set/(6,8)"))
+        with tempfile.TemporaryDirectory() as build:
+            self.assertEqual(gate.peer_allocators(build), set())
+            os.makedirs(os.path.join(build, "peers"))
+            with open(os.path.join(build, "peers", "peer_allocators.txt"), "w") as f:
+                f.write("daqp-wls\nosqp-wls\n")
+            peers = gate.peer_allocators(build)
+        self.assertEqual(peers, {"daqp-wls", "osqp-wls"})
+        self.assertEqual(gate.without_peers(run, peers), make_run())
+        self.assertEqual(gate.compare(entries(make_run()), entries(run)), [])
+
     def test_short_and_full_names_share_a_key(self):
         self.assertEqual(gate.benchmark_key({"name": "a/cold-set/(6,8)/manual_time"}), "a/cold-set/(6,8)")
         self.assertEqual(gate.benchmark_key({"name": "a/cold-set/(6,8)/iterations:1024/manual_time"}), "a/cold-set/(6,8)")

@@ -1,6 +1,9 @@
 #include "ftalloc/reference/all_allocators.h"
 
 #include "ftalloc/ceres_wls.h"
+#ifdef FTALLOC_HAVE_PEERS
+#include "ftalloc/peers.h"
+#endif
 
 namespace ftalloc::reference {
 
@@ -8,6 +11,9 @@ Registry& AllAllocators() {
   static Registry& registry = [] () -> Registry& {
     Registry& global = Registry::Global();
     RegisterCeresAllocators(global);
+#ifdef FTALLOC_HAVE_PEERS
+    RegisterPeerAllocators(global);  // -DFTALLOC_PEERS=ON: DAQP, qpmad, qpOASES, OSQP
+#endif
     return global;
   }();
   return registry;

@@ -1,0 +1,108 @@
+#include "peer_wls.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "demand_met.h"
+#include "pseudo_inverse_steps.h"
+
+namespace ftalloc::peers {
+
+void PeerWlsAllocator::FormBoxQp(const EffectiveProblem& problem) {
+  const int n = problem.actuators();
+  const Eigen::VectorXd& d = weights_.d();
+  const Eigen::VectorXd& c = weights_.c();  // 1/(γW_v²)
+  // Held actuators (removed, u̲ = ū, or d = 0 as in active-set-wls) stay at u_p clamped into the box.
+  movable_.clear();
+  residual_ = problem.tau;
+  for (int j = 0; j < n; ++j) {
+    const bool movable = problem.free[j] && d[j] > 0.0 && problem.lower[j] < problem.upper[j];
+    if (movable) {
+      movable_.push_back(j);
+      continue;
+    }
+    u_[j] = std::clamp(problem.preferred[j], problem.lower[j], problem.upper[j]);
+    if (u_[j] != 0.0) residual_ -= problem.B.col(j) * u_[j];
+  }
+  const int k = static_cast<int>(movable_.size());
+  qp_.same_free_set = movable_ == previous_movable_;
+  previous_movable_ = movable_;
+  qp_.same_hessian = problem.actuators_id != 0 && problem.actuators_id == formed_id_ && movable_ == formed_movable_;
+  if (!qp_.same_hessian) {
+    qp_.H.resize(k, k);
+    for (int a = 0; a < k; ++a) {
+      for (int b = 0; b <= a; ++b) {
+        const int i = movable_[a], j = movable_[b];
+        double entry = (problem.B.col(i).array() * problem.B.col(j).array() / c.array()).sum();
+        if (a == b) entry += 1.0 / d[i];
+        qp_.H(a, b) = entry;
+        qp_.H(b, a) = entry;
+      }
+    }
+    scale_ = k > 0 ? qp_.H.diagonal().maxCoeff() : 1.0;
+    if (!(scale_ > 0.0) || !std::isfinite(scale_)) scale_ = 1.0;
+    qp_.H /= scale_;
+    formed_id_ = problem.actuators_id;
+    formed_movable_ = movable_;
+  }
+  qp_.size = k;
+  qp_.f.resize(k);
+  qp_.lower.resize(k);
+  qp_.upper.resize(k);
+  qp_.x.resize(k);
+  const Eigen::VectorXd weighted_residual = residual_.cwiseQuotient(c);  // γW_v²(τ − B_R u_R)
+  for (int a = 0; a < k; ++a) {
+    const int j = movable_[a];
+    qp_.f[a] = -(problem.preferred[j] / d[j] + problem.B.col(j).dot(weighted_residual)) / scale_;
+    qp_.lower[a] = problem.lower[j];
+    qp_.upper[a] = problem.upper[j];
+    qp_.x[a] = std::clamp(problem.preferred[j], problem.lower[j], problem.upper[j]);
+  }
+}
+
+// λ = γW_v²(τ − Bu) and g = W(u − u_p) − Bᵀλ, the ½-scaled multipliers of Solution, from u.
+void PeerWlsAllocator::WriteMultipliers(const EffectiveProblem& problem, Solution* solution) {
+  residual_ = problem.tau - problem.B * u_;
+  const AxisVector lambda = residual_.cwiseQuotient(weights_.c());
+  const Eigen::VectorXd& d = weights_.d();
+  Eigen::VectorXd g = -problem.B.transpose() * lambda;
+  for (Eigen::Index j = 0; j < g.size(); ++j) {
+    if (d[j] > 0.0) g[j] += (u_[j] - problem.preferred[j]) / d[j];
+  }
+  internal::CopyMultipliers(lambda, g, d, problem, solution);
+}
+
+Status PeerWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
+  const int n = problem.actuators();
+  weights_.Update(problem);
+  u_.resize(n);
+  FormBoxQp(problem);
+  if (!qp_.H.allFinite() || !qp_.f.allFinite()) {
+    has_start_ = false;
+    solution->SetMessage("the WLS Hessian or gradient is not finite (gamma, weights or B too large)");
+    solution->u = u_;
+    return Status::kNumericalFailure;
+  }
+  const PeerOutcome outcome = qp_.size > 0 ? SolveBox(qp_, solution) : PeerOutcome::kSolved;
+  if (outcome == PeerOutcome::kFailed) {
+    has_start_ = false;
+    formed_id_ = 0;
+    for (int j = 0; j < n; ++j) u_[j] = std::clamp(problem.preferred[j], problem.lower[j], problem.upper[j]);
+    solution->u = u_;
+    return Status::kNumericalFailure;
+  }
+  has_start_ = true;
+  // An approximate peer (OSQP) may end a rounding outside the box: the command stays inside.
+  for (int a = 0; a < qp_.size; ++a) u_[movable_[a]] = std::clamp(qp_.x[a], qp_.lower[a], qp_.upper[a]);
+  solution->u = u_;
+  if (!u_.allFinite()) return Status::kNumericalFailure;  // allocate() falls back to u_p and says so
+  if (outcome == PeerOutcome::kIterationLimit) {
+    solution->demand_multiplier.setZero(problem.axes());
+    solution->bound_multiplier.setZero(n);
+    return Status::kMaxIterations;
+  }
+  WriteMultipliers(problem, solution);
+  return DemandMet(problem, u_, traits_.demand_tolerance) ? Status::kExact : Status::kBestEffort;
+}
+
+}  // namespace ftalloc::peers

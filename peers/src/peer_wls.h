@@ -1,0 +1,59 @@
+// What every peer adapter shares: ftalloc's WLS problem, after validation and the fault model
+// (Allocator::allocate), as the box-constrained QP the peers take, and the answer back.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "ftalloc/allocator.h"
+#include "wls_weights.h"
+
+namespace ftalloc::peers {
+
+// min ½xᵀHx + fᵀx s.t. lower ≤ x ≤ upper over the movable actuators F (x = u_F), which is
+// ½(u−u_p)ᵀW(u−u_p) + ½γ‖W_v(Bu−τ)‖² with the other actuators held:
+//   H = (W_F + γB_FᵀW_v²B_F)/s,  f = −(W_F u_p,F + γB_FᵀW_v²(τ − B_R u_R))/s,  s = max_j H_jj
+// (s leaves the minimiser; the peers' absolute tolerances then see entries of order 1).
+struct BoxQp {
+  Eigen::MatrixXd H;                      // k×k, symmetric, column-major
+  Eigen::VectorXd f, lower, upper;        // k
+  Eigen::VectorXd x;                      // k: the peer's answer
+  int size = 0;                           // k
+  bool same_free_set = false;             // F is that of the previous call (a warm start applies)
+  bool same_hessian = false;              // H (and F) are those of the previous call
+};
+
+enum class PeerOutcome { kSolved, kIterationLimit, kFailed };
+
+class PeerWlsAllocator : public Allocator {
+ public:
+  AllocatorTraits traits() const noexcept override { return traits_; }
+  void reset() noexcept override { has_start_ = false; }
+
+ protected:
+  explicit PeerWlsAllocator(AllocatorTraits traits) : traits_(traits) {}
+  // Solves `qp` into qp.x; may set solution->iterations and the message. Never throws.
+  virtual PeerOutcome SolveBox(BoxQp& qp, Solution* solution) noexcept = 0;
+  // A warm variant may resume from the previous call's answer (false after reset()).
+  bool has_start() const { return has_start_; }
+
+ private:
+  Status DoAllocate(const EffectiveProblem& problem, Solution* solution) final;
+  void FormBoxQp(const EffectiveProblem& problem);
+  void WriteMultipliers(const EffectiveProblem& problem, Solution* solution);
+
+  AllocatorTraits traits_;
+  WlsWeights weights_;             // d = W⁻¹, c = 1/(γW_v²), as active-set-wls forms them
+  BoxQp qp_;
+  std::vector<int> movable_;       // F, in actuator order
+  std::vector<int> formed_movable_;  // F of qp_.H
+  std::vector<int> previous_movable_;  // F of the previous call
+  std::uint64_t formed_id_ = 0;    // actuators_id of qp_.H (0: none)
+  double scale_ = 1.0;             // s
+  Eigen::VectorXd u_;              // n, the answer
+  Eigen::VectorXd residual_;       // m, τ − B u_R, then τ − B u
+  bool has_start_ = false;
+};
+
+}  // namespace ftalloc::peers
