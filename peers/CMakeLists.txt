@@ -82,4 +82,20 @@ if(FTALLOC_BUILD_TESTS)
   target_link_libraries(peer_allocators_test PRIVATE ftalloc::peers GTest::gtest_main)
   target_compile_definitions(peer_allocators_test PRIVATE FTALLOC_PEER_ALLOCATOR_LIST="${FTALLOC_PEER_ALLOCATOR_LIST}")
   gtest_discover_tests(peer_allocators_test DISCOVERY_TIMEOUT 60)
+  # The exact-WLS properties proptests/ checks on active-set-wls by name, on every peer; the
+  # same cases and seed as proptests/ (ftalloc_proptest_main and the supports are defined there).
+  if(DEFINED FTALLOC_PROPERTY_CASES)
+    set(ftalloc_peer_cases ${FTALLOC_PROPERTY_CASES})
+  else()
+    set(ftalloc_peer_cases 300)
+  endif()
+  add_executable(peer_exact_properties tests/peer_exact_properties.cpp)
+  target_link_libraries(peer_exact_properties PRIVATE ftalloc_proptest_main ftalloc::reference ftalloc::peers
+                        rapidcheck rapidcheck_gtest GTest::gtest)
+  target_include_directories(peer_exact_properties PRIVATE ${PROJECT_SOURCE_DIR}/proptests/support
+                             ${PROJECT_SOURCE_DIR}/algorithms/tests/support ${PROJECT_SOURCE_DIR}/reference/tests)
+  target_compile_definitions(peer_exact_properties PRIVATE
+                             FTALLOC_COUNTEREXAMPLE_DIR="${CMAKE_CURRENT_BINARY_DIR}/counterexamples")
+  gtest_discover_tests(peer_exact_properties DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "RC_PARAMS=max_success=${ftalloc_peer_cases} seed=20261213")
 endif()

@@ -88,7 +88,14 @@ class DaqpWlsAllocator final : public PeerWlsAllocator {
     result.lam = lambda_.data();
     daqp_solve(&result, &work_);
     solution->iterations = result.iter;
-    if (result.exitflag == DAQP_EXIT_OPTIMAL || result.exitflag == DAQP_EXIT_SOFT_OPTIMAL) return PeerOutcome::kSolved;
+    if (result.exitflag == DAQP_EXIT_OPTIMAL || result.exitflag == DAQP_EXIT_SOFT_OPTIMAL) {
+      // x is formed from the LDP's factor, a rounding off an active bound: DAQP's working set
+      // says which bound u_j is at, and the command is written as that bound.
+      for (int i = 0; i < qp.size; ++i) {
+        if (work_.sense[i] & DAQP_ACTIVE) qp.at_bound[i] = (work_.sense[i] & DAQP_LOWER) ? -1 : 1;
+      }
+      return PeerOutcome::kSolved;
+    }
     if (result.exitflag == DAQP_EXIT_ITERLIMIT) {
       solution->SetMessage("daqp: iteration limit (%d)", result.iter);
       return PeerOutcome::kIterationLimit;

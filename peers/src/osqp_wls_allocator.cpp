@@ -109,7 +109,16 @@ class OsqpWlsAllocator final : public PeerWlsAllocator {
     solution->iterations = static_cast<int>(info.iter);
     for (int a = 0; a < qp.size; ++a) qp.x[a] = solver_->solution->x[a];
     if (info.status_val == OSQP_SOLVED) {
-      if (info.status_polish != 1) solution->SetMessage("osqp: solved to eps %g, polish not kept", kOsqpTolerance);
+      if (info.status_polish != 1) {
+        solution->SetMessage("osqp: solved to eps %g, polish not kept", kOsqpTolerance);
+        return PeerOutcome::kSolved;
+      }
+      // Polished: y_j ≠ 0 exactly on the bounds of the active set it solved on (y > 0 at ū).
+      for (int a = 0; a < qp.size; ++a) {
+        const OSQPFloat y = solver_->solution->y[a];
+        if (y > 0.0) qp.at_bound[a] = 1;
+        if (y < 0.0) qp.at_bound[a] = -1;
+      }
       return PeerOutcome::kSolved;
     }
     if (info.status_val == OSQP_SOLVED_INACCURATE || info.status_val == OSQP_MAX_ITER_REACHED) {

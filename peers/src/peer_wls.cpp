@@ -2,21 +2,31 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "demand_met.h"
 #include "pseudo_inverse_steps.h"
 
 namespace ftalloc::peers {
+namespace {
+constexpr double kLargestWeight = std::numeric_limits<double>::max() * 0x1p-8;
+}  // namespace
 
 void PeerWlsAllocator::FormBoxQp(const EffectiveProblem& problem) {
   const int n = problem.actuators();
   const Eigen::VectorXd& d = weights_.d();
   const Eigen::VectorXd& c = weights_.c();  // 1/(γW_v²)
-  // Held actuators (removed, u̲ = ū, or d = 0 as in active-set-wls) stay at u_p clamped into the box.
+  // Held actuators (removed, u̲ = ū, or d ≈ 0 as in active-set-wls) stay at u_p clamped into the box.
   movable_.clear();
   residual_ = problem.tau;
   for (int j = 0; j < n; ++j) {
-    const bool movable = problem.free[j] && d[j] > 0.0 && problem.lower[j] < problem.upper[j];
+    // W_j = 1/d_j must leave room in double for K_jj = W_j + γ Σ_i w_v,i² b_ij². An actuator
+    // whose WLS move from u_p, d_j|B_jᵀλ| ≤ d_j Σ_i |b_ij| γ w_v,i² axis_force_scale_i, is below
+    // a rounding of its range is held too: its scaled bounds would pass the peers' "infinity".
+    const double range = problem.upper[j] - problem.lower[j];
+    const bool movable = problem.free[j] && d[j] > 0.0 && 1.0 / d[j] <= kLargestWeight && range > 0.0 &&
+                         d[j] * (problem.B.col(j).cwiseAbs().array() * problem.axis_force_scale.array() / c.array()).sum() >
+                             std::numeric_limits<double>::epsilon() * range;
     if (movable) {
       movable_.push_back(j);
       continue;
@@ -29,19 +39,22 @@ void PeerWlsAllocator::FormBoxQp(const EffectiveProblem& problem) {
   previous_movable_ = movable_;
   qp_.same_hessian = problem.actuators_id != 0 && problem.actuators_id == formed_id_ && movable_ == formed_movable_;
   if (!qp_.same_hessian) {
-    qp_.H.resize(k, k);
+    qp_.H.resize(k, k);  // K first, then scaled
     for (int a = 0; a < k; ++a) {
       for (int b = 0; b <= a; ++b) {
         const int i = movable_[a], j = movable_[b];
         double entry = (problem.B.col(i).array() * problem.B.col(j).array() / c.array()).sum();
         if (a == b) entry += 1.0 / d[i];
         qp_.H(a, b) = entry;
-        qp_.H(b, a) = entry;
       }
     }
-    scale_ = k > 0 ? qp_.H.diagonal().maxCoeff() : 1.0;
-    if (!(scale_ > 0.0) || !std::isfinite(scale_)) scale_ = 1.0;
-    qp_.H /= scale_;
+    column_scale_ = qp_.H.diagonal().cwiseSqrt();
+    for (int a = 0; a < k; ++a) {
+      for (int b = 0; b <= a; ++b) {
+        qp_.H(a, b) = a == b ? 1.0 : qp_.H(a, b) / column_scale_[a] / column_scale_[b];
+        qp_.H(b, a) = qp_.H(a, b);
+      }
+    }
     formed_id_ = problem.actuators_id;
     formed_movable_ = movable_;
   }
@@ -50,13 +63,16 @@ void PeerWlsAllocator::FormBoxQp(const EffectiveProblem& problem) {
   qp_.lower.resize(k);
   qp_.upper.resize(k);
   qp_.x.resize(k);
+  qp_.at_bound.setZero(k);
   const Eigen::VectorXd weighted_residual = residual_.cwiseQuotient(c);  // γW_v²(τ − B_R u_R)
   for (int a = 0; a < k; ++a) {
     const int j = movable_[a];
-    qp_.f[a] = -(problem.preferred[j] / d[j] + problem.B.col(j).dot(weighted_residual)) / scale_;
-    qp_.lower[a] = problem.lower[j];
-    qp_.upper[a] = problem.upper[j];
-    qp_.x[a] = std::clamp(problem.preferred[j], problem.lower[j], problem.upper[j]);
+    const double scale = column_scale_[a];
+    // (W_j/S_j) u_p,j with W_j/S_j ≤ √W_j: no overflow where W_j is large.
+    qp_.f[a] = -(problem.preferred[j] * (1.0 / d[j] / scale) + problem.B.col(j).dot(weighted_residual) / scale);
+    qp_.lower[a] = problem.lower[j] * scale;
+    qp_.upper[a] = problem.upper[j] * scale;
+    qp_.x[a] = std::clamp(problem.preferred[j], problem.lower[j], problem.upper[j]) * scale;
   }
 }
 
@@ -92,8 +108,15 @@ Status PeerWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* s
     return Status::kNumericalFailure;
   }
   has_start_ = true;
-  // An approximate peer (OSQP) may end a rounding outside the box: the command stays inside.
-  for (int a = 0; a < qp_.size; ++a) u_[movable_[a]] = std::clamp(qp_.x[a], qp_.lower[a], qp_.upper[a]);
+  // u_j = y_a / S_j, inside the box (an approximate peer, OSQP, may end a rounding outside it),
+  // or exactly the bound the peer's working set holds it at.
+  for (int a = 0; a < qp_.size; ++a) {
+    const int j = movable_[a];
+    const signed char side = qp_.at_bound[a];
+    u_[j] = side < 0   ? problem.lower[j]
+            : side > 0 ? problem.upper[j]
+                       : std::clamp(qp_.x[a] / column_scale_[a], problem.lower[j], problem.upper[j]);
+  }
   solution->u = u_;
   if (!u_.allFinite()) return Status::kNumericalFailure;  // allocate() falls back to u_p and says so
   if (outcome == PeerOutcome::kIterationLimit) {

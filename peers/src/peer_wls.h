@@ -11,14 +11,18 @@
 
 namespace ftalloc::peers {
 
-// min ½xᵀHx + fᵀx s.t. lower ≤ x ≤ upper over the movable actuators F (x = u_F), which is
-// ½(u−u_p)ᵀW(u−u_p) + ½γ‖W_v(Bu−τ)‖² with the other actuators held:
-//   H = (W_F + γB_FᵀW_v²B_F)/s,  f = −(W_F u_p,F + γB_FᵀW_v²(τ − B_R u_R))/s,  s = max_j H_jj
-// (s leaves the minimiser; the peers' absolute tolerances then see entries of order 1).
+// min ½yᵀHy + fᵀy s.t. lower ≤ y ≤ upper over the movable actuators F, which is
+// ½(u−u_p)ᵀW(u−u_p) + ½γ‖W_v(Bu−τ)‖² with the other actuators held, in the Jacobi-scaled
+// variable y = S u_F, S = diag(√K_jj), K = W_F + γB_FᵀW_v²B_F (so H = S⁻¹KS⁻¹ has a unit
+// diagonal and the peers' absolute tolerances see entries of order 1):
+//   H = S⁻¹KS⁻¹,  f = −S⁻¹(W_F u_p,F + γB_FᵀW_v²(τ − B_R u_R)),  bounds S u̲_F ≤ y ≤ S ū_F.
 struct BoxQp {
   Eigen::MatrixXd H;                      // k×k, symmetric, column-major
   Eigen::VectorXd f, lower, upper;        // k
-  Eigen::VectorXd x;                      // k: the peer's answer
+  Eigen::VectorXd x;                      // k: the peer's answer y
+  // k: the bound the peer's working set holds y_a at (−1 lower, +1 upper, 0 none), so that the
+  // command is written as that bound exactly rather than as the peer's rounding of it.
+  Eigen::Matrix<signed char, Eigen::Dynamic, 1> at_bound;
   int size = 0;                           // k
   bool same_free_set = false;             // F is that of the previous call (a warm start applies)
   bool same_hessian = false;              // H (and F) are those of the previous call
@@ -50,7 +54,7 @@ class PeerWlsAllocator : public Allocator {
   std::vector<int> formed_movable_;  // F of qp_.H
   std::vector<int> previous_movable_;  // F of the previous call
   std::uint64_t formed_id_ = 0;    // actuators_id of qp_.H (0: none)
-  double scale_ = 1.0;             // s
+  Eigen::VectorXd column_scale_;   // k: S, √K_jj
   Eigen::VectorXd u_;              // n, the answer
   Eigen::VectorXd residual_;       // m, τ − B u_R, then τ − B u
   bool has_start_ = false;

@@ -36,7 +36,16 @@ class QpmadWlsAllocator final : public PeerWlsAllocator {
       factored_ = true;
       qp.x = x_;
       solution->iterations = static_cast<int>(solver_.getNumberOfInequalityIterations());
-      if (status == qpmad::Solver::OK) return PeerOutcome::kSolved;
+      if (status == qpmad::Solver::OK) {
+        // x is formed from the factor, a rounding off an active bound: qpmad's active set says
+        // which bound u_j is at, and the command is written as that bound.
+        solver_.getInequalityDual(dual_, active_, at_lower_);
+        for (Eigen::Index a = 0; a < active_.size(); ++a) {
+          const Eigen::Index j = static_cast<Eigen::Index>(active_[a]);
+          qp.at_bound[j] = at_lower_[a] ? -1 : 1;
+        }
+        return PeerOutcome::kSolved;
+      }
       solution->SetMessage("qpmad: iteration limit");
       return PeerOutcome::kIterationLimit;
     } catch (const std::exception& error) {
@@ -52,6 +61,9 @@ class QpmadWlsAllocator final : public PeerWlsAllocator {
   qpmad::SolverParameters parameters_;
   Eigen::MatrixXd factor_;
   Eigen::VectorXd x_;
+  Eigen::VectorXd dual_;  // the active bounds: their multipliers, indices, sides
+  Eigen::Matrix<qpmad::MatrixIndex, Eigen::Dynamic, 1> active_;
+  Eigen::Matrix<bool, Eigen::Dynamic, 1> at_lower_;
   bool factored_ = false;
 };
 

@@ -47,7 +47,15 @@ class QpoasesWlsAllocator final : public PeerWlsAllocator {
       initialised_ = result == qpOASES::SUCCESSFUL_RETURN;
       solution->iterations = static_cast<int>(recalculations);
       problem_->getPrimalSolution(qp.x.data());
-      if (result == qpOASES::SUCCESSFUL_RETURN) return PeerOutcome::kSolved;
+      if (result == qpOASES::SUCCESSFUL_RETURN) {
+        // x may sit a rounding off a bound in its working set: that bound is written exactly.
+        problem_->getBounds(bounds_);
+        for (int i = 0; i < qp.size; ++i) {
+          if (bounds_.getStatus(i) == qpOASES::ST_LOWER) qp.at_bound[i] = -1;
+          if (bounds_.getStatus(i) == qpOASES::ST_UPPER) qp.at_bound[i] = 1;
+        }
+        return PeerOutcome::kSolved;
+      }
       if (result == qpOASES::RET_MAX_NWSR_REACHED) {
         solution->SetMessage("qpoases: %d working-set recalculations", kWorkingSetRecalculations);
         return PeerOutcome::kIterationLimit;
@@ -63,6 +71,7 @@ class QpoasesWlsAllocator final : public PeerWlsAllocator {
   bool warm_;
   qpOASES::Options options_;
   std::unique_ptr<qpOASES::QProblemB> problem_;
+  qpOASES::Bounds bounds_;  // the working set of the last solve
   int size_ = 0;
   bool initialised_ = false;
 };
