@@ -54,7 +54,9 @@ target_link_libraries(ftalloc_peer_qpmad INTERFACE Eigen3::Eigen)
 file(GLOB ftalloc_qpoases_sources CONFIGURE_DEPENDS ${qpoases_SOURCE_DIR}/src/*.cpp)
 add_library(ftalloc_peer_qpoases STATIC ${ftalloc_qpoases_sources})
 target_include_directories(ftalloc_peer_qpoases SYSTEM PUBLIC ${qpoases_SOURCE_DIR}/include)
-target_compile_definitions(ftalloc_peer_qpoases PUBLIC __NO_COPYRIGHT__ LINUX)
+# __AVOID_LA_NAMING_CONFLICTS__: its BLAS/LAPACK stand-ins get qpOASES-own names, so that CSDP
+# (the reference library's LMI design) still links the real dgemm_, dpotrf_, ...
+target_compile_definitions(ftalloc_peer_qpoases PUBLIC __NO_COPYRIGHT__ LINUX __AVOID_LA_NAMING_CONFLICTS__)
 target_compile_options(ftalloc_peer_qpoases PRIVATE -w -O3 -finline-functions)
 set_target_properties(ftalloc_peer_qpoases PROPERTIES CXX_STANDARD 11 CXX_EXTENSIONS OFF)
 

@@ -10,6 +10,20 @@
 namespace ftalloc::peers {
 namespace {
 constexpr double kLargestWeight = std::numeric_limits<double>::max() * 0x1p-8;
+
+// γ(w_v,i τ_i)² at most DBL_MAX·2⁻⁵², as active-set-wls clamps it: beyond, τ_i is clamped there
+// (still ~1e140 past any reach). Returns the first clamped axis, −1 if none.
+int ClampUnrepresentableDemand(const EffectiveProblem& problem, Eigen::VectorXd& tau) {
+  constexpr double kLargestTerm = std::numeric_limits<double>::max() * 0x1p-52;
+  int first = -1;
+  for (Eigen::Index i = 0; i < tau.size(); ++i) {
+    const double weighted = problem.demand_weight[i] * tau[i];
+    if (!(problem.gamma * weighted * weighted > kLargestTerm)) continue;
+    first = first < 0 ? static_cast<int>(i) : first;
+    tau[i] = std::copysign(std::sqrt(kLargestTerm / problem.gamma) / problem.demand_weight[i], tau[i]);
+  }
+  return first;
+}
 }  // namespace
 
 void PeerWlsAllocator::FormBoxQp(const EffectiveProblem& problem) {
@@ -19,6 +33,8 @@ void PeerWlsAllocator::FormBoxQp(const EffectiveProblem& problem) {
   // Held actuators (removed, u̲ = ū, or d ≈ 0 as in active-set-wls) stay at u_p clamped into the box.
   movable_.clear();
   residual_ = problem.tau;
+  clamped_axis_ = ClampUnrepresentableDemand(problem, residual_);
+  if (clamped_axis_ >= 0) clamped_demand_ = residual_[clamped_axis_];
   for (int j = 0; j < n; ++j) {
     // W_j = 1/d_j must leave room in double for K_jj = W_j + γ Σ_i w_v,i² b_ij². An actuator
     // whose WLS move from u_p, d_j|B_jᵀλ| ≤ d_j Σ_i |b_ij| γ w_v,i² axis_force_scale_i, is below
@@ -125,6 +141,10 @@ Status PeerWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* s
     return Status::kMaxIterations;
   }
   WriteMultipliers(problem, solution);
+  if (clamped_axis_ >= 0) {
+    solution->diagnostics.clamped_demand_axis = clamped_axis_;
+    solution->diagnostics.clamped_demand = clamped_demand_;
+  }
   return DemandMet(problem, u_, traits_.demand_tolerance) ? Status::kExact : Status::kBestEffort;
 }
 

@@ -57,6 +57,8 @@ class PeerWlsAllocator : public Allocator {
   Eigen::VectorXd column_scale_;   // k: S, √K_jj
   Eigen::VectorXd u_;              // n, the answer
   Eigen::VectorXd residual_;       // m, τ − B u_R, then τ − B u
+  int clamped_axis_ = -1;          // the first axis whose τ was clamped (γ(w_v τ)² overflows), −1 none
+  double clamped_demand_ = 0.0;    // ... to this τ
   bool has_start_ = false;
 };
 
