@@ -347,9 +347,13 @@ def peer_allocators(build):
     writes into the build; empty otherwise. The gate covers ftalloc's own allocators only."""
     try:
         with open(os.path.join(build, "peers", "peer_allocators.txt")) as f:
-            return {line.strip() for line in f if line.strip()}
+            names = {line.strip() for line in f if line.strip()}
     except FileNotFoundError:
         return set()
+    bad = [n for n in names if not re.fullmatch(r"[a-z0-9-]+", n)]
+    if bad:
+        raise GateError(f"{build}/peers/peer_allocators.txt: not an allocator name: {bad[0]!r}")
+    return names
 
 
 def allocator_of(key):
@@ -370,7 +374,8 @@ def measure(build, cpu=1, latency=True, callgrind=True, latency_args=()):
     latency_args = list(latency_args)
     if peers and not any(a.startswith("--benchmark_filter=") for a in latency_args):
         # Google Benchmark's negative filter: the peers are not timed at all.
-        latency_args.append("--benchmark_filter=-^(" + "|".join(sorted(map(re.escape, peers))) + ")/")
+        # (Names are [a-z0-9-]: Google Benchmark's regex rejects Python's escape of "-".)
+        latency_args.append("--benchmark_filter=-^(" + "|".join(sorted(peers)) + ")/")
     if latency:
         run, where = run_latency(build, cpu, latency_args)
     else:
