@@ -1,8 +1,11 @@
 // OSQP (Stellato et al.: ADMM with a factored KKT system, then solution polishing) on the WLS
-// box QP with A = I. Approximate: it stops at ‖residuals‖ ≤ kOsqpTolerance (absolute and
-// relative, on the scaled QP), then polishes on the active set it guessed; the traits' epsilon
-// says so. Set up once per size k; P is updated (and KKT refactored) when H changes. The warm
-// variant starts ADMM from the previous x, y; the cold one from 0.
+// box QP with A = I, in u_F itself (FormUnscaled). Approximate: it stops at ‖residuals‖ ≤
+// kOsqpTolerance (absolute and relative, after its own scaling), then polishes on the active set
+// it guessed; the traits' epsilon says so. Set up once per size k; P is updated (and KKT
+// refactored) when H changes. The warm variant starts ADMM from the previous x, y; the cold one
+// from 0.
+#include <algorithm>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -41,12 +44,21 @@ class OsqpWlsAllocator final : public PeerWlsAllocator {
     return traits;
   }
 
-  // The upper triangle of H, column by column (OSQP's CSC form of P).
-  void PackUpper(const BoxQp& qp) {
-    upper_values_.clear();
-    for (int j = 0; j < qp.size; ++j) {
-      for (int i = 0; i <= j; ++i) upper_values_.push_back(qp.H(i, j));
+  // OSQP takes the QP in u_F itself, K/s with s = max K_jj (its own Ruiz scaling does the rest;
+  // on the Jacobi-scaled y it stopped at its iteration cap on the vehicles' boundary demands):
+  // P = S H S / s, q = S f / s, bounds S⁻¹(S u̲) — the answer goes back as y = S x.
+  void FormUnscaled(const BoxQp& qp) {
+    const Eigen::VectorXd& S = qp.scale;
+    const double s = std::max(S.cwiseAbs2().maxCoeff(), std::numeric_limits<double>::min());
+    if (!qp.same_hessian || upper_values_.empty()) {
+      upper_values_.clear();
+      for (int j = 0; j < qp.size; ++j) {
+        for (int i = 0; i <= j; ++i) upper_values_.push_back(qp.H(i, j) * (S[i] / s) * S[j]);
+      }
     }
+    q_ = qp.f.cwiseProduct(S) / s;
+    lower_ = qp.lower.cwiseQuotient(S);
+    upper_ = qp.upper.cwiseQuotient(S);
   }
 
   bool Setup(const BoxQp& qp) {
@@ -63,7 +75,6 @@ class OsqpWlsAllocator final : public PeerWlsAllocator {
     identity_values_.assign(static_cast<std::size_t>(k), 1.0);
     for (int j = 0; j <= k; ++j) identity_starts_[static_cast<std::size_t>(j)] = j;
     for (int j = 0; j < k; ++j) identity_rows_[static_cast<std::size_t>(j)] = j;
-    PackUpper(qp);
     OSQPCscMatrix P{}, A{};
     P.m = P.n = k;
     P.p = column_starts_.data();
@@ -79,13 +90,14 @@ class OsqpWlsAllocator final : public PeerWlsAllocator {
     A.nz = -1;
     if (solver_ != nullptr) osqp_cleanup(solver_);
     solver_ = nullptr;
-    const OSQPInt flag = osqp_setup(&solver_, &P, qp.f.data(), &A, qp.lower.data(), qp.upper.data(), k, k, &settings_);
+    const OSQPInt flag = osqp_setup(&solver_, &P, q_.data(), &A, lower_.data(), upper_.data(), k, k, &settings_);
     size_ = flag == 0 ? k : 0;
     return flag == 0;
   }
 
   PeerOutcome SolveBox(BoxQp& qp, Solution* solution) noexcept override {
     try {
+      FormUnscaled(qp);
       if (solver_ == nullptr || size_ != qp.size) {
         if (!Setup(qp)) {
           solution->SetMessage("osqp: setup failed");
@@ -93,11 +105,10 @@ class OsqpWlsAllocator final : public PeerWlsAllocator {
         }
       } else {
         if (!qp.same_hessian) {
-          PackUpper(qp);
           osqp_update_data_mat(solver_, upper_values_.data(), nullptr, static_cast<OSQPInt>(upper_values_.size()),
                                nullptr, nullptr, 0);
         }
-        osqp_update_data_vec(solver_, qp.f.data(), qp.lower.data(), qp.upper.data());
+        osqp_update_data_vec(solver_, q_.data(), lower_.data(), upper_.data());
         if (!warm_ || !has_start() || !qp.same_free_set) osqp_cold_start(solver_);
       }
       osqp_solve(solver_);
@@ -107,7 +118,7 @@ class OsqpWlsAllocator final : public PeerWlsAllocator {
     }
     const OSQPInfo& info = *solver_->info;
     solution->iterations = static_cast<int>(info.iter);
-    for (int a = 0; a < qp.size; ++a) qp.x[a] = solver_->solution->x[a];
+    for (int a = 0; a < qp.size; ++a) qp.x[a] = solver_->solution->x[a] * qp.scale[a];
     if (info.status_val == OSQP_SOLVED) {
       if (info.status_polish != 1) {
         solution->SetMessage("osqp: solved to eps %g, polish not kept", kOsqpTolerance);
@@ -137,6 +148,7 @@ class OsqpWlsAllocator final : public PeerWlsAllocator {
   int size_ = 0;
   std::vector<OSQPInt> column_starts_, row_indices_, identity_starts_, identity_rows_;
   std::vector<OSQPFloat> upper_values_, identity_values_;
+  Eigen::VectorXd q_, lower_, upper_;  // k, of the QP in u_F
 };
 
 }  // namespace

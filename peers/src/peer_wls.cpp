@@ -64,10 +64,10 @@ void PeerWlsAllocator::FormBoxQp(const EffectiveProblem& problem) {
         qp_.H(a, b) = entry;
       }
     }
-    column_scale_ = qp_.H.diagonal().cwiseSqrt();
+    qp_.scale = qp_.H.diagonal().cwiseSqrt();
     for (int a = 0; a < k; ++a) {
       for (int b = 0; b <= a; ++b) {
-        qp_.H(a, b) = a == b ? 1.0 : qp_.H(a, b) / column_scale_[a] / column_scale_[b];
+        qp_.H(a, b) = a == b ? 1.0 : qp_.H(a, b) / qp_.scale[a] / qp_.scale[b];
         qp_.H(b, a) = qp_.H(a, b);
       }
     }
@@ -83,7 +83,7 @@ void PeerWlsAllocator::FormBoxQp(const EffectiveProblem& problem) {
   const Eigen::VectorXd weighted_residual = residual_.cwiseQuotient(c);  // γW_v²(τ − B_R u_R)
   for (int a = 0; a < k; ++a) {
     const int j = movable_[a];
-    const double scale = column_scale_[a];
+    const double scale = qp_.scale[a];
     // (W_j/S_j) u_p,j with W_j/S_j ≤ √W_j: no overflow where W_j is large.
     qp_.f[a] = -(problem.preferred[j] * (1.0 / d[j] / scale) + problem.B.col(j).dot(weighted_residual) / scale);
     qp_.lower[a] = problem.lower[j] * scale;
@@ -131,7 +131,7 @@ Status PeerWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* s
     const signed char side = qp_.at_bound[a];
     u_[j] = side < 0   ? problem.lower[j]
             : side > 0 ? problem.upper[j]
-                       : std::clamp(qp_.x[a] / column_scale_[a], problem.lower[j], problem.upper[j]);
+                       : std::clamp(qp_.x[a] / qp_.scale[a], problem.lower[j], problem.upper[j]);
   }
   solution->u = u_;
   if (!u_.allFinite()) return Status::kNumericalFailure;  // allocate() falls back to u_p and says so

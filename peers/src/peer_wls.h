@@ -20,6 +20,7 @@ struct BoxQp {
   Eigen::MatrixXd H;                      // k×k, symmetric, column-major
   Eigen::VectorXd f, lower, upper;        // k
   Eigen::VectorXd x;                      // k: the peer's answer y
+  Eigen::VectorXd scale;                  // k: S (u_F = S⁻¹y), for a peer that prefers u_F itself
   // k: the bound the peer's working set holds y_a at (−1 lower, +1 upper, 0 none), so that the
   // command is written as that bound exactly rather than as the peer's rounding of it.
   Eigen::Matrix<signed char, Eigen::Dynamic, 1> at_bound;
@@ -54,7 +55,6 @@ class PeerWlsAllocator : public Allocator {
   std::vector<int> formed_movable_;  // F of qp_.H
   std::vector<int> previous_movable_;  // F of the previous call
   std::uint64_t formed_id_ = 0;    // actuators_id of qp_.H (0: none)
-  Eigen::VectorXd column_scale_;   // k: S, √K_jj
   Eigen::VectorXd u_;              // n, the answer
   Eigen::VectorXd residual_;       // m, τ − B u_R, then τ − B u
   int clamped_axis_ = -1;          // the first axis whose τ was clamped (γ(w_v τ)² overflows), −1 none
