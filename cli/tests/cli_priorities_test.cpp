@@ -150,6 +150,7 @@ TEST(CliPriorities, CompareRunsTheLibraryHexarotorWithPriorities) {
 
 TEST(CliPriorities, ACampaignWithOtherPrioritiesIsAnotherCampaign) {
   const std::string path = TempPath("campaign.jsonl");
+  std::remove(path.c_str());  // a file of an earlier build under a reused pid would be refused
   const std::string campaign = "campaign --vehicle " + Vehicle("library/quadrotor_x") +
                                " --cases 6 --allocators prioritized-allocation,active-set-sls --output " + path;
   ASSERT_EQ(Ftalloc(campaign).exit_code, 0);
