@@ -29,7 +29,8 @@ CampaignRecordFacts FactsOf(const nlohmann::json& record, int allocator);
 
 class CampaignSummary {
  public:
-  explicit CampaignSummary(std::vector<std::string> allocators = {});
+  CampaignSummary() = default;
+  explicit CampaignSummary(std::vector<std::string> allocators);
   void Add(const CampaignRecordFacts& facts);
   std::int64_t records() const { return records_; }
   std::int64_t bound_violations() const { return bound_violations_; }

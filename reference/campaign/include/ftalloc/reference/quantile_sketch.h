@@ -11,7 +11,8 @@ namespace ftalloc::reference {
 
 class QuantileSketch {
  public:
-  explicit QuantileSketch(double relative_accuracy = 0.005);
+  QuantileSketch() : QuantileSketch(0.005) {}
+  explicit QuantileSketch(double relative_accuracy);
 
   // x ≥ 0 (a negative or NaN x is counted as 0; values below 1e-300 are 0).
   void Add(double x);
