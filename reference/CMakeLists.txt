@@ -35,6 +35,7 @@ add_library(ftalloc_reference
   evaluation/accuracy_study.cpp
   evaluation/all_allocators.cpp
   evaluation/comparison.cpp
+  evaluation/allocator_footprint.cpp
   evaluation/fault_margins.cpp
   evaluation/least_miss.cpp
   evaluation/paper_claims.cpp

@@ -84,16 +84,17 @@ class Allocator {
   // Runs DoAllocate on the built problem and completes `solution` (removed actuators' commands,
   // the non-finite fallback, τ_achieved).
   Status Solve(Solution* solution) noexcept;
-  // Validates candidate_ whole and, if it passes, builds it and makes it the vehicle; else
-  // puts candidate_ back to the vehicle.
-  bool AdoptCandidate(Solution* solution) noexcept;
-  Status Cycle(Solution* solution) noexcept;  // the demand in candidate_: validate, update, solve
+  // The per-cycle demand's checks: a vehicle, sizes, rate limits given iff the vehicle has them,
+  // finite. Sets the message and status kInvalidInput when it refuses.
+  bool AcceptsDemand(const Eigen::VectorXd& tau, const Eigen::VectorXd* previous_command,
+                     Solution* solution) const noexcept;
+  // One accepted demand: update the built problem's demand side and solve.
+  Status Cycle(const Eigen::VectorXd& tau, const Eigen::VectorXd& previous_command, Solution* solution) noexcept;
 
+  // The problem as built: the per-cycle interface's vehicle lives in its stored inputs.
   EffectiveProblemBuilder builder_;
-  // The per-cycle interface's vehicle (its τ the last accepted demand) and the copy a change
-  // is validated on; has_vehicle_ is false until set_vehicle and after allocate(Problem)
-  // builds another problem.
-  Problem vehicle_, candidate_;
+  // Whether builder_ holds a vehicle the per-cycle calls may change and solve: false until
+  // set_vehicle and after allocate(Problem) builds another problem.
   bool has_vehicle_ = false;
 };
 

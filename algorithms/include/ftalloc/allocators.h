@@ -25,6 +25,9 @@ constexpr double DemandTolerance(double requested) {
 // Whether an allocator keeps its working set, iterate and factor between calls.
 enum class WarmStart { kCold, kWarm };
 
+// BoxActiveSetOptions::factor_cache_entries' default.
+inline constexpr int kDefaultFactorCacheEntries = 8;
+
 struct BoxActiveSetOptions {
   // Working-set changes before giving up with kMaxIterations (the best feasible iterate is
   // returned). Each change adds or drops one bound, so 2n + 10 covers every non-cycling path
@@ -65,9 +68,12 @@ struct BoxActiveSetOptions {
   // (τ far out of reach) cancels more than 2¹⁶ of their range. SLS's stage 1 turns it off: its
   // answer only sets τ*, which the closest-attainable polish makes exact.
   bool refine_free_commands = true;
-  // WLS: keep the factors of the free sets met while B, d and c stay the same (WlsFactorCache),
-  // in this Solve() or a later one; the answers are the same bits either way.
-  bool cache_factors = true;
+  // WLS: how many factors of the free sets met to keep while B, d and c stay the same
+  // (WlsFactorCache), for this Solve() or a later one; the answers are the same bits either way.
+  // Rounded down to a power of two; 0 or 1: none. Each costs ≈ 330 bytes in double, 170 in
+  // float, allocated when the workspace is sized. The default suits a flight controller's RAM;
+  // the benchmark's factor-cache rows show what more entries buy (bench/README, "Footprint").
+  int factor_cache_entries = kDefaultFactorCacheEntries;
   // WLS from a cold start: after the first (unconstrained) subproblem, hold every actuator it puts
   // beyond a bound at that bound at once, instead of one bound per step. Off in float.
   bool hold_violators_at_start = true;

@@ -10,8 +10,9 @@ namespace ftalloc {
 
 class EffectiveProblemBuilder {
  public:
-  // Fills `effective()` from `problem`, which must have passed ValidateProblem(). Allocates
-  // only when the dimensions differ from the previous call.
+  // Fills `effective()` from `problem`, which must have passed ValidateProblem() (its τ may be
+  // empty: then 0 until UpdateDemand()). Allocates only when the dimensions differ from the
+  // previous call.
   void Build(const Problem& problem);
 
   // True when everything but the demand and the previous command — B, bounds, preferred,
@@ -19,10 +20,25 @@ class EffectiveProblemBuilder {
   // Build(), value for value (NaN never equals): then the problem keeps its actuators_id and
   // UpdateDemand() is all a new cycle needs, the control-loop case of a fixed vehicle.
   bool SameActuators(const Problem& problem) const;
-  // Refreshes what depends on τ after a Build() with SameActuators(problem): τ less the stuck
-  // actuators' force, the force scale — O(m) — and, with rate limits, the bounds from the
-  // previous command (the rate box ∩ the position box, Problem::rate_limit), O(n).
-  void UpdateDemand(const Problem& problem);
+  // Refreshes what depends on τ after a Build(): τ less the stuck actuators' force, the force
+  // scale — O(m) — and, with rate limits, the bounds from the previous command (the rate box ∩
+  // the position box, Problem::rate_limit), O(n). τ: m entries; previous_command: n entries
+  // when the built problem has rate limits, else unread. Both validated finite.
+  void UpdateDemand(const Eigen::VectorXd& tau, const Eigen::VectorXd& previous_command);
+  // The same from a problem with SameActuators(problem).
+  void UpdateDemand(const Problem& problem) { UpdateDemand(problem.tau, problem.previous_command); }
+
+  // The per-cycle changes (Allocator::set_effectiveness, set_health): replace one input of the
+  // last Build() — B (m×n, finite) or the health (n entries, validated against the bounds) —
+  // and rebuild the actuators' side under a new actuators_id, without allocating. The demand
+  // side waits for the next UpdateDemand().
+  void ReplaceEffectiveness(const Eigen::MatrixXd& B);
+  void ReplaceHealth(const std::vector<ActuatorHealth>& health);
+
+  // The last Build()'s bounds and whether it had rate limits, as given (before faults).
+  const Eigen::VectorXd& input_lower() const { return input_lower_; }
+  const Eigen::VectorXd& input_upper() const { return input_upper_; }
+  bool has_rate_limits() const { return input_has_rate_limits_; }
 
   const EffectiveProblem& effective() const { return effective_; }
   // n: the position box after faults (range · bounds), before the rate box; [0, 0] if removed.
@@ -36,19 +52,22 @@ class EffectiveProblemBuilder {
   const Eigen::VectorXd& removed_command() const { return removed_command_; }
 
  private:
-  void ApplyRateBox(const Problem& problem);
+  void StoreInputs(const Problem& problem);
+  void BuildActuators();
+  void ApplyRateBox(const Eigen::VectorXd& previous_command);
 
   EffectiveProblem effective_;
   Eigen::MatrixXd model_B_;
   Eigen::VectorXd position_lower_, position_upper_;  // n, range · bounds
   Eigen::VectorXd removed_command_;
-  // The last Build()'s input on the actuators' side, for SameActuators().
+  // The last Build()'s input (with the per-cycle changes since), for SameActuators() and the
+  // rebuilds.
   Eigen::MatrixXd input_B_;
   Eigen::VectorXd input_lower_, input_upper_, input_preferred_, input_actuator_weight_;
   std::vector<ActuatorHealth> input_health_;
   FaultModel input_fault_model_ = FaultModel::kEffectivenessAware;
   Eigen::VectorXd input_rate_limit_;  // n; meaningful when input_has_rate_limits_
-  Eigen::VectorXd input_demand_weight_;  // m; meaningful unless input_demand_weight_one_
+  Eigen::VectorXd input_demand_weight_;  // m; ones where W_v was left out
   double input_gamma_ = 0.0;
   bool input_has_rate_limits_ = false;
   double input_cycle_time_ = 0.0;

@@ -1,6 +1,8 @@
 // Checks a Problem before any allocator sees it. Never allocates, never throws.
 #pragma once
 
+#include <vector>
+
 #include "ftalloc/problem.h"
 #include "ftalloc/status.h"
 
@@ -18,5 +20,15 @@ bool ValidateProblem(const Problem& problem, Solution* solution) noexcept;
 // with rate limits, previous_command — only:
 // enough for a problem whose other fields equal those of one that passed ValidateProblem.
 bool ValidateDemand(const Problem& problem, Solution* solution) noexcept;
+
+// The per-cycle interface's checks (Allocator::set_vehicle …): a vehicle is a Problem whose τ
+// may be empty; B and health alone, for a vehicle that passed (sizes checked by the caller);
+// a cycle's τ and, with rate limits, u(k−1), finite (sizes checked by the caller).
+bool ValidateVehicle(const Problem& vehicle, Solution* solution) noexcept;
+bool ValidateEffectiveness(const Eigen::MatrixXd& B, Solution* solution) noexcept;
+bool ValidateHealth(const std::vector<ActuatorHealth>& health, const Eigen::VectorXd& lower,
+                    const Eigen::VectorXd& upper, Solution* solution) noexcept;
+bool ValidateCycleDemand(const Eigen::VectorXd& tau, const Eigen::VectorXd* previous_command,
+                         Solution* solution) noexcept;
 
 }  // namespace ftalloc

@@ -41,11 +41,12 @@ void BasicBoxActiveSet<Scalar>::ResizeWorkspace(int axes, int actuators) {
   problem_.set = false;
   factor_.free.setConstant(actuators, false);  // read by ScanFreeSet even before a factor exists
   factor_.valid = false;
-  factor_cache_.Clear();
+  factor_cache_.Reserve(options_.factor_cache_entries);
   if (options_.polish_effort) {
     if (!polish_) {
       BoxActiveSetOptions polish_options = options_;
       polish_options.polish_effort = false;  // it solves MIN-NORM, which has no polish
+      polish_options.factor_cache_entries = 0;  // nor kept factors (QR per free set)
       polish_ = std::make_unique<BasicBoxActiveSet>(polish_options);
     }
     polish_->Resize(axes, actuators);

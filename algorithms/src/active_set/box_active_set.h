@@ -96,7 +96,7 @@ class BasicBoxActiveSet {
     factor_.valid = false;
     factor_cache_.Clear();
   }
-  // WLS: the factors kept (cache_factors), for tests.
+  // WLS: the factors kept (factor_cache_entries), for tests.
   int kept_factors() const { return factor_cache_.size(); }
   void set_max_iterations(int max_iterations) {
     options_.max_iterations = max_iterations;
@@ -281,8 +281,7 @@ class BasicBoxActiveSet {
   bool last_cycled_ = false, resume_cycling_ = false;
   // WLS: the MIN-NORM solver of the effort polish (polish_effort), sized with this one.
   std::unique_ptr<BasicBoxActiveSet> polish_;
-  // WLS factors of earlier free sets of the same B, d, c (≈20 KB in double): last, so that the
-  // members every solve touches stay together.
+  // WLS factors of earlier free sets of the same B, d, c (their storage on the heap).
   WlsFactorCache<Scalar> factor_cache_;
 };
 

@@ -27,7 +27,7 @@ bool BasicBoxActiveSet<Scalar>::SolveSubproblem(const Problem& p) {
   if (!free.same_as_factor) {
     for (Eigen::Index j = 0; j < p.B.cols(); ++j) factor_.free[j] = p.state[j] == BoundState::kFree;
     factor_.valid = false;
-    cacheable = !p.equality && options_.cache_factors && WlsFactorCache<Scalar>::IsCacheable(p.B.cols());
+    cacheable = !p.equality && factor_cache_.IsCacheable(p.B.cols());
     if (cacheable) FindKeptFactor(free.mask);
   }
   if (!factor_.valid) FactorSubproblem(p, free, primal, cacheable);

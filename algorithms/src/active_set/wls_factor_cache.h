@@ -2,14 +2,16 @@
 // per free set: S = Γ⁻¹ + B_F D_F B_Fᵀ (m×m) or the primal H_FF = D_F⁻¹ + B_FᵀΓB_F (|F|×|F|).
 // Both depend only on B, the weights and F (not τ, u_p, bounds), so a found factor is the same
 // bits as a new one; the owner (BasicBoxActiveSet::Solve()) clears it when B, d or c change.
-// Fixed storage, no heap; two-way set-associative on the hashed free-set mask (a lookup compares
-// two keys). 256 entries (≈ 89 KB double): random demands on a fixed (6,8) B end on ~115 free
-// sets. Clear() starts a new generation. Masks are 64-bit: > 64 actuators are not cached.
+// Two-way set-associative on the hashed free-set mask (a lookup compares two keys). Its entries
+// (BoxActiveSetOptions::factor_cache_entries, ≈ 330 B each in double) are allocated by
+// Reserve(), never while solving. Clear() starts a new generation. Masks are 64-bit: > 64
+// actuators are not cached.
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
+#include <bit>
 #include <cstdint>
+#include <vector>
 
 #include "scalar_types.h"
 #include "small_cholesky.h"
@@ -21,9 +23,7 @@ class WlsFactorCache {
  public:
   using AxisMatrix = typename ScalarTypes<Scalar>::AxisMatrix;
 
-  static constexpr int kCapacity = 256;
   static constexpr int kWays = 2;
-  static constexpr int kSets = kCapacity / kWays;
   static constexpr int kMaxActuators = 64;
 
   // One factored subproblem, with what the active set derived from the factor.
@@ -36,56 +36,80 @@ class WlsFactorCache {
     SmallCholesky<AxisMatrix> cholesky;
   };
 
-  static bool IsCacheable(Eigen::Index actuators) { return actuators <= kMaxActuators; }
+  // The capacity `entries` asks for: the power of two at or below it, 0 below two.
+  static int CapacityFor(int entries) { return entries < kWays ? 0 : static_cast<int>(std::bit_floor(unsigned(entries))); }
+
+  // Holds CapacityFor(entries) factors from now on, all forgotten; allocates only when that
+  // capacity changes.
+  void Reserve(int entries) {
+    const int capacity = CapacityFor(entries);
+    if (capacity != capacity_) {
+      capacity_ = capacity;
+      entries_.assign(capacity, Entry{});
+      older_way_.assign(capacity / kWays, 0);
+      set_shift_ = capacity > kWays ? 64 - std::countr_zero(unsigned(capacity / kWays)) : 64;
+    }
+    Clear();
+  }
+  int capacity() const { return capacity_; }
+  bool IsCacheable(Eigen::Index actuators) const { return capacity_ > 0 && actuators <= kMaxActuators; }
 
   // Forgets every factor: the owner calls it whenever B, d or c change (compared bit for bit).
   void Clear() {
     count_ = 0;
     if (++generation_ != 0) return;
-    generation_of_.fill(0);  // wrapped after 2³² clears: 0 is "never filled", start again at 1
+    for (Entry& entry : entries_) entry.generation = 0;  // wrapped after 2³² clears: 0 is "never filled"
     generation_ = 1;
   }
 
   // The factor of free set `free_set` (bit j: actuator j free), or nullptr.
   const Factor* Find(std::uint64_t free_set) const {
+    if (capacity_ == 0) return nullptr;
     const int first = kWays * Set(free_set);
-    for (int entry = first; entry < first + kWays; ++entry) {
-      if (generation_of_[entry] == generation_ && free_sets_[entry] == free_set) return &factors_[entry];
+    for (int k = first; k < first + kWays; ++k) {
+      if (entries_[k].generation == generation_ && entries_[k].free_set == free_set) return &entries_[k].factor;
     }
     return nullptr;
   }
 
   // The entry for free set `free_set`'s new factor (an empty one of its set, else the older of
-  // the two); the caller fills it. `free_set` must not be kept already (Find() missed it).
+  // the two); the caller fills it. `free_set` must not be kept already (Find() missed it), and
+  // the capacity must not be 0 (IsCacheable()).
   Factor& Add(std::uint64_t free_set) {
     const int set = Set(free_set);
     int way = older_way_[set];
     for (int w = kWays - 1; w >= 0; --w) {
-      if (generation_of_[kWays * set + w] != generation_) way = w;  // an empty one first
+      if (entries_[kWays * set + w].generation != generation_) way = w;  // an empty one first
     }
-    const int entry = kWays * set + way;
-    if (generation_of_[entry] != generation_) ++count_;
+    Entry& entry = entries_[kWays * set + way];
+    if (entry.generation != generation_) ++count_;
     older_way_[set] = static_cast<std::uint8_t>((way + 1) % kWays);
-    free_sets_[entry] = free_set;
-    generation_of_[entry] = generation_;
-    return factors_[entry];
+    entry.free_set = free_set;
+    entry.generation = generation_;
+    return entry.factor;
   }
 
   int size() const { return count_; }  // entries of this generation
 
  private:
-  // Fibonacci hashing of the mask onto the kSets = 32 sets (its top 5 bits).
-  static int Set(std::uint64_t free_set) {
-    static_assert(kSets == 128, "Set() takes the top 7 bits of the product");
-    return static_cast<int>((free_set * 0x9E3779B97F4A7C15ull) >> 57);
+  struct Entry {
+    std::uint64_t free_set = 0;
+    std::uint32_t generation = 0;  // 0: never filled
+    Factor factor;
+  };
+
+  // Fibonacci hashing of the mask onto the capacity / 2 sets (the product's top bits).
+  int Set(std::uint64_t free_set) const {
+    if (set_shift_ == 64) return 0;
+    return static_cast<int>((free_set * 0x9E3779B97F4A7C15ull) >> set_shift_);
   }
 
-  std::array<std::uint64_t, kCapacity> free_sets_{};
-  std::array<std::uint32_t, kCapacity> generation_of_{};  // 0: never filled
-  std::array<std::uint8_t, kSets> older_way_{};
+  std::vector<Entry> entries_;
+  std::vector<std::uint8_t> older_way_;  // per set
+  int capacity_ = 0;
+  int set_shift_ = 64;
   std::uint32_t generation_ = 1;
   int count_ = 0;
-  std::array<Factor, kCapacity> factors_{};
 };
 
 }  // namespace ftalloc

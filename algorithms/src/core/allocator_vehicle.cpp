@@ -1,4 +1,6 @@
 // Allocator's per-cycle interface: the vehicle set once, changes announced, a demand per cycle.
+// The vehicle lives in the builder (its stored inputs); each call validates what it is given
+// before it touches them, so that a rejected call changes nothing.
 #include <new>
 
 #include "ftalloc/allocator.h"
@@ -27,66 +29,13 @@ void StartCall(Solution* solution) {
 bool Allocator::set_vehicle(const Problem& vehicle, Solution* solution) noexcept {
   if (solution == nullptr) return false;
   StartCall(solution);
+  if (!ValidateVehicle(vehicle, solution)) return Reject(solution);
   try {
-    candidate_ = vehicle;  // set-up time: may allocate
-    if (candidate_.tau.size() == 0) candidate_.tau = Eigen::VectorXd::Zero(vehicle.axes());
-  } catch (const std::bad_alloc&) {
-    solution->SetMessage("out of memory while copying a %d×%d vehicle", vehicle.axes(), vehicle.actuators());
-    solution->status = Status::kNumericalFailure;
-    return false;
-  }
-  return AdoptCandidate(solution);
-}
-
-bool Allocator::set_effectiveness(const Eigen::MatrixXd& B, Solution* solution) noexcept {
-  if (solution == nullptr) return false;
-  StartCall(solution);
-  if (!has_vehicle_) return solution->SetMessage("B: no vehicle to change (call set_vehicle first)"), Reject(solution);
-  if (B.rows() != vehicle_.B.rows() || B.cols() != vehicle_.B.cols()) {
-    solution->SetMessage("B: %d×%d, the vehicle's is %d×%d", static_cast<int>(B.rows()), static_cast<int>(B.cols()),
-                         vehicle_.axes(), vehicle_.actuators());
-    return Reject(solution);
-  }
-  candidate_.B = B;  // same size: no allocation
-  return AdoptCandidate(solution);
-}
-
-bool Allocator::set_health(const std::vector<ActuatorHealth>& health, Solution* solution) noexcept {
-  if (solution == nullptr) return false;
-  StartCall(solution);
-  if (!has_vehicle_) return solution->SetMessage("health: no vehicle to change (call set_vehicle first)"), Reject(solution);
-  if (static_cast<int>(health.size()) != vehicle_.actuators()) {
-    solution->SetMessage("health: %d entries, the vehicle has %d actuators", static_cast<int>(health.size()),
-                         vehicle_.actuators());
-    return Reject(solution);
-  }
-  try {
-    candidate_.health = health;  // n entries: allocates only the first time
-  } catch (const std::bad_alloc&) {
-    solution->SetMessage("out of memory while copying the health of %d actuators", vehicle_.actuators());
-    solution->status = Status::kNumericalFailure;
-    candidate_.health = vehicle_.health;
-    return false;
-  }
-  return AdoptCandidate(solution);
-}
-
-bool Allocator::AdoptCandidate(Solution* solution) noexcept {
-  if (!ValidateProblem(candidate_, solution)) {
-    try {
-      if (has_vehicle_) candidate_ = vehicle_;  // allocates only after a vehicle of other sizes
-    } catch (const std::bad_alloc&) {
-      has_vehicle_ = false;  // cannot keep a copy to change: the next change needs set_vehicle
-    }
-    return Reject(solution);
-  }
-  try {
-    builder_.Build(candidate_);
-    vehicle_ = candidate_;  // allocates only when the sizes change
-  } catch (const std::bad_alloc&) {
-    solution->SetMessage("out of memory while preparing a %d×%d vehicle", candidate_.axes(), candidate_.actuators());
-    solution->status = Status::kNumericalFailure;
     has_vehicle_ = false;
+    builder_.Build(vehicle);  // set-up time: allocates when the sizes change
+  } catch (const std::bad_alloc&) {
+    solution->SetMessage("out of memory while preparing a %d×%d vehicle", vehicle.axes(), vehicle.actuators());
+    solution->status = Status::kNumericalFailure;
     return false;
   }
   has_vehicle_ = true;
@@ -94,62 +43,90 @@ bool Allocator::AdoptCandidate(Solution* solution) noexcept {
   return true;
 }
 
+bool Allocator::set_effectiveness(const Eigen::MatrixXd& B, Solution* solution) noexcept {
+  if (solution == nullptr) return false;
+  StartCall(solution);
+  if (!has_vehicle_) return solution->SetMessage("B: no vehicle to change (call set_vehicle first)"), Reject(solution);
+  const EffectiveProblem& vehicle = builder_.effective();
+  if (B.rows() != vehicle.axes() || B.cols() != vehicle.actuators()) {
+    solution->SetMessage("B: %d×%d, the vehicle's is %d×%d", static_cast<int>(B.rows()), static_cast<int>(B.cols()),
+                         vehicle.axes(), vehicle.actuators());
+    return Reject(solution);
+  }
+  if (!ValidateEffectiveness(B, solution)) return Reject(solution);
+  builder_.ReplaceEffectiveness(B);
+  solution->ClearMessage();
+  return true;
+}
+
+bool Allocator::set_health(const std::vector<ActuatorHealth>& health, Solution* solution) noexcept {
+  if (solution == nullptr) return false;
+  StartCall(solution);
+  if (!has_vehicle_) return solution->SetMessage("health: no vehicle to change (call set_vehicle first)"), Reject(solution);
+  const int actuators = builder_.effective().actuators();
+  if (static_cast<int>(health.size()) != actuators) {
+    solution->SetMessage("health: %d entries, the vehicle has %d actuators", static_cast<int>(health.size()), actuators);
+    return Reject(solution);
+  }
+  if (!ValidateHealth(health, builder_.input_lower(), builder_.input_upper(), solution)) return Reject(solution);
+  builder_.ReplaceHealth(health);
+  solution->ClearMessage();
+  return true;
+}
+
+bool Allocator::AcceptsDemand(const Eigen::VectorXd& tau, const Eigen::VectorXd* previous_command,
+                              Solution* solution) const noexcept {
+  if (!has_vehicle_) return solution->SetMessage("tau: no vehicle (call set_vehicle first)"), Reject(solution);
+  const EffectiveProblem& vehicle = builder_.effective();
+  if (tau.size() != vehicle.axes()) {
+    solution->SetMessage("tau: %d entries, the vehicle has %d axes", static_cast<int>(tau.size()), vehicle.axes());
+    return Reject(solution);
+  }
+  if (previous_command == nullptr && builder_.has_rate_limits()) {
+    solution->SetMessage("previous_command: required by the vehicle's rate limits (allocate(tau, previous_command))");
+    return Reject(solution);
+  }
+  if (previous_command != nullptr) {
+    if (!builder_.has_rate_limits()) {
+      solution->SetMessage("previous_command: the vehicle has no rate limits (allocate(tau) is the cycle)");
+      return Reject(solution);
+    }
+    if (previous_command->size() != vehicle.actuators()) {
+      solution->SetMessage("previous_command: %d entries, the vehicle has %d actuators",
+                           static_cast<int>(previous_command->size()), vehicle.actuators());
+      return Reject(solution);
+    }
+  }
+  return ValidateCycleDemand(tau, previous_command, solution) || Reject(solution);
+}
+
 Status Allocator::allocate(const Eigen::VectorXd& tau, Solution* solution) noexcept {
   if (solution == nullptr) return Status::kInvalidInput;
   StartCall(solution);
-  if (!has_vehicle_) return solution->SetMessage("tau: no vehicle (call set_vehicle first)"), Rejected(solution);
-  if (vehicle_.rate_limit.size() != 0) {
-    solution->SetMessage("previous_command: required by the vehicle's rate limits (allocate(tau, previous_command))");
-    return Rejected(solution);
-  }
-  if (tau.size() != vehicle_.tau.size()) {
-    solution->SetMessage("tau: %d entries, the vehicle has %d axes", static_cast<int>(tau.size()), vehicle_.axes());
-    return Rejected(solution);
-  }
-  candidate_.tau = tau;
-  return Cycle(solution);
+  if (!AcceptsDemand(tau, nullptr, solution)) return solution->status;
+  return Cycle(tau, tau, solution);  // without rate limits the previous command is not read
 }
 
 Status Allocator::allocate(const Eigen::VectorXd& tau, const Eigen::VectorXd& previous_command,
                            Solution* solution) noexcept {
   if (solution == nullptr) return Status::kInvalidInput;
   StartCall(solution);
-  if (!has_vehicle_) return solution->SetMessage("tau: no vehicle (call set_vehicle first)"), Rejected(solution);
-  if (tau.size() != vehicle_.tau.size()) {
-    solution->SetMessage("tau: %d entries, the vehicle has %d axes", static_cast<int>(tau.size()), vehicle_.axes());
-    return Rejected(solution);
-  }
-  if (vehicle_.rate_limit.size() == 0) {
-    solution->SetMessage("previous_command: the vehicle has no rate limits (allocate(tau) is the cycle)");
-    return Rejected(solution);
-  }
-  if (previous_command.size() != vehicle_.actuators()) {
-    solution->SetMessage("previous_command: %d entries, the vehicle has %d actuators",
-                         static_cast<int>(previous_command.size()), vehicle_.actuators());
-    return Rejected(solution);
-  }
-  candidate_.tau = tau;
-  candidate_.previous_command = previous_command;  // n, as the vehicle's: no allocation
-  return Cycle(solution);
+  if (!AcceptsDemand(tau, &previous_command, solution)) return solution->status;
+  return Cycle(tau, previous_command, solution);
 }
 
-Status Allocator::Cycle(Solution* solution) noexcept {
-  if (!ValidateDemand(candidate_, solution)) {
-    candidate_.tau = vehicle_.tau;  // same sizes: no allocation
-    candidate_.previous_command = vehicle_.previous_command;
-    return Rejected(solution);
-  }
+Status Allocator::Cycle(const Eigen::VectorXd& tau, const Eigen::VectorXd& previous_command,
+                        Solution* solution) noexcept {
+  const EffectiveProblem& vehicle = builder_.effective();
   try {
-    solution->u.resize(vehicle_.actuators());  // a Solution new to this allocator: sized once
-    solution->tau_achieved.resize(vehicle_.axes());
+    solution->u.resize(vehicle.actuators());  // a Solution new to this allocator: sized once
+    solution->tau_achieved.resize(vehicle.axes());
   } catch (const std::bad_alloc&) {
-    solution->SetMessage("out of memory while sizing a %d×%d solution", vehicle_.axes(), vehicle_.actuators());
+    solution->SetMessage("out of memory while sizing a %d×%d solution", vehicle.axes(), vehicle.actuators());
     solution->status = Status::kNumericalFailure;
     return solution->status;
   }
-  vehicle_.tau = candidate_.tau;
-  vehicle_.previous_command = candidate_.previous_command;
-  builder_.UpdateDemand(vehicle_);
+  builder_.UpdateDemand(tau, previous_command);
   return Solve(solution);
 }
 

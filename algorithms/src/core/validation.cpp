@@ -46,17 +46,32 @@ bool CheckPositive(const Eigen::VectorXd& v, const char* field, Solution* s) {
   return true;
 }
 
-bool CheckHealth(const Problem& p, Solution* s) {
-  const Eigen::Index n = p.B.cols();
-  if (p.health.empty()) return true;
-  if (static_cast<Eigen::Index>(p.health.size()) != n) {
-    s->SetMessage("health: has %zu entries, expected %ld (columns of B) or none", p.health.size(),
+bool CheckB(const Eigen::MatrixXd& B, Solution* s) {
+  if (internal::AllFinite(Eigen::Map<const Eigen::VectorXd>(B.data(), B.size()))) return true;
+  for (Eigen::Index j = 0; j < B.cols(); ++j) {
+    for (Eigen::Index i = 0; i < B.rows(); ++i) {
+      if (!std::isfinite(B(i, j))) {
+        s->SetMessage("B[%ld][%ld] = %g: not a finite number", static_cast<long>(i), static_cast<long>(j), B(i, j));
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+// health: empty, or n entries (n = lower.size(), the bounds already checked).
+bool CheckHealth(const std::vector<ActuatorHealth>& health, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                 Solution* s) {
+  const Eigen::Index n = lower.size();
+  if (health.empty()) return true;
+  if (static_cast<Eigen::Index>(health.size()) != n) {
+    s->SetMessage("health: has %zu entries, expected %ld (columns of B) or none", health.size(),
                   static_cast<long>(n));
     return false;
   }
   int failed = 0;
   for (Eigen::Index i = 0; i < n; ++i) {
-    const ActuatorHealth& h = p.health[static_cast<std::size_t>(i)];
+    const ActuatorHealth& h = health[static_cast<std::size_t>(i)];
     const long li = static_cast<long>(i);
     if (!std::isfinite(h.effectiveness) || h.effectiveness < 0.0 || h.effectiveness > 1.0) {
       s->SetMessage("health[%ld].effectiveness = %g: outside [0, 1]", li, h.effectiveness);
@@ -71,9 +86,8 @@ bool CheckHealth(const Problem& p, Solution* s) {
         s->SetMessage("health[%ld].stuck = %g: not a finite number", li, *h.stuck);
         return false;
       }
-      if (*h.stuck < p.lower[i] || *h.stuck > p.upper[i]) {
-        s->SetMessage("health[%ld].stuck = %g: outside [lower, upper] = [%g, %g]", li, *h.stuck,
-                      p.lower[i], p.upper[i]);
+      if (*h.stuck < lower[i] || *h.stuck > upper[i]) {
+        s->SetMessage("health[%ld].stuck = %g: outside [lower, upper] = [%g, %g]", li, *h.stuck, lower[i], upper[i]);
         return false;
       }
     }
@@ -127,17 +141,8 @@ bool CheckRateLimits(const Problem& p, Solution* s) {
   return CheckPreviousCommand(p, s);
 }
 
-}  // namespace
-
-bool ValidateDemand(const Problem& p, Solution* s) noexcept {
-  const Eigen::Index m = p.B.rows();
-  return CheckSize(p.tau, m, false, "tau", "rows of B", s) && CheckFinite(p.tau, "tau", s) &&
-         CheckSize(p.demand_weight, m, true, "demand_weights", "rows of B", s) &&
-         CheckFinite(p.demand_weight, "demand_weights", s) && CheckPositive(p.demand_weight, "demand_weights", s) &&
-         CheckGamma(p.gamma, s) && (!p.has_rate_limits() || CheckPreviousCommand(p, s));
-}
-
-bool ValidateProblem(const Problem& p, Solution* s) noexcept {
+// ValidateProblem, with τ optional when tau_optional (ValidateVehicle).
+bool ValidateFields(const Problem& p, bool tau_optional, Solution* s) {
   const Eigen::Index m = p.B.rows();
   const Eigen::Index n = p.B.cols();
   if (m == 0 || n == 0) {
@@ -150,16 +155,8 @@ bool ValidateProblem(const Problem& p, Solution* s) noexcept {
                   static_cast<long>(m), kMaxAxes);
     return false;
   }
-  for (Eigen::Index j = 0; j < n; ++j) {
-    for (Eigen::Index i = 0; i < m; ++i) {
-      if (!std::isfinite(p.B(i, j))) {
-        s->SetMessage("B[%ld][%ld] = %g: not a finite number", static_cast<long>(i),
-                      static_cast<long>(j), p.B(i, j));
-        return false;
-      }
-    }
-  }
-  if (!CheckSize(p.tau, m, false, "tau", "rows of B", s) || !CheckFinite(p.tau, "tau", s)) return false;
+  if (!CheckB(p.B, s)) return false;
+  if (!CheckSize(p.tau, m, tau_optional, "tau", "rows of B", s) || !CheckFinite(p.tau, "tau", s)) return false;
   if (!CheckSize(p.lower, n, false, "lower", "columns of B", s) || !CheckFinite(p.lower, "lower", s))
     return false;
   if (!CheckSize(p.upper, n, false, "upper", "columns of B", s) || !CheckFinite(p.upper, "upper", s))
@@ -182,7 +179,32 @@ bool ValidateProblem(const Problem& p, Solution* s) noexcept {
       !CheckFinite(p.demand_weight, "demand_weights", s) ||
       !CheckPositive(p.demand_weight, "demand_weights", s))
     return false;
-  return CheckGamma(p.gamma, s) && CheckHealth(p, s) && CheckRateLimits(p, s);
+  return CheckGamma(p.gamma, s) && CheckHealth(p.health, p.lower, p.upper, s) && CheckRateLimits(p, s);
+}
+
+}  // namespace
+
+bool ValidateProblem(const Problem& p, Solution* s) noexcept { return ValidateFields(p, false, s); }
+
+bool ValidateVehicle(const Problem& p, Solution* s) noexcept { return ValidateFields(p, true, s); }
+
+bool ValidateDemand(const Problem& p, Solution* s) noexcept {
+  const Eigen::Index m = p.B.rows();
+  return CheckSize(p.tau, m, false, "tau", "rows of B", s) && CheckFinite(p.tau, "tau", s) &&
+         CheckSize(p.demand_weight, m, true, "demand_weights", "rows of B", s) &&
+         CheckFinite(p.demand_weight, "demand_weights", s) && CheckPositive(p.demand_weight, "demand_weights", s) &&
+         CheckGamma(p.gamma, s) && (!p.has_rate_limits() || CheckPreviousCommand(p, s));
+}
+
+bool ValidateEffectiveness(const Eigen::MatrixXd& B, Solution* s) noexcept { return CheckB(B, s); }
+
+bool ValidateHealth(const std::vector<ActuatorHealth>& health, const Eigen::VectorXd& lower,
+                    const Eigen::VectorXd& upper, Solution* s) noexcept {
+  return CheckHealth(health, lower, upper, s);
+}
+
+bool ValidateCycleDemand(const Eigen::VectorXd& tau, const Eigen::VectorXd* previous_command, Solution* s) noexcept {
+  return CheckFinite(tau, "tau", s) && (previous_command == nullptr || CheckFinite(*previous_command, "previous_command", s));
 }
 
 }  // namespace ftalloc

@@ -17,9 +17,11 @@ BoxActiveSetOptions StageOneOptions(BoxActiveSetOptions options) {
   return options;
 }
 
-// Stage 2 is MIN-NORM, which never polishes (only WLS does): no polish solver to hold.
+// Stage 2 is MIN-NORM, which never polishes (only WLS does) and factors by QR: no polish
+// solver and no kept factors to hold.
 BoxActiveSetOptions StageTwoOptions(BoxActiveSetOptions options) {
   options.polish_effort = false;
+  options.factor_cache_entries = 0;
   return options;
 }
 

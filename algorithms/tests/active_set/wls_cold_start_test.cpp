@@ -14,7 +14,7 @@ using States = Eigen::Matrix<BoundState, Eigen::Dynamic, 1>;
 BoxActiveSetOptions ColdStart(bool hold_violators) {
   BoxActiveSetOptions options;
   options.hold_violators_at_start = hold_violators;
-  options.cache_factors = false;  // factorizations() then counts the subproblems
+  options.factor_cache_entries = 0;  // factorizations() then counts the subproblems
   return options;
 }
 

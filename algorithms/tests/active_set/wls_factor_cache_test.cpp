@@ -1,4 +1,4 @@
-// The WLS active set's kept factors (BoxActiveSetOptions::cache_factors, WlsFactorCache): a
+// The WLS active set's kept factors (BoxActiveSetOptions::factor_cache_entries, WlsFactorCache): a
 // free set met again is not factored again, and the answers are the same bits as without them —
 // cold and warm, in double and float — and a change of B, d or c forgets them.
 #include <gtest/gtest.h>
@@ -11,19 +11,21 @@ namespace {
 
 using namespace test;  // the WLS problems, demands and SameBits of wls_test_problems.h
 
+constexpr int kLargeCache = 256;  // more entries than free sets met, so that hits are many
+
 // One solver with kept factors, one without, run side by side from the same starts.
 template <typename Scalar>
 struct SideBySide {
-  BasicBoxActiveSet<Scalar> kept{WithCache(true)}, plain{WithCache(false)};
+  BasicBoxActiveSet<Scalar> kept, plain;
   VectorOf<Scalar> u_kept, u_plain;
   States state_kept, state_plain;
 
-  static BoxActiveSetOptions WithCache(bool on) {
+  static BoxActiveSetOptions WithCache(int entries) {
     BoxActiveSetOptions options = BoxActiveSetOptionsFor<Scalar>();
-    options.cache_factors = on;
+    options.factor_cache_entries = entries;
     return options;
   }
-  SideBySide(int m, int n) {
+  SideBySide(int m, int n, int entries = kLargeCache) : kept(WithCache(entries)), plain(WithCache(0)) {
     kept.Resize(m, n);
     plain.Resize(m, n);
   }
@@ -71,7 +73,7 @@ void ExpectColdAndWarmAnswersUnchanged(unsigned seed) {
         warm.SolveAndCompare(p, p.B * trajectory_u, name + " warm cycle " + std::to_string(k));
         if (testing::Test::HasFatalFailure()) return;
       }
-      EXPECT_LE(cold.kept.kept_factors(), WlsFactorCache<Scalar>::kCapacity);
+      EXPECT_LE(cold.kept.kept_factors(), kLargeCache);
       // The kept factors did the work: fewer factorizations than without them.
       EXPECT_LT(cold.kept.factorizations(), cold.plain.factorizations()) << name;
       EXPECT_LE(warm.kept.factorizations(), warm.plain.factorizations()) << name;
@@ -112,7 +114,7 @@ TEST(WlsFactorCache, AChangedMatrixOrWeightForgetsTheKeptFactors) {
   std::vector<Eigen::VectorXd> demands;
   for (int k = 0; k < 40; ++k) demands.push_back(RandomDemand(rng, original));
   for (int change = 0; change < 3; ++change) {
-    BasicBoxActiveSet<double> solver;  // cache_factors on, the default
+    BasicBoxActiveSet<double> solver;  // the default cache
     solver.Resize(6, 8);
     Eigen::VectorXd u;
     States state;
@@ -161,10 +163,36 @@ TEST(WlsFactorCache, MinNormKeepsNoFactor) {
   EXPECT_EQ(solver.kept_factors(), 0);
 }
 
+// The capacity is a power of two or nothing, and any capacity (one set of two included, where
+// every key lands in the same set) leaves the answers the same bits as none.
+TEST(WlsFactorCache, AnyCapacityGivesTheSameBitsAsNone) {
+  EXPECT_EQ(WlsFactorCache<double>::CapacityFor(-3), 0);
+  EXPECT_EQ(WlsFactorCache<double>::CapacityFor(1), 0);
+  EXPECT_EQ(WlsFactorCache<double>::CapacityFor(2), 2);
+  EXPECT_EQ(WlsFactorCache<double>::CapacityFor(13), 8);
+  WlsFactorCache<double> none;
+  none.Reserve(0);
+  EXPECT_FALSE(none.IsCacheable(8));
+  EXPECT_EQ(none.Find(5), nullptr);
+  test::Rng rng(14);
+  const WlsProblem<double> p = RandomWls<double>(rng, 6, 8, 1e3);
+  for (int entries : {2, 8, kDefaultFactorCacheEntries, 64}) {
+    SideBySide<double> pair(6, 8, entries);
+    for (int k = 0; k < 200; ++k) {
+      pair.ColdStart(p);
+      pair.SolveAndCompare(p, RandomDemand(rng, p), "capacity " + std::to_string(entries));
+      if (testing::Test::HasFatalFailure()) return;
+      ASSERT_LE(pair.kept.kept_factors(), WlsFactorCache<double>::CapacityFor(entries));
+    }
+    EXPECT_LT(pair.kept.factorizations(), pair.plain.factorizations()) << "capacity " << entries;
+  }
+}
+
 // The container itself: a kept factor is found under its own free set only; a set of two
 // entries keeps the newest two of the free sets hashed to it; Clear() forgets all.
 TEST(WlsFactorCache, FindsWhatWasAddedAndForgetsOnClear) {
   WlsFactorCache<double> cache;
+  cache.Reserve(kLargeCache);
   EXPECT_EQ(cache.Find(0b1011), nullptr);
   for (std::uint64_t free_set = 1; free_set <= 20; ++free_set) cache.Add(free_set).rank = static_cast<int>(free_set);
   int found = 0;
@@ -175,11 +203,11 @@ TEST(WlsFactorCache, FindsWhatWasAddedAndForgetsOnClear) {
     EXPECT_EQ(kept->rank, static_cast<int>(free_set)) << "another free set's factor";
   }
   EXPECT_EQ(found, cache.size());
-  EXPECT_GE(found, 14);  // 20 keys over 32 sets of two: only a set hit three times loses one
+  EXPECT_GE(found, 14);  // 20 keys over 128 sets of two: only a set hit three times loses one
   EXPECT_EQ(cache.Find(21), nullptr);
-  // Many keys: at most two per set are kept, the newest ones, and size() never passes 64.
+  // Many keys: at most two per set are kept, the newest ones, and size() never passes the capacity.
   for (std::uint64_t free_set = 100; free_set < 400; ++free_set) cache.Add(free_set).rank = static_cast<int>(free_set);
-  EXPECT_LE(cache.size(), WlsFactorCache<double>::kCapacity);
+  EXPECT_LE(cache.size(), kLargeCache);
   EXPECT_NE(cache.Find(399), nullptr);  // the newest of its set
   EXPECT_NE(cache.Find(398), nullptr);
   cache.Clear();
