@@ -70,6 +70,15 @@ add_library(ftalloc::algorithms_internal ALIAS ftalloc_algorithms_internal)
 target_include_directories(ftalloc_algorithms_internal INTERFACE ${FTALLOC_ALGORITHMS_INTERNAL_INCLUDES})
 target_link_libraries(ftalloc_algorithms_internal INTERFACE ftalloc_algorithms)
 
+# Counts the heap allocations and bytes of the process (tests/support/allocation_counter.h): the
+# tests' allocation-free checks and the footprint the CLI reports. STATIC, and pulled into every
+# program that links it (-u), so the interposed malloc family is always in.
+add_library(ftalloc_allocation_counter STATIC tests/support/allocation_counter.cpp)
+add_library(ftalloc::allocation_counter ALIAS ftalloc_allocation_counter)
+target_include_directories(ftalloc_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests/support)
+target_compile_features(ftalloc_allocation_counter PUBLIC cxx_std_20)
+target_link_options(ftalloc_allocation_counter INTERFACE "LINKER:--undefined=ftalloc_allocation_counter_anchor")
+
 add_subdirectory(ceres)
 
 if(FTALLOC_BUILD_TESTS)

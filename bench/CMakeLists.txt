@@ -1,16 +1,6 @@
 # Benchmarks, the callgrind workload, the control-loop mode and the CI regression gate
 # (bench/README.md has every command).
 
-# The counting malloc of algorithms/tests; built here too when the tests are off.
-if(NOT TARGET ftalloc_allocation_counter)
-  add_library(ftalloc_allocation_counter STATIC
-    ${PROJECT_SOURCE_DIR}/algorithms/tests/support/allocation_counter.cpp)
-  target_include_directories(ftalloc_allocation_counter PUBLIC
-    ${PROJECT_SOURCE_DIR}/algorithms/tests/support)
-  target_link_options(ftalloc_allocation_counter INTERFACE
-    "LINKER:--undefined=ftalloc_allocation_counter_anchor")
-endif()
-
 # What every benchmark binary shares: problem sets, baselines, the census, the slowdown switch.
 add_library(ftalloc_bench_support STATIC
   support/problem_families.cpp support/baselines.cpp support/bench_allocator.cpp support/cycle_census.cpp)

@@ -65,6 +65,7 @@ target_include_directories(ftalloc_reference PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/evaluation/include ${CMAKE_CURRENT_SOURCE_DIR}/campaign/include
   ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
 target_link_libraries(ftalloc_reference PUBLIC ftalloc::algorithms_internal ftalloc::ceres nlohmann_json::nlohmann_json
+                                         ftalloc_allocation_counter  # MeasureFootprint
                                          PRIVATE CSDP::CSDP Threads::Threads)
 if(FTALLOC_PEERS)  # the peer solvers' allocators join reference::AllAllocators() (all_allocators.cpp)
   target_link_libraries(ftalloc_reference PRIVATE ftalloc::peers)

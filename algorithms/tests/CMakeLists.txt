@@ -1,15 +1,6 @@
 # Unit tests of ftalloc::algorithms, and the test support the benchmarks reuse.
 include(GoogleTest)
 
-# Counts every heap allocation of the process (see support/allocation_counter.h). STATIC, and
-# pulled into every program that links it (-u), so the interposed malloc family is always in.
-add_library(ftalloc_allocation_counter STATIC support/allocation_counter.cpp)
-add_library(ftalloc::allocation_counter ALIAS ftalloc_allocation_counter)
-target_include_directories(ftalloc_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_features(ftalloc_allocation_counter PUBLIC cxx_std_20)
-target_link_options(ftalloc_allocation_counter INTERFACE
-  "LINKER:--undefined=ftalloc_allocation_counter_anchor")
-
 # Seeded random problems and independent reference computations (header only).
 add_library(ftalloc_algorithms_test_support INTERFACE)
 target_include_directories(ftalloc_algorithms_test_support INTERFACE

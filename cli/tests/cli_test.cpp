@@ -38,6 +38,13 @@ TEST(CliList, JsonListsEveryAllocatorWithWhatItSolves) {
     EXPECT_TRUE(entry["allocation_free"].is_boolean());
     const bool prioritized = entry["name"] == "prioritized-allocation" || entry["name"] == "warm-prioritized-allocation";
     EXPECT_EQ(entry["axis_priorities"], prioritized) << entry["name"];
+    // The footprint at (6,16), or null where this build cannot read the heap.
+    const auto& footprint = entry["footprint"];
+    if (footprint.is_null()) continue;
+    EXPECT_EQ(footprint["axes"], 6) << entry["name"];
+    EXPECT_EQ(footprint["actuators"], 16) << entry["name"];
+    EXPECT_GT(footprint["created_bytes"].get<long>(), 0) << entry["name"];
+    EXPECT_GE(footprint["sized_bytes"].get<long>(), footprint["created_bytes"].get<long>()) << entry["name"];
   }
 }
 

@@ -1,22 +1,18 @@
 #include "ftalloc/reference/allocator_footprint.h"
 
-#include <malloc.h>
-
 #include <cstdint>
 #include <cstdlib>
 #include <vector>
 
+#include "allocation_counter.h"
+
 namespace ftalloc::reference {
 namespace {
 
-// Bytes malloc has handed out and not had back: arena chunks in use plus mmap'd blocks.
-std::size_t HeapInUse() {
-  const struct mallinfo2 info = mallinfo2();
-  return info.uordblks + info.hblkhd;
-}
+std::size_t HeapInUse() { return static_cast<std::size_t>(testing::HeapBytesInUse()); }
 
-// True when HeapInUse() sees a block of known size (it does not under a sanitizer's allocator,
-// which leaves glibc's arenas untouched).
+// True when HeapInUse() sees a block of known size (the counter's hooks may fail to install
+// under a sanitizer).
 bool HeapIsReadable() {
   constexpr std::size_t kProbe = 4096;
   const std::size_t before = HeapInUse();
@@ -56,9 +52,16 @@ std::vector<Problem> ProbeProblems(int axes, int actuators) {
   return probes;
 }
 
+// Counts the heap's bytes for its lifetime.
+struct CountingHeapBytes {
+  CountingHeapBytes() { testing::CountHeapBytes(true); }
+  ~CountingHeapBytes() { testing::CountHeapBytes(false); }
+};
+
 }  // namespace
 
 std::optional<AllocatorFootprint> MeasureFootprint(const RegisteredAllocator& allocator, int axes, int actuators) {
+  const CountingHeapBytes counting;
   if (!HeapIsReadable()) return std::nullopt;
   const std::vector<Problem> probes = ProbeProblems(axes, actuators);
   // The Solution's own storage is not the allocator's: a first instance sizes it, outside.

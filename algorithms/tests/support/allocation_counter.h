@@ -1,5 +1,6 @@
 // Counts every heap allocation in the process, so a test or a benchmark can prove that a
-// region of code (one allocation cycle) does not touch the heap.
+// region of code (one allocation cycle) does not touch the heap, and the bytes in use, so that
+// the footprint of an allocator object can be measured (reference::MeasureFootprint).
 //
 // Linking the static library `ftalloc_allocation_counter` is all it takes: in a normal build it
 // interposes glibc's malloc, calloc, realloc, reallocarray, free, aligned_alloc, posix_memalign,
@@ -20,6 +21,11 @@ namespace ftalloc::testing {
 std::uint64_t AllocationCount() noexcept;
 // Calls of free() with a non-null pointer (and realloc to size 0) since the process started.
 std::uint64_t DeallocationCount() noexcept;
+// While CountHeapBytes(true): the usable bytes (malloc_usable_size, or the size asked of a
+// sanitizer's allocator) of the blocks handed out less those freed, so that the difference of
+// two readings is what the code between them came to hold. Off by default (no cost but a load).
+std::uint64_t HeapBytesInUse() noexcept;
+void CountHeapBytes(bool on) noexcept;
 // "glibc interposition" or "sanitizer hooks": how this build counts.
 const char* AllocationCountingMethod() noexcept;
 

@@ -1,6 +1,6 @@
-// The heap an allocator object holds: measured, not declared, as the bytes malloc reports in
-// use (glibc's mallinfo2, chunk headers included) after Registry::Create and after it has solved
-// problems of a given size — the RAM a flight controller must set aside for it.
+// The heap an allocator object holds: measured, not declared, as the usable bytes of the blocks
+// it holds (the allocation counter's malloc, malloc_usable_size) after Registry::Create and
+// after it has solved problems of a given size — the RAM a flight controller sets aside for it.
 #pragma once
 
 #include <cstddef>
@@ -19,7 +19,7 @@ struct AllocatorFootprint {
 // Creates `allocator` and solves a fixed set of (m, n) probe problems with it (attainable,
 // unattainable, one actuator failed, one stuck, rate-limited; each twice, so that warm paths
 // and caches fill), reading the heap in use after each. Returns nullopt where the heap cannot be
-// read (a sanitizer's allocator, a C library without mallinfo2). Not thread-safe: another thread
+// read (the counter's sanitizer hooks not installed). Not thread-safe: another thread
 // allocating meanwhile is counted.
 std::optional<AllocatorFootprint> MeasureFootprint(const RegisteredAllocator& allocator, int axes, int actuators);
 

@@ -1,0 +1,57 @@
+// The heap one allocator object holds (MeasureFootprint): measured for every registered
+// allocator, and what the factor cache's entries cost, at (6,16).
+#include <gtest/gtest.h>
+
+#include "ftalloc/allocators.h"
+#include "ftalloc/reference/all_allocators.h"
+#include "ftalloc/reference/allocator_footprint.h"
+
+namespace ftalloc::reference {
+namespace {
+
+RegisteredAllocator WlsWithCache(int entries) {
+  ActiveSetWlsOptions options = ActiveSetWlsOptionsFor<double>();
+  options.active_set.factor_cache_entries = entries;
+  RegisteredAllocator entry;
+  entry.name = "active-set-wls";
+  entry.create = [options] { return MakeActiveSetWls<double>(WarmStart::kCold, options); };
+  return entry;
+}
+
+TEST(AllocatorFootprint, EveryAllocatorIsMeasuredOnceSized) {
+  for (const RegisteredAllocator& entry : AllAllocators().entries()) {
+    const auto footprint = MeasureFootprint(entry, kFootprintAxes, kFootprintActuators);
+    if (!footprint) GTEST_SKIP() << "the heap cannot be read in this build";
+    EXPECT_GT(footprint->created_bytes, 0u) << entry.name;
+    // Sizing for (6,16) takes at least B's 6·16 doubles (the allocator keeps some copy of it).
+    EXPECT_GE(footprint->sized_bytes, footprint->created_bytes + 6 * 16 * sizeof(float)) << entry.name;
+  }
+}
+
+// Each entry is one Cholesky factor of an m×m system at the fixed capacity kMaxAxes² plus its
+// key: between 36 and 64 doubles. 256 entries against 8 is 248 of them.
+TEST(AllocatorFootprint, TheFactorCacheCostsWhatItsEntriesHold) {
+  const auto small = MeasureFootprint(WlsWithCache(8), 6, 16);
+  const auto large = MeasureFootprint(WlsWithCache(256), 6, 16);
+  const auto none = MeasureFootprint(WlsWithCache(0), 6, 16);
+  if (!small || !large || !none) GTEST_SKIP() << "the heap cannot be read in this build";
+  const double per_entry = double(large->sized_bytes - small->sized_bytes) / 248.0;
+  EXPECT_GE(per_entry, 36 * sizeof(double));
+  EXPECT_LE(per_entry, 64 * sizeof(double));
+  EXPECT_LT(none->sized_bytes, small->sized_bytes);
+  // None of it is held before the workspace is sized: creation costs the same.
+  EXPECT_EQ(small->created_bytes, large->created_bytes);
+}
+
+// The embedded default keeps the exact WLS allocator within a flight controller's budget; the
+// 256 entries it used to hold inline made it 220 KB (docs/library.md, "Memory footprint").
+TEST(AllocatorFootprint, TheDefaultWlsAllocatorHoldsLessThan32KiB) {
+  for (const char* name : {"active-set-wls", "warm-active-set-wls", "active-set-wls-f32"}) {
+    const auto footprint = MeasureFootprint(*AllAllocators().Find(name), kFootprintAxes, kFootprintActuators);
+    if (!footprint) GTEST_SKIP() << "the heap cannot be read in this build";
+    EXPECT_LE(footprint->sized_bytes, 32u * 1024u) << name;
+  }
+}
+
+}  // namespace
+}  // namespace ftalloc::reference
