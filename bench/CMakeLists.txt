@@ -23,6 +23,10 @@ target_link_libraries(float_agreement PRIVATE ftalloc_bench_support)
 add_executable(answer_digest answer_digest.cpp)
 target_link_libraries(answer_digest PRIVATE ftalloc_bench_support CLI11::CLI11)
 
+# Answers of allocators against a reference on the same sets (bench/peer_table.py's agreement).
+add_executable(allocator_agreement allocator_agreement.cpp)
+target_link_libraries(allocator_agreement PRIVATE ftalloc_bench_support CLI11::CLI11)
+
 # The control-loop mode: fixed-rate allocation pinned on one core, background load on another.
 add_executable(allocator_control_loop control_loop.cpp)
 target_link_libraries(allocator_control_loop PRIVATE ftalloc_bench_support)
@@ -38,6 +42,9 @@ if(FTALLOC_BUILD_TESTS AND NOT FTALLOC_SANITIZE)
   add_test(NAME bench.control_loop_smoke
     COMMAND ${FTALLOC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/control_loop_smoke.py
             $<TARGET_FILE:allocator_control_loop>)
+  add_test(NAME bench.agreement_smoke
+    COMMAND ${FTALLOC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/agreement_smoke.py
+            $<TARGET_FILE:allocator_agreement>)
 
   # Every allocator's answers, bit for bit, against the recorded digest: a change of any answer
   # fails here and names the (set, allocator); re-record with --out when the change is meant

@@ -54,6 +54,8 @@ class EffectiveProblemBuilder {
  private:
   void StoreInputs(const Problem& problem);
   void BuildActuators();
+  void BuildBoxes();
+  void BuildColumns();
   void ApplyRateBox(const Eigen::VectorXd& previous_command);
 
   EffectiveProblem effective_;

@@ -172,9 +172,18 @@ void BasicBoxActiveSet<Scalar>::AdoptProblem(const Problem& p, std::uint64_t pro
     kept.d = d;
     kept.c = c;
     factor_.valid = false;
+    // ‖b_j‖∞ per column and max |B_ij| in one pass over B (raw: m ≤ 6, the expressions cost more).
+    Scalar largest_entry = 0;
+    for (Eigen::Index j = 0; j < B.cols(); ++j) {
+      const Scalar* column = B.data() + j * B.rows();
+      Scalar column_max = 0;
+      for (Eigen::Index i = 0; i < B.rows(); ++i) column_max = std::max(column_max, std::abs(column[i]));
+      kept.column_size_max[j] = column_max;
+      largest_entry = std::max(largest_entry, column_max);
+    }
     if (!p.equality) {
       factor_cache_.Clear();
-      kept.largest_entry = B.cwiseAbs().maxCoeff();
+      kept.largest_entry = largest_entry;
       kept.demand_weight = c.cwiseInverse();  // Γ
       kept.demand_weight_sum = kept.demand_weight.sum();
       kept.largest_demand_weight = Scalar(1) / c.minCoeff();
@@ -185,7 +194,6 @@ void BasicBoxActiveSet<Scalar>::AdoptProblem(const Problem& p, std::uint64_t pro
         kept.actuator_weight[j] = Mobile(d[j]) ? Scalar(1) / d[j] : Scalar(0);  // D
       }
     }
-    for (Eigen::Index j = 0; j < B.cols(); ++j) kept.column_size_max[j] = B.col(j).template lpNorm<Eigen::Infinity>();
   }
   kept.id = problem_id;
 }

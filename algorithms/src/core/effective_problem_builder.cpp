@@ -14,6 +14,9 @@ bool EqualHealth(const ActuatorHealth& a, const ActuatorHealth& b) {
   return a.effectiveness == b.effectiveness && a.range == b.range && a.stuck == b.stuck;
 }
 
+// Failed (f = 0) or stuck: no longer free, its command written by Allocator::allocate().
+bool Removed(const ActuatorHealth& h) { return h.effectiveness == 0.0 || h.stuck.has_value(); }
+
 bool AllHealthy(const std::vector<ActuatorHealth>& health) {
   const ActuatorHealth healthy;
   return std::all_of(health.begin(), health.end(), [&healthy](const ActuatorHealth& h) { return EqualHealth(h, healthy); });
@@ -72,7 +75,7 @@ void EffectiveProblemBuilder::StoreInputs(const Problem& p) {
 
 void EffectiveProblemBuilder::ReplaceEffectiveness(const Eigen::MatrixXd& B) {
   input_B_ = B;  // same size: no allocation
-  BuildActuators();
+  BuildColumns();  // the boxes and weights do not depend on B
 }
 
 void EffectiveProblemBuilder::ReplaceHealth(const std::vector<ActuatorHealth>& health) {
@@ -84,9 +87,8 @@ void EffectiveProblemBuilder::ReplaceHealth(const std::vector<ActuatorHealth>& h
 // The actuators' side from the stored inputs, under a new actuators_id; the demand side
 // (UpdateDemand) is left to the caller.
 void EffectiveProblemBuilder::BuildActuators() {
-  const Eigen::MatrixXd& B = input_B_;
-  const Eigen::Index m = B.rows();
-  const Eigen::Index n = B.cols();
+  const Eigen::Index m = input_B_.rows();
+  const Eigen::Index n = input_B_.cols();
   EffectiveProblem& e = effective_;
   built_ = false;
   e.actuators_id = 0;
@@ -100,35 +102,30 @@ void EffectiveProblemBuilder::BuildActuators() {
     v->resize(n);
   }
   e.free.resize(n);
+  BuildBoxes();
+  e.gamma = input_gamma_;
+  for (Eigen::Index i = 0; i < m; ++i) e.demand_weight[i] = input_demand_weight_[i];
+  BuildColumns();
+}
 
-  stuck_force_.setZero(m);
-  axis_reach_.setZero(m);
-  const bool effectiveness_aware = input_fault_model_ == FaultModel::kEffectivenessAware;
+// Per actuator, what the health, bounds and weights make of it: removed or free, its faulted
+// box, u_p and W⁻¹, or its removed command.
+void EffectiveProblemBuilder::BuildBoxes() {
+  EffectiveProblem& e = effective_;
   e.free_count = 0;
-  double actuator_scale = 0.0;
-  for (Eigen::Index j = 0; j < n; ++j) {
+  for (Eigen::Index j = 0; j < e.free.size(); ++j) {
     const ActuatorHealth& h = input_health_[static_cast<std::size_t>(j)];
-    const bool failed = h.effectiveness == 0.0;  // f = 0 removes the actuator (no column)
-    const bool stuck = !failed && h.stuck.has_value();
-    // The actuator's real effect under the fault model: B_j·f (effectiveness-aware) or B_j.
-    const double column_scale = failed ? 0.0 : (effectiveness_aware ? h.effectiveness : 1.0);
-    model_B_.col(j) = B.col(j) * column_scale;
     const double lower = h.range * input_lower_[j];  // eq. 33: range shrinks to (1 − s)
     const double upper = h.range * input_upper_[j];
     const double user_weight = input_actuator_weight_[j];
     e.actuator_weight[j] = user_weight;
-    if (failed || stuck) {
-      removed_command_[j] = stuck ? *h.stuck : std::clamp(0.0, lower, upper);
-      if (stuck) stuck_force_ += model_B_.col(j) * *h.stuck;  // its contribution moves into τ
-      e.B.col(j).setZero();
+    if (Removed(h)) {  // failed (f = 0, no column) or stuck
+      removed_command_[j] = h.effectiveness != 0.0 ? *h.stuck : std::clamp(0.0, lower, upper);
       e.lower[j] = e.upper[j] = e.preferred[j] = e.inverse_weight[j] = 0.0;
       position_lower_[j] = position_upper_[j] = 0.0;
       e.free[j] = false;
-      actuator_scale += model_B_.col(j).lpNorm<Eigen::Infinity>() * std::abs(removed_command_[j]);
-      axis_reach_ += model_B_.col(j).cwiseAbs() * std::abs(removed_command_[j]);
       continue;
     }
-    e.B.col(j) = model_B_.col(j);
     e.lower[j] = position_lower_[j] = lower;
     e.upper[j] = position_upper_[j] = upper;
     e.preferred[j] = input_preferred_[j];
@@ -136,18 +133,54 @@ void EffectiveProblemBuilder::BuildActuators() {
     e.inverse_weight[j] = InverseFaultWeight(h.effectiveness) / (user_weight * user_weight);
     e.free[j] = true;
     ++e.free_count;
-    const double reach = std::max(std::abs(lower), std::abs(upper));
-    actuator_scale += model_B_.col(j).lpNorm<Eigen::Infinity>() * reach;
-    axis_reach_ += model_B_.col(j).cwiseAbs() * reach;
+  }
+}
+
+// What B makes of the actuators (BuildBoxes() first): the model and effective B, the stuck
+// actuators' force, the reach of each axis and of all, the axes no free actuator acts on; and a
+// new actuators_id. One pass per column over raw storage (m ≤ 6): Eigen's column expressions
+// cost more than the arithmetic here; every entry is formed as they would, in the same order.
+void EffectiveProblemBuilder::BuildColumns() {
+  EffectiveProblem& e = effective_;
+  const Eigen::Index m = input_B_.rows();
+  const Eigen::Index n = input_B_.cols();
+  built_ = false;
+  e.actuators_id = 0;
+  stuck_force_.setZero(m);
+  axis_reach_.setZero(m);
+  const bool effectiveness_aware = input_fault_model_ == FaultModel::kEffectivenessAware;
+  double actuator_scale = 0.0;
+  std::uint64_t reached_axes = 0;  // bit i: some free actuator's column has b_ij ≠ 0
+  double* axis_reach = axis_reach_.data();
+  double* stuck_force = stuck_force_.data();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const ActuatorHealth& h = input_health_[static_cast<std::size_t>(j)];
+    const bool failed = h.effectiveness == 0.0;
+    const bool stuck = !failed && h.stuck.has_value();
+    const bool removed = failed || stuck;
+    // The actuator's real effect under the fault model: B_j·f (effectiveness-aware) or B_j.
+    const double column_scale = failed ? 0.0 : (effectiveness_aware ? h.effectiveness : 1.0);
+    // |u_j| at most: the stuck or failed command, else the larger bound.
+    const double reach = removed ? std::abs(removed_command_[j])
+                                 : std::max(std::abs(position_lower_[j]), std::abs(position_upper_[j]));
+    const double* column = input_B_.data() + j * m;
+    double* model_column = model_B_.data() + j * m;
+    double* effective_column = e.B.data() + j * m;
+    double column_max = 0.0;  // ‖(model B)_j‖∞
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const double entry = column[i] * column_scale;
+      model_column[i] = entry;
+      effective_column[i] = removed ? 0.0 : entry;
+      if (stuck) stuck_force[i] += entry * *h.stuck;  // its contribution moves into τ
+      if (!removed && entry != 0.0 && i < 64) reached_axes |= std::uint64_t{1} << i;
+      column_max = std::max(column_max, std::abs(entry));
+      axis_reach[i] += std::abs(entry) * reach;
+    }
+    actuator_scale += column_max * reach;
   }
   actuator_scale_ = actuator_scale;
-
-  e.unreachable_axes = 0;
-  for (Eigen::Index i = 0; i < std::min<Eigen::Index>(m, 64); ++i) {
-    if ((e.B.row(i).array() == 0.0).all()) e.unreachable_axes |= std::uint64_t{1} << i;
-  }
-  e.gamma = input_gamma_;
-  for (Eigen::Index i = 0; i < m; ++i) e.demand_weight[i] = input_demand_weight_[i];
+  const std::uint64_t axes_bits = m >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << m) - 1;
+  e.unreachable_axes = axes_bits & ~reached_axes;  // rows of the effective B exactly zero
   built_ = true;
   e.actuators_id = next_actuators_id.fetch_add(1, std::memory_order_relaxed);
 }
