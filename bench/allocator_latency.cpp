@@ -17,6 +17,7 @@
 #include <benchmark/benchmark.h>
 #include <sched.h>
 
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -26,6 +27,8 @@
 #include "baselines.h"
 #include "bench_allocator.h"
 #include "cycle_census.h"
+#include "ftalloc/allocators.h"
+#include "ftalloc/eigen_abi.h"
 #include "ftalloc/reference/all_allocators.h"
 #include "ftalloc/reference/build_info.h"
 #include "latency_recorder.h"
@@ -55,10 +58,10 @@ void SetLatencyCounters(benchmark::State& state, const LatencyPercentiles& p) {
 // per_cycle: through the per-cycle interface (BenchAllocator::Cycle: the set's changes
 // announced, then allocate(τ)) instead of allocate(Problem); the census is allocate(Problem)'s,
 // whose answers are the same bit for bit (algorithms.PerCycleInterface).
-void BM_Allocator(benchmark::State& state, const std::string& name, std::shared_ptr<const ProblemSet> source,
-                  bool per_cycle) {
+void BM_Allocator(benchmark::State& state, const std::string& name, const BenchAllocator::Factory& create,
+                  std::shared_ptr<const ProblemSet> source, bool per_cycle) {
   ProblemSet set = *source;
-  BenchAllocator allocator(name);
+  BenchAllocator allocator(create);
   if (!allocator.ok()) {
     state.SkipWithError(("no allocator " + name).c_str());
     return;
@@ -204,11 +207,28 @@ void RegisterAll(bool short_mode) {
   for (const auto& entry : reference::AllAllocators().entries()) {
     for (const auto& set : sets) {
       const std::string name = entry.name + "/" + set->name;
-      fixed(benchmark::RegisterBenchmark(name.c_str(), BM_Allocator, entry.name, set, false), *set);
+      fixed(benchmark::RegisterBenchmark(name.c_str(), BM_Allocator, entry.name, entry.create, set, false), *set);
     }
     for (const auto& set : per_cycle_sets) {
       const std::string name = entry.name + "/per-cycle/" + set->name;
-      fixed(benchmark::RegisterBenchmark(name.c_str(), BM_Allocator, entry.name, set, true), *set);
+      fixed(benchmark::RegisterBenchmark(name.c_str(), BM_Allocator, entry.name, entry.create, set, true), *set);
+    }
+  }
+  // What the factor cache's size buys (BoxActiveSetOptions::factor_cache_entries, default
+  // kDefaultFactorCacheEntries): the exact WLS allocators with none and with 256, on the random
+  // families with a fixed B, "<allocator>@factor-cache-<entries>/<set>".
+  for (const auto& set : per_cycle_sets) {
+    if (set->changes_effectiveness()) continue;
+    for (int entries : {0, 256}) {
+      for (WarmStart warm : {WarmStart::kCold, WarmStart::kWarm}) {
+        ActiveSetWlsOptions options = ActiveSetWlsOptionsFor<double>();
+        options.active_set.factor_cache_entries = entries;
+        const std::string allocator = std::string(warm == WarmStart::kWarm ? "warm-" : "") + "active-set-wls@factor-cache-" +
+                                      std::to_string(entries);
+        const BenchAllocator::Factory create = [warm, options] { return MakeActiveSetWls<double>(warm, options); };
+        const std::string name = allocator + "/" + set->name;
+        fixed(benchmark::RegisterBenchmark(name.c_str(), BM_Allocator, allocator, create, set, false), *set);
+      }
     }
   }
 }
@@ -217,6 +237,10 @@ void RegisterAll(bool short_mode) {
 }  // namespace ftalloc::bench
 
 int main(int argc, char** argv) {
+  if (!ftalloc::LinkedEigenAllocatorIsLibrarys()) {
+    std::fprintf(stderr, "allocator_latency: the Eigen allocator linked is not ftalloc's (docs/library.md)\n");
+    return 70;
+  }
   // Our one flag, taken out before Google Benchmark reads the rest.
   bool short_mode = false;
   int kept = 1;

@@ -39,8 +39,9 @@ OBJECTIVE_TOLERANCE = 1e-6
 
 
 def run_latency(build, allocators, repetitions, cpu, out):
-    names = "|".join(re.escape(a) for a in sorted(allocators))
-    sets = "|".join(re.escape(prefix) for prefix, _, _ in REGIMES.values())
+    # Google Benchmark's POSIX regex: the names hold only [a-z0-9-], nothing to escape.
+    names = "|".join(sorted(allocators))
+    sets = "|".join(prefix for prefix, _, _ in REGIMES.values())
     command = [os.path.join(build, "bench", "allocator_latency"),
                f"--benchmark_filter=^({names})/({sets})/",
                f"--benchmark_repetitions={repetitions}", "--benchmark_out_format=json",

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "ftalloc/eigen_abi.h"
 
 namespace {
 
@@ -55,6 +56,10 @@ int Run(int argc, char** argv) {
 int main(int argc, char** argv) {
   if (!StandardOutputOpen()) {
     std::fprintf(stderr, "ftalloc: cannot write standard output: it is closed\n");
+    return ftalloc::cli::kExitInternalFailure;
+  }
+  if (!ftalloc::LinkedEigenAllocatorIsLibrarys()) {  // a build defect: memory would be freed wrongly
+    std::fprintf(stderr, "ftalloc: internal error: the Eigen allocator linked is not ftalloc's (docs/library.md)\n");
     return ftalloc::cli::kExitInternalFailure;
   }
   int exit_code = ftalloc::cli::kExitOk;

@@ -24,6 +24,10 @@ BenchAllocator::BenchAllocator(const std::string& name, bool extra_solve)
   if (allocator_ && extra_solve) shadow_ = reference::AllAllocators().Create(name);
 }
 
+BenchAllocator::BenchAllocator(const Factory& create) : allocator_(create()) {
+  if (allocator_ && ExtraSolveRequested()) shadow_ = create();
+}
+
 void BenchAllocator::Announce(Allocator& allocator, const ProblemSet& set, std::size_t k, Solution* solution) noexcept {
   if (set.changes_effectiveness()) allocator.set_effectiveness(set.effectiveness[k], solution);
   if (set.health.empty()) return;

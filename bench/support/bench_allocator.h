@@ -9,6 +9,7 @@
 // cycle roughly doubles, as an accidental extra refactorisation per cycle would make it.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -23,6 +24,10 @@ class BenchAllocator {
   explicit BenchAllocator(const std::string& name);
   // Same, with the slowdown given explicitly rather than read from the environment.
   BenchAllocator(const std::string& name, bool extra_solve);
+  // An allocator made by `create` (one not in the registry: other options), the slowdown read
+  // from the environment.
+  using Factory = std::function<std::unique_ptr<Allocator>()>;
+  explicit BenchAllocator(const Factory& create);
 
   bool ok() const { return allocator_ != nullptr; }
   bool extra_solve() const { return shadow_ != nullptr; }

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 
+#include "ftalloc/eigen_abi.h"
 #include "ftalloc/effective_problem_builder.h"
 #include "ftalloc/reference/all_allocators.h"
 #include "ftalloc/reference/demand_sets.h"
@@ -23,6 +24,11 @@
 
 namespace ftalloc::reference {
 namespace {
+
+// Ceres is prebuilt with Eigen's default alignment; linked beside ftalloc's 64 it must not supply
+// the Eigen allocator ftalloc's code calls (algorithms/ceres/CMakeLists.txt). Linked statically, it
+// did in some programs: qpmad's blocks were then freed 8 bytes off.
+TEST(CeresLink, TheEigenAllocatorLinkedIsTheLibrarys) { EXPECT_TRUE(LinkedEigenAllocatorIsLibrarys()); }
 
 // The WLS objective on the faulted problem. Actuators the allocator cannot move (removed, or an
 // inverse weight that underflowed to 0) are left out: their column of B is 0 or their command

@@ -1,7 +1,6 @@
 #include "ftalloc/ceres_wls.h"
+#include "ceres_bridge.h"
 #include "demand_met.h"
-
-#include <ceres/ceres.h>
 
 #include <Eigen/QR>
 
@@ -12,35 +11,6 @@
 
 namespace ftalloc {
 namespace {
-
-// r = [√γ W_v (B u − τ); W (u − u_p)], J = [√γ W_v B; W] (constant: the problem is linear).
-class WlsResiduals final : public ceres::CostFunction {
- public:
-  WlsResiduals(const EffectiveProblem& problem, const Eigen::VectorXd& actuator_weight)
-      : problem_(problem), actuator_weight_(actuator_weight) {
-    set_num_residuals(problem.axes() + problem.actuators());
-    mutable_parameter_block_sizes()->push_back(problem.actuators());
-  }
-
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const int m = problem_.axes(), n = problem_.actuators();
-    Eigen::Map<const Eigen::VectorXd> u(parameters[0], n);
-    const double root_gamma = std::sqrt(problem_.gamma);
-    Eigen::Map<Eigen::VectorXd> r(residuals, m + n);
-    r.head(m) = root_gamma * problem_.demand_weight.cwiseProduct(problem_.B * u - problem_.tau);
-    r.tail(n) = actuator_weight_.cwiseProduct(u - problem_.preferred);
-    if (jacobians != nullptr && jacobians[0] != nullptr) {
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobians[0], m + n, n);
-      J.topRows(m) = root_gamma * problem_.demand_weight.asDiagonal() * problem_.B;
-      J.bottomRows(n) = actuator_weight_.asDiagonal();
-    }
-    return true;
-  }
-
- private:
-  const EffectiveProblem& problem_;
-  const Eigen::VectorXd& actuator_weight_;
-};
 
 // The polish: Ceres' projected trust region stalls when many bounds are active (see
 // docs/ceres-wls.md), so a primal active set in plain Eigen starts from the bounds its answer lies
@@ -173,49 +143,43 @@ Status CeresWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* 
       actuator_weight[j] = immobile ? 1.0 : 1.0 / std::sqrt(problem.inverse_weight[j]);  // W^½
       if (immobile || problem.lower[j] == problem.upper[j]) held.push_back(j);
     }
-    ceres::Problem ceres_problem;
-    ceres_problem.AddResidualBlock(new WlsResiduals(problem, actuator_weight), nullptr, u.data());
-    if (static_cast<int>(held.size()) == n) {
-      ceres_problem.SetParameterBlockConstant(u.data());
-    } else {
-      if (!held.empty()) ceres_problem.SetManifold(u.data(), new ceres::SubsetManifold(n, held));
-      for (int j = 0; j < n; ++j) {
-        if (std::find(held.begin(), held.end(), j) != held.end()) continue;  // held by the manifold
-        ceres_problem.SetParameterLowerBound(u.data(), j, problem.lower[j]);
-        ceres_problem.SetParameterUpperBound(u.data(), j, problem.upper[j]);
-      }
+    ceres_bridge::LeastSquares least_squares;
+    least_squares.axes = problem.axes();
+    least_squares.actuators = n;
+    least_squares.B = problem.B.data();
+    least_squares.tau = problem.tau.data();
+    least_squares.demand_weight = problem.demand_weight.data();
+    least_squares.gamma = problem.gamma;
+    least_squares.preferred = problem.preferred.data();
+    least_squares.root_weight = actuator_weight.data();
+    least_squares.lower = problem.lower.data();
+    least_squares.upper = problem.upper.data();
+    least_squares.held = held.data();
+    least_squares.held_count = static_cast<int>(held.size());
+    least_squares.function_tolerance = options_.function_tolerance;
+    least_squares.gradient_tolerance = options_.gradient_tolerance;
+    least_squares.parameter_tolerance = options_.parameter_tolerance;
+    least_squares.max_iterations = options_.max_iterations;
+    const ceres_bridge::Outcome outcome = ceres_bridge::SolveBoundedLeastSquares(least_squares, u.data());
+    if (!outcome.solved) {
+      solution->SetMessage("ceres: %s", outcome.message);
+      solution->u = Eigen::Map<const Eigen::VectorXd>(u.data(), n);
+      return Status::kNumericalFailure;
     }
-    ceres::Solver::Options options;
-    options.linear_solver_type = ceres::DENSE_QR;
-    // Levenberg-Marquardt rather than subspace dogleg: on the agreement set
-    // (reference/tests/ceres_agreement_test.cpp) dogleg ended 205 of 1606 runs at the iteration
-    // cap and one in FAILURE, LM 10 and none, in half the time. Jacobi scaling (the default)
-    // takes out the column scale of J = [√γ W_v B; W_u]; neither removes the stall at bounds.
-    options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    options.min_trust_region_radius = 1e-300;
-    options.max_num_consecutive_invalid_steps = 20;
-    options.function_tolerance = options_.function_tolerance;
-    options.gradient_tolerance = options_.gradient_tolerance;
-    options.parameter_tolerance = options_.parameter_tolerance;
-    options.max_num_iterations = options_.max_iterations;
-    options.logging_type = ceres::SILENT;
-    options.num_threads = 1;
-    ceres::Solver::Summary summary;
-    ceres::Solve(options, &ceres_problem, &summary);
-    solution->iterations = static_cast<int>(summary.iterations.size());
+    solution->iterations = outcome.iterations;
     solution->u = Eigen::Map<const Eigen::VectorXd>(u.data(), n);
     if (!solution->u.allFinite()) {
-      solution->SetMessage("ceres: %s", summary.message.c_str());
+      solution->SetMessage("ceres: %s", outcome.message);
       return Status::kNumericalFailure;
     }
     for (int j = 0; j < n; ++j) {
       solution->u[j] = std::clamp(solution->u[j], problem.lower[j], problem.upper[j]);
     }
-    const char* termination = ceres::TerminationTypeToString(summary.termination_type);
+    const char* termination = outcome.termination;
     if (!options_.polish) {
       solution->SetMessage("ceres: %s", termination);
       // A stalled or capped run still leaves its last accepted, feasible iterate.
-      if (summary.termination_type != ceres::CONVERGENCE) return Status::kMaxIterations;
+      if (!outcome.converged) return Status::kMaxIterations;
       return DemandMet(problem, solution->u, options_.demand_tolerance) ? Status::kExact : Status::kBestEffort;
     }
     // Ceres' CONVERGENCE is not trusted on its own here: with the tolerances at 0 it still

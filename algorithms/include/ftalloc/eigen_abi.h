@@ -22,6 +22,12 @@ struct EigenAbi {
 // The settings ftalloc::algorithms was compiled with.
 EigenAbi LibraryEigenAbi() noexcept;
 
+// Whether the out-of-line Eigen::internal::aligned_malloc and aligned_free this program links
+// are the library's: the linker keeps one copy of each inline function for every file, so a file
+// compiled with other Eigen settings (a prebuilt static library with Eigen's default alignment,
+// say) can supply the copy the library's own calls then use. Allocates and frees 16 blocks.
+bool LinkedEigenAllocatorIsLibrarys() noexcept;
+
 // The settings of the file that includes this header (constexpr: internal linkage, one per
 // file, so comparing it with LibraryEigenAbi() checks this file against the library).
 constexpr EigenAbi kEigenAbiHere{EIGEN_MAX_ALIGN_BYTES, EIGEN_MAX_STATIC_ALIGN_BYTES,
