@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "progress_bar.h"
 #include "ftalloc/reference/accuracy_study.h"
+#include "ftalloc/reference/allocator_footprint.h"
 #include "ftalloc/reference/build_info.h"
 #include "ftalloc/reference/campaign_file.h"
 #include "ftalloc/reference/comparison.h"
@@ -255,6 +256,29 @@ ProducerResult ProduceCampaigns(const ReportInputs& inputs, const Registry&, con
                  static_cast<long long>(summary.records()), SecondsSince(start));
   }
   (*manifest)["files"]["campaigns"] = names;
+  return {};
+}
+
+ProducerResult ProduceFootprints(const ReportInputs&, const Registry& registry, const std::string& out,
+                                 nlohmann::json* manifest) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const RegisteredAllocator& entry : registry.entries()) {
+    const auto footprint =
+        reference::MeasureFootprint(entry, reference::kFootprintAxes, reference::kFootprintActuators);
+    if (!footprint) {
+      (*manifest)["files"]["footprints"] = nullptr;  // this build cannot read the heap
+      return {};
+    }
+    rows.push_back({{"allocator", entry.name}, {"allocation_free", entry.traits.allocation_free},
+                    {"created_bytes", footprint->created_bytes}, {"sized_bytes", footprint->sized_bytes}});
+  }
+  const nlohmann::json document = {{"provenance", reference::Provenance()},
+                                   {"axes", reference::kFootprintAxes},
+                                   {"actuators", reference::kFootprintActuators},
+                                   {"rows", rows}};
+  if (ProducerResult r = WriteResult(out, "footprints.json", document.dump(1) + '\n'); !r.ok) return r;
+  (*manifest)["files"]["footprints"] = "footprints.json";
+  std::fprintf(stderr, "ftalloc report: footprints: %zu allocators -> footprints.json\n", rows.size());
   return {};
 }
 

@@ -60,4 +60,9 @@ ProducerResult ProduceSimulations(const ReportInputs& inputs, const Registry& re
 ProducerResult ProduceCampaigns(const ReportInputs& inputs, const Registry& registry, const std::string& out,
                                 nlohmann::json* manifest);
 
+// Each allocator's heap at (6,16) (reference::MeasureFootprint): footprints.json; files.footprints
+// is null where this build cannot read the heap.
+ProducerResult ProduceFootprints(const ReportInputs& inputs, const Registry& registry, const std::string& out,
+                                 nlohmann::json* manifest);
+
 }  // namespace ftalloc::cli

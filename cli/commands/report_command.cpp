@@ -152,7 +152,7 @@ int RunReport(ReportArguments& a) {
   const Registry& registry = Registry::Global();
   // Campaign files and scenarios first: a bad one fails before minutes of other work.
   for (auto produce : {ProduceCampaigns, ProduceSimulations, ProduceComparison, ProduceMargins,
-                       ProduceRecommendations, ProduceAccuracy}) {
+                       ProduceRecommendations, ProduceAccuracy, ProduceFootprints}) {
     const ProducerResult result = produce(a.inputs, registry, a.out, &manifest);
     if (!result.ok) {
       std::cerr << "ftalloc report: " << result.error << '\n';

@@ -68,7 +68,7 @@ TEST(CliReport, SmallRunWritesThePageTheSummaryAndEveryFigureTheyReference) {
   for (const std::string& name : images) EXPECT_TRUE(IsPng(kReport + "/figures/" + name)) << name;
   for (const std::string id : {"vehicles", "selection-bluerov2-heavy", "selection-paper-auv", "allocation-error",
                                 "margins-paper-auv", "campaign-0", "paper-claims", "scenario-thruster_abrupt",
-                                "accuracy", "sources"}) {
+                                "accuracy", "footprint", "sources"}) {
     EXPECT_NE(html.find("<table id=\"" + id + "\""), std::string::npos) << id;
   }
   EXPECT_NE(html.find("Latency source: the compare run"), std::string::npos);
@@ -82,7 +82,8 @@ TEST(CliReport, EveryNumberComesFromResultFilesWithProvenance) {
   const std::string html = ReadAll(kReport + "/report.html");
   EXPECT_NE(html.find(manifest["provenance"]["git_commit"].get<std::string>()), std::string::npos);
   std::vector<std::string> files = {manifest["files"]["compare"], manifest["files"]["margins"],
-                                    manifest["files"]["claims"], manifest["files"]["accuracy"]};
+                                    manifest["files"]["claims"], manifest["files"]["accuracy"],
+                                    manifest["files"]["footprints"]};
   for (const auto& f : manifest["files"]["recommend"]) files.push_back(f);
   for (const auto& s : manifest["files"]["scenarios"]) files.push_back(s["metrics"]);
   for (const std::string& f : files) {

@@ -93,6 +93,10 @@ def build_sections(inputs, figure_dir):
                      "precomputed; double and float32) from well-conditioned B to near singular, and on each vehicle "
                      "and its fault cases, some of which remove an axis.",
                      [("figure", figures.accuracy(inputs, figure_dir)), ("table", tables.accuracy_table(inputs))]))
+    if inputs.footprints is not None:
+        sections.append(("footprint", "Deployment memory: the heap each allocator holds", "What a flight "
+                         "controller must set aside per allocator object, measured.",
+                         [("table", tables.footprint_table(inputs))]))
     if inputs.bench is not None:
         sections.append(("bench", "Benchmark tables", "", [("table", t) for t in tables.bench_tables(inputs)]))
     sections.append(("sources", "Sources", "Every number above is in one of these files, beside this page; each "

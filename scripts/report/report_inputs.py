@@ -87,6 +87,8 @@ class Inputs:
             self.files.append(("compare rows (CSV)", files["compare_csv"]))
         self.campaign_files = list(files.get("campaigns", []))
         self.campaigns = [self._campaign(name) for name in self.campaign_files]
+        # Absent from reports made before it, null where the build could not read the heap.
+        self.footprints = self._footprints(files["footprints"]) if files.get("footprints") else None
 
     def path(self, name):
         return os.path.join(self.directory, name)
@@ -206,6 +208,20 @@ class Inputs:
                 scenario["series"][run_name] = load_series(self.directory, relative)
                 self.files.append((f"scenario {entry['name']}, run {run_name} (time series)", relative))
         return scenario
+
+    def _footprints(self, name):
+        """Each allocator's heap at (m, n) (`ftalloc report`, reference::MeasureFootprint)."""
+        document = load_json(self.directory, name)
+        path = self.path(name)
+        check_provenance(document, path)
+        require(document, ["axes", "actuators", "rows"], path)
+        for i, row in enumerate(document["rows"]):
+            where = f"rows[{i}]"
+            require(row, ["allocator", "allocation_free", "created_bytes", "sized_bytes"], path, where)
+            for key in ("created_bytes", "sized_bytes"):
+                require_number(row[key], path, f"{where}.{key}")
+        self.files.append(("memory footprint", name))
+        return document
 
     def _accuracy(self, name):
         document = load_json(self.directory, name)

@@ -283,6 +283,27 @@ def campaign_tables(inputs):
     return tables
 
 
+# A flight controller's budget per allocator object (PX4-class targets: 192 KB–1 MB of RAM for
+# everything), the issue's target at m ≤ 6, n ≤ 16.
+FOOTPRINT_BUDGET_BYTES = 16 * 1024
+
+
+def footprint_table(inputs):
+    """Each allocator's heap, smallest first, against the embedded budget."""
+    f = inputs.footprints
+    rows = [[r["allocator"], "yes" if r["allocation_free"] else "no", f"{int(r['created_bytes']):,}",
+             f"{int(r['sized_bytes']):,}",
+             "yes" if r["sized_bytes"] <= FOOTPRINT_BUDGET_BYTES else "no"]
+            for r in sorted(f["rows"], key=lambda r: r["sized_bytes"])]
+    return Table("footprint", f"Heap one allocator object holds at ({f['axes']},{f['actuators']})",
+                 "footprints.json: rows[] (ftalloc report, reference::MeasureFootprint)",
+                 ["allocator", "allocation-free", "after creation (B)", "sized (B)", "≤ 16 KB"], rows,
+                 note="Usable bytes of the heap blocks the object holds, counted by ftalloc's malloc: after "
+                      "Registry::Create and after solving attainable, unattainable, failed, stuck and rate-limited "
+                      "demands twice. Options at their defaults (the exact allocators keep 8 factors). One that is not "
+                      "allocation-free (ceres-wls) also allocates within each call; only what it keeps is counted.")
+
+
 def sources_table(inputs):
     rows = [[label, name] for label, name in inputs.files]
     return Table("sources", "Result files behind this page", "report_inputs.json: files", ["what", "file"], rows)
