@@ -26,8 +26,8 @@ namespace ftalloc::reference {
 namespace {
 
 // Ceres is prebuilt with Eigen's default alignment; linked beside ftalloc's 64 it must not supply
-// the Eigen allocator ftalloc's code calls (algorithms/ceres/CMakeLists.txt). Linked statically, it
-// did in some programs: qpmad's blocks were then freed 8 bytes off.
+// the Eigen allocator ftalloc's code calls (algorithms/ceres/CMakeLists.txt), or a block allocated
+// one way is freed the other.
 TEST(CeresLink, TheEigenAllocatorLinkedIsTheLibrarys) { EXPECT_TRUE(LinkedEigenAllocatorIsLibrarys()); }
 
 // The WLS objective on the faulted problem. Actuators the allocator cannot move (removed, or an

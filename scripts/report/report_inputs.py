@@ -87,7 +87,7 @@ class Inputs:
             self.files.append(("compare rows (CSV)", files["compare_csv"]))
         self.campaign_files = list(files.get("campaigns", []))
         self.campaigns = [self._campaign(name) for name in self.campaign_files]
-        # Absent from reports made before it, null where the build could not read the heap.
+        # Optional: null where the build cannot read the heap.
         self.footprints = self._footprints(files["footprints"]) if files.get("footprints") else None
 
     def path(self, name):

@@ -43,8 +43,8 @@ TEST(AllocatorFootprint, TheFactorCacheCostsWhatItsEntriesHold) {
   EXPECT_EQ(small->created_bytes, large->created_bytes);
 }
 
-// The embedded default keeps the exact WLS allocator within a flight controller's budget; the
-// 256 entries it used to hold inline made it 220 KB (docs/library.md, "Memory footprint").
+// The embedded default keeps the exact WLS allocators within a bound a flight controller can
+// afford (docs/library.md, "Memory footprint"): a factor cache sized for a host would not be.
 TEST(AllocatorFootprint, TheDefaultWlsAllocatorHoldsLessThan32KiB) {
   for (const char* name : {"active-set-wls", "warm-active-set-wls", "active-set-wls-f32"}) {
     const auto footprint = MeasureFootprint(*AllAllocators().Find(name), kFootprintAxes, kFootprintActuators);
