@@ -26,23 +26,75 @@ int ClampUnrepresentableDemand(const EffectiveProblem& problem, Eigen::VectorXd&
 }
 }  // namespace
 
+// Per actuator j: Σ_i |b_ij|·axis_force_scale_i / c_i, a bound on |B_jᵀλ| for any λ the demand
+// can produce (column-major raw loops: m ≤ 6).
+void PeerWlsAllocator::BoundColumnForces(const EffectiveProblem& problem) {
+  const Eigen::Index m = problem.B.rows(), n = problem.B.cols();
+  const double* c = weights_.c().data();
+  const double* scale = problem.axis_force_scale.data();
+  double weighted_scale[kMaxAxes];
+  for (Eigen::Index i = 0; i < m; ++i) weighted_scale[i] = scale[i] / c[i];
+  column_force_bound_.resize(n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double* b = problem.B.col(j).data();
+    double sum = 0.0;
+    for (Eigen::Index i = 0; i < m; ++i) sum += std::abs(b[i]) * weighted_scale[i];
+    column_force_bound_[j] = sum;
+  }
+}
+
+// H, and the map f = −(q + P r) from the demand's residual r = τ − B_R u_R: P = S⁻¹B_Fᵀγ W_v²,
+// q = S⁻¹W_F u_p,F. All depend on the actuators' side only (actuators_id) and F.
+void PeerWlsAllocator::FormHessian(const EffectiveProblem& problem) {
+  const int k = static_cast<int>(movable_.size());
+  const int m = problem.axes();
+  const Eigen::VectorXd& d = weights_.d();
+  const Eigen::VectorXd& c = weights_.c();  // 1/(γW_v²)
+  qp_.H.resize(k, k);  // K first, then scaled
+  for (int a = 0; a < k; ++a) {
+    for (int b = 0; b <= a; ++b) {
+      const int i = movable_[a], j = movable_[b];
+      double entry = (problem.B.col(i).array() * problem.B.col(j).array() / c.array()).sum();
+      if (a == b) entry += 1.0 / d[i];
+      qp_.H(a, b) = entry;
+    }
+  }
+  qp_.scale = qp_.H.diagonal().cwiseSqrt();
+  for (int a = 0; a < k; ++a) {
+    for (int b = 0; b <= a; ++b) {
+      qp_.H(a, b) = a == b ? 1.0 : qp_.H(a, b) / qp_.scale[a] / qp_.scale[b];
+      qp_.H(b, a) = qp_.H(a, b);
+    }
+  }
+  gradient_map_.resize(m, k);
+  gradient_offset_.resize(k);
+  for (int a = 0; a < k; ++a) {
+    const int j = movable_[a];
+    const double scale = qp_.scale[a];
+    for (int i = 0; i < m; ++i) gradient_map_(i, a) = problem.B(i, j) / c[i] / scale;
+    // (W_j/S_j) u_p,j with W_j/S_j ≤ √W_j: no overflow where W_j is large.
+    gradient_offset_[a] = problem.preferred[j] * (1.0 / d[j] / scale);
+  }
+  formed_id_ = problem.actuators_id;
+  formed_movable_ = movable_;
+}
+
 void PeerWlsAllocator::FormBoxQp(const EffectiveProblem& problem) {
   const int n = problem.actuators();
   const Eigen::VectorXd& d = weights_.d();
-  const Eigen::VectorXd& c = weights_.c();  // 1/(γW_v²)
   // Held actuators (removed, u̲ = ū, or d ≈ 0 as in active-set-wls) stay at u_p clamped into the box.
   movable_.clear();
   residual_ = problem.tau;
   clamped_axis_ = ClampUnrepresentableDemand(problem, residual_);
   if (clamped_axis_ >= 0) clamped_demand_ = residual_[clamped_axis_];
+  BoundColumnForces(problem);
   for (int j = 0; j < n; ++j) {
     // W_j = 1/d_j must leave room in double for K_jj = W_j + γ Σ_i w_v,i² b_ij². An actuator
     // whose WLS move from u_p, d_j|B_jᵀλ| ≤ d_j Σ_i |b_ij| γ w_v,i² axis_force_scale_i, is below
     // a rounding of its range is held too: its scaled bounds would pass the peers' "infinity".
     const double range = problem.upper[j] - problem.lower[j];
     const bool movable = problem.free[j] && d[j] > 0.0 && 1.0 / d[j] <= kLargestWeight && range > 0.0 &&
-                         d[j] * (problem.B.col(j).cwiseAbs().array() * problem.axis_force_scale.array() / c.array()).sum() >
-                             std::numeric_limits<double>::epsilon() * range;
+                         d[j] * column_force_bound_[j] > std::numeric_limits<double>::epsilon() * range;
     if (movable) {
       movable_.push_back(j);
       continue;
@@ -54,38 +106,23 @@ void PeerWlsAllocator::FormBoxQp(const EffectiveProblem& problem) {
   qp_.same_free_set = movable_ == previous_movable_;
   previous_movable_ = movable_;
   qp_.same_hessian = problem.actuators_id != 0 && problem.actuators_id == formed_id_ && movable_ == formed_movable_;
-  if (!qp_.same_hessian) {
-    qp_.H.resize(k, k);  // K first, then scaled
-    for (int a = 0; a < k; ++a) {
-      for (int b = 0; b <= a; ++b) {
-        const int i = movable_[a], j = movable_[b];
-        double entry = (problem.B.col(i).array() * problem.B.col(j).array() / c.array()).sum();
-        if (a == b) entry += 1.0 / d[i];
-        qp_.H(a, b) = entry;
-      }
-    }
-    qp_.scale = qp_.H.diagonal().cwiseSqrt();
-    for (int a = 0; a < k; ++a) {
-      for (int b = 0; b <= a; ++b) {
-        qp_.H(a, b) = a == b ? 1.0 : qp_.H(a, b) / qp_.scale[a] / qp_.scale[b];
-        qp_.H(b, a) = qp_.H(a, b);
-      }
-    }
-    formed_id_ = problem.actuators_id;
-    formed_movable_ = movable_;
-  }
+  if (!qp_.same_hessian) FormHessian(problem);
   qp_.size = k;
   qp_.f.resize(k);
+  const int m = problem.axes();
+  for (int a = 0; a < k; ++a) {  // raw loops: Eigen's matrix-vector product costs more at m ≤ 6
+    const double* column = gradient_map_.col(a).data();
+    double dot = 0.0;
+    for (int i = 0; i < m; ++i) dot += column[i] * residual_[i];
+    qp_.f[a] = -(gradient_offset_[a] + dot);
+  }
   qp_.lower.resize(k);
   qp_.upper.resize(k);
   qp_.x.resize(k);
   qp_.at_bound.setZero(k);
-  const Eigen::VectorXd weighted_residual = residual_.cwiseQuotient(c);  // γW_v²(τ − B_R u_R)
   for (int a = 0; a < k; ++a) {
     const int j = movable_[a];
     const double scale = qp_.scale[a];
-    // (W_j/S_j) u_p,j with W_j/S_j ≤ √W_j: no overflow where W_j is large.
-    qp_.f[a] = -(problem.preferred[j] * (1.0 / d[j] / scale) + problem.B.col(j).dot(weighted_residual) / scale);
     qp_.lower[a] = problem.lower[j] * scale;
     qp_.upper[a] = problem.upper[j] * scale;
     qp_.x[a] = std::clamp(problem.preferred[j], problem.lower[j], problem.upper[j]) * scale;
@@ -94,14 +131,22 @@ void PeerWlsAllocator::FormBoxQp(const EffectiveProblem& problem) {
 
 // λ = γW_v²(τ − Bu) and g = W(u − u_p) − Bᵀλ, the ½-scaled multipliers of Solution, from u.
 void PeerWlsAllocator::WriteMultipliers(const EffectiveProblem& problem, Solution* solution) {
-  residual_ = problem.tau - problem.B * u_;
+  const Eigen::Index m = problem.B.rows(), n = problem.B.cols();
+  residual_ = problem.tau;
+  for (Eigen::Index j = 0; j < n; ++j) {  // raw loops, as in FormBoxQp
+    const double* b = problem.B.col(j).data();
+    for (Eigen::Index i = 0; i < m; ++i) residual_[i] -= b[i] * u_[j];
+  }
   const AxisVector lambda = residual_.cwiseQuotient(weights_.c());
   const Eigen::VectorXd& d = weights_.d();
-  Eigen::VectorXd g = -problem.B.transpose() * lambda;
-  for (Eigen::Index j = 0; j < g.size(); ++j) {
-    if (d[j] > 0.0) g[j] += (u_[j] - problem.preferred[j]) / d[j];
+  g_.resize(n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double* b = problem.B.col(j).data();
+    double dot = 0.0;
+    for (Eigen::Index i = 0; i < m; ++i) dot += b[i] * lambda[i];
+    g_[j] = d[j] > 0.0 ? (u_[j] - problem.preferred[j]) / d[j] - dot : -dot;
   }
-  internal::CopyMultipliers(lambda, g, d, problem, solution);
+  internal::CopyMultipliers(lambda, g_, d, problem, solution);
 }
 
 Status PeerWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) {

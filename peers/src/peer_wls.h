@@ -46,6 +46,8 @@ class PeerWlsAllocator : public Allocator {
  private:
   Status DoAllocate(const EffectiveProblem& problem, Solution* solution) final;
   void FormBoxQp(const EffectiveProblem& problem);
+  void BoundColumnForces(const EffectiveProblem& problem);
+  void FormHessian(const EffectiveProblem& problem);
   void WriteMultipliers(const EffectiveProblem& problem, Solution* solution);
 
   AllocatorTraits traits_;
@@ -57,6 +59,10 @@ class PeerWlsAllocator : public Allocator {
   std::uint64_t formed_id_ = 0;    // actuators_id of qp_.H (0: none)
   Eigen::VectorXd u_;              // n, the answer
   Eigen::VectorXd residual_;       // m, τ − B u_R, then τ − B u
+  Eigen::MatrixXd gradient_map_;   // m×k, Pᵀ, P = S⁻¹B_Fᵀγ W_v² (f = −(q + P r)), with qp_.H
+  Eigen::VectorXd gradient_offset_;  // k, q = S⁻¹W_F u_p,F
+  Eigen::VectorXd column_force_bound_;  // n, Σ_i |b_ij| axis_force_scale_i / c_i
+  Eigen::VectorXd g_;              // n, W(u − u_p) − Bᵀλ
   int clamped_axis_ = -1;          // the first axis whose τ was clamped (γ(w_v τ)² overflows), −1 none
   double clamped_demand_ = 0.0;    // ... to this τ
   bool has_start_ = false;

@@ -3,9 +3,9 @@
 // Both depend only on B, the weights and F (not τ, u_p, bounds), so a found factor is the same
 // bits as a new one; the owner (BasicBoxActiveSet::Solve()) clears it when B, d or c change.
 // Two-way set-associative on the hashed free-set mask (a lookup compares two keys). Its entries
-// (BoxActiveSetOptions::factor_cache_entries, ≈ 330 B each in double) are allocated by
-// Reserve(), never while solving. Clear() starts a new generation. Masks are 64-bit: > 64
-// actuators are not cached.
+// (BoxActiveSetOptions::factor_cache_entries, 416 B each in double at kMaxAxes = 6) are
+// allocated by Reserve(), never while solving. Clear() starts a new generation. Masks are
+// 64-bit: > 64 actuators are not cached.
 #pragma once
 
 #include <Eigen/Core>
