@@ -70,8 +70,9 @@ add_subdirectory(reference)    # vehicles, JSON formats; depends on algorithms
 add_subdirectory(cli)          # the ftalloc command
 if(FTALLOC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
-  if(FTALLOC_PEERS)  # the answer digest leaves the peers out (ftalloc::IsPeerAllocator)
+  if(FTALLOC_PEERS)  # the digest leaves the peers out (IsPeerAllocator); the latency times their solves alone
     target_link_libraries(answer_digest PRIVATE ftalloc::peers)
+    target_link_libraries(allocator_latency PRIVATE ftalloc::peers)
   endif()
 endif()
 if(FTALLOC_BUILD_TESTS)

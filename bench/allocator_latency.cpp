@@ -10,6 +10,7 @@
 //   best_effort_share, unusable_share      one untimed pass over the set (deterministic)
 //   timed_allocations_per_solve            heap allocations while timing (must match)
 //   clock_read_ns                          what a sample adds to the solve (two clock reads)
+//   peer_solve_p50_ns, peer_solve_p99_ns   a peer's solver call alone (-DFTALLOC_PEERS=ON only)
 // The benchmark's own time (real_time, manual) is the allocator's solves only.
 //
 //   taskset -c 1 build/release/bench/allocator_latency --benchmark_min_time=0.2
@@ -24,6 +25,9 @@
 #include <vector>
 
 #include "allocation_counter.h"
+#ifdef FTALLOC_HAVE_PEERS
+#include "ftalloc/peers.h"
+#endif
 #include "baselines.h"
 #include "bench_allocator.h"
 #include "cycle_census.h"
@@ -58,6 +62,33 @@ void SetLatencyCounters(benchmark::State& state, const LatencyPercentiles& p) {
 // per_cycle: through the per-cycle interface (BenchAllocator::Cycle: the set's changes
 // announced, then allocate(τ)) instead of allocate(Problem); the census is allocate(Problem)'s,
 // whose answers are the same bit for bit (algorithms.PerCycleInterface).
+#ifdef FTALLOC_HAVE_PEERS
+// A peer's solve alone (PeerSolveTimer), over one pass of the set from a reset, after the timed
+// run: its solver call without ftalloc's validation, the forming of its QP or the output.
+void CountPeerSolveAlone(benchmark::State& state, BenchAllocator& allocator, ProblemSet& set, bool per_cycle,
+                         Solution* solution) {
+  PeerSolveTimer* timer = SolveTimerOf(allocator.allocator());
+  if (timer == nullptr) return;
+  allocator.Reset();
+  if (per_cycle) allocator.SetVehicle(set.problem);
+  timer->TimeSolves(true);
+  LatencyRecorder alone(set.demands.size());
+  for (std::size_t i = 0; i < set.demands.size(); ++i) {
+    set.Apply(i, &set.problem);
+    if (per_cycle) {
+      allocator.Cycle(set, i, solution);
+    } else {
+      allocator.Solve(set.problem, solution);
+    }
+    if (timer->last_solve_ns() > 0.0) alone.Add(timer->last_solve_ns());
+  }
+  timer->TimeSolves(false);
+  const LatencyPercentiles p = alone.Summarize();
+  state.counters["peer_solve_p50_ns"] = p.p50;
+  state.counters["peer_solve_p99_ns"] = p.p99;
+}
+#endif
+
 void BM_Allocator(benchmark::State& state, const std::string& name, const BenchAllocator::Factory& create,
                   std::shared_ptr<const ProblemSet> source, bool per_cycle) {
   ProblemSet set = *source;
@@ -141,6 +172,9 @@ void BM_Allocator(benchmark::State& state, const std::string& name, const BenchA
   state.counters["unusable_share"] = census.unusable_share;
   state.counters["set_size"] = static_cast<double>(count);
   state.counters["clock_read_ns"] = clock_reads.Summarize().p50;
+#ifdef FTALLOC_HAVE_PEERS
+  CountPeerSolveAlone(state, allocator, set, per_cycle, &solution);
+#endif
 }
 
 void BM_Baseline(benchmark::State& state, BaselineKind kind, std::shared_ptr<const ProblemSet> set) {

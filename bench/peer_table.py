@@ -6,7 +6,8 @@ cold demands on a fixed B, a new B every solve, a trajectory through a fault —
 ftalloc's WLS allocators and the peers' (every peer's timed call forms its QP from B and τ, as
 its user must; H is formed again only when B, the weights or the free set change), then
 allocator_agreement against active-set-wls, and prints one Markdown table: median, p99, p99.9
-and max per solve (the median of the repetitions' values), ftalloc's ratio to every peer, and
+and max per solve (the median of the repetitions' values), ftalloc's ratio to every peer (to its
+whole allocate() and to its solver call alone, peer_solve_*_ns), and
 whether each peer's answers agree (a peer whose objective exceeds ftalloc's by more than 1e-6
 relative, or that leaves demands unusable, is marked: a faster wrong answer does not win).
 
@@ -61,6 +62,14 @@ def run_agreement(build, peers):
     return {(r["set"], r["allocator"]): r for r in map(json.loads, lines)}
 
 
+def solve_alone(mine, theirs):
+    """The peer's solver call alone (peer_solve_*_ns of allocator_latency) and ftalloc's ratio to it."""
+    p50, p99 = theirs.get("peer_solve_p50_ns"), theirs.get("peer_solve_p99_ns")
+    if not p50 or not p99:
+        return "– | –"
+    return f"{p50:.0f} / {p99:.0f} | {mine['p50_ns'] / p50:.2f} · {mine['p99_ns'] / p99:.2f}"
+
+
 def verdict(agreement):
     if agreement is None:
         return "?"
@@ -89,8 +98,9 @@ def main():
         print("no peer rows: build with -DFTALLOC_PEERS=ON (peers/README.md)", file=sys.stderr)
         return 1
     print("| regime | size | ftalloc p50 / p99 / p99.9 / max ns | peer | peer p50 / p99 ns | "
-          "ftalloc/peer p50 | ftalloc/peer p99 | peer's answers |")
-    print("|---|---|---|---|---|---:|---:|---|")
+          "ftalloc/peer p50 | ftalloc/peer p99 | peer's solve alone p50 / p99 ns | "
+          "ftalloc/solve alone p50 · p99 | peer's answers |")
+    print("|---|---|---|---|---|---:|---:|---|---|---|")
     for regime, (prefix, ours, peer_names) in REGIMES.items():
         for size in SIZES:
             set_name = f"{prefix}/{size}"
@@ -105,7 +115,7 @@ def main():
                     continue
                 print(f"| {regime} | {size} | {ours_text} | {peer} | {theirs['p50_ns']:.0f} / {theirs['p99_ns']:.0f} | "
                       f"{mine['p50_ns'] / theirs['p50_ns']:.2f} | {mine['p99_ns'] / theirs['p99_ns']:.2f} | "
-                      f"{verdict(agreement.get((set_name, peer)))} |")
+                      f"{solve_alone(mine, theirs)} | {verdict(agreement.get((set_name, peer)))} |")
                 ours_text = "″"
     return 0
 

@@ -32,6 +32,7 @@ class BenchAllocator {
   bool ok() const { return allocator_ != nullptr; }
   bool extra_solve() const { return shadow_ != nullptr; }
   const Allocator& allocator() const { return *allocator_; }
+  Allocator& allocator() { return *allocator_; }
 
   Status Solve(const Problem& problem, Solution* solution) noexcept {
     if (shadow_) shadow_->allocate(problem, &shadow_solution_);

@@ -1,6 +1,7 @@
 #include "peer_wls.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -149,6 +150,14 @@ void PeerWlsAllocator::WriteMultipliers(const EffectiveProblem& problem, Solutio
   internal::CopyMultipliers(lambda, g_, d, problem, solution);
 }
 
+PeerOutcome PeerWlsAllocator::TimedSolveBox(Solution* solution) noexcept {
+  if (!time_solves_) return SolveBox(qp_, solution);
+  const auto start = std::chrono::steady_clock::now();
+  const PeerOutcome outcome = SolveBox(qp_, solution);
+  last_solve_ns_ = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count();
+  return outcome;
+}
+
 Status PeerWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* solution) {
   const int n = problem.actuators();
   weights_.Update(problem);
@@ -160,7 +169,8 @@ Status PeerWlsAllocator::DoAllocate(const EffectiveProblem& problem, Solution* s
     solution->u = u_;
     return Status::kNumericalFailure;
   }
-  const PeerOutcome outcome = qp_.size > 0 ? SolveBox(qp_, solution) : PeerOutcome::kSolved;
+  last_solve_ns_ = 0.0;
+  const PeerOutcome outcome = qp_.size > 0 ? TimedSolveBox(solution) : PeerOutcome::kSolved;
   if (outcome == PeerOutcome::kFailed) {
     has_start_ = false;
     formed_id_ = 0;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ftalloc/allocator.h"
+#include "ftalloc/peers.h"
 #include "wls_weights.h"
 
 namespace ftalloc::peers {
@@ -31,10 +32,12 @@ struct BoxQp {
 
 enum class PeerOutcome { kSolved, kIterationLimit, kFailed };
 
-class PeerWlsAllocator : public Allocator {
+class PeerWlsAllocator : public Allocator, public PeerSolveTimer {
  public:
   AllocatorTraits traits() const noexcept override { return traits_; }
   void reset() noexcept override { has_start_ = false; }
+  void TimeSolves(bool on) noexcept override { time_solves_ = on; }
+  double last_solve_ns() const noexcept override { return last_solve_ns_; }
 
  protected:
   explicit PeerWlsAllocator(AllocatorTraits traits) : traits_(traits) {}
@@ -49,6 +52,7 @@ class PeerWlsAllocator : public Allocator {
   void BoundColumnForces(const EffectiveProblem& problem);
   void FormHessian(const EffectiveProblem& problem);
   void WriteMultipliers(const EffectiveProblem& problem, Solution* solution);
+  PeerOutcome TimedSolveBox(Solution* solution) noexcept;
 
   AllocatorTraits traits_;
   WlsWeights weights_;             // d = W⁻¹, c = 1/(γW_v²), as active-set-wls forms them
@@ -66,6 +70,8 @@ class PeerWlsAllocator : public Allocator {
   int clamped_axis_ = -1;          // the first axis whose τ was clamped (γ(w_v τ)² overflows), −1 none
   double clamped_demand_ = 0.0;    // ... to this τ
   bool has_start_ = false;
+  bool time_solves_ = false;
+  double last_solve_ns_ = 0.0;
 };
 
 }  // namespace ftalloc::peers

@@ -4,6 +4,7 @@
 
 #include "ftalloc/peers.h"
 #include "peer_factories.h"
+#include "peer_wls.h"
 
 namespace ftalloc {
 
@@ -29,5 +30,7 @@ void RegisterPeerAllocators(Registry& registry) {
 bool IsPeerAllocator(std::string_view name) noexcept {
   return std::find(kPeerNames.begin(), kPeerNames.end(), name) != kPeerNames.end();
 }
+
+PeerSolveTimer* SolveTimerOf(Allocator& allocator) noexcept { return dynamic_cast<peers::PeerWlsAllocator*>(&allocator); }
 
 }  // namespace ftalloc

@@ -90,5 +90,28 @@ TEST(PeerAllocators, RejectInvalidInputThroughFtallocsValidation) {
   }
 }
 
+// The benchmark's "solve alone": every peer times its solver call only while asked, and no other
+// allocator offers the timer.
+TEST(PeerAllocators, TimeTheirSolverCallOnlyWhileAsked) {
+  const Problem p = ThrusterProblem();
+  Registry registry;
+  RegisterPeerAllocators(registry);
+  for (const RegisteredAllocator& entry : registry.entries()) {
+    auto peer = entry.create();
+    PeerSolveTimer* timer = SolveTimerOf(*peer);
+    ASSERT_NE(timer, nullptr) << entry.name;
+    Solution solution;
+    peer->allocate(p, &solution);
+    EXPECT_EQ(timer->last_solve_ns(), 0.0) << entry.name << ": timed while not asked";
+    timer->TimeSolves(true);
+    peer->allocate(p, &solution);
+    EXPECT_GT(timer->last_solve_ns(), 0.0) << entry.name;
+    timer->TimeSolves(false);
+    peer->allocate(p, &solution);
+    EXPECT_EQ(timer->last_solve_ns(), 0.0) << entry.name << ": still timing";
+  }
+  EXPECT_EQ(SolveTimerOf(*Registry::Global().Create("active-set-wls")), nullptr);
+}
+
 }  // namespace
 }  // namespace ftalloc
