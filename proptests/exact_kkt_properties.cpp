@@ -18,6 +18,7 @@
 #include "oracle.h"
 #include "random_problems.h"
 #include "small_problems.h"
+#include "wls_optimality.h"
 
 namespace ftalloc::proptest {
 namespace {
@@ -29,26 +30,7 @@ FTALLOC_PROPERTY(ExactAllocators, WlsReportsMultipliersThatSatisfyKkt) {
   auto allocator = reference::AllAllocators().Create("active-set-wls");
   Solution s;
   allocator->allocate(ToProblem(p), &s);
-  // g = W(u − u_p) + γBᵀW_v²(Bu − τ) (half the WLS gradient), computed here from u alone.
-  const Eigen::VectorXd g = EffortWeightInDouble(p).cwiseProduct(s.u - p.preferred) +
-                            p.gamma * p.B.transpose() * p.demand_weight.cwiseAbs2().cwiseProduct(p.B * s.u - p.tau);
-  // Scale-aware, per actuator: g_j / H_jj (H_jj = W_j + γ Σ_i w_v,i² b_ij², the curvature
-  // along u_j) is the Newton correction to u_j, so |g_j| ≤ 1e-9 · H_jj · (ū_j − u̲_j) says u_j is
-  // optimal to 1e-9 of its range. (The multipliers themselves are of size γ·|residual| and carry
-  // the Schur complement's conditioning, up to γ|B|²; u does not.)
-  const Eigen::VectorXd curvature = EffortWeightInDouble(p) +
-                                    p.gamma * p.B.cwiseAbs2().transpose() * p.demand_weight.cwiseAbs2();
-  bool saturated = false;
-  for (int j = 0; j < s.u.size(); ++j) {
-    const double tolerance = 1e-9 * curvature[j] * (p.upper[j] - p.lower[j]);
-    const bool at_lower = s.u[j] == p.lower[j], at_upper = s.u[j] == p.upper[j];
-    saturated = saturated || at_lower || at_upper;
-    if (!at_lower && !at_upper) RC_ASSERT(std::abs(g[j]) <= tolerance);  // stationary inside
-    if (at_lower && !at_upper) RC_ASSERT(g[j] >= -tolerance);             // μ̲ ≥ 0
-    if (at_upper && !at_lower) RC_ASSERT(g[j] <= tolerance);              // μ̄ ≥ 0
-    RC_ASSERT(std::abs(s.bound_multiplier[j] - g[j]) <= tolerance);      // reported g agrees
-  }
-  RC_CLASSIFY(saturated, "saturated");
+  RC_CLASSIFY(AssertWlsKkt(p, s, 1e-9), "saturated");  // wls_optimality.h
 }
 
 void MinNormKkt(bool families) {
@@ -107,14 +89,9 @@ FTALLOC_PROPERTY(ExactAllocators, MinNormReportsMultipliersThatSatisfyKkt) { Min
 // B_F W_F^-1/2 the subproblem factors: beyond κ = 1e6 λ's own rounding (ε·κ) exceeds the tolerance.
 FTALLOC_PROPERTY(ExactAllocators, MinNormReportsMultipliersThatSatisfyKktOnRankDeficientAndIllConditionedB) { MinNormKkt(true); }
 
-// WLS stationarity from outside, in long double, on every generated family with faults: the
-// objective is (u − u_p)ᵀW(u − u_p) + γ‖W_v(B u − τ)‖² over the fault-adjusted box, with B the
-// model B with removed columns dropped, τ less the stuck actuators' force, and
-// W_j = w_u,j² exp(1/f_j − 1) (eq. 32) — about 1e300 for f = 0.0014, representable in long
-// double, so a weight-immobile actuator must sit at u_p. g = W(u − u_p) + γBᵀW_v²(Bu − τ)
-// (half the gradient); per actuator |g_j| ≤ 1e-9 H_jj (ū_j − u̲_j) inside, the right sign at a
-// bound, with H_jj = W_j + γ Σ_i w_v,i² b_ij² the curvature along u_j (the WLS KKT property's
-// tolerance on small problems, DESIGN.md).
+// WLS stationarity from outside (LongDoubleWls, wls_optimality.h), in long double, on every
+// generated family with faults, to the WLS KKT property's tolerance on small problems
+// (DESIGN.md).
 void WlsIsStationary(bool weight_immobile_actuators) {
   GeneratedProblem g = GenerateProblem();
   RC_PRE(!AllFailed(g.problem));
@@ -124,44 +101,13 @@ void WlsIsStationary(bool weight_immobile_actuators) {
   const Problem& p = g.problem;
   Keep(p);
   RC_LOG() << g.origin << ", " << ToString(g.demand) << " demand\n";
-  const int m = p.axes(), n = p.actuators();
-  using Long = long double;
-  const Eigen::Matrix<Long, Eigen::Dynamic, Eigen::Dynamic> B = test::FreeB(p).cast<Long>();
-  const Eigen::Matrix<Long, Eigen::Dynamic, 1> tau = test::FreeDemand(p).cast<Long>();
-  Eigen::VectorXd lower, upper;
-  test::AdjustedBounds(p, &lower, &upper);
-  Eigen::Matrix<Long, Eigen::Dynamic, 1> demand_weight2(m), weight2(n), preferred(n);
-  for (int i = 0; i < m; ++i) demand_weight2[i] = p.demand_weight.size() == 0 ? 1.0L : Long(p.demand_weight[i]) * p.demand_weight[i];
-  for (int j = 0; j < n; ++j) {
-    const Long user = p.actuator_weight.size() == 0 ? 1.0L : Long(p.actuator_weight[j]);
-    const Long f = test::HealthOf(p, j).effectiveness;
-    weight2[j] = test::IsRemoved(p, j) ? 0.0L : user * user * std::exp(1.0L / f - 1.0L);
-    preferred[j] = p.preferred.size() == 0 ? 0.0L : Long(p.preferred[j]);
-  }
+  const LongDoubleWls wls(p);
   for (const char* name : {"active-set-wls", "warm-active-set-wls"}) {
     Solution s;
     const Status status = reference::AllAllocators().Create(name)->allocate(p, &s);
     RC_LOG() << name << ": " << ToString(status) << ", " << s.iterations << " iterations, " << s.message() << "\n";
     RC_ASSERT(status == Status::kExact || status == Status::kBestEffort);
-    const Eigen::Matrix<Long, Eigen::Dynamic, 1> u = s.u.cast<Long>();
-    const Eigen::Matrix<Long, Eigen::Dynamic, 1> residual = demand_weight2.cwiseProduct(B * u - tau);
-    for (int j = 0; j < n; ++j) {
-      if (test::IsRemoved(p, j) || lower[j] == upper[j]) continue;
-      const Long pull = Long(p.gamma) * B.col(j).dot(residual);
-      const Long curvature = weight2[j] + Long(p.gamma) * B.col(j).cwiseAbs2().dot(demand_weight2);
-      const Long tolerance = 1e-9L * curvature * (Long(upper[j]) - Long(lower[j]));
-      if (std::isinf(weight2[j])) {  // infinite weight (f ≲ 8.8e-5): held at u_p
-        RC_ASSERT(s.u[j] == std::clamp(static_cast<double>(preferred[j]), lower[j], upper[j]));
-        continue;
-      }
-      const Long gradient = weight2[j] * (u[j] - preferred[j]) + pull;
-      const bool at_lower = s.u[j] == lower[j], at_upper = s.u[j] == upper[j];
-      RC_LOG() << "  u[" << j << "] = " << s.u[j] << ", g = " << static_cast<double>(gradient)
-               << ", tolerance " << static_cast<double>(tolerance) << "\n";
-      if (!at_lower && !at_upper) RC_ASSERT(std::abs(gradient) <= tolerance);
-      if (at_lower) RC_ASSERT(gradient >= -tolerance);
-      if (at_upper) RC_ASSERT(gradient <= tolerance);
-    }
+    wls.AssertStationary(s, 1e-9L);
   }
 }
 FTALLOC_PROPERTY(ExactAllocators, WlsIsStationaryOnEveryFamily) { WlsIsStationary(false); }

@@ -17,6 +17,7 @@
 #include "oracle.h"
 #include "random_problems.h"
 #include "small_problems.h"
+#include "wls_optimality.h"
 
 namespace ftalloc::proptest {
 namespace {
@@ -67,23 +68,11 @@ void ReportsMultipliersThatSatisfyKkt(const char* name) {
   oracle::OracleProblem p = GenerateSmallProblem(true);
   SetDemand(p, Pick(0, 2) == 1);
   Keep(ToProblem(p));
-  const Eigen::VectorXd weight = EffortWeightInDouble(p);
-  const Eigen::VectorXd curvature = weight + p.gamma * p.B.cwiseAbs2().transpose() * p.demand_weight.cwiseAbs2();
   for (const RegisteredAllocator* entry : Peer(name)) {
     Solution s;
     entry->create()->allocate(ToProblem(p), &s);
     RC_LOG() << entry->name << ": " << s.message() << "\n";
-    const Eigen::VectorXd g = weight.cwiseProduct(s.u - p.preferred) +
-                              p.gamma * p.B.transpose() * p.demand_weight.cwiseAbs2().cwiseProduct(p.B * s.u - p.tau);
-    for (int j = 0; j < s.u.size(); ++j) {
-      const double tolerance = Relative(1e-9, *entry) * curvature[j] * (p.upper[j] - p.lower[j]);
-      const bool at_lower = s.u[j] == p.lower[j], at_upper = s.u[j] == p.upper[j];
-      RC_LOG() << "  u[" << j << "] = " << s.u[j] << ", g = " << g[j] << ", tolerance " << tolerance << "\n";
-      if (!at_lower && !at_upper) RC_ASSERT(std::abs(g[j]) <= tolerance);
-      if (at_lower && !at_upper) RC_ASSERT(g[j] >= -tolerance);
-      if (at_upper && !at_lower) RC_ASSERT(g[j] <= tolerance);
-      RC_ASSERT(std::abs(s.bound_multiplier[j] - g[j]) <= tolerance);
-    }
+    AssertWlsKkt(p, s, Relative(1e-9, *entry));
   }
 }
 
@@ -97,44 +86,13 @@ void WlsIsStationary(const char* name, bool weight_immobile_actuators) {
   const Problem& p = g.problem;
   Keep(p);
   RC_LOG() << g.origin << ", " << ToString(g.demand) << " demand\n";
-  const int m = p.axes(), n = p.actuators();
-  using Long = long double;
-  const Eigen::Matrix<Long, Eigen::Dynamic, Eigen::Dynamic> B = test::FreeB(p).cast<Long>();
-  const Eigen::Matrix<Long, Eigen::Dynamic, 1> tau = test::FreeDemand(p).cast<Long>();
-  Eigen::VectorXd lower, upper;
-  test::AdjustedBounds(p, &lower, &upper);
-  Eigen::Matrix<Long, Eigen::Dynamic, 1> demand_weight2(m), weight2(n), preferred(n);
-  for (int i = 0; i < m; ++i) demand_weight2[i] = p.demand_weight.size() == 0 ? 1.0L : Long(p.demand_weight[i]) * p.demand_weight[i];
-  for (int j = 0; j < n; ++j) {
-    const Long user = p.actuator_weight.size() == 0 ? 1.0L : Long(p.actuator_weight[j]);
-    const Long f = test::HealthOf(p, j).effectiveness;
-    weight2[j] = test::IsRemoved(p, j) ? 0.0L : user * user * std::exp(1.0L / f - 1.0L);
-    preferred[j] = p.preferred.size() == 0 ? 0.0L : Long(p.preferred[j]);
-  }
+  const LongDoubleWls wls(p);
   for (const RegisteredAllocator* entry : Peer(name)) {
     Solution s;
     const Status status = entry->create()->allocate(p, &s);
     RC_LOG() << entry->name << ": " << ToString(status) << ", " << s.iterations << " iterations, " << s.message() << "\n";
     RC_ASSERT(status == Status::kExact || status == Status::kBestEffort);
-    const Eigen::Matrix<Long, Eigen::Dynamic, 1> u = s.u.cast<Long>();
-    const Eigen::Matrix<Long, Eigen::Dynamic, 1> residual = demand_weight2.cwiseProduct(B * u - tau);
-    for (int j = 0; j < n; ++j) {
-      if (test::IsRemoved(p, j) || lower[j] == upper[j]) continue;
-      const Long pull = Long(p.gamma) * B.col(j).dot(residual);
-      const Long curvature = weight2[j] + Long(p.gamma) * B.col(j).cwiseAbs2().dot(demand_weight2);
-      const Long tolerance = Long(Relative(1e-9, *entry)) * curvature * (Long(upper[j]) - Long(lower[j]));
-      if (std::isinf(weight2[j])) {  // infinite weight: held at u_p
-        RC_ASSERT(s.u[j] == std::clamp(static_cast<double>(preferred[j]), lower[j], upper[j]));
-        continue;
-      }
-      const Long gradient = weight2[j] * (u[j] - preferred[j]) + pull;
-      const bool at_lower = s.u[j] == lower[j], at_upper = s.u[j] == upper[j];
-      RC_LOG() << "  u[" << j << "] = " << s.u[j] << ", g = " << static_cast<double>(gradient) << ", tolerance "
-               << static_cast<double>(tolerance) << "\n";
-      if (!at_lower && !at_upper) RC_ASSERT(std::abs(gradient) <= tolerance);
-      if (at_lower) RC_ASSERT(gradient >= -tolerance);
-      if (at_upper) RC_ASSERT(gradient <= tolerance);
-    }
+    wls.AssertStationary(s, Relative(1e-9, *entry));
   }
 }
 #define FTALLOC_PEER_PROPERTIES(Peer, name)                                                                    \
