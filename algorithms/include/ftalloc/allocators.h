@@ -26,7 +26,7 @@ constexpr double DemandTolerance(double requested) {
 enum class WarmStart { kCold, kWarm };
 
 // BoxActiveSetOptions::factor_cache_entries' default.
-inline constexpr int kDefaultFactorCacheEntries = 8;
+inline constexpr int kDefaultFactorCacheEntries = 16;
 
 struct BoxActiveSetOptions {
   // Working-set changes before giving up with kMaxIterations (the best feasible iterate is

@@ -119,8 +119,8 @@ class BasicBoxActiveSet {
   };
   // The factor of the current subproblem's system (S, H_FF, or the QR in column_qr_).
   struct SubproblemFactor {
-    // The Cholesky factor where it is (llt_, primal_llt_ or an entry of factor_cache_, used in
-    // place), while valid and not by_qr.
+    // The Cholesky factor (llt_ or primal_llt_, computed or restored from factor_cache_), while
+    // valid and not by_qr.
     const SmallCholesky<AxisMatrix>* cholesky = nullptr;
     Eigen::Matrix<bool, Eigen::Dynamic, 1> free;  // the free set it is of
     bool valid = false;

@@ -67,7 +67,9 @@ template <typename Scalar>
 bool BasicBoxActiveSet<Scalar>::FindKeptFactor(std::uint64_t free_set) {
   const typename WlsFactorCache<Scalar>::Factor* kept = factor_cache_.Find(free_set);
   if (kept == nullptr) return false;
-  factor_.cholesky = &kept->cholesky;
+  SmallCholesky<AxisMatrix>& own = kept->primal ? primal_llt_ : llt_;  // as a new factor would be
+  kept->Restore(own);
+  factor_.cholesky = &own;
   factor_.primal = kept->primal;
   factor_.by_qr = false;
   factor_.refine = kept->refine;
@@ -96,7 +98,7 @@ void BasicBoxActiveSet<Scalar>::FactorSubproblem(const Problem& p, const FreeSet
   if (cacheable && !factor_.by_qr) {
     typename WlsFactorCache<Scalar>::Factor& slot = factor_cache_.Add(free.mask);
     slot.primal = primal;
-    slot.cholesky = primal ? primal_llt_ : llt_;  // a copy: the factor stays on the solver's own
+    slot.Keep(primal ? primal_llt_ : llt_);  // a copy: the factor stays on the solver's own
     slot.refine = factor_.refine;
     slot.rank = factor_.rank;
     slot.cancellation_gain = factor_.cancellation_gain;

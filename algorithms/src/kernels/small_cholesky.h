@@ -56,6 +56,19 @@ class SmallCholesky {
   Eigen::ComputationInfo info() const { return success_ ? Eigen::Success : Eigen::NumericalIssue; }
   const MatrixType& matrixLLT() const { return factor_; }
 
+  // L's lower triangle with the diagonal, column by column: k(k+1)/2 entries for a k×k factor.
+  static constexpr Eigen::Index PackedSize(Eigen::Index k) { return k * (k + 1) / 2; }
+  void PackLower(Scalar* packed) const {
+    CopyLower(factor_.rows(), [&](Eigen::Index at, Eigen::Index entry) { packed[at] = factor_.data()[entry]; });
+  }
+  // The successful k×k factor PackLower() wrote, the same bits (the strict upper triangle,
+  // which no solve reads, is left as it was).
+  void UnpackLower(const Scalar* packed, Eigen::Index k) {
+    factor_.resize(k, k);
+    CopyLower(k, [&](Eigen::Index at, Eigen::Index entry) { factor_.data()[entry] = packed[at]; });
+    success_ = true;
+  }
+
  private:
   // Column k: l_kk = √(a_kk − Σ_{p<k} l_kp²), then l_ik = (a_ik − Σ_{p<k} l_ip l_kp) / l_kk for
   // i > k. Each sum runs p = 0, 1, … as Eigen's do (its squared norm of a strided row, and its
@@ -115,6 +128,30 @@ class SmallCholesky {
           return true;
         };
         return internal::ForEachAxis(size, [&](auto... k) { return (factor_column(k) && ...); });
+      }
+    });
+  }
+
+  // copy(at, entry) for the k(k+1)/2 lower entries: `at` their packed index, `entry` their index
+  // in factor_'s storage; unrolled at the sizes WithStaticSize lists.
+  template <typename Copy>
+  void CopyLower(Eigen::Index k, Copy&& copy) const {
+    const Eigen::Index stride = factor_.outerStride();
+    internal::WithStaticSize(k, [&](auto size) {
+      if constexpr (std::is_integral_v<decltype(size)>) {
+        Eigen::Index at = 0;
+        for (Eigen::Index j = 0; j < size; ++j) {
+          for (Eigen::Index i = j; i < size; ++i) copy(at++, i + j * stride);
+        }
+      } else {
+        constexpr int K = decltype(size)::value;
+        const auto column = [&](auto j) {
+          constexpr int J = decltype(j)::value;
+          constexpr int kFirst = J * K - J * (J - 1) / 2;  // packed index of L(J, J)
+          internal::ForEachAxis(std::integral_constant<int, K - J>{},
+                                [&](auto... q) { (copy(kFirst + q, (J + q) + J * stride), ...); });
+        };
+        internal::ForEachAxis(size, [&](auto... j) { (column(j), ...); });
       }
     });
   }

@@ -28,19 +28,23 @@ TEST(AllocatorFootprint, EveryAllocatorIsMeasuredOnceSized) {
   }
 }
 
-// Each entry is one Cholesky factor of an m×m system at the fixed capacity kMaxAxes² plus its
-// key: between 36 and 64 doubles. 256 entries against 8 is 248 of them.
+// Each entry is the packed lower triangle of a Cholesky factor at the fixed capacity kMaxAxes
+// (21 doubles) plus its key and flags: between 21 and 32 doubles. 256 entries against 8 is 248.
 TEST(AllocatorFootprint, TheFactorCacheCostsWhatItsEntriesHold) {
   const auto small = MeasureFootprint(WlsWithCache(8), 6, 16);
   const auto large = MeasureFootprint(WlsWithCache(256), 6, 16);
   const auto none = MeasureFootprint(WlsWithCache(0), 6, 16);
   if (!small || !large || !none) GTEST_SKIP() << "the heap cannot be read in this build";
   const double per_entry = double(large->sized_bytes - small->sized_bytes) / 248.0;
-  EXPECT_GE(per_entry, 36 * sizeof(double));
-  EXPECT_LE(per_entry, 64 * sizeof(double));
+  EXPECT_GE(per_entry, 21 * sizeof(double));
+  EXPECT_LE(per_entry, 32 * sizeof(double));
   EXPECT_LT(none->sized_bytes, small->sized_bytes);
-  // None of it is held before the workspace is sized: creation costs the same.
-  EXPECT_EQ(small->created_bytes, large->created_bytes);
+  // None of it is held before the workspace is sized: creation costs the same but for the
+  // heap's rounding of a reused block (usable bytes), less than one entry's 21 doubles.
+  const std::size_t created_apart = large->created_bytes > small->created_bytes
+                                        ? large->created_bytes - small->created_bytes
+                                        : small->created_bytes - large->created_bytes;
+  EXPECT_LT(created_apart, 21 * sizeof(double));
 }
 
 // The embedded default keeps the exact WLS allocators within a bound a flight controller can
