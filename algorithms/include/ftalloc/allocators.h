@@ -70,7 +70,7 @@ struct BoxActiveSetOptions {
   bool refine_free_commands = true;
   // WLS: how many factors of the free sets met to keep while B, d and c stay the same
   // (WlsFactorCache), for this Solve() or a later one; the answers are the same bits either way.
-  // Rounded down to a power of two; 0 or 1: none. Each costs 416 bytes in double, 208 in
+  // Rounded down to a power of two; 0 or 1: none. Each costs 208 bytes in double, 120 in
   // float, allocated when the workspace is sized. The default suits a flight controller's RAM
   // (docs/library.md, "Memory footprint").
   int factor_cache_entries = kDefaultFactorCacheEntries;
