@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "demand_met.h"
+#include "small_kernels.h"
 #include "pseudo_inverse_steps.h"
 
 namespace ftalloc::peers {
@@ -55,7 +56,7 @@ void PeerWlsAllocator::FormHessian(const EffectiveProblem& problem) {
   for (int a = 0; a < k; ++a) {
     for (int b = 0; b <= a; ++b) {
       const int i = movable_[a], j = movable_[b];
-      double entry = (problem.B.col(i).array() * problem.B.col(j).array() / c.array()).sum();
+      double entry = internal::WeightedColumnDot(problem.B, i, j, c.data());  // b_iᵀΓb_j
       if (a == b) entry += 1.0 / d[i];
       qp_.H(a, b) = entry;
     }
@@ -110,13 +111,7 @@ void PeerWlsAllocator::FormBoxQp(const EffectiveProblem& problem) {
   if (!qp_.same_hessian) FormHessian(problem);
   qp_.size = k;
   qp_.f.resize(k);
-  const int m = problem.axes();
-  for (int a = 0; a < k; ++a) {  // raw loops: Eigen's matrix-vector product costs more at m ≤ 6
-    const double* column = gradient_map_.col(a).data();
-    double dot = 0.0;
-    for (int i = 0; i < m; ++i) dot += column[i] * residual_[i];
-    qp_.f[a] = -(gradient_offset_[a] + dot);
-  }
+  for (int a = 0; a < k; ++a) qp_.f[a] = -(gradient_offset_[a] + internal::ColumnDot(gradient_map_, a, residual_.data()));
   qp_.lower.resize(k);
   qp_.upper.resize(k);
   qp_.x.resize(k);
@@ -132,19 +127,14 @@ void PeerWlsAllocator::FormBoxQp(const EffectiveProblem& problem) {
 
 // λ = γW_v²(τ − Bu) and g = W(u − u_p) − Bᵀλ, the ½-scaled multipliers of Solution, from u.
 void PeerWlsAllocator::WriteMultipliers(const EffectiveProblem& problem, Solution* solution) {
-  const Eigen::Index m = problem.B.rows(), n = problem.B.cols();
+  const Eigen::Index n = problem.B.cols();
   residual_ = problem.tau;
-  for (Eigen::Index j = 0; j < n; ++j) {  // raw loops, as in FormBoxQp
-    const double* b = problem.B.col(j).data();
-    for (Eigen::Index i = 0; i < m; ++i) residual_[i] -= b[i] * u_[j];
-  }
+  internal::SubtractProduct(problem.B, u_, residual_.data());
   const AxisVector lambda = residual_.cwiseQuotient(weights_.c());
   const Eigen::VectorXd& d = weights_.d();
   g_.resize(n);
   for (Eigen::Index j = 0; j < n; ++j) {
-    const double* b = problem.B.col(j).data();
-    double dot = 0.0;
-    for (Eigen::Index i = 0; i < m; ++i) dot += b[i] * lambda[i];
+    const double dot = internal::ColumnDot(problem.B, j, lambda.data());
     g_[j] = d[j] > 0.0 ? (u_[j] - problem.preferred[j]) / d[j] - dot : -dot;
   }
   internal::CopyMultipliers(lambda, g_, d, problem, solution);
