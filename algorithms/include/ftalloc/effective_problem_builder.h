@@ -52,6 +52,7 @@ class EffectiveProblemBuilder {
   const Eigen::VectorXd& removed_command() const { return removed_command_; }
 
  private:
+  void UpdateDemand(const double* tau, const Eigen::VectorXd& previous_command);  // τ: m entries
   void StoreInputs(const Problem& problem);
   void BuildActuators();
   void BuildBoxes();

@@ -34,11 +34,8 @@ void EffectiveProblemBuilder::Build(const Problem& p) {
   effective_.actuators_id = 0;
   StoreInputs(p);
   BuildActuators();
-  if (p.tau.size() == p.B.rows()) {
-    UpdateDemand(p.tau, p.previous_command);
-  } else {
-    UpdateDemand(Eigen::VectorXd::Zero(p.B.rows()), p.previous_command);
-  }
+  static constexpr double kNoDemand[kMaxAxes] = {};  // τ = 0 without a temporary vector
+  UpdateDemand(p.tau.size() == p.B.rows() ? p.tau.data() : kNoDemand, p.previous_command);
 }
 
 void EffectiveProblemBuilder::StoreInputs(const Problem& p) {
@@ -217,10 +214,13 @@ bool EffectiveProblemBuilder::SameActuators(const Problem& p) const {
 }
 
 void EffectiveProblemBuilder::UpdateDemand(const Eigen::VectorXd& demand, const Eigen::VectorXd& previous_command) {
+  UpdateDemand(demand.data(), previous_command);
+}
+
+void EffectiveProblemBuilder::UpdateDemand(const double* tau, const Eigen::VectorXd& previous_command) {
   // Written out (m ≤ 6): Eigen's expression machinery costs more than the arithmetic here.
   EffectiveProblem& e = effective_;
   const Eigen::Index m = e.tau.size();
-  const double* tau = demand.data();
   const double* stuck_force = stuck_force_.data();
   double* effective_tau = e.tau.data();
   double largest = 0.0;  // ‖τ‖∞ (validated finite: the order of the maximum does not matter)

@@ -194,6 +194,9 @@ TEST(PerCycleInterface, NoHeapAllocationPerCycleOrPerAnnouncedChange) {
     allocator->allocate(loop.steps[0].tau, &s);
     ASSERT_TRUE(allocator->set_vehicle(loop.vehicle, &s));
     allocator->allocate(loop.steps[0].tau, &s);
+    Problem without_demand = loop.vehicle;  // a vehicle set before any demand: τ = 0 until then
+    without_demand.tau.resize(0);
+    ASSERT_TRUE(allocator->set_vehicle(without_demand, &s));
     const std::vector<ActuatorHealth> healthy(8);
     std::uint64_t allocations = 0;
     {
@@ -205,6 +208,8 @@ TEST(PerCycleInterface, NoHeapAllocationPerCycleOrPerAnnouncedChange) {
       }
       allocator->set_effectiveness(loop.vehicle.B, &s);
       allocator->set_health(healthy, &s);
+      allocator->set_vehicle(without_demand, &s);
+      allocator->allocate(loop.steps[0].tau, &s);
       allocations = counter.count();
     }
     EXPECT_EQ(allocations, 0u) << entry.name;
