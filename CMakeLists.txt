@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(ftalloc VERSION 0.1.0 DESCRIPTION "Fault-tolerant control allocation" LANGUAGES CXX)
+project(ftalloc VERSION 0.1.0 DESCRIPTION "Fault-tolerant control allocation" LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -66,6 +66,7 @@ if(FTALLOC_PEERS)
   enable_language(C)           # DAQP, OSQP and qdldl are C
   add_subdirectory(peers)      # ftalloc::peers, linked by the reference library's registry
 endif()
+add_subdirectory(c_abi)        # the C interface, ftalloc::c, and the plugin host
 add_subdirectory(reference)    # vehicles, JSON formats; depends on algorithms
 add_subdirectory(cli)          # the ftalloc command
 if(FTALLOC_BUILD_BENCHMARKS)
@@ -91,6 +92,8 @@ if(FTALLOC_BUILD_TESTS AND NOT FTALLOC_SANITIZE)
   add_test(NAME install.consumer_finds_installed_package
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK_DIR=${CMAKE_BINARY_DIR}/install_test
             -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/cmake/install_test/consumer
+            -DC_CONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/cmake/install_test/c_consumer
             "-DGENERATOR=${CMAKE_GENERATOR}" "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
+            "-DC_COMPILER=${CMAKE_C_COMPILER}" "-DPLUGIN=$<TARGET_FILE:ftalloc_test_redistributed_plugin>"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/install_test/run.cmake)
 endif()

@@ -5,7 +5,7 @@
 add_library(ftalloc_bench_support STATIC
   support/problem_families.cpp support/baselines.cpp support/bench_allocator.cpp support/cycle_census.cpp)
 target_include_directories(ftalloc_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(ftalloc_bench_support PUBLIC ftalloc::reference ftalloc_allocation_counter)
+target_link_libraries(ftalloc_bench_support PUBLIC ftalloc::reference ftalloc::plugin_host ftalloc_allocation_counter)
 
 #   taskset -c 1 build/release/bench/allocator_latency --benchmark_min_time=0.2 --benchmark_out=out.json
 add_executable(allocator_latency allocator_latency.cpp)

@@ -17,6 +17,8 @@
 
 #include "bench_allocator.h"
 #include "ftalloc/reference/all_allocators.h"
+#include "plugin_defects.h"
+#include "plugin_host.h"
 #include "problem_families.h"
 
 namespace ftalloc::bench {
@@ -75,4 +77,14 @@ int Run() {
 }  // namespace
 }  // namespace ftalloc::bench
 
-int main() { return ftalloc::bench::Run(); }
+int main() {
+  std::string plugin_error;  // FTALLOC_PLUGINS: plugin allocators get windows of their own
+  if (!ftalloc::plugins::LoadPluginsFromEnvironment(ftalloc::reference::AllAllocators(), &plugin_error)) {
+    std::fprintf(stderr, "allocator_instructions: %s\n", plugin_error.c_str());
+    return 2;
+  }
+  const int status = ftalloc::bench::Run();
+  if (ftalloc::plugins::PluginDefectCount() == 0) return status;
+  ftalloc::plugins::PrintPluginDefects(stderr);
+  return 3;
+}

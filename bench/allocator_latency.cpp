@@ -36,6 +36,8 @@
 #include "ftalloc/reference/all_allocators.h"
 #include "ftalloc/reference/build_info.h"
 #include "latency_recorder.h"
+#include "plugin_defects.h"
+#include "plugin_host.h"
 #include "problem_families.h"
 
 namespace ftalloc::bench {
@@ -275,6 +277,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "allocator_latency: the Eigen allocator linked is not ftalloc's (docs/library.md)\n");
     return 70;
   }
+  std::string plugin_error;  // FTALLOC_PLUGINS: plugin allocators join every set
+  if (!ftalloc::plugins::LoadPluginsFromEnvironment(ftalloc::reference::AllAllocators(), &plugin_error)) {
+    std::fprintf(stderr, "allocator_latency: %s\n", plugin_error.c_str());
+    return 2;
+  }
   // Our one flag, taken out before Google Benchmark reads the rest.
   bool short_mode = false;
   int kept = 1;
@@ -304,5 +311,7 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  return 0;
+  if (ftalloc::plugins::PluginDefectCount() == 0) return 0;
+  ftalloc::plugins::PrintPluginDefects(stderr);  // a plugin's defective answers are never timed silently
+  return 3;
 }

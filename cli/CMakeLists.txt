@@ -6,6 +6,7 @@ add_executable(ftalloc
   commands/list_command.cpp
   main.cpp
   commands/margins_command.cpp
+  plugin_option.cpp
   commands/recommend_command.cpp
   register_allocators.cpp
   commands/report_command.cpp
@@ -16,7 +17,7 @@ add_executable(ftalloc
 )
 # commands/: one file per subcommand; here: main, the registry's wiring, the shared option helpers.
 target_include_directories(ftalloc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ftalloc PRIVATE ftalloc::reference CLI11::CLI11)
+target_link_libraries(ftalloc PRIVATE ftalloc::reference ftalloc::plugin_host CLI11::CLI11)
 # ftalloc report finds its page generator (scripts/report/make_report.py) here; --generator overrides.
 target_compile_definitions(ftalloc PRIVATE FTALLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

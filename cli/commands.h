@@ -10,6 +10,7 @@ namespace ftalloc::cli {
 constexpr int kExitOk = 0;
 constexpr int kExitInternalFailure = 1;
 constexpr int kExitInvalidInput = 2;
+constexpr int kExitPluginDefect = 3;  // the command ran, but a plugin allocator answered out of contract
 
 void AddListCommand(CLI::App& app, int* exit_code);
 void AddSolveCommand(CLI::App& app, int* exit_code);

@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "ftalloc/eigen_abi.h"
+#include "plugin_option.h"
 
 namespace {
 
@@ -27,10 +28,18 @@ bool StandardOutputWritten() {
 
 int Run(int argc, char** argv) {
   ftalloc::cli::RegisterAllAllocators();
+  std::string plugin_error;
+  if (!ftalloc::cli::LoadPlugins(argc, argv, &plugin_error)) {
+    std::fprintf(stderr, "ftalloc: %s\n", plugin_error.c_str());
+    return ftalloc::cli::kExitInvalidInput;
+  }
   CLI::App app{
       "ftalloc — fault-tolerant control allocation: turns a demanded force/moment τ into actuator\n"
       "commands u under bounds and actuator faults, with several allocators behind one interface."};
   app.require_subcommand(1);
+  app.fallthrough();  // --plugin after the subcommand too
+  std::vector<std::string> plugin_paths;
+  ftalloc::cli::AddPluginOption(app, &plugin_paths);
   int exit_code = ftalloc::cli::kExitOk;
   ftalloc::cli::AddListCommand(app, &exit_code);
   ftalloc::cli::AddSolveCommand(app, &exit_code);
@@ -48,7 +57,7 @@ int Run(int argc, char** argv) {
     const int code = app.exit(e);  // prints help or the parse error
     return code == 0 ? 0 : ftalloc::cli::kExitInvalidInput;
   }
-  return exit_code;
+  return ftalloc::cli::ReportPluginDefects(exit_code);
 }
 
 }  // namespace

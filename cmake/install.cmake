@@ -1,15 +1,16 @@
-# cmake --install exports ftalloc::algorithms with an ftallocConfig.cmake, for
-# find_package(ftalloc) in a consumer. Only the Eigen-only library is installed. Its interface
-# carries Eigen's alignment settings (algorithms/CMakeLists.txt), so a consumer built with any
-# -m flags compiles Eigen with the library's ABI.
+# cmake --install exports ftalloc::algorithms and ftalloc::c with an ftallocConfig.cmake, for
+# find_package(ftalloc) in a consumer: the Eigen-only library, whose interface carries Eigen's
+# alignment settings (algorithms/CMakeLists.txt) so that a consumer built with any -m flags
+# compiles Eigen with the library's ABI; and the C interface (ftalloc/ftalloc.h, plugin.h), a
+# shared library a C program links alone.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-install(TARGETS ftalloc_algorithms EXPORT ftallocTargets
+install(TARGETS ftalloc_algorithms ftalloc_c EXPORT ftallocTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY algorithms/include/ftalloc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY algorithms/include/ftalloc c_abi/include/ftalloc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT ftallocTargets NAMESPACE ftalloc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ftalloc)
 configure_package_config_file(cmake/ftallocConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/ftallocConfig.cmake

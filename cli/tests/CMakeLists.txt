@@ -69,3 +69,13 @@ add_test(NAME campaign_pandas_test
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_pandas_test.py $<TARGET_FILE:ftalloc>
                  ${FTALLOC_DATA_DIR}/vehicles/bluerov2_heavy.json ${CMAKE_CURRENT_BINARY_DIR}/campaign_pandas)
 set_tests_properties(campaign_pandas_test PROPERTIES TIMEOUT 300)
+
+# --plugin with the test plugins of c_abi/tests: one sound, one broken on purpose.
+add_executable(cli_plugin_test cli_plugin_test.cpp)
+target_link_libraries(cli_plugin_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(cli_plugin_test PRIVATE FTALLOC_BINARY="$<TARGET_FILE:ftalloc>"
+  FTALLOC_TEST_PLUGIN="$<TARGET_FILE:ftalloc_test_redistributed_plugin>"
+  FTALLOC_BROKEN_PLUGIN="$<TARGET_FILE:ftalloc_test_broken_plugin>" FTALLOC_C_LIBRARY="$<TARGET_FILE:ftalloc_c>"
+  FTALLOC_DATA_DIR="${FTALLOC_DATA_DIR}")
+add_dependencies(cli_plugin_test ftalloc ftalloc_test_redistributed_plugin ftalloc_test_broken_plugin)
+gtest_discover_tests(cli_plugin_test DISCOVERY_TIMEOUT 60)

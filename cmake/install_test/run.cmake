@@ -2,7 +2,9 @@
 # the consumer project against it with find_package(ftalloc): once with the default flags and
 # once with -march=native under ASan+UBSan (consumer/CMakeLists.txt), which a library and
 # consumer disagreeing on Eigen's alignment fail.
-# Inputs: -DBUILD_DIR -DWORK_DIR -DCONSUMER_DIR -DGENERATOR -DCXX_COMPILER
+# Then the C consumer (c_consumer/): C99 against ftalloc::c alone, loading the test plugin.
+# Inputs: -DBUILD_DIR -DWORK_DIR -DCONSUMER_DIR -DC_CONSUMER_DIR -DGENERATOR -DCXX_COMPILER
+# -DC_COMPILER -DPLUGIN
 file(REMOVE_RECURSE "${WORK_DIR}")
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -24,3 +26,8 @@ foreach(native_asan OFF ON)
   run(${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
       UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 "${build}/consumer")
 endforeach()
+set(build "${WORK_DIR}/build-c")
+run(${CMAKE_COMMAND} -S "${C_CONSUMER_DIR}" -B "${build}" -G "${GENERATOR}" "-DCMAKE_C_COMPILER=${C_COMPILER}"
+    "-DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix" -DCMAKE_BUILD_TYPE=Release)
+run(${CMAKE_COMMAND} --build "${build}")
+run("${build}/c_consumer" "${PLUGIN}")

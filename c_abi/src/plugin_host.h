@@ -1,0 +1,20 @@
+// Loading plugin allocators (ftalloc/plugin.h) into a registry, and what their answers did wrong.
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+#include "ftalloc/registry.h"
+
+namespace ftalloc::plugins {
+
+// dlopen()s the shared library at `path`, checks its ABI version and adds its allocators to
+// `registry`. False with the reason in *error (the library not found, no
+// ftalloc_plugin_register, another ABI version, a name already taken); allocators added before
+// the failure stay. Installs the crash report (plugin_defects.h) on first use.
+bool LoadPlugin(const std::string& path, Registry& registry, std::string* error);
+
+// Every path of FTALLOC_PLUGINS (':'-separated; empty entries skipped), in order.
+bool LoadPluginsFromEnvironment(Registry& registry, std::string* error);
+
+}  // namespace ftalloc::plugins
