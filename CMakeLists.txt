@@ -69,6 +69,14 @@ endif()
 add_subdirectory(c_abi)        # the C interface, ftalloc::c, and the plugin host
 add_subdirectory(reference)    # vehicles, JSON formats; depends on algorithms
 add_subdirectory(cli)          # the ftalloc command
+if(NOT FTALLOC_BUILD_FUZZERS AND NOT FTALLOC_SANITIZE)  # an instrumented module needs an instrumented Python
+  # pybind11 picks the interpreter: the system one, whose numpy and pytest Debian installs.
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  add_subdirectory(python)     # import ftalloc (when pybind11 is installed)
+endif()
 if(FTALLOC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
   if(FTALLOC_PEERS)  # the digest leaves the peers out (IsPeerAllocator); the latency times their solves alone

@@ -75,6 +75,7 @@ target_link_libraries(ftalloc_algorithms_internal INTERFACE ftalloc_algorithms)
 # program that links it (-u), so the interposed malloc family is always in.
 add_library(ftalloc_allocation_counter STATIC tests/support/allocation_counter.cpp)
 add_library(ftalloc::allocation_counter ALIAS ftalloc_allocation_counter)
+set_target_properties(ftalloc_allocation_counter PROPERTIES POSITION_INDEPENDENT_CODE ON)  # the Python module links it
 target_include_directories(ftalloc_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests/support)
 target_compile_features(ftalloc_allocation_counter PUBLIC cxx_std_20)
 target_link_options(ftalloc_allocation_counter INTERFACE "LINKER:--undefined=ftalloc_allocation_counter_anchor")

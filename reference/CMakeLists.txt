@@ -60,6 +60,7 @@ add_library(ftalloc_reference
   io/vehicle_json.cpp
 )
 add_library(ftalloc::reference ALIAS ftalloc_reference)
+set_target_properties(ftalloc_reference PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the Python module
 target_include_directories(ftalloc_reference PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/vehicles/include ${CMAKE_CURRENT_SOURCE_DIR}/simulation/include
   ${CMAKE_CURRENT_SOURCE_DIR}/evaluation/include ${CMAKE_CURRENT_SOURCE_DIR}/campaign/include

@@ -14,6 +14,7 @@ packages=(
   python3-pandas python3-zstandard              # the test that pandas reads a compressed campaign
   libsdp-dev               # CSDP: the LMI design of the T-S fuzzy controller (reference/)
   python3-matplotlib       # report figures (system interpreter /usr/bin/python3)
+  pybind11-dev python3-dev python3-numpy python3-pytest  # python/: import ftalloc, tested with pytest
   chromium                 # the report's browser test: headless rendering, screenshot, DOM checks
   valgrind                 # deterministic instruction counts for the regression gate
   clang libclang-rt-14-dev # fuzz/ (the fuzz preset): clang++ 14 and its libFuzzer runtime

@@ -17,5 +17,6 @@ target_link_options(ftalloc_ceres_bridge PRIVATE "LINKER:--exclude-libs,ALL" "LI
 
 add_library(ftalloc_ceres src/ceres_wls_allocator.cpp)
 add_library(ftalloc::ceres ALIAS ftalloc_ceres)
+set_target_properties(ftalloc_ceres PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the Python module
 target_include_directories(ftalloc_ceres PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ftalloc_ceres PUBLIC ftalloc::algorithms PRIVATE ftalloc::algorithms_internal ftalloc_ceres_bridge)

@@ -14,11 +14,17 @@ bool StatusAllowed(int status) {
          status == FTALLOC_NUMERICAL_FAILURE;
 }
 
+const char* StatusName(int status) { return ToString(static_cast<Status>(status)).data(); }  // allowed ones only
+
 ftalloc_plugin_problem AsPluginProblem(const EffectiveProblem& p, const unsigned char* free) {
   return ftalloc_plugin_problem{p.axes(),           p.actuators(),          p.B.data(),
                                 p.tau.data(),       p.lower.data(),         p.upper.data(),
                                 p.preferred.data(), p.inverse_weight.data(), p.demand_weight.data(),
                                 p.gamma,            free};
+}
+
+void SetPreferredClamped(const EffectiveProblem& p, Solution* solution) {
+  for (int j = 0; j < p.actuators(); ++j) solution->u[j] = std::clamp(p.preferred[j], p.lower[j], p.upper[j]);
 }
 
 }  // namespace
@@ -31,12 +37,12 @@ bool FindDefect(int status, const ftalloc_plugin_problem& p, const double* u, ch
   }
   for (int j = 0; j < p.actuators; ++j) {
     if (!std::isfinite(u[j])) {
-      std::snprintf(what, size, "returned u[%d] = %g (status %d)", j, u[j], status);
+      std::snprintf(what, size, "returned u[%d] = %g (status %s)", j, u[j], StatusName(status));
       return true;
     }
     if (u[j] < p.lower[j] || u[j] > p.upper[j]) {
-      std::snprintf(what, size, "returned u[%d] = %.17g outside [%.17g, %.17g] (status %d)", j, u[j], p.lower[j],
-                    p.upper[j], status);
+      std::snprintf(what, size, "returned u[%d] = %.17g outside [%.17g, %.17g] (status %s)", j, u[j], p.lower[j],
+                    p.upper[j], StatusName(status));
       return true;
     }
   }
@@ -78,13 +84,18 @@ Status PluginAllocator::DoAllocate(const EffectiveProblem& problem, Solution* so
   }
   solution->iterations = result.iterations;
   result.message[sizeof result.message - 1] = '\0';
+  if (status == FTALLOC_NUMERICAL_FAILURE) {  // its u is not read: u_p clamped into the box is sent
+    SetPreferredClamped(problem, solution);
+    solution->SetMessage("%s", result.message[0] != '\0' ? result.message : "the plugin reported a numerical failure");
+    return Status::kNumericalFailure;
+  }
   char what[256];
   if (!FindDefect(status, given, solution->u.data(), what, sizeof what)) {
     if (result.message[0] != '\0') solution->SetMessage("%s", result.message);
     return static_cast<Status>(status);
   }
   RecordPluginDefect(type_->library.c_str(), type_->name.c_str(), what, given);
-  for (int j = 0; j < n; ++j) solution->u[j] = std::clamp(problem.preferred[j], problem.lower[j], problem.upper[j]);
+  SetPreferredClamped(problem, solution);
   solution->SetMessage("plugin defect: %s %s", type_->name.c_str(), what);
   return Status::kNumericalFailure;
 }

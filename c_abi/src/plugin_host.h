@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string>
 
+#include "ftalloc/plugin.h"
 #include "ftalloc/registry.h"
 
 namespace ftalloc::plugins {
@@ -13,6 +14,13 @@ namespace ftalloc::plugins {
 // ftalloc_plugin_register, another ABI version, a name already taken); allocators added before
 // the failure stay. Installs the crash report (plugin_defects.h) on first use.
 bool LoadPlugin(const std::string& path, Registry& registry, std::string* error);
+
+// Adds one allocator described through the plugin ABI (ftalloc/plugin.h) — a loaded library's,
+// or one made in-process such as a Python class (python/) — to `registry`, its defects reported
+// as coming from `origin`. False with the reason in *error (the description incomplete, the
+// name taken, create returning NULL).
+bool AddPluginAllocator(const std::string& origin, const ftalloc_plugin_allocator& description, Registry& registry,
+                        std::string* error);
 
 // Every path of FTALLOC_PLUGINS (':'-separated; empty entries skipped), in order.
 bool LoadPluginsFromEnvironment(Registry& registry, std::string* error);

@@ -49,28 +49,11 @@ std::string CheckDescription(const ftalloc_plugin_allocator& a) {
 
 int AddAllocator(ftalloc_plugin_host* host, const ftalloc_plugin_allocator* description) {
   auto* registration = static_cast<Registration*>(host->state);
-  std::string why = description == nullptr ? "a NULL allocator description" : CheckDescription(*description);
-  if (why.empty()) {
-    auto type = std::make_shared<PluginAllocatorType>();
-    type->library = registration->library;
-    type->name = description->name;
-    type->summary = description->summary != nullptr ? description->summary : "";
-    type->api = *description;
-    type->api.name = type->name.c_str();
-    type->api.summary = type->summary.c_str();
-    std::shared_ptr<const PluginAllocatorType> shared = type;
-    auto factory = [shared]() -> std::unique_ptr<Allocator> {
-      void* instance = shared->api.create(shared->api.context);
-      if (instance == nullptr) return nullptr;
-      return std::make_unique<PluginAllocator>(shared, instance);
-    };
-    if (registration->registry->Find(shared->name) != nullptr) {
-      why = "'" + shared->name + "': the name is taken";
-    } else if (!registration->registry->Add(factory)) {
-      why = "'" + shared->name + "': create returned NULL";
-    }
-  }
-  if (!why.empty()) {
+  std::string why;
+  const bool added = description == nullptr
+                         ? (why = "a NULL allocator description", false)
+                         : AddPluginAllocator(registration->library, *description, *registration->registry, &why);
+  if (!added) {
     if (registration->error.empty()) registration->error = why;
     return 0;
   }
@@ -79,6 +62,34 @@ int AddAllocator(ftalloc_plugin_host* host, const ftalloc_plugin_allocator* desc
 }
 
 }  // namespace
+
+bool AddPluginAllocator(const std::string& origin, const ftalloc_plugin_allocator& description, Registry& registry,
+                        std::string* error) {
+  *error = CheckDescription(description);
+  if (!error->empty()) return false;
+  auto type = std::make_shared<PluginAllocatorType>();
+  type->library = origin;
+  type->name = description.name;
+  type->summary = description.summary != nullptr ? description.summary : "";
+  type->api = description;
+  type->api.name = type->name.c_str();
+  type->api.summary = type->summary.c_str();
+  std::shared_ptr<const PluginAllocatorType> shared = type;
+  if (registry.Find(shared->name) != nullptr) {
+    *error = "'" + shared->name + "': the name is taken";
+    return false;
+  }
+  auto factory = [shared]() -> std::unique_ptr<Allocator> {
+    void* instance = shared->api.create(shared->api.context);
+    if (instance == nullptr) return nullptr;
+    return std::make_unique<PluginAllocator>(shared, instance);
+  };
+  if (!registry.Add(factory)) {
+    *error = "'" + shared->name + "': create returned NULL";
+    return false;
+  }
+  return true;
+}
 
 bool LoadPlugin(const std::string& path, Registry& registry, std::string* error) {
   InstallPluginCrashReport();

@@ -54,7 +54,8 @@ typedef struct ftalloc_plugin_result {
 /* One allocator. `create` returns an instance (NULL: out of memory), called once per
  * allocator object the host makes; `allocate` writes u (n entries) within [lower, upper] and
  * returns an ftalloc_status (FTALLOC_EXACT, FTALLOC_BEST_EFFORT, FTALLOC_MAX_ITERATIONS or
- * FTALLOC_NUMERICAL_FAILURE); `reset` (may be NULL) forgets warm-start state. */
+ * FTALLOC_NUMERICAL_FAILURE, whose u is not read: the host sends u_p clamped into the box);
+ * `reset` (may be NULL) forgets warm-start state. */
 typedef struct ftalloc_plugin_allocator {
   const char* name;     /* unique among all allocators; lower-case words joined by '-' */
   const char* summary;  /* one line for `ftalloc list` */
