@@ -7,8 +7,8 @@
 # 300 in release (about 11 s for the suites); the asan preset sets 100 (Debug + ASan runs
 # the same code 10-30x slower).
 set(FTALLOC_PROPERTY_CASES 300 CACHE STRING "rapidcheck cases per property in ctest")
-add_library(ftalloc_proptest_main OBJECT support/property_main.cpp)
-target_link_libraries(ftalloc_proptest_main PRIVATE GTest::gtest)
+add_library(ftalloc_proptest_main OBJECT support/property_main.cpp support/under_test.cpp)
+target_link_libraries(ftalloc_proptest_main PUBLIC ftalloc::reference ftalloc::plugin_host PRIVATE GTest::gtest)
 foreach(suite azimuth_properties conformance_properties exact_demand_properties exact_float_properties exact_kkt_properties
               exact_oracle_properties exact_warm_start_properties metamorphic_properties
               prioritized_properties warm_start_properties weight_properties)
@@ -26,3 +26,15 @@ endforeach()
 # The allocators' private headers, found by name (the prioritized allocator's options).
 target_include_directories(prioritized_properties PRIVATE ${PROJECT_SOURCE_DIR}/algorithms/src/prioritized
                            ${PROJECT_SOURCE_DIR}/algorithms/src/heuristics)
+
+# The suites judge plugin allocators (FTALLOC_PLUGINS, FTALLOC_TEST_ALLOCATORS; under_test.h):
+# the sound C plugin of c_abi/tests passes the conformance and metamorphic suites, and the
+# broken one, which leaves its bounds when an actuator fails, is caught with its counterexample.
+add_test(NAME plugin_suites.sound_plugin_conforms COMMAND conformance_properties)
+add_test(NAME plugin_suites.sound_plugin_metamorphic COMMAND metamorphic_properties)
+set_tests_properties(plugin_suites.sound_plugin_conforms plugin_suites.sound_plugin_metamorphic PROPERTIES
+  ENVIRONMENT "FTALLOC_PLUGINS=$<TARGET_FILE:ftalloc_test_redistributed_plugin>;FTALLOC_TEST_ALLOCATORS=c-redistributed-pseudo-inverse;RC_PARAMS=max_success=${FTALLOC_PROPERTY_CASES} seed=20261213;FTALLOC_REGRESSION_DIR=${CMAKE_CURRENT_BINARY_DIR}/plugin_counterexamples")
+add_test(NAME plugin_suites.broken_plugin_is_caught
+  COMMAND ${CMAKE_COMMAND} -DSUITE=$<TARGET_FILE:conformance_properties> -DFTALLOC=$<TARGET_FILE:ftalloc>
+          -DPLUGIN=$<TARGET_FILE:ftalloc_test_broken_plugin> -DALLOCATOR=broken-leaves-bounds
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/broken_plugin_caught -P ${CMAKE_CURRENT_SOURCE_DIR}/plugin_caught.cmake)

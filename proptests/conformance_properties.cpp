@@ -11,6 +11,7 @@
 #include <map>
 
 #include "counterexample.h"
+#include "under_test.h"
 #include "ftalloc/effective_problem_builder.h"
 #include "ftalloc/reference/all_allocators.h"
 #include "ftalloc/reference/problem_json.h"
@@ -59,7 +60,7 @@ FTALLOC_PROPERTY(Conformance, EveryAllocatorIsFiniteWithinBoundsAndHonestAboutIt
   RC_CLASSIFY(classes.failed, "failed actuator");
   RC_CLASSIFY(classes.rank_deficient, "rank-deficient");
   if (AllFailed(p)) {
-    for (const RegisteredAllocator& entry : reference::AllAllocators().entries()) {
+    for (const RegisteredAllocator& entry : AllocatorsUnderTest()) {
       Solution s;
       RC_ASSERT(entry.create()->allocate(p, &s) == Status::kInvalidInput);
     }
@@ -71,7 +72,7 @@ FTALLOC_PROPERTY(Conformance, EveryAllocatorIsFiniteWithinBoundsAndHonestAboutIt
   const Eigen::VectorXd axis_scale = AxisForceScale(p);
   const Eigen::MatrixXd free_B = test::FreeB(p);
   const Eigen::VectorXd weight = p.demand_weight.size() == 0 ? Eigen::VectorXd::Ones(p.axes()) : p.demand_weight;
-  for (const RegisteredAllocator& entry : reference::AllAllocators().entries()) {
+  for (const RegisteredAllocator& entry : AllocatorsUnderTest()) {
     auto allocator = entry.create();
     Solution s;
     const Status status = allocator->allocate(p, &s);
@@ -124,7 +125,7 @@ FTALLOC_PROPERTY(Conformance, RankingExcessIsFiniteOnEveryFamilyAndDemand) {
   RC_CLASSIFY(g.family == MatrixFamily::kMixedUnits, "mixed units");
   EffectiveProblemBuilder faulted;
   faulted.Build(p);
-  for (const RegisteredAllocator& entry : reference::AllAllocators().entries()) {
+  for (const RegisteredAllocator& entry : AllocatorsUnderTest()) {
     Solution s;
     entry.create()->allocate(p, &s);
     if (!s.IsUsable()) continue;
@@ -149,7 +150,7 @@ FTALLOC_PROPERTY(Conformance, ARejectedCallLeavesTheSolutionAndStateAsTheyWere) 
   if (which == 3) broken.gamma = -1.0;
   // Two instances with the same history, except that `rejecting` also sees the broken
   // problem in between: their answers must agree bit for bit.
-  for (const RegisteredAllocator& entry : reference::AllAllocators().entries()) {
+  for (const RegisteredAllocator& entry : AllocatorsUnderTest()) {
     auto rejecting = entry.create();
     auto undisturbed = entry.create();
     Solution first, rejected, after, reference_first, reference_after;
@@ -207,7 +208,7 @@ FTALLOC_PROPERTY(Conformance, EveryAllocatorStaysWithinTheRateBox) {
     }
   }
   RC_CLASSIFY(apart > 0, "rate box misses the position box");
-  for (const RegisteredAllocator& entry : reference::AllAllocators().entries()) {
+  for (const RegisteredAllocator& entry : AllocatorsUnderTest()) {
     Solution s;
     const Status status = entry.create()->allocate(p, &s);
     RC_LOG() << entry.name << ": " << ToString(status) << ", " << s.message() << "\n";

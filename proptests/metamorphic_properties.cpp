@@ -17,6 +17,7 @@
 #include <numeric>
 
 #include "counterexample.h"
+#include "under_test.h"
 #include "ftalloc/effective_problem_builder.h"
 #include "ftalloc/reference/all_allocators.h"
 #include "generators.h"
@@ -32,7 +33,7 @@ enum class Covered {
 
 std::vector<const RegisteredAllocator*> Allocators(Covered covered) {
   std::vector<const RegisteredAllocator*> chosen;
-  for (const RegisteredAllocator& entry : reference::AllAllocators().entries()) {
+  for (const RegisteredAllocator& entry : AllocatorsUnderTest()) {
     if (entry.name == "ceres-wls") continue;
     const ProblemClass c = entry.traits.solves;
     const bool min_norm_or_sls = c == ProblemClass::kMinNorm || c == ProblemClass::kSls;

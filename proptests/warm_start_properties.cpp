@@ -18,6 +18,7 @@
 
 #include "answer_agreement.h"
 #include "counterexample.h"
+#include "under_test.h"
 #include "ftalloc/reference/all_allocators.h"
 #include "trajectory.h"
 
@@ -26,7 +27,7 @@ namespace {
 
 std::vector<const RegisteredAllocator*> WarmAllocators() {
   std::vector<const RegisteredAllocator*> warm;
-  for (const RegisteredAllocator& entry : reference::AllAllocators().entries()) {
+  for (const RegisteredAllocator& entry : AllocatorsUnderTest()) {
     if (entry.traits.warm_start) warm.push_back(&entry);
   }
   return warm;
@@ -97,7 +98,7 @@ void FloatAnswersAsDouble(std::initializer_list<ProblemClass> classes) {
   RC_CLASSIFY(!resolvable, "beyond float32: not compared");
   if (!resolvable) return;
   for (const Problem& p : trajectory) Keep(p);
-  for (const RegisteredAllocator& entry : reference::AllAllocators().entries()) {
+  for (const RegisteredAllocator& entry : AllocatorsUnderTest()) {
     const RegisteredAllocator* twin = DoubleTwin(entry);
     if (twin == nullptr || std::find(classes.begin(), classes.end(), entry.traits.solves) == classes.end()) continue;
     auto allocator = entry.create();

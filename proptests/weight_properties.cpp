@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "counterexample.h"
+#include "under_test.h"
 #include "ftalloc/reference/all_allocators.h"
 #include "small_problems.h"
 
@@ -74,7 +75,7 @@ FTALLOC_PROPERTY(Weights, EveryWeightedPseudoInverseAndMinNormAnswersEq37InsideT
     force_scale += p.B.col(j).lpNorm<Eigen::Infinity>() * std::max(std::abs(p.lower[j]), std::abs(p.upper[j]));
   }
   int compared = 0;
-  for (const RegisteredAllocator& entry : reference::AllAllocators().entries()) {
+  for (const RegisteredAllocator& entry : AllocatorsUnderTest()) {
     const std::string_view name = entry.name;
     const bool fault_weighted_pinv = entry.traits.solves == ProblemClass::kHeuristic &&
                                      name.find("pseudo-inverse") != std::string_view::npos &&

@@ -4,22 +4,21 @@
 
 enum { kMaxActuators = 64 };
 
-/* Solves (M + δI)x = r by Cholesky, M m×m symmetric positive semi-definite (row-major), δ a
- * tiny multiple of its trace so that rank loss gives a least-norm-like step, not a failure. */
-static int solve_spd(int m, double M[6][6], const double* r, double* x) {
+/* Solves Mx = r by Cholesky, M m×m symmetric positive semi-definite of trace 1: a pivot below
+ * 1e-10 (a direction the movable actuators cannot produce, to rounding) is dropped, its x
+ * component 0, so that rank loss gives a bounded step instead of one of size 1/rounding. */
+static void solve_psd(int m, double M[6][6], const double* r, double* x) {
   double L[6][6] = {{0}};
-  double trace = 0.0;
-  for (int i = 0; i < m; ++i) trace += M[i][i];
-  const double delta = 1e-12 * (trace > 0.0 ? trace : 1.0);
+  int kept[6];
   for (int i = 0; i < m; ++i) {
     for (int j = 0; j <= i; ++j) {
-      double sum = M[i][j] + (i == j ? delta : 0.0);
+      double sum = M[i][j];
       for (int k = 0; k < j; ++k) sum -= L[i][k] * L[j][k];
       if (i == j) {
-        if (!(sum > 0.0)) return 0;
-        L[i][i] = sqrt(sum);
+        kept[i] = sum > 1e-10;
+        L[i][i] = kept[i] ? sqrt(sum) : 0.0;
       } else {
-        L[i][j] = sum / L[j][j];
+        L[i][j] = kept[j] ? sum / L[j][j] : 0.0;
       }
     }
   }
@@ -27,23 +26,24 @@ static int solve_spd(int m, double M[6][6], const double* r, double* x) {
   for (int i = 0; i < m; ++i) {
     double sum = r[i];
     for (int k = 0; k < i; ++k) sum -= L[i][k] * y[k];
-    y[i] = sum / L[i][i];
+    y[i] = kept[i] ? sum / L[i][i] : 0.0;
   }
   for (int i = m - 1; i >= 0; --i) {
     double sum = y[i];
     for (int k = i + 1; k < m; ++k) sum -= L[k][i] * x[k];
-    x[i] = sum / L[i][i];
+    x[i] = kept[i] ? sum / L[i][i] : 0.0;
   }
-  return 1;
 }
 
 static double entry(const ftalloc_plugin_problem* p, int i, int j) { return p->B[i + p->axes * j]; }
 
 /* One pass: moves the movable actuators (movable[j]) to meet τ − B·u by the weighted least-norm
- * step. Returns 0 when the normal equations fail. */
+ * step. M is normalised by its trace t, so that weights near the underflow limit (a nearly
+ * failed actuator's ω = exp(1 − 1/f)) neither fail the factorization nor overflow the step:
+ * step_j = (w_j / t)·B_jᵀ x with (M/t)x = r. Returns 0 when the step is not finite. */
 static int pass(const ftalloc_plugin_problem* p, const unsigned char* movable, double* u) {
   const int m = p->axes, n = p->actuators;
-  double residual[6], M[6][6] = {{0}}, y[6];
+  double residual[6], M[6][6] = {{0}}, x[6];
   for (int i = 0; i < m; ++i) {
     residual[i] = p->tau[i];
     for (int j = 0; j < n; ++j) residual[i] -= entry(p, i, j) * u[j];
@@ -53,12 +53,18 @@ static int pass(const ftalloc_plugin_problem* p, const unsigned char* movable, d
     for (int i = 0; i < m; ++i)
       for (int k = 0; k < m; ++k) M[i][k] += entry(p, i, j) * p->inverse_weight[j] * entry(p, k, j);
   }
-  if (!solve_spd(m, M, residual, y)) return 0;
+  double trace = 0.0;
+  for (int i = 0; i < m; ++i) trace += M[i][i];
+  if (!(trace > 0.0) || !isfinite(trace)) return 1; /* nothing can move: no step */
+  for (int i = 0; i < m; ++i)
+    for (int k = 0; k < m; ++k) M[i][k] /= trace;
+  solve_psd(m, M, residual, x);
   for (int j = 0; j < n; ++j) {
     if (!movable[j]) continue;
     double step = 0.0;
-    for (int i = 0; i < m; ++i) step += entry(p, i, j) * y[i];
-    u[j] += p->inverse_weight[j] * step;
+    for (int i = 0; i < m; ++i) step += entry(p, i, j) * x[i];
+    u[j] += p->inverse_weight[j] / trace * step;
+    if (!isfinite(u[j])) return 0;
   }
   return 1;
 }
@@ -68,30 +74,39 @@ int c_redistributed_pseudo_inverse(const ftalloc_plugin_problem* p, double* u, i
   if (m > 6 || n > kMaxActuators) return FTALLOC_NUMERICAL_FAILURE;
   unsigned char movable[kMaxActuators];
   for (int j = 0; j < n; ++j) {
-    movable[j] = p->free[j] && p->inverse_weight[j] > 0.0;
-    u[j] = p->free[j] ? p->preferred[j] : 0.0;
+    /* From u_p clamped into the box: an actuator that cannot move stays there — removed, u̲ = ū,
+     * or an inverse weight below the normal range (f < 0.0014: subnormal arithmetic in M would
+     * leave it no precision to factor). */
+    movable[j] = p->free[j] && isnormal(p->inverse_weight[j]) && p->lower[j] < p->upper[j];
+    u[j] = fmin(fmax(p->preferred[j], p->lower[j]), p->upper[j]);
   }
   *passes = 0;
   for (int k = 0; k < n; ++k) {
     ++*passes;
     if (!pass(p, movable, u)) return FTALLOC_NUMERICAL_FAILURE;
+    /* Fixed at a bound: the actuators the step took past it by more than rounding (1e-12 of the
+     * range), so that the order of the actuators cannot change which are fixed. */
     int fixed = 0;
     for (int j = 0; j < n; ++j) {
       if (!movable[j]) continue;
-      if (u[j] < p->lower[j] || u[j] > p->upper[j]) {
-        if (clip) u[j] = u[j] < p->lower[j] ? p->lower[j] : p->upper[j];
+      const double slack = 1e-12 * (p->upper[j] - p->lower[j]);
+      if (u[j] < p->lower[j] - slack || u[j] > p->upper[j] + slack) {
         movable[j] = 0;
         ++fixed;
       }
+      if (clip) u[j] = fmin(fmax(u[j], p->lower[j]), p->upper[j]);
     }
     if (fixed == 0) break;
   }
-  double miss = 0.0, scale = 0.0;
+  /* Exact when every axis meets τ within 1e-9 of what its own terms can reach (mixed units:
+   * a row of B 1e12 times another is judged on its own scale). */
   for (int i = 0; i < m; ++i) {
-    double achieved = 0.0;
-    for (int j = 0; j < n; ++j) achieved += entry(p, i, j) * u[j];
-    miss = fmax(miss, fabs(achieved - p->tau[i]));
-    scale = fmax(scale, fabs(p->tau[i]));
+    double achieved = 0.0, reach = fabs(p->tau[i]);
+    for (int j = 0; j < n; ++j) {
+      achieved += entry(p, i, j) * u[j];
+      reach += fabs(entry(p, i, j)) * fmax(fabs(p->lower[j]), fabs(p->upper[j]));
+    }
+    if (!(fabs(achieved - p->tau[i]) <= 1e-9 * reach)) return FTALLOC_BEST_EFFORT;
   }
-  return miss <= 1e-9 * (1.0 + scale) ? FTALLOC_EXACT : FTALLOC_BEST_EFFORT;
+  return FTALLOC_EXACT;
 }
