@@ -101,7 +101,9 @@ if(FTALLOC_BUILD_TESTS AND NOT FTALLOC_SANITIZE)
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DWORK_DIR=${CMAKE_BINARY_DIR}/install_test
             -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/cmake/install_test/consumer
             -DC_CONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/cmake/install_test/c_consumer
+            -DEXAMPLE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/examples/my_allocator -DKIT=${FTALLOC_BUILD_BENCHMARKS}
             "-DGENERATOR=${CMAKE_GENERATOR}" "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
             "-DC_COMPILER=${CMAKE_C_COMPILER}" "-DPLUGIN=$<TARGET_FILE:ftalloc_test_redistributed_plugin>"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/install_test/run.cmake)
+  set_tests_properties(install.consumer_finds_installed_package PROPERTIES TIMEOUT 900)
 endif()

@@ -44,11 +44,12 @@ std::vector<ProblemSet> WorkloadSets() {
   return sets;
 }
 
-int Run() {
+int Run(const std::vector<const RegisteredAllocator*>& allocators) {
   std::vector<ProblemSet> sets = WorkloadSets();
   std::printf("{\"under_valgrind\": %s, \"windows\": [\n", RUNNING_ON_VALGRIND ? "true" : "false");
   bool first = true;
-  for (const auto& entry : reference::AllAllocators().entries()) {
+  for (const RegisteredAllocator* chosen : allocators) {
+    const RegisteredAllocator& entry = *chosen;
     BenchAllocator allocator(entry.name);
     Solution solution;
     for (ProblemSet& set : sets) {
@@ -78,12 +79,16 @@ int Run() {
 }  // namespace ftalloc::bench
 
 int main() {
-  std::string plugin_error;  // FTALLOC_PLUGINS: plugin allocators get windows of their own
-  if (!ftalloc::plugins::LoadPluginsFromEnvironment(ftalloc::reference::AllAllocators(), &plugin_error)) {
-    std::fprintf(stderr, "allocator_instructions: %s\n", plugin_error.c_str());
+  // FTALLOC_PLUGINS: plugin allocators get windows of their own; FTALLOC_TEST_ALLOCATORS: only
+  // those named are measured (the test kit's benchmarks).
+  std::string error;
+  std::vector<const ftalloc::RegisteredAllocator*> allocators;
+  if (!ftalloc::plugins::LoadPluginsFromEnvironment(ftalloc::reference::AllAllocators(), &error) ||
+      !ftalloc::plugins::SelectAllocatorsUnderTest(ftalloc::reference::AllAllocators(), &allocators, &error)) {
+    std::fprintf(stderr, "allocator_instructions: %s\n", error.c_str());
     return 2;
   }
-  const int status = ftalloc::bench::Run();
+  const int status = ftalloc::bench::Run(allocators);
   if (ftalloc::plugins::PluginDefectCount() == 0) return status;
   ftalloc::plugins::PrintPluginDefects(stderr);
   return 3;

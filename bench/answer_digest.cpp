@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "ftalloc/reference/all_allocators.h"
+#include "ftalloc/reference/build_info.h"
 #include "ftalloc/reference/json_reader.h"
 #include "ftalloc/reference/problem_json.h"
 #include "problem_families.h"
@@ -95,7 +96,7 @@ std::vector<Sequence> BenchmarkSequences() {
 // that does not load.
 bool KeptSequences(std::vector<Sequence>* sequences) {
   std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(FTALLOC_DATA_DIR) + "/regressions")) {
+  for (const auto& entry : std::filesystem::directory_iterator(reference::DataDirectory() + "/regressions")) {
     if (entry.path().extension() == ".json") files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());

@@ -14,6 +14,13 @@ target_include_directories(ftalloc_plugin_host PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(ftalloc_plugin_host PUBLIC ftalloc::algorithms ${CMAKE_DL_LIBS})
 
+# The headers a plugin needs (ftalloc/plugin.h, ftalloc/ftalloc.h), without linking anything.
+add_library(ftalloc_plugin_api INTERFACE)
+add_library(ftalloc::plugin_api ALIAS ftalloc_plugin_api)
+set_target_properties(ftalloc_plugin_api PROPERTIES EXPORT_NAME plugin_api)
+target_include_directories(ftalloc_plugin_api INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+
 add_library(ftalloc_c SHARED src/c_allocator.cpp src/c_allocator_sizing.cpp)
 add_library(ftalloc::c ALIAS ftalloc_c)
 set_target_properties(ftalloc_c PROPERTIES EXPORT_NAME c OUTPUT_NAME ftalloc_c

@@ -9,11 +9,12 @@
 #include "commands.h"
 #include "ftalloc/reference/vehicle_json.h"
 #include "priority_option.h"
+#include "ftalloc/reference/build_info.h"
 
 namespace ftalloc::cli {
 
 struct VehicleArguments {
-  std::string directory = std::string(FTALLOC_DATA_DIR) + "/vehicles";
+  std::string directory = reference::DataDirectory() + "/vehicles";
   std::vector<std::string> files;  // when given, replace the directory
   std::string priorities;          // --priorities, for the commands that add it (AddPriorityOption)
 };

@@ -36,5 +36,7 @@ set_tests_properties(plugin_suites.sound_plugin_conforms plugin_suites.sound_plu
   ENVIRONMENT "FTALLOC_PLUGINS=$<TARGET_FILE:ftalloc_test_redistributed_plugin>;FTALLOC_TEST_ALLOCATORS=c-redistributed-pseudo-inverse;RC_PARAMS=max_success=${FTALLOC_PROPERTY_CASES} seed=20261213;FTALLOC_REGRESSION_DIR=${CMAKE_CURRENT_BINARY_DIR}/plugin_counterexamples")
 add_test(NAME plugin_suites.broken_plugin_is_caught
   COMMAND ${CMAKE_COMMAND} -DSUITE=$<TARGET_FILE:conformance_properties> -DFTALLOC=$<TARGET_FILE:ftalloc>
-          -DPLUGIN=$<TARGET_FILE:ftalloc_test_broken_plugin> -DALLOCATOR=broken-leaves-bounds
-          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/broken_plugin_caught -P ${CMAKE_CURRENT_SOURCE_DIR}/plugin_caught.cmake)
+          -DPLUGIN=$<TARGET_FILE:ftalloc_test_broken_plugin> -DALLOCATORS=broken-leaves-bounds
+          -DCASES=${FTALLOC_PROPERTY_CASES} -DSEED=20261213
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/broken_plugin_caught
+          -P ${PROJECT_SOURCE_DIR}/cmake/testing/expect_caught.cmake)

@@ -7,6 +7,7 @@
 
 #include "ftalloc/reference/demand_sets.h"
 #include "ftalloc/reference/vehicle_json.h"
+#include "ftalloc/reference/build_info.h"
 
 namespace ftalloc::bench {
 
@@ -98,7 +99,7 @@ std::vector<ProblemSet> ChangingProblemSets(int demands) {
 
 std::vector<ProblemSet> VehicleSets(int demands_per_kind, const std::string& vehicles_directory) {
   const std::string directory =
-      vehicles_directory.empty() ? std::string(FTALLOC_DATA_DIR) + "/vehicles" : vehicles_directory;
+      vehicles_directory.empty() ? reference::DataDirectory() + "/vehicles" : vehicles_directory;
   std::vector<reference::Vehicle> vehicles;
   std::string error;
   if (!reference::LoadVehicles(directory, &vehicles, &error)) {
@@ -132,7 +133,7 @@ std::vector<ProblemSet> VehicleSets(int demands_per_kind, const std::string& veh
 }
 
 std::vector<ProblemSet> LibraryVehicleSets(int demands_per_kind) {
-  std::vector<ProblemSet> sets = VehicleSets(demands_per_kind, std::string(FTALLOC_DATA_DIR) + "/vehicles/library");
+  std::vector<ProblemSet> sets = VehicleSets(demands_per_kind, reference::DataDirectory() + "/vehicles/library");
   for (ProblemSet& set : sets) set.name.replace(0, std::string("vehicle/").size(), "library/");
   return sets;
 }

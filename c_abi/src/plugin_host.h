@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "ftalloc/plugin.h"
 #include "ftalloc/registry.h"
@@ -24,5 +25,11 @@ bool AddPluginAllocator(const std::string& origin, const ftalloc_plugin_allocato
 
 // Every path of FTALLOC_PLUGINS (':'-separated; empty entries skipped), in order.
 bool LoadPluginsFromEnvironment(Registry& registry, std::string* error);
+
+// The test kit's selection (docs/testing-kit.md): the allocators FTALLOC_TEST_ALLOCATORS names
+// (comma-separated), in that order, or every one of `registry` when it is unset or empty.
+// False naming an unknown one.
+bool SelectAllocatorsUnderTest(const Registry& registry, std::vector<const RegisteredAllocator*>* out,
+                               std::string* error);
 
 }  // namespace ftalloc::plugins

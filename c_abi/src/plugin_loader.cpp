@@ -6,6 +6,7 @@
 #include <memory>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "plugin_allocator.h"
@@ -141,6 +142,31 @@ bool LoadPluginsFromEnvironment(Registry& registry, std::string* error) {
       return false;
     }
     start = end + 1;
+  }
+  return true;
+}
+
+}  // namespace ftalloc::plugins
+
+namespace ftalloc::plugins {
+
+bool SelectAllocatorsUnderTest(const Registry& registry, std::vector<const RegisteredAllocator*>* out,
+                               std::string* error) {
+  out->clear();
+  const char* names = std::getenv("FTALLOC_TEST_ALLOCATORS");
+  if (names == nullptr || *names == '\0') {
+    for (const RegisteredAllocator& entry : registry.entries()) out->push_back(&entry);
+    return true;
+  }
+  std::istringstream in(names);
+  for (std::string name; std::getline(in, name, ',');) {
+    if (name.empty()) continue;
+    const RegisteredAllocator* entry = registry.Find(name);
+    if (entry == nullptr) {
+      *error = "FTALLOC_TEST_ALLOCATORS: unknown allocator '" + name + "' (FTALLOC_PLUGINS loads a plugin's)";
+      return false;
+    }
+    out->push_back(entry);
   }
   return true;
 }

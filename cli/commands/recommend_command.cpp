@@ -11,12 +11,13 @@
 #include "priority_option.h"
 #include "ftalloc/reference/recommendation.h"
 #include "ftalloc/reference/vehicle_json.h"
+#include "ftalloc/reference/build_info.h"
 
 namespace ftalloc::cli {
 namespace {
 
 struct RecommendArguments {
-  std::string vehicle_file = std::string(FTALLOC_DATA_DIR) + "/vehicles/paper_auv.json";
+  std::string vehicle_file = reference::DataDirectory() + "/vehicles/paper_auv.json";
   std::string json_file;
   std::string priorities;
   std::string fault_model = "effectiveness-aware";

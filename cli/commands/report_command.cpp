@@ -45,7 +45,7 @@ struct ReportArguments {
 std::vector<std::string> ShippedScenarios() {
   std::vector<std::string> files;
   std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(std::string(FTALLOC_DATA_DIR) + "/scenarios", ec)) {
+  for (const auto& entry : fs::directory_iterator(reference::DataDirectory() + "/scenarios", ec)) {
     if (entry.path().extension() == ".json") files.push_back(entry.path().string());
   }
   std::sort(files.begin(), files.end());
@@ -105,7 +105,7 @@ int ChooseScenarios(ReportArguments& a) {
     a.inputs.scenario_files = a.scenario_files;
   } else if (!a.vehicles_given) {
     a.inputs.scenario_files = ShippedScenarios();
-    if (a.inputs.scenario_files.empty()) return Invalid("--scenarios: no scenario files in " FTALLOC_DATA_DIR "/scenarios");
+    if (a.inputs.scenario_files.empty()) return Invalid("--scenarios: no scenario files in " + reference::DataDirectory() + "/scenarios");
   } else if (a.figure_scenarios_given) {
     return Invalid("--figure-scenarios: no scenarios are simulated (with --vehicle or --vehicles, name them with --scenarios)");
   }

@@ -27,6 +27,7 @@
 #include "ftalloc/problem.h"
 #include "ftalloc/reference/vehicle_json.h"
 #include "random_problems.h"
+#include "ftalloc/reference/build_info.h"
 
 namespace ftalloc::proptest {
 
@@ -140,7 +141,7 @@ inline const std::vector<reference::Vehicle>& ShippedVehicles() {
   static const std::vector<reference::Vehicle> vehicles = [] {
     std::vector<reference::Vehicle> loaded;
     std::string error;
-    if (!reference::LoadVehicles(std::string(FTALLOC_DATA_DIR) + "/vehicles", &loaded, &error)) loaded.clear();
+    if (!reference::LoadVehicles(reference::DataDirectory() + "/vehicles", &loaded, &error)) loaded.clear();
     return loaded;
   }();
   return vehicles;

@@ -1,5 +1,6 @@
 #include "ftalloc/reference/build_info.h"
 
+#include <cstdlib>
 #include <unistd.h>
 
 #include <chrono>
@@ -10,6 +11,11 @@
 #include "build_info_values.h"
 
 namespace ftalloc::reference {
+
+std::string DataDirectory() {
+  const char* directory = std::getenv("FTALLOC_DATA_DIR");
+  return directory != nullptr && *directory != '\0' ? directory : FTALLOC_DATA_DIR;
+}
 
 std::string Version() { return FTALLOC_VERSION; }
 std::string GitCommit() { return FTALLOC_GIT_COMMIT; }
