@@ -9,6 +9,13 @@ foreach(plugin redistributed broken)
   set_target_properties(ftalloc_test_${plugin}_plugin PROPERTIES C_STANDARD 99)
   target_link_libraries(ftalloc_test_${plugin}_plugin PRIVATE ftalloc_test_c_pseudo_inverse m)
 endforeach()
+if(FTALLOC_SANITIZE)
+  # The plugins stand for a user's library, built without the sanitizers: instrumented, UBSan
+  # would end the broken plugin's NULL load itself, before the host's crash report could.
+  foreach(target ftalloc_test_c_pseudo_inverse ftalloc_test_redistributed_plugin ftalloc_test_broken_plugin)
+    target_compile_options(${target} PRIVATE -fno-sanitize=all)
+  endforeach()
+endif()
 
 add_executable(c_api_test c_api_test.c)
 set_target_properties(c_api_test PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF ENABLE_EXPORTS ON)
