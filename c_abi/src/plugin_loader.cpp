@@ -50,11 +50,9 @@ std::string CheckDescription(const ftalloc_plugin_allocator& a) {
 
 int AddAllocator(ftalloc_plugin_host* host, const ftalloc_plugin_allocator* description) {
   auto* registration = static_cast<Registration*>(host->state);
-  std::string why;
-  const bool added = description == nullptr
-                         ? (why = "a NULL allocator description", false)
-                         : AddPluginAllocator(registration->library, *description, *registration->registry, &why);
-  if (!added) {
+  std::string why = "a NULL allocator description";
+  if (description == nullptr ||
+      !AddPluginAllocator(registration->library, *description, *registration->registry, &why)) {
     if (registration->error.empty()) registration->error = why;
     return 0;
   }
