@@ -22,22 +22,29 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ftallocConfig.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ftalloc)
 
 # The test kit, the `testing` component (cmake/testing/ftallocTesting.cmake, docs/testing-kit.md):
-# the property suites and the benchmark programs, which judge plugin allocators
-# (FTALLOC_PLUGINS), the command that replays their counterexamples, the gate's scripts and the
-# shipped vehicles the generators draw from.
+# libftalloc_testing (the property suites, linked by a test program) and property_suites (the
+# same for plugin allocators, FTALLOC_PLUGINS), the benchmark programs, the command that replays
+# counterexamples, the gate's scripts and the shipped vehicles the generators draw from.
 if(FTALLOC_BUILD_TESTS AND FTALLOC_BUILD_BENCHMARKS)
-  set(FTALLOC_KIT_SUITE_DIR "${CMAKE_INSTALL_LIBEXECDIR}/ftalloc/proptests")
+  set(FTALLOC_KIT_PROGRAM "${CMAKE_INSTALL_LIBEXECDIR}/ftalloc/property_suites")
   set(FTALLOC_KIT_BENCH_DIR "${CMAKE_INSTALL_LIBEXECDIR}/ftalloc")
   set(FTALLOC_KIT_DATA_DIR "${CMAKE_INSTALL_DATADIR}/ftalloc/data")
   set(FTALLOC_KIT_COMMAND "${CMAKE_INSTALL_BINDIR}/ftalloc")
   set(FTALLOC_KIT_GATE "${CMAKE_INSTALL_DATADIR}/ftalloc/bench/regression_gate.py")
   file(RELATIVE_PATH FTALLOC_KIT_PREFIX_FROM_CMAKE_DIR "/prefix/${CMAKE_INSTALL_LIBDIR}/cmake/ftalloc" "/prefix")
-  set(kit_suites conformance_properties metamorphic_properties warm_start_properties weight_properties)
-  set_target_properties(${kit_suites} PROPERTIES INSTALL_RPATH "$ORIGIN/../../../${CMAKE_INSTALL_LIBDIR}")
+  set_target_properties(property_suites PROPERTIES INSTALL_RPATH "$ORIGIN/../../${CMAKE_INSTALL_LIBDIR}")
   set_target_properties(allocator_latency allocator_instructions PROPERTIES
     INSTALL_RPATH "$ORIGIN/../../../${CMAKE_INSTALL_LIBDIR}")
   set_target_properties(ftalloc PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-  install(TARGETS ${kit_suites} RUNTIME DESTINATION ${FTALLOC_KIT_SUITE_DIR})
+  install(TARGETS property_suites RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/ftalloc)
+  get_target_property(FTALLOC_KIT_ARCHIVE ftalloc_testing IMPORTED_LOCATION)
+  install(FILES ${FTALLOC_KIT_ARCHIVE} DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(FILES proptests/include/ftalloc/testing.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ftalloc)
+  set(FTALLOC_KIT_SYSTEM_LIBRARIES "sdp;${CMAKE_DL_LIBS}")
+  if(TARGET PkgConfig::ZSTD)
+    list(APPEND FTALLOC_KIT_SYSTEM_LIBRARIES zstd)
+  endif()
+  configure_file(cmake/testing/ftallocTestingTargets.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/ftallocTestingTargets.cmake @ONLY)
   install(TARGETS allocator_latency allocator_instructions RUNTIME DESTINATION ${FTALLOC_KIT_BENCH_DIR}/bench)
   install(TARGETS ftalloc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   install(TARGETS ftalloc_ceres_bridge LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -45,6 +52,7 @@ if(FTALLOC_BUILD_TESTS AND FTALLOC_BUILD_BENCHMARKS)
           DESTINATION ${CMAKE_INSTALL_DATADIR}/ftalloc/bench)
   install(DIRECTORY data/vehicles DESTINATION ${FTALLOC_KIT_DATA_DIR})
   configure_file(cmake/testing/ftallocTesting.cmake ${CMAKE_CURRENT_BINARY_DIR}/ftallocTesting.cmake @ONLY)
-  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ftallocTesting.cmake cmake/testing/expect_caught.cmake
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ftallocTesting.cmake ${CMAKE_CURRENT_BINARY_DIR}/ftallocTestingTargets.cmake
+          cmake/testing/expect_caught.cmake
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ftalloc)
 endif()

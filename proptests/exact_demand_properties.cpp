@@ -6,7 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <initializer_list>
+#include <string>
 
 #include "counterexample.h"
 #include "ftalloc/effective_problem_builder.h"
@@ -14,11 +14,13 @@
 #include "generators.h"
 #include "random_problems.h"
 #include "small_problems.h"
+#include "under_test.h"
 
 namespace ftalloc::proptest {
 namespace {
 
 void PaperTwoStageMeetsTheDemand(bool families) {
+  if (!IsUnderTest("pseudo-inverse-qp")) return;
   oracle::OracleProblem p = GenerateSmallProblem(families);
   SetDemand(p, true);  // attainable ⇔ the correction problem of eqs. 39–42 is feasible
   Keep(ToProblem(p));
@@ -43,7 +45,7 @@ FTALLOC_PROPERTY(ExactAllocators, PaperTwoStageMeetsEveryAttainableDemandOnRankD
 // attainable set — exactly (the two-stage method's correction problem, eqs. 39–42, is
 // feasible exactly when τ is attainable). Exact means ‖W_v(B_model u − τ)‖∞ within the
 // allocator's declared tolerance of the force scale.
-void MeetEveryAttainableDemand(std::initializer_list<const char*> names) {
+void MeetEveryAttainableDemand(const AllocatorList& allocators) {
   GeneratedProblem g = GenerateProblem();
   RC_PRE(g.demand != DemandKind::kUnattainable && !AllFailed(g.problem));
   const Problem& p = g.problem;
@@ -53,9 +55,9 @@ void MeetEveryAttainableDemand(std::initializer_list<const char*> names) {
   EffectiveProblemBuilder builder;
   builder.Build(p);
   const Eigen::VectorXd weight = p.demand_weight.size() == 0 ? Eigen::VectorXd::Ones(p.axes()) : p.demand_weight;
-  for (const char* name : names) {
-    const RegisteredAllocator* entry = reference::AllAllocators().Find(name);
-    RC_ASSERT(entry != nullptr);
+  for (const RegisteredAllocator& allocator : allocators) {
+    const RegisteredAllocator* entry = &allocator;
+    const std::string& name = entry->name;
     Solution s;
     const Status status = entry->create()->allocate(p, &s);
     const double miss = weight.cwiseProduct(test::ModelB(p) * s.u - p.tau).lpNorm<Eigen::Infinity>();
@@ -66,12 +68,13 @@ void MeetEveryAttainableDemand(std::initializer_list<const char*> names) {
   }
 }
 FTALLOC_PROPERTY(ExactAllocators, PaperTwoStageMeetsEveryAttainableDemandOnEveryFamily) {
-  MeetEveryAttainableDemand({"pseudo-inverse-qp"});
+  if (IsUnderTest("pseudo-inverse-qp")) MeetEveryAttainableDemand({*reference::AllAllocators().Find("pseudo-inverse-qp")});
 }
-// Where stage 2 still cycles, the penalty stage answers and meets the demand too
+// Every double allocator under test that claims MIN-NORM or SLS. Where stage 2 still cycles,
+// the penalty stage answers and meets the demand too
 // (data/regressions/sls_stage_two_cycles_beside_tiny_inverse_weights.json, open_exactness_defect).
 FTALLOC_PROPERTY(ExactAllocators, MinNormAndSlsMeetEveryAttainableDemandOnEveryFamily) {
-  MeetEveryAttainableDemand({"active-set-min-norm", "warm-active-set-min-norm", "active-set-sls"});
+  MeetEveryAttainableDemand(ClaimingAllocators({ProblemClass::kMinNorm, ProblemClass::kSls}, Precision::kDouble));
 }
 
 }  // namespace

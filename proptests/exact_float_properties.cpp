@@ -1,4 +1,5 @@
-// The float32 exact allocators ("-f32"): against the long-double oracle within float's
+// The float32 exact allocators (traits.epsilon = ε_float, the "-f32" twins and any float
+// allocator under test that claims a class): against the long-double oracle within float's
 // tolerance, the paper's two-stage method meeting attainable demands, and warm = cold along a
 // trajectory, on the problems float resolves.
 #include <gtest/gtest.h>
@@ -23,6 +24,7 @@
 #include "generators.h"
 #include "oracle.h"
 #include "small_problems.h"
+#include "under_test.h"
 
 namespace ftalloc::proptest {
 namespace {
@@ -51,9 +53,9 @@ FTALLOC_PROPERTY(ExactAllocators, FloatWlsSolversMatchTheOracleWithinFloatTolera
   Keep(ToProblem(p));
   const oracle::OracleAnswer best = oracle::SolveWls(p);
   RC_ASSERT(std::isfinite(static_cast<double>(best.objective)));
-  for (const char* name : {"active-set-wls-f32", "warm-active-set-wls-f32"}) {
-    const RegisteredAllocator* entry = reference::AllAllocators().Find(name);
-    RC_ASSERT(entry != nullptr && entry->traits.epsilon == kFloatEpsilon);
+  for (const RegisteredAllocator& allocator : ClaimingAllocators({ProblemClass::kWls}, Precision::kFloat)) {
+    const RegisteredAllocator* entry = &allocator;
+    const std::string& name = entry->name;
     Solution s;
     const Status status = entry->create()->allocate(ToProblem(p), &s);
     RC_LOG() << name << ": " << ToString(status) << ", " << s.iterations << " iterations, kappa " << condition << "\n";
@@ -73,9 +75,10 @@ FTALLOC_PROPERTY(ExactAllocators, FloatMinNormSolversMatchTheOracleWithinFloatTo
   RC_PRE(best.has_value());
   const Eigen::VectorXd reach = p.lower.cwiseAbs().cwiseMax(p.upper.cwiseAbs()) + p.preferred.cwiseAbs();
   const double scale = 0.5 * EffortWeightInDouble(p).cwiseProduct(reach.cwiseAbs2()).sum() + 1e-300;
-  for (const char* name : {"active-set-min-norm-f32", "warm-active-set-min-norm-f32", "active-set-sls-f32"}) {
-    const RegisteredAllocator* entry = reference::AllAllocators().Find(name);
-    RC_ASSERT(entry != nullptr && entry->traits.epsilon == kFloatEpsilon);
+  for (const RegisteredAllocator& allocator :
+       ClaimingAllocators({ProblemClass::kMinNorm, ProblemClass::kSls}, Precision::kFloat)) {
+    const RegisteredAllocator* entry = &allocator;
+    const std::string& name = entry->name;
     Solution s;
     const Status status = entry->create()->allocate(ToProblem(p), &s);
     RC_LOG() << name << ": " << ToString(status) << ", " << s.iterations << " iterations, kappa " << condition << ", "
@@ -91,6 +94,7 @@ FTALLOC_PROPERTY(ExactAllocators, FloatMinNormSolversMatchTheOracleWithinFloatTo
 // miss is measured as `exact` is defined (DemandMet, and MeetEveryAttainableDemand): ‖W_v(Bu − τ)‖∞
 // against the tolerance × the scale × the largest demand weight.
 FTALLOC_PROPERTY(ExactAllocators, FloatPaperTwoStageMeetsEveryAttainableDemandWithinFloatTolerance) {
+  if (!IsUnderTest("pseudo-inverse-qp-f32")) return;
   oracle::OracleProblem p = GenerateSmallProblem(true);
   RC_PRE(FloatResolvableCondition(p) <= kFloatCondition);
   SetDemand(p, true);
@@ -159,6 +163,7 @@ FTALLOC_PROPERTY(ExactAllocators, FloatWarmStartEqualsFloatColdStartAlongATrajec
   const Eigen::VectorXd range = p.upper - p.lower;
   for (const auto& [warm_name, cold_name] : {std::pair{"warm-active-set-wls-f32", "active-set-wls-f32"},
                                              std::pair{"warm-active-set-min-norm-f32", "active-set-min-norm-f32"}}) {
+    if (!IsUnderTest(warm_name)) continue;
     auto warm = reference::AllAllocators().Create(warm_name);
     auto cold = reference::AllAllocators().Create(cold_name);
     RC_ASSERT(warm != nullptr && cold != nullptr);

@@ -1,6 +1,7 @@
 // Optimality of the exact allocators' answers, certified without an oracle: KKT from the
-// reported multipliers (WLS, MIN-NORM), WLS stationarity from outside on every generated
-// family, and SLS's two stages beyond the attainable set.
+// multipliers the active sets report (WLS, MIN-NORM), WLS stationarity from u alone on every
+// generated family for every allocator under test that claims WLS (under_test.h), and SLS's two
+// stages beyond the attainable set.
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
@@ -18,12 +19,14 @@
 #include "oracle.h"
 #include "random_problems.h"
 #include "small_problems.h"
+#include "under_test.h"
 #include "wls_optimality.h"
 
 namespace ftalloc::proptest {
 namespace {
 
 FTALLOC_PROPERTY(ExactAllocators, WlsReportsMultipliersThatSatisfyKkt) {
+  if (!IsUnderTest("active-set-wls")) return;
   oracle::OracleProblem p = GenerateSmallProblem(true);
   SetDemand(p, Pick(0, 2) == 1);
   Keep(ToProblem(p));
@@ -34,6 +37,7 @@ FTALLOC_PROPERTY(ExactAllocators, WlsReportsMultipliersThatSatisfyKkt) {
 }
 
 void MinNormKkt(bool families) {
+  if (!IsUnderTest("active-set-min-norm")) return;
   oracle::OracleProblem p = GenerateSmallProblem(families);
   SetDemand(p, true);
   Keep(ToProblem(p));
@@ -102,12 +106,12 @@ void WlsIsStationary(bool weight_immobile_actuators) {
   Keep(p);
   RC_LOG() << g.origin << ", " << ToString(g.demand) << " demand\n";
   const LongDoubleWls wls(p);
-  for (const char* name : {"active-set-wls", "warm-active-set-wls"}) {
+  for (const RegisteredAllocator& entry : ClaimingAllocators({ProblemClass::kWls}, Precision::kDouble)) {
     Solution s;
-    const Status status = reference::AllAllocators().Create(name)->allocate(p, &s);
-    RC_LOG() << name << ": " << ToString(status) << ", " << s.iterations << " iterations, " << s.message() << "\n";
+    const Status status = entry.create()->allocate(p, &s);
+    RC_LOG() << entry.name << ": " << ToString(status) << ", " << s.iterations << " iterations, " << s.message() << "\n";
     RC_ASSERT(status == Status::kExact || status == Status::kBestEffort);
-    wls.AssertStationary(s, 1e-9L);
+    wls.AssertStationary(s, 1e-9L * static_cast<long double>(LoosenessOverDouble(entry.traits)));
   }
 }
 FTALLOC_PROPERTY(ExactAllocators, WlsIsStationaryOnEveryFamily) { WlsIsStationary(false); }
@@ -139,6 +143,7 @@ FTALLOC_PROPERTY(ExactAllocators, SlsAnswersSatisfyBothStagesOptimalityWhenUnatt
   Keep(ToProblem(p));
   RC_CLASSIFY(twins, "twin actuators");
   for (const char* name : {"active-set-sls", "active-set-min-norm", "warm-active-set-min-norm"}) {
+    if (!IsUnderTest(name)) continue;
     auto allocator = reference::AllAllocators().Create(name);
     Solution s;
     const Status status = allocator->allocate(ToProblem(p), &s);

@@ -1,6 +1,7 @@
 // The exact allocators against an independent long-double oracle (oracle.h) that enumerates
-// every working set of a small problem (n ≤ 7): WLS on any demand, MIN-NORM and SLS on
-// attainable ones.
+// every working set of a small problem (n ≤ 7): every double allocator under test that claims
+// WLS on any demand, MIN-NORM or SLS on attainable ones (under_test.h), to tolerances that
+// scale with its declared looseness over double rounding.
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
@@ -15,6 +16,7 @@
 #include "generators.h"
 #include "oracle.h"
 #include "small_problems.h"
+#include "under_test.h"
 
 namespace ftalloc::proptest {
 namespace {
@@ -28,13 +30,14 @@ FTALLOC_PROPERTY(ExactAllocators, WlsSolversMatchTheOracle) {
   const oracle::OracleAnswer best = oracle::SolveWls(p);
   RC_ASSERT(std::isfinite(static_cast<double>(best.objective)));
   const Problem problem = ToProblem(p);
-  for (const char* name : {"active-set-wls", "warm-active-set-wls"}) {
-    auto allocator = reference::AllAllocators().Create(name);
+  for (const RegisteredAllocator& entry : ClaimingAllocators({ProblemClass::kWls}, Precision::kDouble)) {
     Solution s;
-    const Status status = allocator->allocate(problem, &s);
+    const Status status = entry.create()->allocate(problem, &s);
+    RC_LOG() << entry.name << ": " << ToString(status) << ", " << s.iterations << " iterations\n";
     RC_ASSERT(status == Status::kExact || status == Status::kBestEffort);
     // Objective within 1e-10 of the problem's scale of the long-double optimum.
-    RC_ASSERT(std::abs(WlsObjective(p, s.u) - static_cast<double>(best.objective)) <= 1e-10 * WlsScale(p));
+    RC_ASSERT(std::abs(WlsObjective(p, s.u) - static_cast<double>(best.objective)) <=
+              1e-10 * LoosenessOverDouble(entry.traits) * WlsScale(p));
     RC_CLASSIFY(s.iterations > 1, "several working-set changes");
   }
 }
@@ -84,13 +87,14 @@ void MinNormMatchesTheOracle(bool families) {
   const Problem problem = ToProblem(p);
   const Eigen::VectorXd reach = p.lower.cwiseAbs().cwiseMax(p.upper.cwiseAbs()) + p.preferred.cwiseAbs();
   const double scale = 0.5 * EffortWeightInDouble(p).cwiseProduct(reach.cwiseAbs2()).sum() + 1e-300;
-  for (const char* name : {"active-set-min-norm", "warm-active-set-min-norm", "active-set-sls"}) {
-    auto allocator = reference::AllAllocators().Create(name);
+  for (const RegisteredAllocator& entry :
+       ClaimingAllocators({ProblemClass::kMinNorm, ProblemClass::kSls}, Precision::kDouble)) {
     Solution s;
-    RC_ASSERT(allocator->allocate(problem, &s) == Status::kExact);
-    RC_LOG() << name << ": " << s.iterations << " iterations, " << s.message() << "\n";
+    RC_ASSERT(entry.create()->allocate(problem, &s) == Status::kExact);
+    RC_LOG() << entry.name << ": " << s.iterations << " iterations, " << s.message() << "\n";
     const double objective = 0.5 * EffortWeightInDouble(p).cwiseProduct((s.u - p.preferred).cwiseAbs2()).sum();
-    RC_ASSERT(std::abs(objective - static_cast<double>(best->objective)) <= 1e-8 * scale + MinNormRoundingFloor(p, s.u));
+    RC_ASSERT(std::abs(objective - static_cast<double>(best->objective)) <=
+              LoosenessOverDouble(entry.traits) * (1e-8 * scale + MinNormRoundingFloor(p, s.u)));
   }
 }
 FTALLOC_PROPERTY(ExactAllocators, MinNormSolversMatchTheOracleWhenAttainable) { MinNormMatchesTheOracle(false); }

@@ -1,5 +1,5 @@
-// The warm exact allocators (WLS, MIN-NORM) against their cold twins: along DESIGN.md's
-// sinusoidal trajectory and along generated sequences of demands with B, bounds and faults fixed.
+// Every warm allocator under test that claims WLS or MIN-NORM against the cold built-in of its
+// class (under_test.h): along DESIGN.md's sinusoidal trajectory and along generated sequences of demands with B, bounds and faults fixed.
 #include <gtest/gtest.h>
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
@@ -15,9 +15,16 @@
 #include "generators.h"
 #include "random_problems.h"
 #include "small_problems.h"
+#include "under_test.h"
 
 namespace ftalloc::proptest {
 namespace {
+
+// The double allocators under test that claim a warm start of WLS or MIN-NORM, each compared
+// with the cold built-in solver of its class.
+AllocatorList WarmClaimers() {
+  return ClaimingAllocators({ProblemClass::kWls, ProblemClass::kMinNorm}, Precision::kDouble, /*warm_start=*/true);
+}
 
 // DESIGN.md's warm-start family: fixed B, u*_j(k) = 1.3 sin(0.01k + φ_j), τ(k) = B u*(k).
 FTALLOC_PROPERTY(ExactAllocators, WarmStartEqualsColdStartAlongATrajectory) {
@@ -26,10 +33,10 @@ FTALLOC_PROPERTY(ExactAllocators, WarmStartEqualsColdStartAlongATrajectory) {
   Eigen::VectorXd phase(n);
   for (int j = 0; j < n; ++j) phase[j] = Number(0.0, 6.283);
   const double step = *rc::gen::element(0.01, 0.1);
-  for (const auto& [warm_name, cold_name] : {std::pair{"warm-active-set-wls", "active-set-wls"},
-                                             std::pair{"warm-active-set-min-norm", "active-set-min-norm"}}) {
-    auto warm = reference::AllAllocators().Create(warm_name);
-    auto cold = reference::AllAllocators().Create(cold_name);
+  for (const RegisteredAllocator& entry : WarmClaimers()) {
+    const std::string& warm_name = entry.name;
+    auto warm = entry.create();
+    auto cold = ColdReference(entry.traits.solves).create();
     Solution w, c;
     int warm_iterations = 0;
     const int steps = 60;
@@ -45,13 +52,14 @@ FTALLOC_PROPERTY(ExactAllocators, WarmStartEqualsColdStartAlongATrajectory) {
                << " it, " << w.message() << "), cold " << ToString(cold_status) << " (" << c.iterations << " it)\n";
       RC_ASSERT(warm_status == cold_status);
       const double width = (p.upper - p.lower).maxCoeff();
-      RC_ASSERT((w.u - c.u).lpNorm<Eigen::Infinity>() <= 1e-7 * width);
+      RC_ASSERT((w.u - c.u).lpNorm<Eigen::Infinity>() <= 1e-7 * LoosenessOverDouble(entry.traits) * width);
       if (k > 0) warm_iterations += w.iterations;
     }
-    // Re-solving the last problem from its own solution changes nothing.
+    // Re-solving the last problem from its own solution changes nothing: no working-set change,
+    // for the built-in active sets, whose iterations count those (a plugin's count its own work).
     warm->allocate(ToProblem(p), &w);
     RC_LOG() << warm_name << " re-solved: " << w.iterations << " it, " << w.message() << "\n";
-    RC_ASSERT(w.iterations == 0);
+    if (Registry::Global().Find(warm_name) != nullptr) RC_ASSERT(w.iterations == 0);
     RC_CLASSIFY(warm_iterations <= steps, std::string(warm_name) + ": ≤ 1 iteration per cycle on average");
   }
 }
@@ -68,11 +76,12 @@ FTALLOC_PROPERTY(ExactAllocators, WarmStartEqualsColdStartOnGeneratedSequences) 
   Problem p = g.problem;
   RC_LOG() << g.origin << "\n";
   const int steps = Pick(2, 9);
-  for (const auto& [warm_name, cold_name] : {std::pair{"warm-active-set-wls", "active-set-wls"},
-                                             std::pair{"warm-active-set-min-norm", "active-set-min-norm"}}) {
-    auto warm = reference::AllAllocators().Create(warm_name);
-    auto cold = reference::AllAllocators().Create(cold_name);
-    const bool wls = std::string_view(warm_name).find("wls") != std::string_view::npos;
+  for (const RegisteredAllocator& entry : WarmClaimers()) {
+    const std::string& warm_name = entry.name;
+    auto warm = entry.create();
+    auto cold = ColdReference(entry.traits.solves).create();
+    const bool wls = entry.traits.solves == ProblemClass::kWls;
+    const double loose = LoosenessOverDouble(entry.traits);
     for (int k = 0; k < steps; ++k) {
       const DemandKind kind = *rc::gen::element(DemandKind::kAttainable, DemandKind::kBoundary, DemandKind::kUnattainable);
       GenerateDemand(p, kind);
@@ -111,9 +120,10 @@ FTALLOC_PROPERTY(ExactAllocators, WarmStartEqualsColdStartOnGeneratedSequences) 
       const double miss_scale = weight_v.squaredNorm() * reach * reach * p.axes() + 1e-300;
       if (wls) {
         const double scale = effort(far, true) + p.gamma * miss_scale;
-        RC_ASSERT(std::abs(effort(w.u, true) + p.gamma * miss(w.u) - effort(c.u, true) - p.gamma * miss(c.u)) <= 1e-9 * scale);
+        RC_ASSERT(std::abs(effort(w.u, true) + p.gamma * miss(w.u) - effort(c.u, true) - p.gamma * miss(c.u)) <=
+                  1e-9 * loose * scale);
       } else {
-        RC_ASSERT(std::abs(miss(w.u) - miss(c.u)) <= 1e-9 * miss_scale);
+        RC_ASSERT(std::abs(miss(w.u) - miss(c.u)) <= 1e-9 * loose * miss_scale);
         if (warm_status == Status::kExact) {
           // Each exact answer meets τ to rounding, not to the same bits: their τ_achieved differ
           // by Δτ = B(w − c), which moves the least effort by λᵀΔτ (∂effort*/∂τ = λ, the reported
@@ -128,7 +138,7 @@ FTALLOC_PROPERTY(ExactAllocators, WarmStartEqualsColdStartOnGeneratedSequences) 
           RC_LOG() << "effort " << effort(w.u, false) << " / " << effort(c.u, false) << ", λᵀΔτ floor " << demand_floor
                    << "\n";
           RC_ASSERT(std::abs(effort(w.u, false) - effort(c.u, false)) <=
-                    1e-9 * (effort(far, false) + 1e-300) + demand_floor);
+                    loose * (1e-9 * (effort(far, false) + 1e-300) + demand_floor));
         }
       }
     }

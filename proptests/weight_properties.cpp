@@ -112,7 +112,8 @@ FTALLOC_PROPERTY(Weights, EveryWeightedPseudoInverseAndMinNormAnswersEq37InsideT
     }
     ++compared;
   }
-  RC_ASSERT(compared >= 15);  // nine double pseudo-inverses and six MIN-NORM / SLS allocators, always
+  // Judging every registered allocator: nine double pseudo-inverses and six MIN-NORM / SLS, always.
+  if (AllocatorsUnderTest().size() == reference::AllAllocators().entries().size()) RC_ASSERT(compared >= 15);
 }
 
 // The 1/γ bound. On SLS's working set (bounds held, free actuators F), with z = W_F^½(u − u_p)_F
@@ -152,14 +153,9 @@ double LeastContraction(const oracle::OracleProblem& p, const std::vector<Held>&
   return (1.0 + 1e8 * s) / (1.0 + 1e6 * s);
 }
 
-FTALLOC_PROPERTY(Weights, WlsApproachesSlsAsGammaGrows) {
-  oracle::OracleProblem p = WeightedProblem();
-  SetDemand(p, Pick(0, 2) == 1);
-  Problem problem = ToProblem(p);
-  Keep(problem);
-  Solution sls;
-  RC_ASSERT(reference::AllAllocators().Create("active-set-sls")->allocate(problem, &sls) != Status::kNumericalFailure);
-  RC_PRE(!sls.diagnostics.penalty_stage);  // its answer is approximate
+// For each double allocator under test that claims WLS, against the SLS answer.
+void AssertWlsApproachesSls(const RegisteredAllocator& entry, Problem problem, const oracle::OracleProblem& p,
+                            const Solution& sls) {
   const std::vector<Held> sls_set = WorkingSet(sls.u, p);
   const Eigen::VectorXd root = EffortWeightInDouble(p).cwiseSqrt();
   double distance[2] = {0.0, 0.0};  // ‖W^½(u_γ − u_sls)‖ at γ = 1e6, 1e8
@@ -167,18 +163,31 @@ FTALLOC_PROPERTY(Weights, WlsApproachesSlsAsGammaGrows) {
   for (int k = 0; k < 2; ++k) {
     problem.gamma = k == 0 ? 1e6 : 1e8;
     Solution wls;
-    const Status status = reference::AllAllocators().Create("active-set-wls")->allocate(problem, &wls);
+    const Status status = entry.create()->allocate(problem, &wls);
     RC_ASSERT(status == Status::kExact || status == Status::kBestEffort);
     distance[k] = root.cwiseProduct(wls.u - sls.u).norm();
     same_working_set = same_working_set && WorkingSet(wls.u, p) == sls_set;
-    RC_LOG() << "γ " << problem.gamma << ": ‖W^½(u_wls − u_sls)‖ " << distance[k] << "\n";
+    RC_LOG() << entry.name << ", γ " << problem.gamma << ": ‖W^½(u_wls − u_sls)‖ " << distance[k] << "\n";
   }
   RC_CLASSIFY(same_working_set, "SLS's working set at γ = 1e6 and 1e8");
   if (!same_working_set) return;
   const double contraction = LeastContraction(p, sls_set);
-  const double rounding = 1e-9 * root.cwiseProduct(p.upper - p.lower).norm();
+  const double rounding = 1e-9 * LoosenessOverDouble(entry.traits) * root.cwiseProduct(p.upper - p.lower).norm();
   RC_LOG() << "least contraction " << contraction << "\n";
   RC_ASSERT(distance[1] <= distance[0] / contraction + rounding);
+}
+
+FTALLOC_PROPERTY(Weights, WlsApproachesSlsAsGammaGrows) {
+  const AllocatorList wls = ClaimingAllocators({ProblemClass::kWls}, Precision::kDouble);
+  if (wls.empty()) return;
+  oracle::OracleProblem p = WeightedProblem();
+  SetDemand(p, Pick(0, 2) == 1);
+  const Problem problem = ToProblem(p);
+  Keep(problem);
+  Solution sls;
+  RC_ASSERT(reference::AllAllocators().Create("active-set-sls")->allocate(problem, &sls) != Status::kNumericalFailure);
+  RC_PRE(!sls.diagnostics.penalty_stage);  // its answer is approximate
+  for (const RegisteredAllocator& entry : wls) AssertWlsApproachesSls(entry, problem, p, sls);
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ ftalloc_plugin_problem AsPluginProblem(const EffectiveProblem& p, const unsigned
   return ftalloc_plugin_problem{p.axes(),           p.actuators(),          p.B.data(),
                                 p.tau.data(),       p.lower.data(),         p.upper.data(),
                                 p.preferred.data(), p.inverse_weight.data(), p.demand_weight.data(),
-                                p.gamma,            free};
+                                p.gamma,            free,                   p.axis_force_scale.data()};
 }
 
 void SetPreferredClamped(const EffectiveProblem& p, Solution* solution) {

@@ -23,6 +23,13 @@ bool LoadPlugin(const std::string& path, Registry& registry, std::string* error)
 bool AddPluginAllocator(const std::string& origin, const ftalloc_plugin_allocator& description, Registry& registry,
                         std::string* error);
 
+// Calls a registration function (ftalloc_plugin_register's signature: a loaded library's, or
+// one linked into the test program, ftalloc/testing.h) and adds what it registers, its defects
+// reported as coming from `origin`. False with the reason (another ABI version, a description
+// refused, nothing registered), not prefixed with `origin`.
+bool RegisterPluginAllocators(const std::string& origin, ftalloc_plugin_register_fn register_allocators,
+                              Registry& registry, std::string* error);
+
 // Every path of FTALLOC_PLUGINS (':'-separated; empty entries skipped), in order.
 bool LoadPluginsFromEnvironment(Registry& registry, std::string* error);
 

@@ -107,23 +107,32 @@ bool LoadPlugin(const std::string& path, Registry& registry, std::string* error)
     *error = "plugin " + path + ": exports no ftalloc_plugin_register";
     return false;
   }
-  Registration registration{path, &registry, {}, 0};
+  if (!RegisterPluginAllocators(path, register_plugin, registry, error)) {
+    *error = "plugin " + path + ": " + *error;
+    return false;
+  }
+  loaded.insert({library, &registry});
+  return true;
+}
+
+bool RegisterPluginAllocators(const std::string& origin, ftalloc_plugin_register_fn register_allocators,
+                              Registry& registry, std::string* error) {
+  Registration registration{origin, &registry, {}, 0};
   ftalloc_plugin_host host{AddAllocator, &registration};
-  const int version = register_plugin(FTALLOC_PLUGIN_ABI_VERSION, &host);
+  const int version = register_allocators(FTALLOC_PLUGIN_ABI_VERSION, &host);
   if (version != FTALLOC_PLUGIN_ABI_VERSION) {
-    *error = "plugin " + path + ": speaks plugin ABI " + std::to_string(version) + ", this ftalloc " +
+    *error = "speaks plugin ABI " + std::to_string(version) + ", this ftalloc " +
              std::to_string(FTALLOC_PLUGIN_ABI_VERSION);
     return false;
   }
   if (!registration.error.empty()) {
-    *error = "plugin " + path + ": " + registration.error;
+    *error = registration.error;
     return false;
   }
   if (registration.added == 0) {
-    *error = "plugin " + path + ": registered no allocator";
+    *error = "registered no allocator";
     return false;
   }
-  loaded.insert({library, &registry});
   return true;
 }
 

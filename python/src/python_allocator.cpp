@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -45,7 +46,7 @@ py::object ProblemObject(const ftalloc_plugin_problem& p) {
       py::arg("preferred") = Vector(p.preferred, p.actuators),
       py::arg("inverse_weight") = Vector(p.inverse_weight, p.actuators),
       py::arg("demand_weight") = Vector(p.demand_weight, p.axes), py::arg("gamma") = p.gamma,
-      py::arg("free") = free);
+      py::arg("free") = free, py::arg("axis_force_scale") = Vector(p.axis_force_scale, p.axes));
 }
 
 std::optional<int> StatusFromName(const std::string& name) {
@@ -57,17 +58,13 @@ std::optional<int> StatusFromName(const std::string& name) {
 }
 
 // For an answer returned without a status: exact when every axis i has
-// w_v,i·|(Bu − τ)_i| ≤ tolerance · (|τ_i| + Σ_j |B_ij|·max(|u̲_j|, |ū_j|)) · max w_v.
+// w_v,i·|(Bu − τ)_i| ≤ tolerance · axis_force_scale_i · max w_v, the host's own test.
 int StatusOfAnswer(const ftalloc_plugin_problem& p, const double* u, double tolerance) {
   const double largest_weight = *std::max_element(p.demand_weight, p.demand_weight + p.axes);
   for (int i = 0; i < p.axes; ++i) {
-    double achieved = 0.0, reach = std::abs(p.tau[i]);
-    for (int j = 0; j < p.actuators; ++j) {
-      const double b = p.B[i + p.axes * j];
-      achieved += b * u[j];
-      reach += std::abs(b) * std::max(std::abs(p.lower[j]), std::abs(p.upper[j]));
-    }
-    if (!(p.demand_weight[i] * std::abs(achieved - p.tau[i]) <= tolerance * reach * largest_weight))
+    double achieved = 0.0;
+    for (int j = 0; j < p.actuators; ++j) achieved += p.B[i + p.axes * j] * u[j];
+    if (!(p.demand_weight[i] * std::abs(achieved - p.tau[i]) <= tolerance * p.axis_force_scale[i] * largest_weight))
       return FTALLOC_BEST_EFFORT;
   }
   return FTALLOC_EXACT;
@@ -136,7 +133,18 @@ std::optional<ftalloc_problem_class> ClassFromName(const std::string& name) {
   return std::nullopt;
 }
 
+// Every registered Python allocator's description, by name, for the process.
+std::map<std::string, ftalloc_plugin_allocator>& Descriptions() {
+  static std::map<std::string, ftalloc_plugin_allocator> descriptions;
+  return descriptions;
+}
+
 }  // namespace
+
+const ftalloc_plugin_allocator* PythonAllocatorDescription(const std::string& name) {
+  const auto found = Descriptions().find(name);
+  return found == Descriptions().end() ? nullptr : &found->second;
+}
 
 void RegisterPythonAllocator(const PythonAllocatorSpec& spec, py::object factory) {
   const std::optional<ftalloc_problem_class> solves = ClassFromName(spec.solves);
@@ -164,6 +172,7 @@ void RegisterPythonAllocator(const PythonAllocatorSpec& spec, py::object factory
     delete type;
     throw py::value_error(error);
   }
+  Descriptions().emplace(type->spec.name, description);
 }
 
 }  // namespace ftalloc::python

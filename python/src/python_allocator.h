@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include "ftalloc/plugin.h"
+
 namespace ftalloc::python {
 
 struct PythonAllocatorSpec {
@@ -18,5 +20,8 @@ struct PythonAllocatorSpec {
 // Registers `factory` (a callable returning an object with allocate(problem) and, optionally,
 // reset()) in the global registry. Raises ValueError when refused (name taken, bad spec).
 void RegisterPythonAllocator(const PythonAllocatorSpec& spec, pybind11::object factory);
+
+// The plugin description a registered Python allocator was added with; nullptr for other names.
+const ftalloc_plugin_allocator* PythonAllocatorDescription(const std::string& name);
 
 }  // namespace ftalloc::python

@@ -43,6 +43,10 @@ typedef struct ftalloc_plugin_problem {
   const double* demand_weight;   /* m: diag(W_v) */
   double gamma;                  /* γ */
   const unsigned char* free;     /* n: 1 where the allocator may move the actuator */
+  /* m: what FTALLOC_EXACT is judged against: w_v,i·|(Bu − τ)_i| ≤ traits.demand_tolerance ·
+   * axis_force_scale_i · max w_v on every axis; |τ_i| + Σ_j |b_ij|·max(|u̲_j|, |ū_j|) over the
+   * vehicle's position bounds, stuck actuators included, so not computable from the rest. */
+  const double* axis_force_scale;
 } ftalloc_plugin_problem;
 
 /* What a plugin's allocate writes besides u. The host zeroes it before each call. */

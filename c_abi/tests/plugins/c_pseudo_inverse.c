@@ -4,9 +4,10 @@
 
 enum { kMaxActuators = 64 };
 
-/* Solves Mx = r by Cholesky, M m×m symmetric positive semi-definite of trace 1: a pivot below
- * 1e-10 (a direction the movable actuators cannot produce, to rounding) is dropped, its x
- * component 0, so that rank loss gives a bounded step instead of one of size 1/rounding. */
+/* Solves Mx = r by Cholesky, M m×m symmetric positive semi-definite with unit diagonal (or a
+ * zero row): a pivot below 1e-10 (a direction the movable actuators cannot produce apart from
+ * the others, to rounding) is dropped, its x component 0, so that rank loss gives a bounded step
+ * instead of one of size 1/rounding. */
 static void solve_psd(int m, double M[6][6], const double* r, double* x) {
   double L[6][6] = {{0}};
   int kept[6];
@@ -37,13 +38,15 @@ static void solve_psd(int m, double M[6][6], const double* r, double* x) {
 
 static double entry(const ftalloc_plugin_problem* p, int i, int j) { return p->B[i + p->axes * j]; }
 
-/* One pass: moves the movable actuators (movable[j]) to meet τ − B·u by the weighted least-norm
- * step. M is normalised by its trace t, so that weights near the underflow limit (a nearly
- * failed actuator's ω = exp(1 − 1/f)) neither fail the factorization nor overflow the step:
- * step_j = (w_j / t)·B_jᵀ x with (M/t)x = r. Returns 0 when the step is not finite. */
+/* One pass: moves the movable actuators (movable[j]) to meet r = τ − B·u by the weighted
+ * least-norm step, step_j = w_j·B_jᵀx with Mx = r, M = B_F W⁻¹ B_Fᵀ. M is scaled to unit
+ * diagonal, S M S y = S r with S = diag(1/√M_ii), x = S y: the rank decision is then relative
+ * to what each axis can get, so an axis only a nearly failed actuator (w_j ~ 1e-14) reaches is
+ * not dropped, and w_j·s_i·|b_ij| ≤ √w_j keeps the step finite however small the weights.
+ * Returns 0 when the step is not finite. */
 static int pass(const ftalloc_plugin_problem* p, const unsigned char* movable, double* u) {
   const int m = p->axes, n = p->actuators;
-  double residual[6], M[6][6] = {{0}}, x[6];
+  double residual[6], M[6][6] = {{0}}, scale[6], y[6];
   for (int i = 0; i < m; ++i) {
     residual[i] = p->tau[i];
     for (int j = 0; j < n; ++j) residual[i] -= entry(p, i, j) * u[j];
@@ -53,17 +56,17 @@ static int pass(const ftalloc_plugin_problem* p, const unsigned char* movable, d
     for (int i = 0; i < m; ++i)
       for (int k = 0; k < m; ++k) M[i][k] += entry(p, i, j) * p->inverse_weight[j] * entry(p, k, j);
   }
-  double trace = 0.0;
-  for (int i = 0; i < m; ++i) trace += M[i][i];
-  if (!(trace > 0.0) || !isfinite(trace)) return 1; /* nothing can move: no step */
-  for (int i = 0; i < m; ++i)
-    for (int k = 0; k < m; ++k) M[i][k] /= trace;
-  solve_psd(m, M, residual, x);
+  for (int i = 0; i < m; ++i) scale[i] = M[i][i] > 0.0 && isfinite(M[i][i]) ? 1.0 / sqrt(M[i][i]) : 0.0;
+  for (int i = 0; i < m; ++i) {
+    for (int k = 0; k < m; ++k) M[i][k] = M[i][k] * scale[i] * scale[k]; /* left to right: no inf·0 */
+    residual[i] *= scale[i];
+  }
+  solve_psd(m, M, residual, y);
   for (int j = 0; j < n; ++j) {
     if (!movable[j]) continue;
     double step = 0.0;
-    for (int i = 0; i < m; ++i) step += entry(p, i, j) * x[i];
-    u[j] += p->inverse_weight[j] / trace * step;
+    for (int i = 0; i < m; ++i) step += (p->inverse_weight[j] * scale[i]) * entry(p, i, j) * y[i];
+    u[j] += step;
     if (!isfinite(u[j])) return 0;
   }
   return 1;
@@ -74,11 +77,12 @@ int c_redistributed_pseudo_inverse(const ftalloc_plugin_problem* p, double* u, i
   if (m > 6 || n > kMaxActuators) return FTALLOC_NUMERICAL_FAILURE;
   unsigned char movable[kMaxActuators];
   for (int j = 0; j < n; ++j) {
-    /* From u_p clamped into the box: an actuator that cannot move stays there — removed, u̲ = ū,
-     * or an inverse weight below the normal range (f < 0.0014: subnormal arithmetic in M would
-     * leave it no precision to factor). */
+    /* The first pass from u_p itself, eq. 37's least-norm step (u_p may lie outside the box;
+     * the fixing below brings it in). An actuator that cannot move stays at u_p clamped into
+     * the box — removed, u̲ = ū, or an inverse weight below the normal range (f < 0.0014:
+     * subnormal arithmetic in M would leave it no precision to factor). */
     movable[j] = p->free[j] && isnormal(p->inverse_weight[j]) && p->lower[j] < p->upper[j];
-    u[j] = fmin(fmax(p->preferred[j], p->lower[j]), p->upper[j]);
+    u[j] = movable[j] ? p->preferred[j] : fmin(fmax(p->preferred[j], p->lower[j]), p->upper[j]);
   }
   *passes = 0;
   for (int k = 0; k < n; ++k) {
