@@ -7,6 +7,8 @@ add_library(ftalloc_plugin_host STATIC
   src/plugin_defects.cpp
   src/plugin_loader.cpp
   src/plugin_problem_json.cpp
+  src/remote_protocol.cpp
+  src/remote_server.cpp
 )
 add_library(ftalloc::plugin_host ALIAS ftalloc_plugin_host)
 set_target_properties(ftalloc_plugin_host PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -30,6 +32,12 @@ target_include_directories(ftalloc_c PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(ftalloc_c PRIVATE ftalloc_plugin_host)
 target_link_options(ftalloc_c PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/ftalloc_c.map")
+
+# A plugin whose allocators live in another process (remote_protocol.h): ftalloc.verify loads
+# it into property_suites to judge Python classes.
+add_library(ftalloc_remote_plugin MODULE src/remote_plugin.cpp src/remote_protocol.cpp)
+set_target_properties(ftalloc_remote_plugin PROPERTIES OUTPUT_NAME ftalloc_remote_plugin CXX_VISIBILITY_PRESET hidden)
+target_include_directories(ftalloc_remote_plugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 if(FTALLOC_BUILD_TESTS)
   add_subdirectory(tests)

@@ -37,6 +37,7 @@ if(FTALLOC_BUILD_TESTS AND FTALLOC_BUILD_BENCHMARKS)
     INSTALL_RPATH "$ORIGIN/../../../${CMAKE_INSTALL_LIBDIR}")
   set_target_properties(ftalloc PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
   install(TARGETS property_suites RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/ftalloc)
+  install(TARGETS ftalloc_remote_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/ftalloc)  # ftalloc.verify
   get_target_property(FTALLOC_KIT_ARCHIVE ftalloc_testing IMPORTED_LOCATION)
   install(FILES ${FTALLOC_KIT_ARCHIVE} DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(FILES proptests/include/ftalloc/testing.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ftalloc)

@@ -13,6 +13,13 @@ pybind11_add_module(ftalloc_python
 )
 set_target_properties(ftalloc_python PROPERTIES OUTPUT_NAME ftalloc LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(ftalloc_python PRIVATE ftalloc::reference ftalloc::plugin_host)
+if(FTALLOC_BUILD_TESTS)  # ftalloc.verify: property_suites (proptests/) with the remote plugin (c_abi/)
+  target_sources(ftalloc_python PRIVATE src/python_verify.cpp)
+  target_compile_definitions(ftalloc_python PRIVATE FTALLOC_PYTHON_VERIFY=1
+    FTALLOC_PROPERTY_SUITES_IN_BUILD="$<TARGET_FILE:property_suites>"
+    FTALLOC_REMOTE_PLUGIN_IN_BUILD="$<TARGET_FILE:ftalloc_remote_plugin>")
+  add_dependencies(ftalloc_python property_suites ftalloc_remote_plugin)
+endif()
 set(FTALLOC_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING
     "Where cmake --install puts the Python module")
 install(TARGETS ftalloc_python LIBRARY DESTINATION ${FTALLOC_PYTHON_INSTALL_DIR})

@@ -2,8 +2,6 @@
 // the allocators the test program registers.
 #include "ftalloc/testing.h"
 
-#include <dlfcn.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -28,15 +26,16 @@ void DefaultEnvironment(const char* variable, const std::string& value) {
   if (given == nullptr || *given == '\0') setenv(variable, value.c_str(), 1);
 }
 
-// <prefix>/share/ftalloc/data beside an installed <prefix>/lib*/libftalloc_testing.so: the
-// vehicles the generators draw from. Empty when the library is not installed that way.
+// <prefix>/share/ftalloc/data for a program installed under <prefix> (property_suites is in
+// <prefix>/libexec/ftalloc): the vehicles the generators draw from. Empty when none is found.
 std::string InstalledDataDirectory() {
-  Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&ftalloc_testing_main), &info) == 0 || info.dli_fname == nullptr) return {};
   std::error_code ignored;
-  const std::filesystem::path library = std::filesystem::canonical(info.dli_fname, ignored);
-  const std::filesystem::path data = library.parent_path().parent_path() / "share" / "ftalloc" / "data";
-  return std::filesystem::is_directory(data / "vehicles", ignored) ? data.string() : std::string();
+  std::filesystem::path directory = std::filesystem::read_symlink("/proc/self/exe", ignored).parent_path();
+  for (int level = 0; level < 3 && !directory.empty(); ++level, directory = directory.parent_path()) {
+    const std::filesystem::path data = directory / "share" / "ftalloc" / "data";
+    if (std::filesystem::is_directory(data / "vehicles", ignored)) return data.string();
+  }
+  return {};
 }
 
 // The kit's suites by name (FTALLOC_TEST_SUITES), as GoogleTest filters of their properties.

@@ -8,6 +8,9 @@
 #include "plugin_defects.h"
 #include "plugin_host.h"
 #include "python_allocator.h"
+#ifdef FTALLOC_PYTHON_VERIFY
+#include "python_verify.h"
+#endif
 
 namespace py = pybind11;
 
@@ -39,4 +42,7 @@ PYBIND11_MODULE(ftalloc, m) {
       "Loads a plugin library's allocators (ftalloc/plugin.h)", py::arg("path"));
   m.def("plugin_defects", &ftalloc::plugins::PluginDefectCount,
         "How many answers of plugin and Python allocators broke the contract in this process");
+#ifdef FTALLOC_PYTHON_VERIFY
+  ftalloc::python::AddVerifyBinding(m);
+#endif
 }

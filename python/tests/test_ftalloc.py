@@ -148,3 +148,22 @@ def test_the_readme_example_runs(monkeypatch, capsys):
     printed = capsys.readouterr().out
     assert printed.startswith("exact ") or printed.startswith("best-effort ")
     assert "('py-clipped', 'attainable')" in printed
+
+
+def test_the_property_suites_judge_python_allocators(tmp_path):
+    ftalloc.register_allocator("py-verified-pseudo-inverse", ClippedPseudoInverse)
+    sound = ftalloc.verify("py-verified-pseudo-inverse", suites=["conformance"], cases=100, seed=20261213,
+                           counterexamples=str(tmp_path / "sound"))
+    assert sound == {"passed": True, "exit_code": 0, "counterexamples": []}
+    ftalloc.register_allocator("py-verified-leaves-its-bounds", LeavesItsBounds)
+    broken = ftalloc.verify(["py-verified-leaves-its-bounds"], suites=["conformance"], cases=100, seed=20261213,
+                            counterexamples=str(tmp_path / "broken"))
+    assert not broken["passed"] and broken["exit_code"] == 1 and broken["counterexamples"]
+    # A claim is judged: the clipped pseudo-inverse is not the WLS optimum, and the exact suite's
+    # long-double oracle says so.
+    ftalloc.register_allocator("py-pseudo-inverse-claiming-wls", ClippedPseudoInverse, solves="wls",
+                               demand_tolerance=1e-5)
+    claimed = ftalloc.verify("py-pseudo-inverse-claiming-wls", suites=["exact"], cases=100, seed=20261213,
+                             counterexamples=str(tmp_path / "claimed"))
+    assert not claimed["passed"] and claimed["counterexamples"]
+    assert ftalloc.verify("py-verified-pseudo-inverse", suites=["no-such-suite"])["exit_code"] == 2
