@@ -15,6 +15,17 @@ option(FTALLOC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(FTALLOC_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; the fuzz preset)" OFF)
 # DAQP, qpmad, qpOASES and OSQP as allocators (peers/README.md); fetched at configure time.
 option(FTALLOC_PEERS "Build the peer QP solvers as allocators (FetchContent; peers/README.md)" OFF)
+# The cortex-m7 and cortex-m4 presets (cmake/toolchains/arm-none-eabi.cmake): ftalloc::algorithms
+# alone, cross-compiled, and the bare-metal images that run it under QEMU (embedded/README.md).
+option(FTALLOC_EMBEDDED "Build ftalloc::algorithms and its QEMU images only (the cortex-m presets)" OFF)
+if(FTALLOC_EMBEDDED)
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+  add_compile_options(-Wall -Wextra -Wpedantic)
+  enable_testing()
+  add_subdirectory(algorithms)
+  add_subdirectory(embedded)
+  return()
+endif()
 
 if(FTALLOC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -70,6 +70,14 @@ add_library(ftalloc::algorithms_internal ALIAS ftalloc_algorithms_internal)
 target_include_directories(ftalloc_algorithms_internal INTERFACE ${FTALLOC_ALGORITHMS_INTERNAL_INCLUDES})
 target_link_libraries(ftalloc_algorithms_internal INTERFACE ftalloc_algorithms)
 
+if(FTALLOC_EMBEDDED)  # the cross build: the library alone (embedded/ holds its images)
+  # newlib declares no alloca that Eigen recognises, and Eigen then takes its products'
+  # temporaries from the heap on every call (the double pseudo-inverses: 8 allocations per
+  # call, embedded.<core>.allocators_run); the stack, as on Linux.
+  target_compile_definitions(ftalloc_algorithms PUBLIC EIGEN_ALLOCA=__builtin_alloca)
+  return()
+endif()
+
 # Counts the heap allocations and bytes of the process (tests/support/allocation_counter.h): the
 # tests' allocation-free checks and the footprint the CLI reports. STATIC, and pulled into every
 # program that links it (-u), so the interposed malloc family is always in.

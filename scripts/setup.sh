@@ -18,6 +18,7 @@ packages=(
   chromium                 # the report's browser test: headless rendering, screenshot, DOM checks
   valgrind                 # deterministic instruction counts for the regression gate
   clang libclang-rt-14-dev # fuzz/ (the fuzz preset): clang++ 14 and its libFuzzer runtime
+  gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm  # embedded/: Cortex-M presets, run under QEMU
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <new>
 
 #include "ftalloc/validation.h"
 #include "product_kernels.h"
+#include "sizing_guard.h"
 #include "small_kernels.h"
 
 namespace ftalloc {
@@ -33,7 +33,7 @@ Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept 
     solution->status = Status::kInvalidInput;
     return solution->status;
   }
-  try {
+  const StepOutcome sized = RunGuarded([&] {
     if (same_actuators) {
       builder_.UpdateDemand(problem);
     } else {
@@ -42,7 +42,8 @@ Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept 
     }
     solution->u.resize(problem.actuators());
     solution->tau_achieved.resize(problem.axes());
-  } catch (const std::bad_alloc&) {
+  });
+  if (sized != StepOutcome::kCompleted) {  // only std::bad_alloc can leave these steps
     solution->SetMessage("out of memory while sizing a %d×%d problem", problem.axes(),
                          problem.actuators());
     solution->status = Status::kNumericalFailure;
@@ -57,17 +58,17 @@ Status Allocator::Solve(Solution* solution) noexcept {
   solution->diagnostics = Diagnostics{};
   solution->unreachable_axes = effective.unreachable_axes;
 
-  Status status;
-  try {
-    status = DoAllocate(effective, solution);  // may size its workspace on a first call
-  } catch (const std::bad_alloc&) {
-    solution->SetMessage("out of memory while sizing %s's workspace", name().data());
+  Status status = Status::kNumericalFailure;
+  // DoAllocate may size its workspace on a first call.
+  const StepOutcome solved = RunGuarded([&] { status = DoAllocate(effective, solution); });
+  if (solved != StepOutcome::kCompleted) {
+    if (solved == StepOutcome::kOutOfMemory) {
+      solution->SetMessage("out of memory while sizing %s's workspace", name().data());
+    } else {
+      solution->SetMessage("%s failed with an exception", name().data());
+    }
     status = Status::kNumericalFailure;
     solution->u.setConstant(std::numeric_limits<double>::quiet_NaN());  // replaced below
-  } catch (...) {
-    solution->SetMessage("%s failed with an exception", name().data());
-    status = Status::kNumericalFailure;
-    solution->u.setConstant(std::numeric_limits<double>::quiet_NaN());
   }
 
   const Eigen::Index n = effective.actuators();

@@ -1,10 +1,10 @@
 // Allocator's per-cycle interface: the vehicle set once, changes announced, a demand per cycle.
 // The vehicle lives in the builder (its stored inputs); each call validates what it is given
 // before it touches them, so that a rejected call changes nothing.
-#include <new>
 
 #include "ftalloc/allocator.h"
 #include "ftalloc/validation.h"
+#include "sizing_guard.h"
 
 namespace ftalloc {
 namespace {
@@ -30,10 +30,9 @@ bool Allocator::set_vehicle(const Problem& vehicle, Solution* solution) noexcept
   if (solution == nullptr) return false;
   StartCall(solution);
   if (!ValidateVehicle(vehicle, solution)) return Reject(solution);
-  try {
-    has_vehicle_ = false;
-    builder_.Build(vehicle);  // set-up time: allocates when the sizes change
-  } catch (const std::bad_alloc&) {
+  has_vehicle_ = false;
+  // Set-up time: allocates when the sizes change.
+  if (RunGuarded([&] { builder_.Build(vehicle); }) != StepOutcome::kCompleted) {
     solution->SetMessage("out of memory while preparing a %d×%d vehicle", vehicle.axes(), vehicle.actuators());
     solution->status = Status::kNumericalFailure;
     return false;
@@ -118,10 +117,11 @@ Status Allocator::allocate(const Eigen::VectorXd& tau, const Eigen::VectorXd& pr
 Status Allocator::Cycle(const Eigen::VectorXd& tau, const Eigen::VectorXd& previous_command,
                         Solution* solution) noexcept {
   const EffectiveProblem& vehicle = builder_.effective();
-  try {
-    solution->u.resize(vehicle.actuators());  // a Solution new to this allocator: sized once
+  const StepOutcome sized = RunGuarded([&] {  // a Solution new to this allocator: sized once
+    solution->u.resize(vehicle.actuators());
     solution->tau_achieved.resize(vehicle.axes());
-  } catch (const std::bad_alloc&) {
+  });
+  if (sized != StepOutcome::kCompleted) {
     solution->SetMessage("out of memory while sizing a %d×%d solution", vehicle.axes(), vehicle.actuators());
     solution->status = Status::kNumericalFailure;
     return solution->status;
