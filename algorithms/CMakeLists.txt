@@ -71,9 +71,8 @@ target_include_directories(ftalloc_algorithms_internal INTERFACE ${FTALLOC_ALGOR
 target_link_libraries(ftalloc_algorithms_internal INTERFACE ftalloc_algorithms)
 
 if(FTALLOC_EMBEDDED)  # the cross build: the library alone (embedded/ holds its images)
-  # newlib declares no alloca that Eigen recognises, and Eigen then takes its products'
-  # temporaries from the heap on every call (the double pseudo-inverses: 8 allocations per
-  # call, embedded.<core>.allocators_run); the stack, as on Linux.
+  # Eigen takes its products' temporaries from alloca where it recognises one (Linux, macOS)
+  # and from the heap otherwise, on every call; newlib's it does not recognise. The stack, then.
   target_compile_definitions(ftalloc_algorithms PUBLIC EIGEN_ALLOCA=__builtin_alloca)
   return()
 endif()
