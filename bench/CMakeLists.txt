@@ -1,5 +1,6 @@
 # Benchmarks, the callgrind workload, the control-loop mode and the CI regression gate
 # (bench/README.md has every command).
+set(FTALLOC_SYSTEM_PYTHON /usr/bin/python3)
 
 # What every benchmark binary shares: problem sets, baselines, the census, the slowdown switch.
 add_library(ftalloc_bench_support STATIC
@@ -23,6 +24,21 @@ target_link_libraries(float_agreement PRIVATE ftalloc_bench_support)
 add_executable(answer_digest answer_digest.cpp)
 target_link_libraries(answer_digest PRIVATE ftalloc_bench_support CLI11::CLI11)
 
+# The QEMU images' problem set and the host build's answers to it (embedded/README.md); the
+# test fails when the committed files are not what this build writes.
+add_executable(embedded_problem_set embedded_problem_set.cpp ${PROJECT_SOURCE_DIR}/embedded/problem_record.cpp)
+target_include_directories(embedded_problem_set PRIVATE ${PROJECT_SOURCE_DIR}/embedded)
+target_link_libraries(embedded_problem_set PRIVATE ftalloc_bench_support)
+if(FTALLOC_BUILD_TESTS)
+  add_test(NAME bench.embedded_problem_set_is_current
+    COMMAND ${FTALLOC_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/embedded/answers.py host-check
+            --tool $<TARGET_FILE:embedded_problem_set> --committed ${PROJECT_SOURCE_DIR}/embedded/problem_set)
+  set_tests_properties(bench.embedded_problem_set_is_current PROPERTIES TIMEOUT 300)
+  # The images' judgements (answers, soundness, heap, the Cortex-M7 gate) each fail when they should.
+  add_test(NAME bench.embedded_scripts COMMAND ${FTALLOC_SYSTEM_PYTHON} -m unittest -v test_embedded_scripts
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/embedded/tests)
+endif()
+
 # Answers of allocators against a reference on the same sets (bench/peer_table.py's agreement).
 add_executable(allocator_agreement allocator_agreement.cpp)
 target_link_libraries(allocator_agreement PRIVATE ftalloc_bench_support CLI11::CLI11)
@@ -33,7 +49,6 @@ target_link_libraries(allocator_control_loop PRIVATE ftalloc_bench_support)
 
 # The regression gate in ctest (bench/README.md, "In CI"). The gate's logic runs everywhere; the
 # measured tests only in an optimised, unsanitised build, and only with valgrind.
-set(FTALLOC_SYSTEM_PYTHON /usr/bin/python3)
 if(FTALLOC_BUILD_TESTS AND NOT FTALLOC_SANITIZE)
   add_test(NAME bench.gate_logic
     COMMAND ${FTALLOC_SYSTEM_PYTHON} -m unittest -v regression_gate_test
