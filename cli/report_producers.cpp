@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -61,6 +62,27 @@ std::string FileSafe(std::string text) {
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+constexpr char kDeploymentFormat[] = "ftalloc-deployment/1";
+
+// The shipped deployment file's text, checked only as far as the copy needs: JSON, an object, the
+// format this report reads. Its fields are checked by the page generator, which reads them.
+ProducerResult ReadDeployment(const std::string& file, std::string* text, nlohmann::json* document) {
+  const auto invalid = [&](const std::string& why) {
+    return Fail(kExitInvalidInput, "deployment: " + file + ": " + why);
+  };
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return invalid("cannot be read");
+  *text = {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  *document = nlohmann::json::parse(*text, nullptr, false);
+  if (document->is_discarded()) return invalid("not valid JSON");
+  if (!document->is_object()) return invalid("expected an object");
+  if (!document->contains("format")) return invalid("format: missing");
+  if ((*document)["format"] != kDeploymentFormat) {
+    return invalid(std::string("format: expected ") + kDeploymentFormat + ", got " + (*document)["format"].dump());
+  }
+  return {};
 }
 
 }  // namespace
@@ -279,6 +301,25 @@ ProducerResult ProduceFootprints(const ReportInputs&, const Registry& registry, 
   if (ProducerResult r = WriteResult(out, "footprints.json", document.dump(1) + '\n'); !r.ok) return r;
   (*manifest)["files"]["footprints"] = "footprints.json";
   std::fprintf(stderr, "ftalloc report: footprints: %zu allocators -> footprints.json\n", rows.size());
+  return {};
+}
+
+// Measured on the targets, not on this machine (a cross build under QEMU), so copied as shipped.
+ProducerResult ProduceDeployment(const ReportInputs&, const Registry&, const std::string& out,
+                                 nlohmann::json* manifest) {
+  const std::string file = reference::DataDirectory() + "/deployment/cortex_m.json";
+  (*manifest)["files"]["deployment"] = nullptr;
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return {};  // a build without the measurements: no section
+  std::string text;
+  nlohmann::json document;
+  if (ProducerResult r = ReadDeployment(file, &text, &document); !r.ok) return r;
+  if (ProducerResult r = WriteResult(out, "deployment.json", text); !r.ok) return r;
+  (*manifest)["files"]["deployment"] = "deployment.json";
+  (*manifest)["options"]["deployment_file"] = file;
+  const std::size_t targets = document.contains("targets") ? document["targets"].size() : 0;
+  std::fprintf(stderr, "ftalloc report: deployment: %zu target(s) from %s -> deployment.json\n", targets,
+               file.c_str());
   return {};
 }
 

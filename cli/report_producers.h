@@ -65,4 +65,10 @@ ProducerResult ProduceCampaigns(const ReportInputs& inputs, const Registry& regi
 ProducerResult ProduceFootprints(const ReportInputs& inputs, const Registry& registry, const std::string& out,
                                  nlohmann::json* manifest);
 
+// The shipped Cortex-M measurements (data/deployment/cortex_m.json, from embedded/deployment.py)
+// copied as deployment.json; files.deployment is null when the data directory has none. A file
+// that is not JSON or not of format ftalloc-deployment/1 is an invalid input.
+ProducerResult ProduceDeployment(const ReportInputs& inputs, const Registry& registry, const std::string& out,
+                                 nlohmann::json* manifest);
+
 }  // namespace ftalloc::cli

@@ -150,8 +150,9 @@ int RunReport(ReportArguments& a) {
                              {"vehicles", VehiclesToJson(a.inputs.vehicles)},
                              {"files", nlohmann::json::object()}};
   const Registry& registry = Registry::Global();
-  // Campaign files and scenarios first: a bad one fails before minutes of other work.
-  for (auto produce : {ProduceCampaigns, ProduceSimulations, ProduceComparison, ProduceMargins,
+  // The shipped deployment file, campaign files and scenarios first: a bad one fails before
+  // minutes of other work.
+  for (auto produce : {ProduceDeployment, ProduceCampaigns, ProduceSimulations, ProduceComparison, ProduceMargins,
                        ProduceRecommendations, ProduceAccuracy, ProduceFootprints}) {
     const ProducerResult result = produce(a.inputs, registry, a.out, &manifest);
     if (!result.ok) {

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Unit tests of the report's Python side (scripts/report): the answer box, the defect scan, the
-number formats and the choice of one allocator per family for the figures.
+number formats, the choice of one allocator per family for the figures and the deployment tables.
 
   report_units_test.py   (exit 0 when every test passes)
 """
@@ -13,6 +13,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 import answer_box  # noqa: E402
 import families  # noqa: E402
+import report_inputs  # noqa: E402
 import result_checks  # noqa: E402
 import tables  # noqa: E402
 
@@ -113,6 +114,73 @@ class Families(unittest.TestCase):
         self.assertEqual(families.family("warm-active-set-wls-f32"), "weighted least squares")
         self.assertEqual(families.docs_page("active-set-sls"), "docs/min-norm-and-sls.md")
         self.assertEqual(families.docs_page("active-set-sls-f32"), "docs/float32.md")
+
+
+def measured(name, solves, p99, disagreements=0, float32=False):
+    return {"allocator": name, "solves": solves, "float32": float32, "allocator_flash_bytes": 87516,
+            "ram_bytes": 30152, "stack_bytes": 808, "instructions": {"median": 10040, "p99": p99, "max": 35280},
+            "demands_compared": 107, "disagreements": disagreements}
+
+
+class DeploymentInputs:
+    """The part of report_inputs.Inputs the deployment tables read."""
+
+    def __init__(self, targets):
+        self.deployment = {"budget": {"flash_bytes": 32768, "ram_bytes": 16384}, "targets": targets}
+
+    def files_named(self, label):
+        return {"deployment on Cortex-M (QEMU)": "deployment.json"}[label]
+
+
+def target(name, allocators, recommendation):
+    return {"target": name, "board": "mps2-an500", "flags": "-mcpu=" + name, "problems": 191,
+            "harness": {"flash_bytes": 166544, "static_ram_bytes": 2756}, "allocators": allocators,
+            "recommendation": recommendation}
+
+
+class Deployment(unittest.TestCase):
+    def test_allocators_claiming_a_class_come_first_open_by_p99_and_disagreements_are_counted(self):
+        inputs = DeploymentInputs([target("cortex-m7", [
+            measured("pseudo-inverse", "heuristic", 30760), measured("active-set-sls", "sls", 48560, disagreements=2),
+            measured("active-set-wls-f32", "wls", 25400, float32=True)], [])])
+        table = tables.deployment_table(inputs, 0)
+        self.assertEqual(table.identifier, "deployment-cortex-m7")
+        self.assertEqual([r[0] for r in table.rows], ["active-set-wls-f32", "active-set-sls", "pseudo-inverse"])
+        self.assertEqual(table.open_rows, 2)
+        self.assertEqual(table.rows[0], ["active-set-wls-f32", "float32", "wls", "85.5", "29.4", "808", "10,040",
+                                         "25,400", "35,280", "yes"])
+        self.assertEqual(table.rows[1][-1], "no: 2 of 191 answers")
+        self.assertIn("191 problems", table.title)
+        self.assertIn("deployment.json: targets[0].allocators[]", table.source)
+
+    def test_one_line_per_part_with_the_budget_and_every_target(self):
+        inputs = DeploymentInputs([
+            target("cortex-m7", [measured("active-set-wls", "wls", 25400)], [
+                {"part": "STM32F7 (Cortex-M7)", "ram_bytes": 1, "flash_bytes": 1, "fitting": ["active-set-wls"],
+                 "recommended": "active-set-wls", "within_budget": False, "why": "fewest instructions at p99"}]),
+            target("cortex-m4", [measured("active-set-wls", "wls", 25400)], [
+                {"part": "STM32F4 (Cortex-M4F)", "ram_bytes": 1, "flash_bytes": 1, "fitting": [],
+                 "recommended": "active-set-wls-f32", "within_budget": True},
+                {"part": "STM32G0", "ram_bytes": 1, "flash_bytes": 1, "fitting": []}])])
+        self.assertEqual(tables.recommendation_lines(inputs, 0), [
+            "fits an STM32F7 (Cortex-M7): `active-set-wls` — fewest instructions at p99 (beyond the 32 KB flash / "
+            "16 KB RAM budget)"])
+        self.assertEqual(tables.recommendation_lines(inputs, 1), [
+            "fits an STM32F4 (Cortex-M4F): `active-set-wls-f32` (within the 32 KB flash / 16 KB RAM budget)",
+            "STM32G0: no allocator qualifies."])
+        self.assertEqual(tables.deployment_table(inputs, 1).identifier, "deployment-cortex-m4")
+
+    def test_a_missing_or_mistyped_field_is_named(self):
+        good = target("cortex-m7", [measured("active-set-wls", "wls", 25400)], [])
+        report_inputs.check_deployment_target(good, "d.json", "targets[0]")
+        bad = target("cortex-m7", [measured("active-set-wls", "wls", 25400)], [])
+        del bad["allocators"][0]["instructions"]["p99"]
+        with self.assertRaisesRegex(report_inputs.InputError, r"^d.json: targets\[0\]\.allocators\[0\]\.instructions"
+                                                              r"\.p99: missing$"):
+            report_inputs.check_deployment_target(bad, "d.json", "targets[0]")
+        bad = target("cortex-m7", [measured("active-set-wls", "wls", 25400, float32="yes")], [])
+        with self.assertRaisesRegex(report_inputs.InputError, r"allocators\[0\]\.float32: expected true or false"):
+            report_inputs.check_deployment_target(bad, "d.json", "targets[0]")
 
 
 if __name__ == "__main__":

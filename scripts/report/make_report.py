@@ -5,7 +5,7 @@
 
 reads DIR/report_inputs.json and every file it names (compare, margins, recommend per vehicle,
 simulation metrics and time series and the paper claims when scenarios were simulated, the accuracy study,
-optionally a benchmark run), checks them, and
+the shipped Cortex-M deployment measurements, optionally a benchmark run), checks them, and
 writes DIR/figures/*.png, DIR/report.html and DIR/report.md. Nothing is computed that is not in
 those files; every table and figure names its source. Exit 0 on success; 2 with the file named
 when an input is missing or malformed (no page is written then); 1 on a failure to write.
@@ -97,12 +97,34 @@ def build_sections(inputs, figure_dir):
         sections.append(("footprint", "Deployment memory: the heap each allocator holds", "What a flight "
                          "controller must set aside per allocator object, measured.",
                          [("table", tables.footprint_table(inputs))]))
+    if inputs.deployment is not None:
+        sections.append(deployment_section(inputs))
     if inputs.bench is not None:
         sections.append(("bench", "Benchmark tables", "", [("table", t) for t in tables.bench_tables(inputs)]))
     sections.append(("sources", "Sources", "Every number above is in one of these files, beside this page; each "
                      "carries the ftalloc version, git commit, machine and its inputs (bench.json: Google "
                      "Benchmark's context).", [("table", tables.sources_table(inputs))]))
     return sections
+
+
+def deployment_section(inputs):
+    """Per Cortex-M target its table, then the allocator recommended for each part."""
+    document = inputs.deployment
+    p = document["provenance"]
+    boards = ", ".join(f"{t['target']} on {t['board']}" for t in document["targets"])
+    source = inputs.files_named("deployment on Cortex-M (QEMU)")
+    shipped = inputs.manifest["options"].get("deployment_file", "data/deployment/cortex_m.json")
+    intro = (f"From {source} (a copy of {shipped}, measured by embedded/deployment.py): each allocator built with "
+             f"{p['compiler']}, linked alone into a bare-metal image for {boards} and run under {p['emulator']} "
+             "(-icount shift=0: instructions counted, not timed). Flash is the image's less the harness image's; RAM "
+             "is the allocator's static RAM, heap peak and the stack depth of one allocate(); instructions are per "
+             "solve after the first call of each problem size (which sizes the workspaces); agrees with host: every "
+             "answer within the stated tolerance of the host build's.")
+    items = []
+    for i in range(len(document["targets"])):
+        items.append(("table", tables.deployment_table(inputs, i)))
+        items += [("note", line) for line in tables.recommendation_lines(inputs, i)]
+    return ("deployment", "Deployment on a flight controller: Cortex-M under QEMU", intro, items)
 
 
 def closed_loop_sections(inputs, figure_dir):

@@ -18,6 +18,13 @@ CAMPAIGN_ROW_FIELDS = ["allocator", "demand_kind", "records", "exact", "best_eff
                        "error_p99", "error_max", "bound_violations", "latency_p50_us", "latency_p99_us"]
 
 
+# The fields of an allocator of a deployment target (embedded/deployment.py) that the page reads,
+# and those of them that are numbers.
+DEPLOYMENT_FIELDS = ["allocator", "solves", "float32", "allocator_flash_bytes", "ram_bytes", "stack_bytes",
+                     "instructions", "demands_compared", "disagreements"]
+DEPLOYMENT_NUMBERS = ["allocator_flash_bytes", "ram_bytes", "stack_bytes", "demands_compared", "disagreements"]
+
+
 class InputError(Exception):
     """A missing, unreadable or malformed result file; the message names the file."""
 
@@ -89,6 +96,8 @@ class Inputs:
         self.campaigns = [self._campaign(name) for name in self.campaign_files]
         # Optional: null where the build cannot read the heap.
         self.footprints = self._footprints(files["footprints"]) if files.get("footprints") else None
+        # Optional: null where the data directory ships no Cortex-M measurements.
+        self.deployment = self._deployment(files["deployment"]) if files.get("deployment") else None
 
     def path(self, name):
         return os.path.join(self.directory, name)
@@ -223,6 +232,25 @@ class Inputs:
         self.files.append(("memory footprint", name))
         return document
 
+    def _deployment(self, name):
+        """The Cortex-M measurements shipped with ftalloc (data/deployment/cortex_m.json, copied)."""
+        document = load_json(self.directory, name)
+        path = self.path(name)
+        require(document, ["format", "budget", "targets"], path)
+        if document["format"] != "ftalloc-deployment/1":
+            raise InputError(f"{path}: format: expected ftalloc-deployment/1, got {document['format']!r}")
+        check_provenance(document, path)
+        require(document["provenance"], ["compiler", "emulator"], path, "provenance")
+        require(document["budget"], ["flash_bytes", "ram_bytes"], path, "budget")
+        for key in ("flash_bytes", "ram_bytes"):
+            require_number(document["budget"][key], path, f"budget.{key}")
+        if not isinstance(document["targets"], list) or not document["targets"]:
+            raise InputError(f"{path}: targets: expected a non-empty array")
+        for i, target in enumerate(document["targets"]):
+            check_deployment_target(target, path, f"targets[{i}]")
+        self.files.append(("deployment on Cortex-M (QEMU)", name))
+        return document
+
     def _accuracy(self, name):
         document = load_json(self.directory, name)
         path = self.path(name)
@@ -262,6 +290,32 @@ class Inputs:
             raise InputError(f"{path}: benchmarks: no latency benchmarks in it")
         self.files.append(("benchmark run (bench/allocator_latency)", name))
         return {"context": document["context"], "entries": entries, "file": name}
+
+
+def check_deployment_target(target, path, where):
+    """One target of a deployment file: the fields the deployment table and its notes read."""
+    require(target, ["target", "board", "flags", "problems", "harness", "allocators", "recommendation"], path, where)
+    require(target["harness"], ["flash_bytes", "static_ram_bytes"], path, f"{where}.harness")
+    for key in ("flash_bytes", "static_ram_bytes"):
+        require_number(target["harness"][key], path, f"{where}.harness.{key}")
+    if not isinstance(target["allocators"], list) or not target["allocators"]:
+        raise InputError(f"{path}: {where}.allocators: expected a non-empty array")
+    for j, a in enumerate(target["allocators"]):
+        at = f"{where}.allocators[{j}]"
+        require(a, DEPLOYMENT_FIELDS, path, at)
+        if not isinstance(a["float32"], bool):
+            raise InputError(f"{path}: {at}.float32: expected true or false, got {a['float32']!r}")
+        for key in DEPLOYMENT_NUMBERS:
+            require_number(a[key], path, f"{at}.{key}")
+        require(a["instructions"], ["median", "p99", "max"], path, f"{at}.instructions")
+        for key in ("median", "p99", "max"):
+            require_number(a["instructions"][key], path, f"{at}.instructions.{key}")
+    if not isinstance(target["recommendation"], list):
+        raise InputError(f"{path}: {where}.recommendation: expected an array")
+    for k, part in enumerate(target["recommendation"]):
+        require(part, ["part"], path, f"{where}.recommendation[{k}]")
+        if "within_budget" in part and not isinstance(part["within_budget"], bool):
+            raise InputError(f"{path}: {where}.recommendation[{k}].within_budget: expected true or false")
 
 
 def load_series(directory, name):

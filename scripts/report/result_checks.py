@@ -67,6 +67,8 @@ def scan(inputs):
         documents.append((inputs.claims, inputs.files_named("paper claims")))
     documents += [(s["document"], s["metrics_file"]) for s in inputs.scenarios]
     documents += list(zip(inputs.campaigns, inputs.campaign_files))
+    if inputs.deployment is not None:
+        documents.append((inputs.deployment, inputs.files_named("deployment on Cortex-M (QEMU)")))
     found = []
     for document, name in documents:
         found += scan_document({k: v for k, v in document.items() if k != "provenance"}, name)

@@ -304,6 +304,71 @@ def footprint_table(inputs):
                       "allocation-free (ceres-wls) also allocates within each call; only what it keeps is counted.")
 
 
+def kilobytes(value):
+    why = why_defect(value)
+    return flagged(value, why) if why else f"{float(value) / 1024:.1f}"
+
+
+def count(value):
+    why = why_defect(value)
+    return flagged(value, why) if why else f"{int(value):,}"
+
+
+def agrees(a, problems):
+    if a["disagreements"] == 0:
+        return "yes"
+    return f"no: {int(a['disagreements'])} of {int(problems)} answers"
+
+
+# The problem classes an allocator can claim (embedded/deployment.py recommends only among these);
+# the others solve "heuristic".
+CLAIMED_CLASSES = ("wls", "min-norm", "sls")
+
+
+def deployment_table(inputs, index):
+    """One target's allocators: those claiming a problem class first (the recommendation picks among
+    them), open; the heuristics folded below. Each group by instructions per solve at p99."""
+    target = inputs.deployment["targets"][index]
+    ordered = sorted(target["allocators"], key=lambda a: (a["solves"] not in CLAIMED_CLASSES,
+                                                          float(a["instructions"]["p99"])))
+    rows = [[a["allocator"], "float32" if a["float32"] else "double", a["solves"], kilobytes(a["allocator_flash_bytes"]),
+             kilobytes(a["ram_bytes"]), count(a["stack_bytes"]), count(a["instructions"]["median"]),
+             count(a["instructions"]["p99"]), count(a["instructions"]["max"]), agrees(a, target["problems"])]
+            for a in ordered]
+    claimed = sum(1 for a in ordered if a["solves"] in CLAIMED_CLASSES)
+    harness = target["harness"]
+    return Table(f"deployment-{target['target']}", f"Deployment on {target['target']} ({target['board']}): "
+                 f"{target['problems']} problems under QEMU",
+                 f"{inputs.files_named('deployment on Cortex-M (QEMU)')}: targets[{index}].allocators[].allocator, "
+                 "float32, solves, allocator_flash_bytes, ram_bytes, stack_bytes, instructions.{median,p99,max}, "
+                 "disagreements",
+                 ["allocator", "precision", "class", "flash (allocator, KB)", "RAM (static+heap+stack, KB)",
+                  "stack (B)", "instructions median", "instructions p99", "instructions max", "agrees with host"],
+                 rows, open_rows=claimed or None,
+                 note=f"Built with {target['flags']}. The harness image alone: {kilobytes(harness['flash_bytes'])} KB "
+                      f"flash, {count(harness['static_ram_bytes'])} B static RAM (not counted above). Allocators "
+                      f"claiming a problem class ({', '.join(CLAIMED_CLASSES)}: those the recommendation picks from) "
+                      "first, then the heuristics, each by instructions p99.")
+
+
+def recommendation_lines(inputs, index):
+    """Per part of the target, the allocator embedded/deployment.py recommends and whether it meets
+    the budget of an allocation module."""
+    budget = inputs.deployment["budget"]
+    limits = f"the {budget['flash_bytes'] / 1024:g} KB flash / {budget['ram_bytes'] / 1024:g} KB RAM budget"
+    lines = []
+    for part in inputs.deployment["targets"][index]["recommendation"]:
+        if "recommended" not in part:
+            lines.append(f"{part['part']}: no allocator qualifies.")
+            continue
+        why = f" — {part['why']}" if part.get("why") else ""
+        within = ""
+        if "within_budget" in part:
+            within = f" ({'within' if part['within_budget'] else 'beyond'} {limits})"
+        lines.append(f"fits an {part['part']}: `{part['recommended']}`{why}{within}")
+    return lines
+
+
 def sources_table(inputs):
     rows = [[label, name] for label, name in inputs.files]
     return Table("sources", "Result files behind this page", "report_inputs.json: files", ["what", "file"], rows)
