@@ -61,9 +61,13 @@ std::vector<NamedProblem> ProblemList() {
   return list;
 }
 
-// κ of B W^-1/2 over the free actuators of the effective problem (∞ when rank-deficient):
-// the answers of two builds can differ by about ε·κ^condition_power.
-double Condition(const Problem& problem) {
+struct Scales {
+  double condition;    // κ of B W^-1/2 over the free actuators (∞ when rank-deficient): two
+                       // builds' answers can differ by about ε·κ^condition_power
+  double force_scale;  // EffectiveProblem::force_scale, the demand comparison's unit
+};
+
+Scales ScalesOf(const Problem& problem) {
   EffectiveProblemBuilder builder;
   builder.Build(problem);
   const EffectiveProblem& e = builder.effective();
@@ -71,15 +75,10 @@ double Condition(const Problem& problem) {
   for (int j = 0, c = 0; j < e.actuators(); ++j) {
     if (e.free[j]) scaled.col(c++) = e.B.col(j) * std::sqrt(e.inverse_weight[j]);
   }
-  if (scaled.cols() < scaled.rows() || scaled.cols() == 0) return INFINITY;
+  if (scaled.cols() < scaled.rows() || scaled.cols() == 0) return {INFINITY, e.force_scale};
   const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(scaled).singularValues();
-  return sigma[sigma.size() - 1] > 0.0 ? sigma[0] / sigma[sigma.size() - 1] : INFINITY;
-}
-
-double ForceScale(const Problem& problem) {
-  EffectiveProblemBuilder builder;
-  builder.Build(problem);
-  return builder.effective().force_scale;
+  const double smallest = sigma[sigma.size() - 1];
+  return {smallest > 0.0 ? sigma[0] / smallest : INFINITY, e.force_scale};
 }
 
 // The largest finite upper − lower: the scale of a command's rounding floor.
@@ -123,8 +122,10 @@ bool WriteAnswers(const std::vector<NamedProblem>& list, const std::vector<Probl
   std::ofstream out(path);
   out << "# The host build's answers to embedded/problem_set (bench/embedded_problem_set).\n";
   for (std::size_t k = 0; k < list.size(); ++k) {
-    out << "problem " << k << " " << list[k].name << " " << read_back[k].axes() << " "
-        << read_back[k].actuators() << " " << Condition(read_back[k]) << " " << ForceScale(read_back[k]) << " " << read_back[k].gamma << " " << CommandRange(read_back[k]) << "\n";
+    const Scales scales = ScalesOf(read_back[k]);
+    out << "problem " << k << " " << list[k].name << " " << read_back[k].axes() << " " << read_back[k].actuators()
+        << " " << scales.condition << " " << scales.force_scale << " " << read_back[k].gamma << " "
+        << CommandRange(read_back[k]) << "\n";
   }
   for (const RegisteredAllocator& entry : Registry::Global().entries()) {
     out << "allocator " << entry.name << " " << ToString(entry.traits.solves) << " " << entry.traits.epsilon << " " << entry.traits.condition_power
