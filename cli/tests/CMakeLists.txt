@@ -43,15 +43,18 @@ add_test(NAME report_small_run
 set_tests_properties(report_small_run PROPERTIES FIXTURES_SETUP report_small FIXTURES_REQUIRED report_small_campaign
                                                  TIMEOUT 300)
 
-add_executable(cli_report_test cli_report_test.cpp)
-target_link_libraries(cli_report_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(cli_report_test PRIVATE FTALLOC_BINARY="$<TARGET_FILE:ftalloc>"
-                                                   FTALLOC_DATA_DIR="${FTALLOC_DATA_DIR}"
-                                                   FTALLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                   FTALLOC_REPORT_SMALL_DIR="${FTALLOC_REPORT_SMALL_DIR}")
-add_dependencies(cli_report_test ftalloc)
-gtest_discover_tests(cli_report_test DISCOVERY_TIMEOUT 60
-                     PROPERTIES FIXTURES_REQUIRED report_small TIMEOUT 300)
+# The page's tests, and its deployment section's (the shipped Cortex-M measurements).
+foreach(report_test cli_report_test cli_report_deployment_test)
+  add_executable(${report_test} ${report_test}.cpp)
+  target_link_libraries(${report_test} PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_compile_definitions(${report_test} PRIVATE FTALLOC_BINARY="$<TARGET_FILE:ftalloc>"
+                                                    FTALLOC_DATA_DIR="${FTALLOC_DATA_DIR}"
+                                                    FTALLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                    FTALLOC_REPORT_SMALL_DIR="${FTALLOC_REPORT_SMALL_DIR}")
+  add_dependencies(${report_test} ftalloc)
+  gtest_discover_tests(${report_test} DISCOVERY_TIMEOUT 60
+                       PROPERTIES FIXTURES_REQUIRED report_small TIMEOUT 300)
+endforeach()
 
 # The report's Python side alone: answer box, defect scan, number formats, one allocator per family.
 add_test(NAME report_units_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_units_test.py)
