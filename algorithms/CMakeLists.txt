@@ -6,10 +6,12 @@ add_library(ftalloc_algorithms
   src/core/allocator_vehicle.cpp
   src/core/allocator_factories.cpp
   src/core/builtin_allocators.cpp
+  src/core/decimal_digits.cpp
   src/core/demand_met.cpp
   src/core/effective_problem_builder.cpp
   src/core/eigen_abi.cpp
   src/core/health.cpp
+  src/core/message_format.cpp
   src/core/registry.cpp
   src/core/status.cpp
   src/core/validation.cpp

@@ -69,7 +69,9 @@ struct Solution {
   // of `diagnostics` that is set and for rank < axes, "; "-separated. Written on the first call
   // after the solve, into the solution's own buffer: a loop that never reads it pays nothing.
   std::string_view message() const noexcept;
-  // printf-style; truncates to the buffer. Never allocates.
+  // printf's text for %d %i %u %c %s %g %% (lengths hh h l ll z, a precision ".N" or ".*"),
+  // written without the printf family; from any other conversion on, the format is copied as
+  // text. Truncates to the buffer as vsnprintf. Never allocates.
   void SetMessage(const char* format, ...) noexcept __attribute__((format(printf, 2, 3)));
   void ClearMessage() noexcept {
     message_[0] = '\0';
@@ -77,11 +79,9 @@ struct Solution {
   }
   // Appends to the current message.
   void AppendMessage(const char* format, ...) noexcept __attribute__((format(printf, 2, 3)));
-  // Printf-free appenders for messages written every cycle (a shortened step, clipped
-  // actuators, rank loss): vsnprintf costs ~300 instructions for a "%d" and ~1000 for a "%.4g",
-  // more than the pseudo-inverse's own work. They write exactly the bytes AppendMessage writes
-  // for "%s", "%d" and "%.<precision>g" (std::to_chars with a precision is specified as printf),
-  // truncated the same way. Never allocate.
+  // The pieces of a message written every cycle (a shortened step, clipped actuators, rank
+  // loss), without parsing a format: the bytes AppendMessage writes for "%s", "%ld" and
+  // "%.<precision>g", truncated the same way. Never allocate.
   void AppendText(std::string_view text) noexcept;
   void AppendInteger(long value) noexcept;
   void AppendGeneral(double value, int precision) noexcept;  // "%.<precision>g"

@@ -14,11 +14,6 @@ bool Reject(Solution* solution) {
   return false;
 }
 
-Status Rejected(Solution* solution) {
-  solution->status = Status::kInvalidInput;
-  return solution->status;
-}
-
 void StartCall(Solution* solution) {
   solution->iterations = 0;
   solution->rank = -1;
