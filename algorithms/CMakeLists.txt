@@ -64,7 +64,14 @@ target_link_libraries(ftalloc_algorithms PUBLIC Eigen3::Eigen)
 # Eigen's ABI, the same in the library and in every target linking it (exported with the
 # package), whatever the -m flags: 64 is the largest alignment any SIMD level picks, so fixed-size
 # layouts and Eigen's heap allocator (EIGEN_DEFAULT_ALIGN_BYTES) agree too (docs/library.md).
-target_compile_definitions(ftalloc_algorithms PUBLIC EIGEN_MAX_ALIGN_BYTES=64 EIGEN_MAX_STATIC_ALIGN_BYTES=64)
+# A Cortex-M has no SIMD Eigen uses: no alignment, which would pad every heap block by up to 64
+# bytes and every fixed-size member to 64 for nothing.
+if(FTALLOC_EMBEDDED)
+  target_compile_definitions(ftalloc_algorithms PUBLIC EIGEN_DONT_VECTORIZE EIGEN_MAX_ALIGN_BYTES=0
+                                                       EIGEN_MAX_STATIC_ALIGN_BYTES=0)
+else()
+  target_compile_definitions(ftalloc_algorithms PUBLIC EIGEN_MAX_ALIGN_BYTES=64 EIGEN_MAX_STATIC_ALIGN_BYTES=64)
+endif()
 target_compile_features(ftalloc_algorithms PUBLIC cxx_std_20)
 
 add_library(ftalloc_algorithms_internal INTERFACE)
