@@ -20,6 +20,7 @@ add_library(ftalloc_algorithms
   src/pseudo_inverse/eigen_matrix_pseudo_inverse.cpp
   src/pseudo_inverse/factored_pseudo_inverse.cpp
   src/pseudo_inverse/pseudo_inverse_allocator.cpp
+  src/pseudo_inverse/pseudo_inverse_decompositions.cpp
   src/pseudo_inverse/pseudo_inverse_qp_allocator.cpp
   src/pseudo_inverse/pseudo_inverse_steps.cpp
   src/pseudo_inverse/redistributed_pseudo_inverse_allocator.cpp

@@ -8,6 +8,7 @@
 
 #include "ftalloc/allocators.h"
 #include "ftalloc/registry.h"
+#include "pseudo_inverse.h"
 
 namespace ftalloc::builtin {
 
@@ -26,10 +27,17 @@ inline PrioritizedOptions YawLast() {
   return options;
 }
 
-#define FTALLOC_BUILTIN(index, make)                                                     \
+// A factored pseudo-inverse with its method fixed here, so that an image of it links that
+// method's factorization alone (MakePseudoInverse takes the method at run time).
+template <typename Scalar, PseudoInverseMethod M>
+std::unique_ptr<Allocator> MakeFactored(Weights weights, Caching caching) {
+  return std::make_unique<BasicPseudoInverseAllocator<Scalar>>(kMethod<M>, weights, caching);
+}
+
+#define FTALLOC_BUILTIN(index, ...)                                                      \
   template <>                                                                            \
   inline std::unique_ptr<Allocator> MakeBuiltin<index>([[maybe_unused]] const AllocatorConfig& config) { \
-    return make;                                                                         \
+    return __VA_ARGS__;                                                                  \
   }
 #define FTALLOC_BUILTIN_CONFIGURED(index, make) \
   FTALLOC_BUILTIN(index, make)                  \
@@ -37,8 +45,8 @@ inline PrioritizedOptions YawLast() {
   inline constexpr bool kTakesAxisPriority<index> = true;
 
 // eq. 37 with W = I, then with the fault weights: B⁺ formed in double while the vehicle stays.
-FTALLOC_BUILTIN(0, MakePseudoInverse<double>(Method::kEigenMatrix, Weights::kUnit, Caching::kWhileSameActuators))
-FTALLOC_BUILTIN(1, MakePseudoInverse<double>(Method::kEigenMatrix, Weights::kFault, Caching::kWhileSameActuators))
+FTALLOC_BUILTIN(0, MakeFactored<double, Method::kEigenMatrix>(Weights::kUnit, Caching::kWhileSameActuators))
+FTALLOC_BUILTIN(1, MakeFactored<double, Method::kEigenMatrix>(Weights::kFault, Caching::kWhileSameActuators))
 FTALLOC_BUILTIN(2, MakeClippedPseudoInverse<double>())
 FTALLOC_BUILTIN(3, MakeRedistributedPseudoInverse<double>())
 FTALLOC_BUILTIN(4, MakePseudoInverseQp<double>())
@@ -59,19 +67,19 @@ FTALLOC_BUILTIN(16, MakeClippedPseudoInverse<float>())
 FTALLOC_BUILTIN(17, MakeRedistributedPseudoInverse<float>())
 // The factored pseudo-inverses (eq. 37 by SVD, COD, Cholesky, precomputed, eigen), double then
 // float. Only kPrecomputed keeps its B⁺; the others show what their factorization costs per cycle.
-FTALLOC_BUILTIN(18, MakePseudoInverse<double>(Method::kSvd, Weights::kFault, Caching::kEveryCall))
-FTALLOC_BUILTIN(19, MakePseudoInverse<double>(Method::kCod, Weights::kFault, Caching::kEveryCall))
-FTALLOC_BUILTIN(20, MakePseudoInverse<double>(Method::kCholesky, Weights::kFault, Caching::kEveryCall))
-FTALLOC_BUILTIN(21, MakePseudoInverse<double>(Method::kPrecomputed, Weights::kFault, Caching::kWhileSameActuators))
-FTALLOC_BUILTIN(22, MakePseudoInverse<double>(Method::kEigen, Weights::kFault, Caching::kEveryCall))
-FTALLOC_BUILTIN(23, MakePseudoInverse<float>(Method::kSvd, Weights::kFault, Caching::kEveryCall))
-FTALLOC_BUILTIN(24, MakePseudoInverse<float>(Method::kCod, Weights::kFault, Caching::kEveryCall))
-FTALLOC_BUILTIN(25, MakePseudoInverse<float>(Method::kCholesky, Weights::kFault, Caching::kEveryCall))
-FTALLOC_BUILTIN(26, MakePseudoInverse<float>(Method::kPrecomputed, Weights::kFault, Caching::kWhileSameActuators))
-FTALLOC_BUILTIN(27, MakePseudoInverse<float>(Method::kEigen, Weights::kFault, Caching::kEveryCall))
+FTALLOC_BUILTIN(18, MakeFactored<double, Method::kSvd>(Weights::kFault, Caching::kEveryCall))
+FTALLOC_BUILTIN(19, MakeFactored<double, Method::kCod>(Weights::kFault, Caching::kEveryCall))
+FTALLOC_BUILTIN(20, MakeFactored<double, Method::kCholesky>(Weights::kFault, Caching::kEveryCall))
+FTALLOC_BUILTIN(21, MakeFactored<double, Method::kPrecomputed>(Weights::kFault, Caching::kWhileSameActuators))
+FTALLOC_BUILTIN(22, MakeFactored<double, Method::kEigen>(Weights::kFault, Caching::kEveryCall))
+FTALLOC_BUILTIN(23, MakeFactored<float, Method::kSvd>(Weights::kFault, Caching::kEveryCall))
+FTALLOC_BUILTIN(24, MakeFactored<float, Method::kCod>(Weights::kFault, Caching::kEveryCall))
+FTALLOC_BUILTIN(25, MakeFactored<float, Method::kCholesky>(Weights::kFault, Caching::kEveryCall))
+FTALLOC_BUILTIN(26, MakeFactored<float, Method::kPrecomputed>(Weights::kFault, Caching::kWhileSameActuators))
+FTALLOC_BUILTIN(27, MakeFactored<float, Method::kEigen>(Weights::kFault, Caching::kEveryCall))
 // The plain pseudo-inverse (W = I) in float32: B⁺ by the SVD, formed once while B stays, as
 // "pseudo-inverse" keeps its B⁺ (and with the orthogonal floor 64 ε_f below the family's 1e-5).
-FTALLOC_BUILTIN(28, MakePseudoInverse<float>(Method::kPrecomputed, Weights::kUnit, Caching::kWhileSameActuators))
+FTALLOC_BUILTIN(28, MakeFactored<float, Method::kPrecomputed>(Weights::kUnit, Caching::kWhileSameActuators))
 // What autopilots run today: axis-priority allocation (one group by default: SLS; the vehicle's
 // axis priorities when it has them; yaw after the other axes by name) and PX4's multicopter
 // sequential desaturation.

@@ -11,7 +11,7 @@ namespace ftalloc {
 
 template <typename Scalar>
 BasicClippedPseudoInverseAllocator<Scalar>::BasicClippedPseudoInverseAllocator(PseudoInverseOptions options)
-    : options_(options), pseudo_inverse_(kFaultWeightedMethod<Scalar>, options.rank_tolerance) {}
+    : options_(options), pseudo_inverse_(kMethod<kFaultWeightedMethod<Scalar>>, options.rank_tolerance) {}
 
 template <typename Scalar>
 std::string_view BasicClippedPseudoInverseAllocator<Scalar>::name() const noexcept {

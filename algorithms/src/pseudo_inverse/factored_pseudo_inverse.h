@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string_view>
+#include <type_traits>
 
 #include "ftalloc/allocators.h"
 #include "ftalloc/problem.h"
@@ -25,6 +26,10 @@ namespace ftalloc {
 // Gram floor 2.8e-3 wins.
 double RankThreshold(PseudoInverseMethod method, double requested, double epsilon) noexcept;
 
+// The method as a type, for the constructor that links that method's code alone.
+template <PseudoInverseMethod M>
+inline constexpr std::integral_constant<PseudoInverseMethod, M> kMethod{};
+
 template <typename Scalar>
 class FactoredPseudoInverse {
  public:
@@ -35,7 +40,13 @@ class FactoredPseudoInverse {
 
   // rank_tolerance: on the eigenvalues of B W⁻¹ Bᵀ (PseudoInverseOptions::rank_tolerance); its
   // square root is the requested δ on singular values, raised to the method's floor.
+  // Any method, chosen at run time: a program constructing one links all six.
   FactoredPseudoInverse(PseudoInverseMethod method, double rank_tolerance);
+  // The method M, fixed where it is built: a program links M's factorization only (a Cortex-M
+  // image of the clipped pseudo-inverse carries no SVD).
+  template <PseudoInverseMethod M>
+  FactoredPseudoInverse(std::integral_constant<PseudoInverseMethod, M>, double rank_tolerance)
+      : FactoredPseudoInverse(M, rank_tolerance, OperationsOf<M>()) {}
 
   // Sizes every buffer for m×n, so that the first Factor() of that size allocates nothing.
   void Reserve(Eigen::Index axes, Eigen::Index actuators);
@@ -74,9 +85,24 @@ class FactoredPseudoInverse {
   long factorizations() const { return factorizations_; }
 
  private:
+  // A method's steps: Factor() (kEigenMatrix: its own; the others: FactorByDecomposition), the
+  // decomposition of A and the solve A⁺r with it. Reached through these pointers only, so
+  // that a method no constructor names is not linked.
+  struct Operations {
+    bool (FactoredPseudoInverse::*factor)(const Eigen::MatrixXd&, const Eigen::VectorXd&);
+    void (FactoredPseudoInverse::*decompose)();
+    void (FactoredPseudoInverse::*solve)(const SmallVector&, Vector&) const;
+  };
+  template <PseudoInverseMethod M>
+  static const Operations& OperationsOf() noexcept;
+  static const Operations& OperationsOf(PseudoInverseMethod method) noexcept;
+  FactoredPseudoInverse(PseudoInverseMethod method, double rank_tolerance, const Operations& operations);
+
+  bool FactorByDecomposition(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight);
   void Load(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight);
   void LoadTransposeForQr();  // qr_ ← [Aᵀ; 0] (max(n, m)×m)
   void FactorSvd();
+  void FactorSvdThenPrecompute();
   void FactorCod();
   void FactorCholesky();
   void FactorEigen();
@@ -91,7 +117,12 @@ class FactoredPseudoInverse {
   template <int M>
   void PrecomputedStep(double magnitude, const SmallVector& r, Eigen::VectorXd& step) const;
   // x (n) ← A⁺ r for the current factorization (not kPrecomputed's matrix).
-  void SolveFactored(const SmallVector& r, Vector& x) const;
+  void SolveFactored(const SmallVector& r, Vector& x) const { (this->*operations_->solve)(r, x); }
+  void SolveSvd(const SmallVector& r, Vector& x) const;  // kSvd, kPrecomputed: Q U Σ⁺ Vᵀ r
+  void SolveCod(const SmallVector& r, Vector& x) const;
+  void SolveEigen(const SmallVector& r, Vector& x) const;
+  void SolveCholesky(const SmallVector& r, Vector& x) const;
+  void SolveNothing(const SmallVector&, Vector&) const {}  // kEigenMatrix: Apply uses matrix()
 
   // kEigenMatrix's buffers, in double whatever Scalar (the B⁺ of G = B W⁻¹ Bᵀ, normalised).
   struct EigenMatrix {
@@ -107,6 +138,7 @@ class FactoredPseudoInverse {
   };
 
   PseudoInverseMethod method_;
+  const Operations* operations_;
   double rank_tolerance_;         // on eigenvalues of G (kEigenMatrix's threshold)
   double threshold_;
   double scale_ = 1.0;            // s = max|B_ij|

@@ -23,6 +23,11 @@ class BasicPseudoInverseAllocator final : public Allocator {
  public:
   BasicPseudoInverseAllocator(PseudoInverseMethod method, PseudoInverseWeights weights, PseudoInverseCaching caching,
                               PseudoInverseOptions options = {});
+  // The method fixed where it is built (kMethod<M>): a program links that factorization alone.
+  template <PseudoInverseMethod M>
+  BasicPseudoInverseAllocator(std::integral_constant<PseudoInverseMethod, M> method, PseudoInverseWeights weights,
+                              PseudoInverseCaching caching, PseudoInverseOptions options = {})
+      : weights_(weights), caching_(caching), options_(options), pseudo_inverse_(method, options.rank_tolerance) {}
   std::string_view name() const noexcept override;
   std::string_view summary() const noexcept override;
   AllocatorTraits traits() const noexcept override;

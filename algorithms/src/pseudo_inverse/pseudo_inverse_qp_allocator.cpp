@@ -14,7 +14,7 @@ namespace ftalloc {
 template <typename Scalar>
 BasicPseudoInverseQpAllocator<Scalar>::BasicPseudoInverseQpAllocator(ActiveSetSlsOptions options)
     : options_(options),
-      pseudo_inverse_(kFaultWeightedMethod<Scalar>, PseudoInverseOptions{}.rank_tolerance),
+      pseudo_inverse_(kMethod<kFaultWeightedMethod<Scalar>>, PseudoInverseOptions{}.rank_tolerance),
       correction_solver_(options.sls) {}
 
 template <typename Scalar>

@@ -26,8 +26,8 @@ template <typename Scalar>
 BasicRedistributedPseudoInverseAllocator<Scalar>::BasicRedistributedPseudoInverseAllocator(
     RedistributedPseudoInverseOptions options)
     : options_(options),
-      first_pass_(kFaultWeightedMethod<Scalar>, options.pseudo_inverse.rank_tolerance),
-      later_pass_(kLaterPassMethod<Scalar>, options.pseudo_inverse.rank_tolerance) {}
+      first_pass_(kMethod<kFaultWeightedMethod<Scalar>>, options.pseudo_inverse.rank_tolerance),
+      later_pass_(kMethod<kLaterPassMethod<Scalar>>, options.pseudo_inverse.rank_tolerance) {}
 
 template <typename Scalar>
 std::string_view BasicRedistributedPseudoInverseAllocator<Scalar>::name() const noexcept {

@@ -184,7 +184,9 @@ TEST(FactoredPseudoInverseThresholds, FollowTheScalarAndTheMethod) {
     in_float.Factor(B, weight);
     EXPECT_EQ(in_double.rank(), 3) << ToString(method);
     EXPECT_EQ(in_float.rank(), gram ? 2 : 3) << ToString(method);
-    if (gram) EXPECT_EQ(in_float.dropped_axes(), std::uint64_t{1} << 2) << ToString(method);
+    if (gram) {
+      EXPECT_EQ(in_float.dropped_axes(), std::uint64_t{1} << 2) << ToString(method);
+    }
   }
 }
 
