@@ -79,7 +79,12 @@ void SolveTheSet([[maybe_unused]] Allocator* allocator) {
     record += ReadProblemRecord(record, &problem);
     SetHarnessAllocating(false);
     if (allocator == nullptr) {
-      if (print_in_the_harness) PrintAnswer(k, Measured{}, 0, Sound(problem, solution, Status::kExact), false, solution);
+      if (print_in_the_harness) {
+        // Through a pointer the compiler cannot follow: else it sees the solution stay empty
+        // and drops the printing of u and τ, which every other image then pays for.
+        Solution* volatile unknown = &solution;
+        PrintAnswer(k, Measured{}, 0, Sound(problem, *unknown, Status::kExact), false, *unknown);
+      }
       continue;
     }
     const bool first_of_size = problem.axes() != axes || problem.actuators() != actuators;
