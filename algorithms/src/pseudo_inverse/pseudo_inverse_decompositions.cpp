@@ -251,23 +251,18 @@ void FactoredPseudoInverse<Scalar>::SolveCholesky(const SmallVector& r, Vector& 
   for (Eigen::Index j = 0; j < n; ++j) x[j] = A_.col(j).dot(v);  // Aᵀ v
 }
 
-template void FactoredPseudoInverse<double>::LoadTransposeForQr();
-template void FactoredPseudoInverse<double>::FactorSvd();
-template void FactoredPseudoInverse<double>::FactorCod();
-template void FactoredPseudoInverse<double>::FactorCholesky();
-template void FactoredPseudoInverse<double>::FactorEigen();
-template void FactoredPseudoInverse<double>::SolveSvd(const SmallVector&, Vector&) const;
-template void FactoredPseudoInverse<double>::SolveCod(const SmallVector&, Vector&) const;
-template void FactoredPseudoInverse<double>::SolveEigen(const SmallVector&, Vector&) const;
-template void FactoredPseudoInverse<double>::SolveCholesky(const SmallVector&, Vector&) const;
-template void FactoredPseudoInverse<float>::LoadTransposeForQr();
-template void FactoredPseudoInverse<float>::FactorSvd();
-template void FactoredPseudoInverse<float>::FactorCod();
-template void FactoredPseudoInverse<float>::FactorCholesky();
-template void FactoredPseudoInverse<float>::FactorEigen();
-template void FactoredPseudoInverse<float>::SolveSvd(const SmallVector&, Vector&) const;
-template void FactoredPseudoInverse<float>::SolveCod(const SmallVector&, Vector&) const;
-template void FactoredPseudoInverse<float>::SolveEigen(const SmallVector&, Vector&) const;
-template void FactoredPseudoInverse<float>::SolveCholesky(const SmallVector&, Vector&) const;
+#define FTALLOC_DECOMPOSITIONS(Scalar)                                                    \
+  template void FactoredPseudoInverse<Scalar>::LoadTransposeForQr();                      \
+  template void FactoredPseudoInverse<Scalar>::FactorSvd();                               \
+  template void FactoredPseudoInverse<Scalar>::FactorCod();                               \
+  template void FactoredPseudoInverse<Scalar>::FactorCholesky();                          \
+  template void FactoredPseudoInverse<Scalar>::FactorEigen();                             \
+  template void FactoredPseudoInverse<Scalar>::SolveSvd(const SmallVector&, Vector&) const; \
+  template void FactoredPseudoInverse<Scalar>::SolveCod(const SmallVector&, Vector&) const; \
+  template void FactoredPseudoInverse<Scalar>::SolveEigen(const SmallVector&, Vector&) const; \
+  template void FactoredPseudoInverse<Scalar>::SolveCholesky(const SmallVector&, Vector&) const;
+FTALLOC_DECOMPOSITIONS(double)
+FTALLOC_DECOMPOSITIONS(float)
+#undef FTALLOC_DECOMPOSITIONS
 
 }  // namespace ftalloc
