@@ -181,6 +181,12 @@ void AppendDigits(Appender& out, bool negative, unsigned long long magnitude, in
   out.Text(std::string_view(digits, count));
 }
 
+void AppendSigned(Appender& out, long long value, int precision) {
+  const unsigned long long magnitude =
+      value < 0 ? 0ull - static_cast<unsigned long long>(value) : static_cast<unsigned long long>(value);
+  AppendDigits(out, value < 0, magnitude, precision);
+}
+
 void AppendString(Appender& out, const char* text, int precision) {
   if (text == nullptr) text = "(null)";
   std::size_t length = 0;  // at most `precision` characters: printf reads no further
@@ -191,13 +197,7 @@ void AppendString(Appender& out, const char* text, int precision) {
 void AppendConversion(Appender& out, const Specification& spec, std::va_list* args) {
   switch (spec.conversion) {
     case 'd':
-    case 'i': {
-      const long long value = SignedArgument(spec.length, args);
-      const unsigned long long magnitude = value < 0 ? 0ull - static_cast<unsigned long long>(value)
-                                                     : static_cast<unsigned long long>(value);
-      AppendDigits(out, value < 0, magnitude, spec.precision);
-      break;
-    }
+    case 'i': AppendSigned(out, SignedArgument(spec.length, args), spec.precision); break;
     case 'u': AppendDigits(out, false, UnsignedArgument(spec.length, args), spec.precision); break;
     case 's': AppendString(out, va_arg(*args, const char*), spec.precision); break;
     case 'c': {
@@ -223,13 +223,7 @@ void Appender::Text(std::string_view text) noexcept {
   buffer_[length_] = '\0';
 }
 
-void Appender::Integer(long long value) noexcept {
-  char digits[24];
-  const std::to_chars_result end = std::to_chars(digits, digits + sizeof digits, value);
-  Text(std::string_view(digits, static_cast<std::size_t>(end.ptr - digits)));
-}
-
-void Appender::Unsigned(unsigned long long value) noexcept { AppendDigits(*this, false, value, -1); }
+void Appender::Integer(long long value) noexcept { AppendSigned(*this, value, -1); }
 
 void Appender::General(double value, int precision) noexcept {
   char text[kMaxPrecision + 16];  // P significant digits, sign, "0.000" and "e-308"

@@ -16,8 +16,7 @@ class Appender {
   Appender(char* buffer, std::size_t capacity) noexcept;  // capacity ≥ 1, buffer terminated
 
   void Text(std::string_view text) noexcept;
-  void Integer(long long value) noexcept;             // "%lld"
-  void Unsigned(unsigned long long value) noexcept;   // "%llu"
+  void Integer(long long value) noexcept;              // "%lld"
   void General(double value, int precision) noexcept;  // "%.<precision>g", precision 0..99
 
   // `format` as vsnprintf would write it, for the conversions %d %i %u %c %s %g and %%, with
