@@ -15,6 +15,9 @@ namespace ftalloc {
 using internal::Mobile;
 
 template <typename Scalar>
+BasicBoxActiveSet<Scalar>::~BasicBoxActiveSet() = default;
+
+template <typename Scalar>
 void BasicBoxActiveSet<Scalar>::ResizeWorkspace(int axes, int actuators) {
   root_axes_ = std::sqrt(static_cast<Scalar>(axes));
   schur_.resize(axes, axes);

@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "ftalloc/allocators.h"
+#include "cold.h"
 #include "free_column_qr.h"
 #include "ftalloc/problem.h"
 #include "scalar_types.h"
@@ -47,6 +48,7 @@ class BasicBoxActiveSet {
   // Not copied or moved: the factor points into the solver's own storage.
   BasicBoxActiveSet(const BasicBoxActiveSet&) = delete;
   BasicBoxActiveSet& operator=(const BasicBoxActiveSet&) = delete;
+  FTALLOC_COLD ~BasicBoxActiveSet();
 
   // Sizes the workspace (and the effort polish's solver); Solve() allocates nothing afterwards.
   void Resize(int axes, int actuators) {
@@ -163,7 +165,7 @@ class BasicBoxActiveSet {
     bool immobile_free = false;
   };
 
-  void ResizeWorkspace(int axes, int actuators);
+  FTALLOC_COLD void ResizeWorkspace(int axes, int actuators);
 
   // The main loop's steps (box_active_set.cpp; those marked inline are defined and called there
   // only, inline since they run every iteration).

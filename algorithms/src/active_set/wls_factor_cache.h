@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cold.h"
 #include "scalar_types.h"
 #include "small_cholesky.h"
 
@@ -49,7 +50,7 @@ class WlsFactorCache {
 
   // Holds CapacityFor(entries) factors from now on, all forgotten; allocates only when that
   // capacity changes.
-  void Reserve(int entries) {
+  FTALLOC_COLD void Reserve(int entries) {
     const int capacity = CapacityFor(entries);
     if (capacity != capacity_) {
       capacity_ = capacity;

@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <string_view>
 
+#include "cold.h"
+
 namespace ftalloc::message_format {
 
 // Appends to the C string held in buffer[0, capacity): at most capacity − length − 1 more
@@ -15,15 +17,17 @@ class Appender {
  public:
   Appender(char* buffer, std::size_t capacity) noexcept;  // capacity ≥ 1, buffer terminated
 
-  void Text(std::string_view text) noexcept;
-  void Integer(long long value) noexcept;              // "%lld"
-  void General(double value, int precision) noexcept;  // "%.<precision>g", precision 0..99
+  // Messages are written when a cycle fails or its message is read, not on every cycle: the
+  // formatting is FTALLOC_COLD, compiled for size.
+  FTALLOC_COLD void Text(std::string_view text) noexcept;
+  FTALLOC_COLD void Integer(long long value) noexcept;              // "%lld"
+  FTALLOC_COLD void General(double value, int precision) noexcept;  // "%.<precision>g", precision 0..99
 
   // `format` as vsnprintf would write it, for the conversions %d %i %u %c %s %g and %%, with
   // the length modifiers hh h l ll z and a precision (".N" or ".*"). A conversion outside that
   // set (a width, a flag, %f, %x…) is copied as its own text, so a message never reads an
   // argument it was not given the type of.
-  void Formatted(const char* format, std::va_list args) noexcept;
+  FTALLOC_COLD void Formatted(const char* format, std::va_list args) noexcept;
 
  private:
   char* buffer_;

@@ -9,6 +9,7 @@
 #include "ftalloc/allocator.h"
 #include "demand_met.h"
 #include "box_active_set.h"
+#include "cold.h"
 #include "repeated_problem.h"
 #include "float_boundary.h"
 #include "sls_solver.h"
@@ -24,8 +25,9 @@ namespace ftalloc {
 template <typename Scalar>
 class BasicActiveSetWlsAllocator final : public Allocator {
  public:
-  explicit BasicActiveSetWlsAllocator(WarmStart warm_start = WarmStart::kCold,
-                                      ActiveSetWlsOptions options = ActiveSetWlsOptionsFor<Scalar>());
+  FTALLOC_COLD explicit BasicActiveSetWlsAllocator(WarmStart warm_start = WarmStart::kCold,
+                                                   ActiveSetWlsOptions options = ActiveSetWlsOptionsFor<Scalar>());
+  FTALLOC_COLD ~BasicActiveSetWlsAllocator() override;
   std::string_view name() const noexcept override;
   std::string_view summary() const noexcept override;
   AllocatorTraits traits() const noexcept override;
@@ -67,8 +69,9 @@ using ActiveSetWlsAllocator = BasicActiveSetWlsAllocator<double>;
 template <typename Scalar>
 class BasicActiveSetSlsAllocator final : public Allocator {
  public:
-  BasicActiveSetSlsAllocator(ProblemClass declared, WarmStart warm_start,
-                             ActiveSetSlsOptions options = ActiveSetSlsOptionsFor<Scalar>());
+  FTALLOC_COLD BasicActiveSetSlsAllocator(ProblemClass declared, WarmStart warm_start,
+                                          ActiveSetSlsOptions options = ActiveSetSlsOptionsFor<Scalar>());
+  FTALLOC_COLD ~BasicActiveSetSlsAllocator() override;
   std::string_view name() const noexcept override;
   std::string_view summary() const noexcept override;
   AllocatorTraits traits() const noexcept override;

@@ -74,6 +74,9 @@ Status BasicActiveSetSlsAllocator<double>::DoAllocate(const EffectiveProblem& pr
   return internal::SlsAnswerStatus(problem, status, solver_.used_exact_stage(), options_.demand_tolerance, solution);
 }
 
+template <typename Scalar>
+BasicActiveSetSlsAllocator<Scalar>::~BasicActiveSetSlsAllocator() = default;
+
 template class BasicActiveSetSlsAllocator<double>;
 template class BasicActiveSetSlsAllocator<float>;
 

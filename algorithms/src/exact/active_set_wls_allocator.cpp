@@ -34,6 +34,9 @@ BasicActiveSetWlsAllocator<Scalar>::BasicActiveSetWlsAllocator(WarmStart warm_st
     : warm_start_(warm_start), options_(options), solver_(options.active_set) {}
 
 template <typename Scalar>
+BasicActiveSetWlsAllocator<Scalar>::~BasicActiveSetWlsAllocator() = default;
+
+template <typename Scalar>
 std::string_view BasicActiveSetWlsAllocator<Scalar>::name() const noexcept {
   if constexpr (std::is_same_v<Scalar, float>) {
     return warm_start_ == WarmStart::kWarm ? "warm-active-set-wls-f32" : "active-set-wls-f32";

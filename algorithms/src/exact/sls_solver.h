@@ -3,6 +3,7 @@
 
 #include "ftalloc/allocators.h"
 #include "box_active_set.h"
+#include "cold.h"
 #include "closest_attainable_polish.h"
 
 namespace ftalloc {
@@ -16,7 +17,7 @@ class BasicSlsSolver {
   using AxisVector = typename ScalarTypes<Scalar>::AxisVector;
   using StateVector = Eigen::Matrix<BoundState, Eigen::Dynamic, 1>;
 
-  explicit BasicSlsSolver(SlsOptions options = SlsOptionsFor<Scalar>());
+  FTALLOC_COLD explicit BasicSlsSolver(SlsOptions options = SlsOptionsFor<Scalar>());
   void Resize(int axes, int actuators);
 
   // `u`, `state`: stage 1's start and working set in, the answer out. `resume`: a warm start;

@@ -20,6 +20,8 @@ MulticopterAxes MulticopterAxesFor(int axes) noexcept {
 Px4SequentialDesaturationAllocator::Px4SequentialDesaturationAllocator(Px4DesaturationOptions options)
     : options_(options), pseudo_inverse_(kMethod<PseudoInverseMethod::kEigenMatrix>, options.rank_tolerance) {}
 
+Px4SequentialDesaturationAllocator::~Px4SequentialDesaturationAllocator() = default;
+
 std::string_view Px4SequentialDesaturationAllocator::summary() const noexcept {
   return "PX4 multicopter sequential desaturation: pseudo-inverse, then thrust, roll/pitch, yaw reduced";
 }

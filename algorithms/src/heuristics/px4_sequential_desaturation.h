@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "cold.h"
 #include "factored_pseudo_inverse.h"
 #include "ftalloc/allocator.h"
 #include "ftalloc/allocators.h"
@@ -31,7 +32,8 @@ MulticopterAxes MulticopterAxesFor(int axes) noexcept;
 // finally clipped into the box. A heuristic: no optimality claim.
 class Px4SequentialDesaturationAllocator final : public Allocator {
  public:
-  explicit Px4SequentialDesaturationAllocator(Px4DesaturationOptions options = {});
+  FTALLOC_COLD explicit Px4SequentialDesaturationAllocator(Px4DesaturationOptions options = {});
+  FTALLOC_COLD ~Px4SequentialDesaturationAllocator() override;
   std::string_view name() const noexcept override { return "px4-sequential-desaturation"; }
   std::string_view summary() const noexcept override;
   AllocatorTraits traits() const noexcept override;

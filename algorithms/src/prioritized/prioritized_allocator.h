@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "active_set.h"
+#include "cold.h"
 #include "ftalloc/allocator.h"
 #include "ftalloc/allocators.h"
 #include "sls_solver.h"
@@ -20,8 +21,8 @@ namespace ftalloc {
 // effort W = W_u²·diag(w). Each stage by SlsSolver (BoxActiveSet). One group: SLS itself.
 class PrioritizedAllocator final : public Allocator {
  public:
-  explicit PrioritizedAllocator(WarmStart warm_start = WarmStart::kCold, PrioritizedOptions options = {});
-  ~PrioritizedAllocator() override;
+  FTALLOC_COLD explicit PrioritizedAllocator(WarmStart warm_start = WarmStart::kCold, PrioritizedOptions options = {});
+  FTALLOC_COLD ~PrioritizedAllocator() override;
   std::string_view name() const noexcept override;  // "prioritized-yaw-last" with yaw_last
   std::string_view summary() const noexcept override;
   // One group: ProblemClass::kSls. More: kHeuristic for the shared suites (no class names the

@@ -55,6 +55,9 @@ Status BasicClippedPseudoInverseAllocator<Scalar>::DoAllocate(const EffectivePro
                                        solution);
 }
 
+template <typename Scalar>
+BasicClippedPseudoInverseAllocator<Scalar>::~BasicClippedPseudoInverseAllocator() = default;
+
 template class BasicClippedPseudoInverseAllocator<double>;
 template class BasicClippedPseudoInverseAllocator<float>;
 

@@ -76,8 +76,7 @@ FactoredPseudoInverse<Scalar>::FactoredPseudoInverse(PseudoInverseMethod method,
       threshold_(RankThreshold(method, std::sqrt(rank_tolerance), Eigen::NumTraits<Scalar>::epsilon())) {}
 
 template <typename Scalar>
-void FactoredPseudoInverse<Scalar>::Reserve(Eigen::Index m, Eigen::Index n) {
-  if (A_.rows() == m && A_.cols() == n) return;
+void FactoredPseudoInverse<Scalar>::Resize(Eigen::Index m, Eigen::Index n) {
   A_.resize(m, n);
   root_weight_.resize(n);
   // Aᵀ padded with zero rows to at least m (fewer actuators than axes): Householder QR needs

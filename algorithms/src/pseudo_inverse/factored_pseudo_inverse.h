@@ -13,6 +13,7 @@
 #include <string_view>
 #include <type_traits>
 
+#include "cold.h"
 #include "ftalloc/allocators.h"
 #include "ftalloc/problem.h"
 
@@ -41,15 +42,17 @@ class FactoredPseudoInverse {
   // rank_tolerance: on the eigenvalues of B W⁻¹ Bᵀ (PseudoInverseOptions::rank_tolerance); its
   // square root is the requested δ on singular values, raised to the method's floor.
   // Any method, chosen at run time: a program constructing one links all six.
-  FactoredPseudoInverse(PseudoInverseMethod method, double rank_tolerance);
+  FTALLOC_COLD FactoredPseudoInverse(PseudoInverseMethod method, double rank_tolerance);
   // The method M, fixed where it is built: a program links M's factorization only (a Cortex-M
   // image of the clipped pseudo-inverse carries no SVD).
   template <PseudoInverseMethod M>
-  FactoredPseudoInverse(std::integral_constant<PseudoInverseMethod, M>, double rank_tolerance)
+  FTALLOC_COLD FactoredPseudoInverse(std::integral_constant<PseudoInverseMethod, M>, double rank_tolerance)
       : FactoredPseudoInverse(M, rank_tolerance, OperationsOf<M>()) {}
 
   // Sizes every buffer for m×n, so that the first Factor() of that size allocates nothing.
-  void Reserve(Eigen::Index axes, Eigen::Index actuators);
+  void Reserve(Eigen::Index axes, Eigen::Index actuators) {
+    if (A_.rows() != axes || A_.cols() != actuators) Resize(axes, actuators);
+  }
   // Factors B W⁻¹ (inverse weights ≥ 0; 0 removes an actuator); returns whether it did.
   // kPrecomputed and kEigenMatrix do the work only when B or inverse_weight changed since the
   // last call; the others factor on every call.
@@ -96,7 +99,8 @@ class FactoredPseudoInverse {
   template <PseudoInverseMethod M>
   static const Operations& OperationsOf() noexcept;
   static const Operations& OperationsOf(PseudoInverseMethod method) noexcept;
-  FactoredPseudoInverse(PseudoInverseMethod method, double rank_tolerance, const Operations& operations);
+  FTALLOC_COLD FactoredPseudoInverse(PseudoInverseMethod method, double rank_tolerance, const Operations& operations);
+  FTALLOC_COLD void Resize(Eigen::Index axes, Eigen::Index actuators);  // Reserve(), when m or n changed
 
   bool FactorByDecomposition(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight);
   void Load(const Eigen::MatrixXd& B, const Eigen::VectorXd& inverse_weight);

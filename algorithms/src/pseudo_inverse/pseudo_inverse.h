@@ -7,6 +7,7 @@
 
 #include "ftalloc/allocators.h"
 #include "ftalloc/allocator.h"
+#include "cold.h"
 #include "factored_pseudo_inverse.h"
 
 namespace ftalloc {
@@ -21,13 +22,15 @@ namespace ftalloc {
 template <typename Scalar>
 class BasicPseudoInverseAllocator final : public Allocator {
  public:
-  BasicPseudoInverseAllocator(PseudoInverseMethod method, PseudoInverseWeights weights, PseudoInverseCaching caching,
-                              PseudoInverseOptions options = {});
+  FTALLOC_COLD BasicPseudoInverseAllocator(PseudoInverseMethod method, PseudoInverseWeights weights,
+                                           PseudoInverseCaching caching, PseudoInverseOptions options = {});
   // The method fixed where it is built (kMethod<M>): a program links that factorization alone.
   template <PseudoInverseMethod M>
-  BasicPseudoInverseAllocator(std::integral_constant<PseudoInverseMethod, M> method, PseudoInverseWeights weights,
-                              PseudoInverseCaching caching, PseudoInverseOptions options = {})
+  FTALLOC_COLD BasicPseudoInverseAllocator(std::integral_constant<PseudoInverseMethod, M> method,
+                                           PseudoInverseWeights weights, PseudoInverseCaching caching,
+                                           PseudoInverseOptions options = {})
       : weights_(weights), caching_(caching), options_(options), pseudo_inverse_(method, options.rank_tolerance) {}
+  FTALLOC_COLD ~BasicPseudoInverseAllocator() override;
   std::string_view name() const noexcept override;
   std::string_view summary() const noexcept override;
   AllocatorTraits traits() const noexcept override;
@@ -67,7 +70,8 @@ constexpr PseudoInverseMethod kFaultWeightedMethod =
 template <typename Scalar>
 class BasicClippedPseudoInverseAllocator final : public Allocator {
  public:
-  explicit BasicClippedPseudoInverseAllocator(PseudoInverseOptions options = {});
+  FTALLOC_COLD explicit BasicClippedPseudoInverseAllocator(PseudoInverseOptions options = {});
+  FTALLOC_COLD ~BasicClippedPseudoInverseAllocator() override;
   std::string_view name() const noexcept override;
   std::string_view summary() const noexcept override;
   AllocatorTraits traits() const noexcept override;
@@ -93,7 +97,8 @@ extern template class BasicClippedPseudoInverseAllocator<float>;
 template <typename Scalar>
 class BasicRedistributedPseudoInverseAllocator final : public Allocator {
  public:
-  explicit BasicRedistributedPseudoInverseAllocator(RedistributedPseudoInverseOptions options = {});
+  FTALLOC_COLD explicit BasicRedistributedPseudoInverseAllocator(RedistributedPseudoInverseOptions options = {});
+  FTALLOC_COLD ~BasicRedistributedPseudoInverseAllocator() override;
   std::string_view name() const noexcept override;
   std::string_view summary() const noexcept override;
   AllocatorTraits traits() const noexcept override;

@@ -110,6 +110,9 @@ Status BasicPseudoInverseAllocator<Scalar>::DoAllocate(const EffectiveProblem& p
   return status;
 }
 
+template <typename Scalar>
+BasicPseudoInverseAllocator<Scalar>::~BasicPseudoInverseAllocator() = default;
+
 template class BasicPseudoInverseAllocator<double>;
 template class BasicPseudoInverseAllocator<float>;
 

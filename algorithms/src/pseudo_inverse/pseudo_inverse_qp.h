@@ -2,6 +2,7 @@
 #pragma once
 
 #include "active_set.h"
+#include "cold.h"
 #include "factored_pseudo_inverse.h"
 #include "pseudo_inverse.h"
 
@@ -20,7 +21,8 @@ namespace ftalloc {
 template <typename Scalar>
 class BasicPseudoInverseQpAllocator final : public Allocator {
  public:
-  explicit BasicPseudoInverseQpAllocator(ActiveSetSlsOptions options = ActiveSetSlsOptionsFor<Scalar>());
+  FTALLOC_COLD explicit BasicPseudoInverseQpAllocator(ActiveSetSlsOptions options = ActiveSetSlsOptionsFor<Scalar>());
+  FTALLOC_COLD ~BasicPseudoInverseQpAllocator() override;
   std::string_view name() const noexcept override;
   std::string_view summary() const noexcept override;
   AllocatorTraits traits() const noexcept override;

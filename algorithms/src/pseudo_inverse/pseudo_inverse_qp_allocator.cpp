@@ -101,6 +101,9 @@ Status BasicPseudoInverseQpAllocator<double>::SolveCorrection(const EffectivePro
                                     correction_command_, options_.demand_tolerance, "correction QP", solution);
 }
 
+template <typename Scalar>
+BasicPseudoInverseQpAllocator<Scalar>::~BasicPseudoInverseQpAllocator() = default;
+
 template class BasicPseudoInverseQpAllocator<double>;
 template class BasicPseudoInverseQpAllocator<float>;
 

@@ -120,6 +120,9 @@ Status BasicRedistributedPseudoInverseAllocator<Scalar>::DoAllocate(const Effect
                                        first_pass_.rank(), solution);
 }
 
+template <typename Scalar>
+BasicRedistributedPseudoInverseAllocator<Scalar>::~BasicRedistributedPseudoInverseAllocator() = default;
+
 template class BasicRedistributedPseudoInverseAllocator<double>;
 template class BasicRedistributedPseudoInverseAllocator<float>;
 
