@@ -3,9 +3,10 @@
 #include "decimal_digits.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <iterator>
 #include <type_traits>
 
 namespace ftalloc::message_format {
@@ -169,16 +170,31 @@ unsigned long long UnsignedArgument(Specification::Length length, std::va_list* 
   return va_arg(*args, unsigned);
 }
 
+// n /= 10, returning n % 10, by long division in base 2¹⁶ with 32-bit operations only: a
+// 64-bit division links libgcc's __udivmoddi4 (0.7 KB) on a 32-bit core.
+unsigned DivideByTen(unsigned long long& n) {
+  const std::uint32_t high = static_cast<std::uint32_t>(n >> 32);
+  const std::uint32_t low = static_cast<std::uint32_t>(n);
+  const std::uint32_t middle = (high % 10) << 16 | low >> 16;  // < 10·2¹⁶
+  const std::uint32_t bottom = (middle % 10) << 16 | (low & 0xFFFF);
+  n = static_cast<unsigned long long>(high / 10) << 32 | (middle / 10) << 16 | bottom / 10;
+  return bottom % 10;
+}
+
 // The digits of |magnitude| with printf's integer precision: at least `precision` digits,
 // none for a zero at precision 0.
 void AppendDigits(Appender& out, bool negative, unsigned long long magnitude, int precision) {
-  char digits[24];
-  const std::to_chars_result end = std::to_chars(digits, digits + sizeof digits, magnitude);
-  std::size_t count = static_cast<std::size_t>(end.ptr - digits);
-  if (precision == 0 && magnitude == 0) count = 0;
+  char digits[20];  // 2⁶⁴ − 1 has 20
+  char* first = std::end(digits);
+  if (precision != 0 || magnitude != 0) {
+    do {
+      *--first = static_cast<char>('0' + DivideByTen(magnitude));
+    } while (magnitude != 0);
+  }
+  const std::size_t count = static_cast<std::size_t>(std::end(digits) - first);
   if (negative) out.Text("-");
   for (int pad = precision - static_cast<int>(count); pad > 0; --pad) out.Text("0");
-  out.Text(std::string_view(digits, count));
+  out.Text(std::string_view(first, count));
 }
 
 void AppendSigned(Appender& out, long long value, int precision) {
