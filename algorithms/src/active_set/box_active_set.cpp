@@ -15,42 +15,63 @@ namespace ftalloc {
 using internal::Mobile;
 
 template <typename Scalar>
+BasicBoxActiveSet<Scalar>::BasicBoxActiveSet(BoxActiveSetOptions options)
+    : options_(options),
+      cholesky_(std::make_unique<CholeskyStorage>()),
+      own_scratch_(std::make_unique<Scratch>()),
+      scratch_(*own_scratch_) {}
+
+template <typename Scalar>
+BasicBoxActiveSet<Scalar>::BasicBoxActiveSet(BoxActiveSetOptions options, Scratch& borrowed)
+    : options_(options), scratch_(borrowed) {}
+
+template <typename Scalar>
 BasicBoxActiveSet<Scalar>::~BasicBoxActiveSet() = default;
+
+template <typename Scalar>
+void BasicBoxActiveSet<Scalar>::ResizeScratch(int axes, int actuators) {
+  for (AxisVector* v : {&projected_, &lambda_noise_, &column_outside_, &noise_direction_, &primal_rhs_}) {
+    v->resize(axes);
+  }
+  candidate_.resize(actuators);
+  newton_.resize(actuators);
+  multiplier_scale_.setZero(actuators);
+  column_qr_.Resize(axes, actuators);
+}
 
 template <typename Scalar>
 void BasicBoxActiveSet<Scalar>::ResizeWorkspace(int axes, int actuators) {
   root_axes_ = std::sqrt(static_cast<Scalar>(axes));
-  schur_.resize(axes, axes);
-  primal_.resize(axes, axes);
-  primal_rhs_.resize(axes);
-  for (AxisVector* v : {&residual_, &projected_, &lambda_, &lambda_noise_, &column_outside_, &noise_direction_}) {
-    v->resize(axes);
+  if (cholesky_) {
+    cholesky_->schur.resize(axes, axes);
+    cholesky_->primal.resize(axes, axes);
   }
-  no_demand_weight_.setZero(axes);
-  polish_tau_.resize(axes);
-  polish_start_u_.resize(actuators);
-  polish_start_state_.resize(actuators);
-  candidate_.resize(actuators);
-  newton_.resize(actuators);
+  residual_.resize(axes);
+  lambda_.resize(axes);
   column_size_.resize(actuators);
   gradient_.setZero(actuators);
-  multiplier_scale_.setZero(actuators);
-  column_qr_.Resize(axes, actuators);
-  problem_.B.resize(axes, actuators);
-  problem_.d.resize(actuators);
+  if (own_scratch_) ResizeScratch(axes, actuators);
+  if (!borrows()) {  // a borrower is told its problem by id (PolishEffort)
+    problem_.B.resize(axes, actuators);
+    problem_.d.resize(actuators);
+  }
   problem_.c.resize(axes);
-  problem_.actuator_weight.resize(actuators);
+  if constexpr (std::is_same_v<Scalar, double>) problem_.actuator_weight.resize(actuators);  // Effort()'s
   problem_.column_size_max.resize(actuators);
   problem_.set = false;
   factor_.free.setConstant(actuators, false);  // read by ScanFreeSet even before a factor exists
   factor_.valid = false;
   factor_cache_.Reserve(options_.factor_cache_entries);
   if (options_.polish_effort) {
+    no_demand_weight_.setZero(axes);
+    polish_tau_.resize(axes);
+    polish_start_u_.resize(actuators);
+    polish_start_state_.resize(actuators);
     if (!polish_) {
       BoxActiveSetOptions polish_options = options_;
       polish_options.polish_effort = false;  // it solves MIN-NORM, which has no polish
       polish_options.factor_cache_entries = 0;  // nor kept factors (QR per free set)
-      polish_ = std::make_unique<BasicBoxActiveSet>(polish_options);
+      polish_.reset(new BasicBoxActiveSet(polish_options, scratch_));
     }
     polish_->Resize(axes, actuators);
   }
@@ -171,8 +192,11 @@ void BasicBoxActiveSet<Scalar>::AdoptProblem(const Problem& p, std::uint64_t pro
   if (!same_id &&
       !(kept.set && internal::SameBytes(kept.B, B) && internal::SameBytes(kept.d, d) && internal::SameBytes(kept.c, c))) {
     kept.set = true;
-    kept.B = B;
-    kept.d = d;
+    ++adoptions_;
+    if (!borrows()) {
+      kept.B = B;
+      kept.d = d;
+    }
     kept.c = c;
     factor_.valid = false;
     // ‖b_j‖∞ per column and max |B_ij| in one pass over B (raw: m ≤ 6, the expressions cost more).
@@ -377,7 +401,8 @@ bool BasicBoxActiveSet<Scalar>::PolishEffort(const Problem& p, int* changes) {
   polish.ResumeReleased(-1, resume_released_from_upper_, false);
   const long factorizations = polish.factorizations_;
   const Status status =
-      polish.Solve(p.B, polish_tau_, p.lower, p.upper, p.preferred, p.d, no_demand_weight_, p.u, p.state, changes);
+      polish.Solve(p.B, polish_tau_, p.lower, p.upper, p.preferred, p.d, no_demand_weight_, p.u, p.state, changes,
+                   adoptions_);  // the same B and d while this solver's problem stays
   factorizations_ += polish.factorizations_ - factorizations;
   last_released_ = polish.last_released_;
   last_released_from_upper_ = polish.last_released_from_upper_;

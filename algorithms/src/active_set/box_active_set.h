@@ -44,7 +44,7 @@ class BasicBoxActiveSet {
   using AxisMatrix = typename ScalarTypes<Scalar>::AxisMatrix;
   using States = Eigen::Matrix<BoundState, Eigen::Dynamic, 1>;
 
-  explicit BasicBoxActiveSet(BoxActiveSetOptions options = BoxActiveSetOptionsFor<Scalar>()) : options_(options) {}
+  FTALLOC_COLD explicit BasicBoxActiveSet(BoxActiveSetOptions options = BoxActiveSetOptionsFor<Scalar>());
   // Not copied or moved: the factor points into the solver's own storage.
   BasicBoxActiveSet(const BasicBoxActiveSet&) = delete;
   BasicBoxActiveSet& operator=(const BasicBoxActiveSet&) = delete;
@@ -52,7 +52,7 @@ class BasicBoxActiveSet {
 
   // Sizes the workspace (and the effort polish's solver); Solve() allocates nothing afterwards.
   void Resize(int axes, int actuators) {
-    if (schur_.rows() != axes || candidate_.size() != actuators) ResizeWorkspace(axes, actuators);
+    if (residual_.size() != axes || gradient_.size() != actuators) ResizeWorkspace(axes, actuators);
   }
 
   // Runs the method from `u` (clamped into the box) and the working set `state` (kAtLower/kAtUpper
@@ -121,7 +121,7 @@ class BasicBoxActiveSet {
   };
   // The factor of the current subproblem's system (S, H_FF, or the QR in column_qr_).
   struct SubproblemFactor {
-    // The Cholesky factor (llt_ or primal_llt_, computed or restored from factor_cache_), while
+    // The Cholesky factor (cholesky_->llt or ->primal_llt, computed or restored from factor_cache_), while
     // valid and not by_qr.
     const SmallCholesky<AxisMatrix>* cholesky = nullptr;
     Eigen::Matrix<bool, Eigen::Dynamic, 1> free;  // the free set it is of
@@ -236,37 +236,62 @@ class BasicBoxActiveSet {
   }
 
   BoxActiveSetOptions options_;
-  AxisMatrix schur_;                      // m×m, S
-  SmallCholesky<AxisMatrix> llt_;         // S when Γ⁻¹ > 0 (positive definite)
-  // MIN-NORM (Γ⁻¹ = 0): QR of diag(√d_F)B_Fᵀ; WLS where S is too ill-conditioned: of
-  // [diag(√d_F)B_Fᵀ; diag(√c)], S's square root.
-  BasicFreeColumnQr<Scalar> column_qr_;
+  // The Cholesky subproblems of WLS (Γ⁻¹ > 0); null in the effort polish's solver, which solves
+  // MIN-NORM by column_qr_ only.
+  struct CholeskyStorage {
+    AxisMatrix schur;                      // m×m, S
+    SmallCholesky<AxisMatrix> llt;         // S (positive definite)
+    AxisMatrix primal;                     // |F|×|F|, H_FF = D_F + B_FᵀΓB_F when |F| ≤ m
+    SmallCholesky<AxisMatrix> primal_llt;
+  };
+  std::unique_ptr<CholeskyStorage> cholesky_;
+  // What one Solve() writes before it reads, and a QR factor that a warm start keeps only when
+  // no effort polish ran: the polish's solver borrows its owner's (it runs at the owner's end,
+  // which then forms λ and g again), so that a WLS solver holds one, not two.
+  struct Scratch {
+    // MIN-NORM (Γ⁻¹ = 0): QR of diag(√d_F)B_Fᵀ; WLS where S is too ill-conditioned: of
+    // [diag(√d_F)B_Fᵀ; diag(√c)], S's square root.
+    BasicFreeColumnQr<Scalar> column_qr;
+    AxisVector projected;        // m, Γ r_X, refinement steps
+    AxisVector lambda_noise;     // m, the rounding in λ = Γ(τ − Bu)
+    AxisVector column_outside;   // m, b_j outside the free columns' range (MIN-NORM)
+    AxisVector noise_direction;  // m, S⁻¹b_j (WLS multiplier noise)
+    AxisVector primal_rhs;       // |F|
+    Vector candidate;            // n
+    Vector newton;               // n, D_F⁻¹g_F of RefineFreeCommands
+    Vector multiplier_scale;     // n, the size of the two terms of each g_j
+  };
+  FTALLOC_COLD BasicBoxActiveSet(BoxActiveSetOptions options, Scratch& borrowed);  // the effort polish's
+  FTALLOC_COLD void ResizeScratch(int axes, int actuators);
+
+  std::unique_ptr<Scratch> own_scratch_;  // null when borrowed
+  bool borrows() const { return own_scratch_ == nullptr; }
+  Scratch& scratch_;
+  BasicFreeColumnQr<Scalar>& column_qr_ = scratch_.column_qr;
+  AxisVector& projected_ = scratch_.projected;
+  AxisVector& lambda_noise_ = scratch_.lambda_noise;
+  AxisVector& column_outside_ = scratch_.column_outside;
+  AxisVector& noise_direction_ = scratch_.noise_direction;
+  AxisVector& primal_rhs_ = scratch_.primal_rhs;
+  Vector& candidate_ = scratch_.candidate;
+  Vector& newton_ = scratch_.newton;
+  Vector& multiplier_scale_ = scratch_.multiplier_scale;
   AxisVector residual_;                   // m, r
-  AxisVector projected_;                  // m, scratch (Γ r_X, refinement steps)
   AxisVector lambda_;                     // m, λ
-  AxisVector lambda_noise_;               // m, the rounding in λ = Γ(τ − Bu)
-  AxisVector column_outside_;             // m, b_j outside the free columns' range (MIN-NORM)
-  AxisVector noise_direction_;            // m, S⁻¹b_j (WLS multiplier noise)
   Vector polish_tau_;                     // m, τ' = Bû (PolishEffort)
   Vector no_demand_weight_;               // m, zeros: Γ⁻¹ = 0 of MIN-NORM (PolishEffort)
   Vector polish_start_u_;                 // n, û and its working set, kept if the polish fails
   States polish_start_state_;
-  AxisMatrix primal_;                     // |F|×|F|, H_FF = D_F + B_FᵀΓB_F when |F| ≤ m
-  SmallCholesky<AxisMatrix> primal_llt_;
   SubproblemFactor factor_;
   // λ's origin: how it was obtained, the factor of the S it was solved from (factor_'s on the
-  // Schur path, llt_ after SolveSchurMultiplier()) and that S's max_i S_ii (its noise bound).
+  // Schur path, cholesky_->llt after SolveSchurMultiplier()) and that S's max_i S_ii (its noise bound).
   LambdaSource lambda_source_ = LambdaSource::kFormedFromU;
   const SmallCholesky<AxisMatrix>* lambda_factor_ = nullptr;
   Scalar lambda_schur_diagonal_max_ = 0;
   bool lambda_at_candidate_ = false;  // lambda_ = Γ(τ − B·candidate_), formed (WLS primal, QR paths)
-  AxisVector primal_rhs_;                 // |F|
   Eigen::Matrix<int, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxAxes, 1> free_index_{kMaxAxes};
-  Vector candidate_;             // n
-  Vector newton_;                // n, D_F⁻¹g_F of RefineFreeCommands
   Vector column_size_;           // n, ‖b_j‖₁ of the factored free actuators (RefineFreeCommands)
   Vector gradient_;              // n
-  Vector multiplier_scale_;      // n, the size of the two terms of each g_j
   FactoredProblem problem_;
   static constexpr int kRefinementSteps = 5;
   static constexpr int kCancellationBits = 16;  // RefineFreeCommands: d_j|b_j|ᵀ|λ| > 2¹⁶ range_j
@@ -278,6 +303,9 @@ class BasicBoxActiveSet {
   // again in this Solve() (its multiplier's sign was wrong; −1: none).
   Eigen::Index barred_release_ = -1;
   long factorizations_ = 0;
+  // Problems adopted with new B, d or c (AdoptProblem): the effort polish's problem_id, so that
+  // its solver keeps no copy of B and d.
+  std::uint64_t adoptions_ = 0;
   Eigen::Index last_released_ = -1, resume_released_ = -1;
   bool last_released_from_upper_ = false, resume_released_from_upper_ = false;
   bool last_cycled_ = false, resume_cycling_ = false;

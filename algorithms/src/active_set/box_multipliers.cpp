@@ -156,7 +156,7 @@ Scalar BasicBoxActiveSet<Scalar>::SolvedMultiplierNoiseThrough(Scalar inverse_co
 }
 
 // The same from the norms (or bounds on them): ‖b_j‖₂, ‖λ‖₂ and ‖Γ⁻¹λ‖₂ (the last two read only
-// as λ's source needs them). ‖S‖ ≤ m·max S_ii of the S λ was solved with (schur_ may hold
+// as λ's source needs them). ‖S‖ ≤ m·max S_ii of the S λ was solved with (cholesky_->schur may hold
 // another: a kept factor is used without assembling S).
 template <typename Scalar>
 Scalar BasicBoxActiveSet<Scalar>::SolvedMultiplierNoiseFrom(Scalar inverse_column_norm, Scalar column_norm,

@@ -67,7 +67,7 @@ template <typename Scalar>
 bool BasicBoxActiveSet<Scalar>::FindKeptFactor(std::uint64_t free_set) {
   const typename WlsFactorCache<Scalar>::Factor* kept = factor_cache_.Find(free_set);
   if (kept == nullptr) return false;
-  SmallCholesky<AxisMatrix>& own = kept->primal ? primal_llt_ : llt_;  // as a new factor would be
+  SmallCholesky<AxisMatrix>& own = kept->primal ? cholesky_->primal_llt : cholesky_->llt;  // as a new factor would be
   kept->Restore(own);
   factor_.cholesky = &own;
   factor_.primal = kept->primal;
@@ -98,13 +98,13 @@ void BasicBoxActiveSet<Scalar>::FactorSubproblem(const Problem& p, const FreeSet
   if (cacheable && !factor_.by_qr) {
     typename WlsFactorCache<Scalar>::Factor& slot = factor_cache_.Add(free.mask);
     slot.primal = primal;
-    slot.Keep(primal ? primal_llt_ : llt_);  // a copy: the factor stays on the solver's own
+    slot.Keep(primal ? cholesky_->primal_llt : cholesky_->llt);  // a copy: the factor stays on the solver's own
     slot.refine = factor_.refine;
-    slot.rank = factor_.rank;
+    slot.rank = static_cast<std::int8_t>(factor_.rank);
     slot.cancellation_gain = factor_.cancellation_gain;
     slot.schur_diagonal_max = factor_.schur_diagonal_max;
   }
-  factor_.cholesky = primal ? &primal_llt_ : &llt_;
+  factor_.cholesky = primal ? &cholesky_->primal_llt : &cholesky_->llt;
   factor_.valid = true;
 }
 
@@ -113,16 +113,17 @@ void BasicBoxActiveSet<Scalar>::FactorSubproblem(const Problem& p, const FreeSet
 // fins split by ε·cond(H_FF)): the Schur form commands parallel columns of equal weight alike.
 template <typename Scalar>
 bool BasicBoxActiveSet<Scalar>::FactorPrimal(const Problem& p, Eigen::Index free_count) {
-  primal_.resize(free_count, free_count);
+  cholesky_->primal.resize(free_count, free_count);
   for (Eigen::Index a = 0; a < free_count; ++a) {
     for (Eigen::Index b = 0; b <= a; ++b) {
-      primal_(a, b) = internal::WeightedColumnDot(p.B, free_index_[a], free_index_[b], p.c.data());  // b_aᵀΓb_b
+      // b_aᵀΓb_b
+      cholesky_->primal(a, b) = internal::WeightedColumnDot(p.B, free_index_[a], free_index_[b], p.c.data());
     }
-    primal_(a, a) += Effort(Scalar(1), p.d, free_index_[a]);  // D_a
+    cholesky_->primal(a, a) += Effort(Scalar(1), p.d, free_index_[a]);  // D_a
   }
-  primal_llt_.compute(primal_);
-  const auto diagonal = primal_llt_.matrixLLT().diagonal().cwiseAbs();
-  const bool factored = primal_llt_.info() == Eigen::Success;
+  cholesky_->primal_llt.compute(cholesky_->primal);
+  const auto diagonal = cholesky_->primal_llt.matrixLLT().diagonal().cwiseAbs();
+  const bool factored = cholesky_->primal_llt.info() == Eigen::Success;
   const bool ill_conditioned =
       factored && free_count > 0 && diagonal.maxCoeff() > std::sqrt(options_.refine_condition) * diagonal.minCoeff();
   factor_.rank = static_cast<int>(free_count);
@@ -137,10 +138,10 @@ void BasicBoxActiveSet<Scalar>::FactorSchur(const Problem& p) {
   const Matrix& B = p.B;
   const Vector &d = p.d, &c = p.c;
   const Eigen::Index n = B.cols();
-  schur_.setZero();
-  schur_.diagonal() = c;
+  cholesky_->schur.setZero();
+  cholesky_->schur.diagonal() = c;
   for (Eigen::Index j = 0; j < n; ++j) {
-    if (factor_.free[j] && Mobile(d[j])) AddSymmetricRankOne(schur_, B.data() + j * B.rows(), d[j]);
+    if (factor_.free[j] && Mobile(d[j])) AddSymmetricRankOne(cholesky_->schur, B.data() + j * B.rows(), d[j]);
   }
   factor_.cancellation_gain = 0;
   for (Eigen::Index j = 0; j < n && options_.refine_free_commands; ++j) {
@@ -151,14 +152,14 @@ void BasicBoxActiveSet<Scalar>::FactorSchur(const Problem& p) {
     column_size_[j] = size;
     factor_.cancellation_gain = std::max(factor_.cancellation_gain, d[j] * size);
   }
-  factor_.schur_diagonal_max = schur_.diagonal().maxCoeff();
-  llt_.compute(schur_);
-  const bool schur_factored = llt_.info() == Eigen::Success;
+  factor_.schur_diagonal_max = cholesky_->schur.diagonal().maxCoeff();
+  cholesky_->llt.compute(cholesky_->schur);
+  const bool schur_factored = cholesky_->llt.info() == Eigen::Success;
   // (max L_ii / min L_ii)² ≤ cond(S): a cheap lower estimate, within a small factor for m ≤ 6.
-  const auto diagonal = llt_.matrixLLT().diagonal().cwiseAbs();
+  const auto diagonal = cholesky_->llt.matrixLLT().diagonal().cwiseAbs();
   factor_.refine =
       schur_factored && diagonal.maxCoeff() > std::sqrt(options_.refine_condition) * diagonal.minCoeff();
-  factor_.rank = static_cast<int>(schur_.rows());
+  factor_.rank = static_cast<int>(cholesky_->schur.rows());
   // Refinement contracts the error where ε·cond(S) ≤ 1e-2. (Dropping S's small eigenvalues
   // instead loses free-actuator directions in float; see docs/active-set-wls.md.)
   const Scalar schur_condition = Eigen::numext::abs2(diagonal.maxCoeff() / diagonal.minCoeff());
@@ -309,28 +310,28 @@ void BasicBoxActiveSet<Scalar>::RefineFreeCommands(const Problem& p) {
 
 // WLS on the primal path: λ = S⁻¹r with S = Γ⁻¹ + B_F D_F B_Fᵀ and r = τ − B_X u_X − B_F u_p,F, by
 // Woodbury the same λ as Γ(τ − Bu) at the subproblem's minimiser, without the cancellation in
-// τ − Bu. Leaves S's factor in llt_ (free on the primal path). False when Cholesky fails or one
+// τ − Bu. Leaves S's factor in cholesky_->llt (free on the primal path). False when Cholesky fails or one
 // solve is not accurate (the Schur path's refinement criterion).
 template <typename Scalar>
 bool BasicBoxActiveSet<Scalar>::SolveSchurMultiplier(const Problem& p) {
   const Matrix& B = p.B;
   const States& state = p.state;
-  schur_.setZero();
-  schur_.diagonal() = p.c;
+  cholesky_->schur.setZero();
+  cholesky_->schur.diagonal() = p.c;
   for (Eigen::Index j = 0; j < B.cols(); ++j) {
-    if (state[j] == BoundState::kFree) AddSymmetricRankOne(schur_, B.data() + j * B.rows(), p.d[j]);
+    if (state[j] == BoundState::kFree) AddSymmetricRankOne(cholesky_->schur, B.data() + j * B.rows(), p.d[j]);
   }
   projected_ = p.tau;  // r (residual_ keeps τ − Bu, the demand miss, should this fail)
   internal::SubtractProductOf(
       B, [&](Eigen::Index j) { return state[j] == BoundState::kFree ? p.preferred[j] : p.u[j]; }, projected_.data());
-  llt_.compute(schur_);
-  if (llt_.info() != Eigen::Success) return false;
-  const auto diagonal = llt_.matrixLLT().diagonal().cwiseAbs();
+  cholesky_->llt.compute(cholesky_->schur);
+  if (cholesky_->llt.info() != Eigen::Success) return false;
+  const auto diagonal = cholesky_->llt.matrixLLT().diagonal().cwiseAbs();
   if (diagonal.maxCoeff() > std::sqrt(options_.refine_condition) * diagonal.minCoeff()) return false;
   lambda_ = projected_;
-  lambda_factor_ = &llt_;
-  lambda_schur_diagonal_max_ = schur_.diagonal().maxCoeff();
-  internal::CholeskySolveInPlace(llt_, lambda_.data());
+  lambda_factor_ = &cholesky_->llt;
+  lambda_schur_diagonal_max_ = cholesky_->schur.diagonal().maxCoeff();
+  internal::CholeskySolveInPlace(cholesky_->llt, lambda_.data());
   lambda_source_ = LambdaSource::kSolved;
   lambda_at_candidate_ = false;
   return internal::AllFinite(lambda_);

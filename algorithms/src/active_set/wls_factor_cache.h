@@ -4,7 +4,7 @@
 // bits as a new one; the owner (BasicBoxActiveSet::Solve()) clears it when B, d or c change.
 // Two-way set-associative on the hashed free-set mask (a lookup compares two keys). Its entries
 // (BoxActiveSetOptions::factor_cache_entries; a factor's lower triangle, packed: 208 B each in
-// double at kMaxAxes = 6, 120 in float) are allocated by Reserve(), never while solving.
+// double at kMaxAxes = 6, 112 in float) are allocated by Reserve(), never while solving.
 // Clear() starts a new generation. Masks are 64-bit: > 64 actuators are not cached.
 #pragma once
 
@@ -31,15 +31,15 @@ class WlsFactorCache {
   struct Factor {
     bool primal = false;             // of H_FF, else of S
     bool refine = false;             // S's condition estimate exceeds refine_condition
-    int rank = 0;
-    int size = 0;                    // k of the k×k factor
+    std::int8_t rank = 0;            // ≤ kMaxAxes, a byte each: an entry is 112 B in float, not 120
+    std::int8_t size = 0;            // k of the k×k factor
     Scalar cancellation_gain = 0;    // max over F of d_j‖b_j‖₁ (S only)
     Scalar schur_diagonal_max = 0;   // max_i S_ii (S only: its norm bound, m·max S_ii)
     // L's lower triangle (SmallCholesky::PackLower), a successful factor's.
     Scalar lower[SmallCholesky<AxisMatrix>::PackedSize(kMaxAxes)];
 
     void Keep(const SmallCholesky<AxisMatrix>& cholesky) {
-      size = static_cast<int>(cholesky.matrixLLT().rows());
+      size = static_cast<std::int8_t>(cholesky.matrixLLT().rows());
       cholesky.PackLower(lower);
     }
     void Restore(SmallCholesky<AxisMatrix>& cholesky) const { cholesky.UnpackLower(lower, size); }
