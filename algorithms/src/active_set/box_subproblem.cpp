@@ -104,7 +104,8 @@ void BasicBoxActiveSet<Scalar>::FactorSubproblem(const Problem& p, const FreeSet
     slot.cancellation_gain = factor_.cancellation_gain;
     slot.schur_diagonal_max = factor_.schur_diagonal_max;
   }
-  factor_.cholesky = primal ? &cholesky_->primal_llt : &cholesky_->llt;
+  // MIN-NORM's factor is column_qr_ (and the polish's solver has no CholeskyStorage).
+  factor_.cholesky = p.equality ? nullptr : primal ? &cholesky_->primal_llt : &cholesky_->llt;
   factor_.valid = true;
 }
 
