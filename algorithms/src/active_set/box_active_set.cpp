@@ -50,8 +50,8 @@ void BasicBoxActiveSet<Scalar>::ResizeWorkspace(int axes, int actuators) {
   lambda_.resize(axes);
   column_size_.resize(actuators);
   gradient_.setZero(actuators);
-  if (own_scratch_) ResizeScratch(axes, actuators);
-  if (!borrows()) {  // a borrower is told its problem by id (PolishEffort)
+  if (!borrows()) {  // a borrower works in its owner's scratch and is told its B and d by id
+    ResizeScratch(axes, actuators);
     problem_.B.resize(axes, actuators);
     problem_.d.resize(actuators);
   }
