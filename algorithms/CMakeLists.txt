@@ -41,6 +41,9 @@ add_library(ftalloc_algorithms
   src/float32/active_set_wls_f32.cpp
   src/float32/float_boundary.cpp
   src/float32/pseudo_inverse_qp_f32.cpp
+  # compact: WLS by a plain primal active set, small code for flash-limited targets
+  src/compact/compact_wls_allocator.cpp
+  src/compact/compact_wls_solver.cpp
   # prioritized: axis groups met in priority order (lexicographic), then least effort
   src/prioritized/prioritized_allocator.cpp
   # heuristics: the autopilots' allocators (PX4's sequential desaturation)
@@ -59,7 +62,8 @@ set(FTALLOC_ALGORITHMS_INTERNAL_INCLUDES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/core ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels
   ${CMAKE_CURRENT_SOURCE_DIR}/src/pseudo_inverse ${CMAKE_CURRENT_SOURCE_DIR}/src/active_set
   ${CMAKE_CURRENT_SOURCE_DIR}/src/exact ${CMAKE_CURRENT_SOURCE_DIR}/src/float32
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/prioritized ${CMAKE_CURRENT_SOURCE_DIR}/src/heuristics)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/compact ${CMAKE_CURRENT_SOURCE_DIR}/src/prioritized
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/heuristics)
 target_include_directories(ftalloc_algorithms PRIVATE ${FTALLOC_ALGORITHMS_INTERNAL_INCLUDES})
 target_link_libraries(ftalloc_algorithms PUBLIC Eigen3::Eigen)
 # Eigen's ABI, the same in the library and in every target linking it (exported with the

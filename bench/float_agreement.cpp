@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
   for (ProblemSet& set : VehicleSets()) sets.push_back(std::move(set));
   std::printf("| allocator | set | solves | max abs(du)/range | max abs(dtau)/scale | iterations double | iterations float | status differs |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
-  for (const char* name : {"active-set-wls", "warm-active-set-wls", "active-set-min-norm", "warm-active-set-min-norm",
+  for (const char* name : {"active-set-wls", "warm-active-set-wls", "compact-wls", "active-set-min-norm", "warm-active-set-min-norm",
                            "active-set-sls", "pseudo-inverse-qp", "pseudo-inverse", "clipped-pseudo-inverse",
                            "redistributed-pseudo-inverse"}) {
     for (const ProblemSet& set : sets) {

@@ -152,6 +152,27 @@ ActiveSetWlsOptions ActiveSetWlsOptionsFor() {
   return options;
 }
 
+// compact-wls: the WLS problem of ActiveSetWlsOptions by a plain primal active set, each working
+// set solved by two Householder QRs and nothing kept between them (docs/compact-wls.md). The
+// defaults are double's; float's are re-derived as BoxActiveSetOptionsFor<float>'s.
+struct CompactWlsOptions {
+  int max_iterations = 0;               // working-set changes before kMaxIterations; 0: 4n + 20
+  double multiplier_tolerance = 1e-10;  // as BoxActiveSetOptions::multiplier_tolerance
+  double bound_tolerance = 1e-12;       // as BoxActiveSetOptions::bound_tolerance
+  double zero_step_tolerance = 1e-9;    // the same once a working set comes back (cycling)
+  // In the pivoted QR of the free columns C^-½ B_F D_F^½ (rows by decreasing size), R_kk below
+  // this fraction of row k's largest entry is rounding: the demand along it is out of reach.
+  double rank_tolerance = 1e-11;        // as BoxActiveSetOptions::equality_rank_tolerance
+  double demand_tolerance = 1e-5;       // as ActiveSetWlsOptions::demand_tolerance
+};
+
+template <typename Scalar>
+CompactWlsOptions CompactWlsOptionsFor() {
+  const BoxActiveSetOptions box = BoxActiveSetOptionsFor<Scalar>();
+  return {box.max_iterations, box.multiplier_tolerance, box.bound_tolerance, box.zero_step_tolerance,
+          box.equality_rank_tolerance, DemandTolerance<Scalar>(CompactWlsOptions{}.demand_tolerance)};
+}
+
 struct ActiveSetSlsOptions {
   SlsOptions sls;
   double demand_tolerance = 1e-9;  // status exact when τ is met to this
@@ -239,6 +260,9 @@ struct Px4DesaturationOptions {
 template <typename Scalar>
 std::unique_ptr<Allocator> MakeActiveSetWls(WarmStart warm_start,
                                             const ActiveSetWlsOptions& options = ActiveSetWlsOptionsFor<Scalar>());
+// "compact-wls", "compact-wls-f32": always from a cold start.
+template <typename Scalar>
+std::unique_ptr<Allocator> MakeCompactWls(const CompactWlsOptions& options = CompactWlsOptionsFor<Scalar>());
 // declared = kMinNorm ("active-set-min-norm", warm or cold) or kSls ("active-set-sls").
 template <typename Scalar>
 std::unique_ptr<Allocator> MakeActiveSetSls(ProblemClass declared, WarmStart warm_start,

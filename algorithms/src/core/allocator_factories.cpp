@@ -1,5 +1,6 @@
 // The factories of allocators.h: each builds the class that implements a registered name.
 #include "active_set.h"
+#include "compact_wls_allocator.h"
 #include "ftalloc/allocators.h"
 #include "prioritized_allocator.h"
 #include "pseudo_inverse.h"
@@ -11,6 +12,11 @@ namespace ftalloc {
 template <typename Scalar>
 std::unique_ptr<Allocator> MakeActiveSetWls(WarmStart warm_start, const ActiveSetWlsOptions& options) {
   return std::make_unique<BasicActiveSetWlsAllocator<Scalar>>(warm_start, options);
+}
+
+template <typename Scalar>
+std::unique_ptr<Allocator> MakeCompactWls(const CompactWlsOptions& options) {
+  return std::make_unique<BasicCompactWlsAllocator<Scalar>>(options);
 }
 
 template <typename Scalar>
@@ -50,6 +56,7 @@ std::unique_ptr<Allocator> MakePx4SequentialDesaturation(const Px4DesaturationOp
 
 #define FTALLOC_INSTANTIATE_FACTORIES(Scalar)                                                              \
   template std::unique_ptr<Allocator> MakeActiveSetWls<Scalar>(WarmStart, const ActiveSetWlsOptions&);   \
+  template std::unique_ptr<Allocator> MakeCompactWls<Scalar>(const CompactWlsOptions&);                  \
   template std::unique_ptr<Allocator> MakeActiveSetSls<Scalar>(ProblemClass, WarmStart,                  \
                                                                const ActiveSetSlsOptions&);              \
   template std::unique_ptr<Allocator> MakePseudoInverse<Scalar>(PseudoInverseMethod, PseudoInverseWeights, \

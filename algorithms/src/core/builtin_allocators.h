@@ -87,10 +87,13 @@ FTALLOC_BUILTIN_CONFIGURED(29, MakePrioritized(WarmStart::kCold, PrioritizedOpti
 FTALLOC_BUILTIN_CONFIGURED(30, MakePrioritized(WarmStart::kWarm, PrioritizedOptions{.axis_priority = config.axis_priority}))
 FTALLOC_BUILTIN(31, MakePrioritized(WarmStart::kCold, YawLast()))
 FTALLOC_BUILTIN(32, MakePx4SequentialDesaturation())
+// WLS by the plain active set of small code, double then float (the flight controllers' pick).
+FTALLOC_BUILTIN(33, MakeCompactWls<double>())
+FTALLOC_BUILTIN(34, MakeCompactWls<float>())
 
 #undef FTALLOC_BUILTIN_CONFIGURED
 #undef FTALLOC_BUILTIN
 
-inline constexpr int kCount = 33;  // FTALLOC_BUILTIN lines above; embedded/CMakeLists.txt counts them too
+inline constexpr int kCount = 35;  // FTALLOC_BUILTIN lines above; embedded/CMakeLists.txt counts them too
 
 }  // namespace ftalloc::builtin

@@ -6,29 +6,6 @@
 #include <type_traits>
 
 namespace ftalloc {
-namespace {
-
-// γ(w_v,i τ_i)² at most DBL_MAX·2⁻⁵²: the WLS terms (λ = γW_v²(τ − Bu), its norms, the Schur
-// solve's growth) then stay finite. Axes beyond are clamped there in `tau` (a copy of τ, sized
-// m): that is still ~1e140 past any usual reach, where WLS saturates that axis anyway.
-// Returns the first clamped axis, −1 if none (tau untouched).
-int ClampUnrepresentableDemand(const EffectiveProblem& problem, Eigen::VectorXd& tau) {
-  constexpr double kLargestTerm = std::numeric_limits<double>::max() * 0x1p-52;
-  const double* demand = problem.tau.data();
-  const double* weight = problem.demand_weight.data();
-  int first = -1;
-  for (Eigen::Index i = 0; i < problem.tau.size(); ++i) {
-    const double weighted = weight[i] * demand[i];
-    if (!(problem.gamma * weighted * weighted > kLargestTerm)) continue;
-    if (first < 0) tau = problem.tau;
-    first = first < 0 ? static_cast<int>(i) : first;
-    tau[i] = std::copysign(std::sqrt(kLargestTerm / problem.gamma) / weight[i], demand[i]);
-  }
-  return first;
-}
-
-}  // namespace
-
 template <typename Scalar>
 BasicActiveSetWlsAllocator<Scalar>::BasicActiveSetWlsAllocator(WarmStart warm_start, ActiveSetWlsOptions options)
     : warm_start_(warm_start), options_(options), solver_(options.active_set) {}
@@ -76,12 +53,12 @@ Status BasicActiveSetWlsAllocator<double>::DoAllocate(const EffectiveProblem& pr
   }
   // A demand whose WLS terms overflow (τ = 1e308) fails the solve: it is solved again, cold, on
   // it clamped; the next call clamps first (a warm re-solve of it resumes), until one needs none.
-  int clamped_axis = demand_clamped_ ? ClampUnrepresentableDemand(problem, representable_tau_) : -1;
+  int clamped_axis = demand_clamped_ ? internal::ClampUnrepresentableDemand(problem, representable_tau_) : -1;
   Status status = solver_.Solve(problem.B, clamped_axis >= 0 ? representable_tau_ : problem.tau, problem.lower,
                                 problem.upper, problem.preferred, weights_.d(), weights_.c(), u_, state_,
                                 &solution->iterations, problem.actuators_id);
   if (status == Status::kNumericalFailure && clamped_axis < 0) {
-    clamped_axis = ClampUnrepresentableDemand(problem, representable_tau_);
+    clamped_axis = internal::ClampUnrepresentableDemand(problem, representable_tau_);
     if (clamped_axis >= 0) {
       solver_.ForgetFactor();
       u_ = problem.preferred;

@@ -24,4 +24,26 @@ void WlsWeights::Update(const EffectiveProblem& problem) {
   actuators_id_ = problem.actuators_id;
 }
 
+namespace internal {
+
+// γ(w_v,i τ_i)² at most DBL_MAX·2⁻⁵²: the WLS terms (λ = γW_v²(τ − Bu), its norms, the Schur
+// solve's growth) then stay finite. Axes beyond are clamped there in `tau` (a copy of τ, sized
+// m): that is still ~1e140 past any usual reach, where WLS saturates that axis anyway.
+// Returns the first clamped axis, −1 if none (tau untouched).
+int ClampUnrepresentableDemand(const EffectiveProblem& problem, Eigen::VectorXd& tau) {
+  constexpr double kLargestTerm = std::numeric_limits<double>::max() * 0x1p-52;
+  const double* demand = problem.tau.data();
+  const double* weight = problem.demand_weight.data();
+  int first = -1;
+  for (Eigen::Index i = 0; i < problem.tau.size(); ++i) {
+    const double weighted = weight[i] * demand[i];
+    if (!(problem.gamma * weighted * weighted > kLargestTerm)) continue;
+    if (first < 0) tau = problem.tau;
+    first = first < 0 ? static_cast<int>(i) : first;
+    tau[i] = std::copysign(std::sqrt(kLargestTerm / problem.gamma) / weight[i], demand[i]);
+  }
+  return first;
+}
+
+}  // namespace internal
 }  // namespace ftalloc

@@ -30,4 +30,11 @@ class WlsWeights {
   std::uint64_t actuators_id_ = 0;  // of d_ and c_ (0: none formed, or an unnamed problem)
 };
 
+namespace internal {
+
+// τ with every axis whose γ(w_v,i τ_i)² exceeds DBL_MAX·2⁻⁵² clamped there, into `tau` (sized
+// m; untouched if none): the WLS terms then stay finite. Returns the first clamped axis, or −1.
+int ClampUnrepresentableDemand(const EffectiveProblem& problem, Eigen::VectorXd& tau);
+
+}  // namespace internal
 }  // namespace ftalloc

@@ -4,14 +4,15 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
 namespace ftalloc::internal {
 
-// In-place Householder QR of M (rows ≥ cols), LAPACK's layout: R in the upper triangle, the
-// reflectors H_k = I − h_k v_k v_kᵀ, v_k = [0…0, 1, M(k+1:, k)], below it, h_k in hcoeff[k], so
-// that M_in Π = Q R with Q = H_0 H_1 ⋯ H_{cols−1}. With `permutation` (cols entries) the
+// In-place Householder QR of M, LAPACK's layout: R in the upper triangle (trapezoid when
+// rows < cols), the reflectors H_k = I − h_k v_k v_kᵀ, v_k = [0…0, 1, M(k+1:, k)], below it, h_k
+// in hcoeff[k] for k < min(rows, cols), so that M_in Π = Q R with Q = H_0 H_1 ⋯ H_{min−1}. With `permutation` (cols entries) the
 // columns are pivoted by largest remaining norm (Businger–Golub), and permutation[k] is the
 // original column now at k; without it Π = I. |R_kk| is then non-increasing and rank-revealing.
 template <typename MatrixType, typename VectorType>
@@ -21,7 +22,8 @@ void HouseholderQrInPlace(MatrixType& M, VectorType& hcoeff, int* permutation) {
   if (permutation != nullptr) {
     for (Eigen::Index k = 0; k < cols; ++k) permutation[k] = static_cast<int>(k);
   }
-  for (Eigen::Index k = 0; k < cols; ++k) {
+  const Eigen::Index steps = std::min(rows, cols);
+  for (Eigen::Index k = 0; k < steps; ++k) {
     if (permutation != nullptr) {  // the remaining column of largest norm moves to k
       Eigen::Index best = k;
       Scalar best_norm = M.col(k).tail(rows - k).squaredNorm();
@@ -69,13 +71,13 @@ void ApplyReflector(const MatrixType& M, const VectorType& hcoeff, Eigen::Index 
 // x ← Q x (x has M.rows() entries).
 template <typename MatrixType, typename VectorType, typename XType>
 void ApplyQ(const MatrixType& M, const VectorType& hcoeff, XType& x) {
-  for (Eigen::Index k = M.cols() - 1; k >= 0; --k) ApplyReflector(M, hcoeff, k, x);
+  for (Eigen::Index k = std::min(M.rows(), M.cols()) - 1; k >= 0; --k) ApplyReflector(M, hcoeff, k, x);
 }
 
 // x ← Qᵀ x.
 template <typename MatrixType, typename VectorType, typename XType>
 void ApplyQTranspose(const MatrixType& M, const VectorType& hcoeff, XType& x) {
-  for (Eigen::Index k = 0; k < M.cols(); ++k) ApplyReflector(M, hcoeff, k, x);
+  for (Eigen::Index k = 0; k < std::min(M.rows(), M.cols()); ++k) ApplyReflector(M, hcoeff, k, x);
 }
 
 }  // namespace ftalloc::internal
