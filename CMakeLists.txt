@@ -18,6 +18,7 @@ option(FTALLOC_PEERS "Build the peer QP solvers as allocators (FetchContent; pee
 # The cortex-m7 and cortex-m4 presets (cmake/toolchains/arm-none-eabi.cmake): ftalloc::algorithms
 # alone, cross-compiled, and the bare-metal images that run it under QEMU (embedded/README.md).
 option(FTALLOC_EMBEDDED "Build ftalloc::algorithms and its QEMU images only (the cortex-m presets)" OFF)
+option(FTALLOC_SMALL_KERNELS "Embedded: the small kernels at run-time sizes, for flash (on in the cortex-m4 preset)" OFF)
 if(FTALLOC_EMBEDDED)
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)
   add_compile_options(-Wall -Wextra -Wpedantic)

@@ -88,6 +88,16 @@ if(FTALLOC_EMBEDDED)  # the cross build: the library alone (embedded/ holds its 
   # Eigen takes its products' temporaries from alloca where it recognises one (Linux, macOS)
   # and from the heap otherwise, on every call; newlib's it does not recognise. The stack, then.
   target_compile_definitions(ftalloc_algorithms PUBLIC EIGEN_ALLOCA=__builtin_alloca)
+  # compact-wls exists for small code: -O3's unrolling and peeling of its short loops made it
+  # 0.4 KB larger on the Cortex-M7 and 1 % slower than -O2.
+  set_source_files_properties(src/compact/compact_wls_allocator.cpp src/compact/compact_wls_solver.cpp
+    PROPERTIES COMPILE_OPTIONS -O2)
+  # FTALLOC_SMALL_KERNELS: the small kernels at their run-time sizes, one copy each instead of one
+  # per m (kernels/static_size.h). Where double is software (Cortex-M4F) unrolling buys little
+  # and costs flash; where it is hardware (Cortex-M7) it buys 4–28 % of a solve.
+  if(FTALLOC_SMALL_KERNELS)
+    target_compile_definitions(ftalloc_algorithms PUBLIC FTALLOC_SMALL_KERNELS=1)
+  endif()
   return()
 endif()
 

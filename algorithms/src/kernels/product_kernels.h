@@ -12,6 +12,13 @@
 
 namespace ftalloc::internal {
 
+// FTALLOC_SMALL_KERNELS: the general loops only, for flash (the same results; static_size.h).
+#if FTALLOC_SMALL_KERNELS
+inline constexpr bool kSmallKernels = true;
+#else
+inline constexpr bool kSmallKernels = false;
+#endif
+
 namespace product_detail {
 
 // A with M ≤ kMaxAxes rows (B: m×n): columns outer, one accumulator per row in registers. The
@@ -97,6 +104,7 @@ inline void GemvAccumulate(const double* A, Eigen::Index rows, Eigen::Index cols
     for (Eigen::Index i = 0; i < rows; ++i) res[i] = 0.0 * alpha + res[i];
     return;
   }
+  if (kSmallKernels) return AccumulateGeneral(A, rows, cols, x, alpha, res);
   switch (rows) {  // B (m×n, m ≤ 6)
     case 2: return AccumulateShort<2>(A, cols, x, alpha, res);
     case 3: return AccumulateShort<3>(A, cols, x, alpha, res);
@@ -120,7 +128,7 @@ inline void GemvAccumulate(const double* A, Eigen::Index rows, Eigen::Index cols
 // AssignShort, whose +0 start gives a zero x the same +0 rows as the shortcut below.
 inline void Gemv(const Eigen::MatrixXd& A, const Eigen::VectorXd& x, Eigen::VectorXd& res, bool finite_matrix = false) {
   using namespace product_detail;
-  if (A.cols() < 128) {
+  if (!kSmallKernels && A.cols() < 128) {
     switch (A.rows()) {
       case 2: return AssignShort<2>(A.data(), A.cols(), x.data(), res.data());
       case 3: return AssignShort<3>(A.data(), A.cols(), x.data(), res.data());
@@ -162,7 +170,7 @@ void RowDotsShort(const double* A, Eigen::Index cols, const double* x, double* o
 // out_i = RowDot(A, i, x) for every row of A (at most kMaxAxes rows; out has room for them).
 inline void RowDots(const Eigen::MatrixXd& A, const double* x, double* out) {
   using namespace product_detail;
-  switch (A.rows()) {
+  switch (kSmallKernels ? 0 : A.rows()) {
     case 1: return RowDotsShort<1>(A.data(), A.cols(), x, out);
     case 2: return RowDotsShort<2>(A.data(), A.cols(), x, out);
     case 3: return RowDotsShort<3>(A.data(), A.cols(), x, out);

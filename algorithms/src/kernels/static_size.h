@@ -13,9 +13,14 @@
 namespace ftalloc::internal {
 
 // Inlined where it is called (always_inline): a call per use would cost what it saves.
+// With FTALLOC_SMALL_KERNELS, f gets the run-time size always: one copy of each kernel instead
+// of seven, for flash (the same results).
 template <typename F>
 [[gnu::always_inline]] inline decltype(auto) WithStaticSize(Eigen::Index k, F&& f) {
   static_assert(kMaxAxes == 6, "WithStaticSize lists the sizes 1…kMaxAxes");
+#if FTALLOC_SMALL_KERNELS
+  return f(k);
+#endif
   switch (k) {
     case 1: return f(std::integral_constant<int, 1>{});
     case 2: return f(std::integral_constant<int, 2>{});
