@@ -13,10 +13,11 @@ results (embedded/README.md, "The deployment table").
   /usr/bin/python3 embedded/deployment.py ship build/cortex-m7/embedded/deployment.json \\
       build/cortex-m4/embedded/deployment.json --out data/deployment/cortex_m.json
 
-A recommendation per part names the allocator with the fewest instructions per solve at the
-99th percentile among those that claim a problem class (min-norm, SLS, WLS), claim
-allocation_free, agreed with the host on every problem, and fit the part; it says whether that
-allocator also meets the budget of an allocation module (32 KB flash, 16 KB RAM).
+A recommendation per part names one allocator among those that claim a problem class (min-norm,
+SLS, WLS), claim allocation_free, agreed with the host on every problem, and fit the part: of
+those within the budget of an allocation module (32 KB of its own flash, 16 KB RAM), if any, the
+one with the fewest instructions per solve at the 99th percentile. The fastest that fits is named
+beside it when that one is beyond the budget.
 Standard library only.
 """
 
@@ -68,24 +69,54 @@ def with_traits(rows):
     return rows
 
 
+def within_budget(row):
+    """Whether an allocator fits the budget of an allocation module: its own flash (the image's
+    less the harness's) and its RAM (static + heap + stack)."""
+    return row["allocator_flash_bytes"] <= BUDGET["flash_bytes"] and row["ram_bytes"] <= BUDGET["ram_bytes"]
+
+
+def speed(row):
+    return (row["instructions"]["p99"], row["ram_bytes"])
+
+
 def recommend(parts, rows):
+    """Per part, among the allocators that claim a problem class, claim allocation_free, agree with
+    the host on every problem and fit the part: those within the module budget first, then the
+    fewest instructions per solve at p99. The fastest that fits is named too when it is beyond
+    the budget."""
     candidates = [r for r in rows if r["solves"] in ("min-norm", "sls", "wls") and r["allocation_free"]
                   and r.get("disagreements", 1) == 0]
     out = []
     for part, ram, flash in parts:
         fitting = [r for r in candidates if r["ram_bytes"] <= ram and r["flash_bytes"] <= flash]
-        best = min(fitting, key=lambda r: (r["instructions"]["p99"], r["ram_bytes"]), default=None)
         entry = {"part": part, "ram_bytes": ram, "flash_bytes": flash,
                  "fitting": [r["allocator"] for r in fitting]}
-        if best:
-            entry.update({"recommended": best["allocator"],
-                          "within_budget": all(best[k] <= v for k, v in BUDGET.items()),
-                          "why": (f"fewest instructions per solve at p99 ({best['instructions']['p99']}) of the "
-                                  f"{len(fitting)} allocation-free allocators claiming a problem class that agree "
-                                  f"with the host; {best['allocator_flash_bytes'] / 1024:.1f} KB flash, "
-                                  f"{best['ram_bytes'] / 1024:.1f} KB RAM")})
+        if fitting:
+            within = [r for r in fitting if within_budget(r)]
+            best = min(within or fitting, key=speed)
+            entry.update({"recommended": best["allocator"], "within_budget": within_budget(best),
+                          "why": why(best, fitting, within)})
+            fastest = min(fitting, key=speed)
+            if fastest is not best:
+                entry["fastest"] = {k: fastest[k] for k in ("allocator", "allocator_flash_bytes", "ram_bytes")}
+                entry["fastest"]["p99"] = fastest["instructions"]["p99"]
         out.append(entry)
     return out
+
+
+def why(best, fitting, within):
+    pool = (f"the {len(within)} of {len(fitting)} within the module budget" if within
+            else f"the {len(fitting)}, none within the module budget")
+    text = (f"fewest instructions per solve at p99 ({best['instructions']['p99']}) of {pool} "
+            f"(allocation-free, claiming a problem class, agreeing with the host); "
+            f"{best['allocator_flash_bytes'] / 1024:.1f} KB flash, {best['ram_bytes'] / 1024:.1f} KB RAM")
+    fastest = min(fitting, key=speed)
+    if fastest is not best:
+        ratio = best["instructions"]["p99"] / fastest["instructions"]["p99"]
+        text += (f"; {fastest['allocator']} takes {ratio:.2f}x fewer at p99 ({fastest['instructions']['p99']}) "
+                 f"with {fastest['allocator_flash_bytes'] / 1024:.1f} KB flash, "
+                 f"{fastest['ram_bytes'] / 1024:.1f} KB RAM")
+    return text
 
 
 def markdown(target, document):

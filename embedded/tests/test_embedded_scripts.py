@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Each judgement of the QEMU images' scripts fails when it should: answers.judge (a target's
-answer against the host's), image_run.judge_answers (soundness, the heap after start-up) and
-the regression gate on the Cortex-M7 instruction counts.
+answer against the host's), image_run.judge_answers (soundness, the heap after start-up),
+deployment.recommend (which allocator a part gets) and the regression gate on the Cortex-M7
+instruction counts.
 
   /usr/bin/python3 -m unittest -v test_embedded_scripts   (from embedded/tests)
 """
@@ -17,6 +18,7 @@ sys.path.insert(0, os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(REPO, "bench"))
 
 import answers  # noqa: E402
+import deployment  # noqa: E402
 import image_run  # noqa: E402
 import regression_gate  # noqa: E402
 
@@ -87,6 +89,46 @@ class ImageJudgementTest(unittest.TestCase):
 
     def test_the_first_call_of_a_size_may_allocate(self):
         self.assertEqual(self.judge(target_answer(heap_calls=2, first_of_size=True)), [])
+
+
+def row(name, p99, flash_kb, ram_kb, solves="wls", disagreements=0, allocation_free=True):
+    return {"allocator": name, "solves": solves, "allocation_free": allocation_free, "disagreements": disagreements,
+            "allocator_flash_bytes": flash_kb * 1024, "flash_bytes": flash_kb * 1024 + 150 * 1024,
+            "ram_bytes": ram_kb * 1024, "instructions": {"median": p99 // 2, "p99": p99, "max": p99}}
+
+
+class RecommendationTest(unittest.TestCase):
+    PART = [("F4", 192 * 1024, 1024 * 1024)]
+
+    def test_within_the_budget_comes_before_a_faster_allocator_beyond_it(self):
+        [entry] = deployment.recommend(self.PART, [row("fast", 100, 60, 15), row("small", 110, 31, 10)])
+        self.assertEqual((entry["recommended"], entry["within_budget"]), ("small", True))
+        self.assertEqual(entry["fastest"]["allocator"], "fast")
+        self.assertIn("fast takes 1.10x fewer at p99", entry["why"])
+
+    def test_among_those_within_the_budget_the_fewest_instructions_at_p99(self):
+        [entry] = deployment.recommend(self.PART, [row("a", 120, 30, 10), row("b", 110, 31, 12)])
+        self.assertEqual(entry["recommended"], "b")
+        self.assertNotIn("fastest", entry)
+
+    def test_the_budget_counts_the_allocators_own_flash_and_its_ram(self):
+        self.assertTrue(deployment.within_budget(row("a", 1, 32, 16)))
+        self.assertFalse(deployment.within_budget(row("a", 1, 33, 10)))
+        self.assertFalse(deployment.within_budget(row("a", 1, 20, 17)))
+
+    def test_none_within_the_budget_gives_the_fastest_that_fits(self):
+        [entry] = deployment.recommend(self.PART, [row("a", 120, 40, 10), row("b", 110, 50, 20)])
+        self.assertEqual((entry["recommended"], entry["within_budget"]), ("b", False))
+
+    def test_heuristics_disagreements_and_allocating_ones_are_never_recommended(self):
+        rows = [row("h", 10, 10, 5, solves="heuristic"), row("d", 10, 10, 5, disagreements=1),
+                row("x", 10, 10, 5, allocation_free=False), row("ok", 500, 40, 40)]
+        [entry] = deployment.recommend(self.PART, rows)
+        self.assertEqual((entry["recommended"], entry["fitting"]), ("ok", ["ok"]))
+
+    def test_a_part_too_small_for_any_gets_none(self):
+        [entry] = deployment.recommend([("tiny", 4 * 1024, 64 * 1024)], [row("a", 100, 30, 10)])
+        self.assertNotIn("recommended", entry)
 
 
 class CortexM7GateTest(unittest.TestCase):
