@@ -137,8 +137,8 @@ def markdown(target, document):
     for rec in document["recommendation"]:
         if "recommended" in rec:
             budget = "within" if rec["within_budget"] else "beyond"
-            lines.append(f"- fits an {rec['part']}: {rec['recommended']} — {rec['why']} ({budget} the 32 KB flash /"
-                         " 16 KB RAM budget)")
+            lines.append(f"- fits an {rec['part']}: {rec['recommended']} ({budget} the 32 KB flash / 16 KB RAM "
+                         f"budget) — {rec['why']}")
         else:
             lines.append(f"- {rec['part']}: no allocator qualifies")
     return "\n".join(lines)

@@ -163,8 +163,8 @@ class Deployment(unittest.TestCase):
                  "recommended": "active-set-wls-f32", "within_budget": True},
                 {"part": "STM32G0", "ram_bytes": 1, "flash_bytes": 1, "fitting": []}])])
         self.assertEqual(tables.recommendation_lines(inputs, 0), [
-            "fits an STM32F7 (Cortex-M7): `active-set-wls` — fewest instructions at p99 (beyond the 32 KB flash / "
-            "16 KB RAM budget)"])
+            "fits an STM32F7 (Cortex-M7): `active-set-wls` (beyond the 32 KB flash / 16 KB RAM budget) — fewest "
+            "instructions at p99"])
         self.assertEqual(tables.recommendation_lines(inputs, 1), [
             "fits an STM32F4 (Cortex-M4F): `active-set-wls-f32` (within the 32 KB flash / 16 KB RAM budget)",
             "STM32G0: no allocator qualifies."])

@@ -365,7 +365,7 @@ def recommendation_lines(inputs, index):
         within = ""
         if "within_budget" in part:
             within = f" ({'within' if part['within_budget'] else 'beyond'} {limits})"
-        lines.append(f"fits an {part['part']}: `{part['recommended']}`{why}{within}")
+        lines.append(f"fits an {part['part']}: `{part['recommended']}`{within}{why}")
     return lines
 
 
