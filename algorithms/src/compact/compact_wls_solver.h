@@ -86,7 +86,7 @@ class BasicCompactWlsSolver {
   AxisVector rotated_;   // m: [y; r̂₂] of the last working set
   AxisVector column_;    // m: Qᵀã_j (Pull)
   Eigen::Index free_count_ = 0, rank_ = 0;  // of the last working set
-  static constexpr int kRemembered = 4;      // working sets SeenBefore() compares with
+  static constexpr int kRemembered = 16;     // working sets SeenBefore() compares with
   std::uint64_t seen_[kRemembered] = {};
   unsigned seen_count_ = 0;
   bool cycling_ = false;
