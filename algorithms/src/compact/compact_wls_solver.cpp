@@ -26,7 +26,8 @@ FTALLOC_COLD void BasicCompactWlsSolver<Scalar>::SizeWorkspace(int axes, int act
   gradient_.resize(actuators);
   // Ã (m×n), [R₁ᵀ; I] ((n+m)×m) and w (n+m), one after the other.
   work_.resize(axes * actuators + (actuators + axes) * (axes + 1));
-  for (AxisVector* v : {&root_c_inverse_, &residual_, &rotated_, &column_, &lambda_, &scaled_h_, &stacked_h_, &row_size_}) {
+  for (AxisVector* v :
+       {&root_c_inverse_, &residual_, &rotated_, &column_, &lambda_, &scaled_h_, &stacked_h_, &row_size_}) {
     v->resize(axes);
   }
   rows_.resize(axes);
@@ -59,7 +60,10 @@ void BasicCompactWlsSolver<Scalar>::OrderRows(const Problem& p, Eigen::Index f) 
   const Eigen::Index m = p.B.rows();
   for (Eigen::Index i = 0; i < m; ++i) {
     Scalar largest = 0;
-    for (Eigen::Index k = 0; k < f; ++k) largest = std::max(largest, std::abs(p.B(i, free_list()[k])) * root_d()[free_list()[k]]);
+    for (Eigen::Index k = 0; k < f; ++k) {
+      const int j = free_list()[k];
+      largest = std::max(largest, std::abs(p.B(i, j)) * root_d()[j]);
+    }
     row_size_[i] = largest * root_c_inverse_[i];
     Eigen::Index at = i;  // insertion: stable, larger first
     for (; at > 0 && row_size_[rows_[at - 1]] < row_size_[i]; --at) rows_[at] = rows_[at - 1];
@@ -70,10 +74,10 @@ void BasicCompactWlsSolver<Scalar>::OrderRows(const Problem& p, Eigen::Index f) 
 // The working set's minimiser. With z = D_F^-½(u_F − u_p,F), Ã = C^-½ B_F D_F^½ and
 // r̃ = C^-½(τ − B_X u_X − B_F u_p,F), it is min ½‖z‖² + ½‖Ãz − r̃‖². The QR P Ã Π = QR (rows
 // sorted, columns pivoted), its rows beyond the numerical rank k dropped, gives
-// min ½‖z‖² + ½‖R₁z − r̂₁‖², r̂ = QᵀP r̃, whose z and residual y = r̂₁ − R₁z form the least-norm solution w = [z; y] of
-// [R₁ I] w = r̂₁, taken from the QR of [R₁ᵀ; I]. Then λ = C^-½ Pᵀ Q [y; r̂₂]: the part of r̃ the
-// free columns cannot reach, r̂₂, enters λ as it is and never z, so z stays free of the
-// rounding of a demand far out of reach.
+// min ½‖z‖² + ½‖R₁z − r̂₁‖², r̂ = QᵀP r̃. Its z and residual y = r̂₁ − R₁z form the least-norm
+// solution w = [z; y] of [R₁ I] w = r̂₁, taken from the QR of [R₁ᵀ; I]. Then
+// λ = C^-½ Pᵀ Q [y; r̂₂]: the part of r̃ the free columns cannot reach, r̂₂, enters λ as it is and
+// never z, so z stays free of the rounding of a demand far out of reach.
 template <typename Scalar>
 bool BasicCompactWlsSolver<Scalar>::SolveWorkingSet(const Problem& p, const Vector& u) {
   const Eigen::Index m = p.B.rows(), n = p.B.cols();
@@ -89,7 +93,10 @@ bool BasicCompactWlsSolver<Scalar>::SolveWorkingSet(const Problem& p, const Vect
   for (Eigen::Index i = 0; i < m; ++i) {
     const int axis = rows_[i];
     residual_[i] = lambda_[axis] * root_c_inverse_[axis];
-    for (Eigen::Index k = 0; k < f; ++k) work_[i + k * m] = p.B(axis, free_list()[k]) * root_d()[free_list()[k]] * root_c_inverse_[axis];
+    for (Eigen::Index k = 0; k < f; ++k) {
+      const int j = free_list()[k];
+      work_[i + k * m] = p.B(axis, j) * root_d()[j] * root_c_inverse_[axis];  // Ã, rows sorted
+    }
   }
   Eigen::Map<Matrix> scaled(work_.data(), m, f);
   Eigen::Map<AxisVector> scaled_h(scaled_h_.data(), std::min(m, f));
@@ -234,7 +241,9 @@ int BasicCompactWlsSolver<Scalar>::Release(const Problem& p, const Vector& u) {
 template <typename Scalar>
 bool BasicCompactWlsSolver<Scalar>::SeenBefore() {
   std::uint64_t digest = 14695981039346656037ull;
-  for (Eigen::Index j = 0; j < state_.size(); ++j) digest = (digest ^ static_cast<std::uint8_t>(state_[j])) * 1099511628211ull;
+  for (Eigen::Index j = 0; j < state_.size(); ++j) {
+    digest = (digest ^ static_cast<std::uint8_t>(state_[j])) * 1099511628211ull;
+  }
   bool seen = false;
   for (const std::uint64_t earlier : seen_) seen = seen || earlier == digest;
   seen_[seen_count_++ % kRemembered] = digest;
