@@ -40,8 +40,7 @@ Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept 
       builder_.Build(problem);
       has_vehicle_ = false;  // the per-cycle interface's vehicle is no longer the one built
     }
-    solution->u.resize(problem.actuators());
-    solution->tau_achieved.resize(problem.axes());
+    SizeSolution(solution, problem.axes(), problem.actuators());
   });
   if (sized != StepOutcome::kCompleted) {  // only std::bad_alloc can leave these steps
     solution->SetMessage("out of memory while sizing a %d×%d problem", problem.axes(),

@@ -113,8 +113,7 @@ Status Allocator::Cycle(const Eigen::VectorXd& tau, const Eigen::VectorXd& previ
                         Solution* solution) noexcept {
   const EffectiveProblem& vehicle = builder_.effective();
   const StepOutcome sized = RunGuarded([&] {  // a Solution new to this allocator: sized once
-    solution->u.resize(vehicle.actuators());
-    solution->tau_achieved.resize(vehicle.axes());
+    SizeSolution(solution, vehicle.axes(), vehicle.actuators());
   });
   if (sized != StepOutcome::kCompleted) {
     solution->SetMessage("out of memory while sizing a %d×%d solution", vehicle.axes(), vehicle.actuators());

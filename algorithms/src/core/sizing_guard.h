@@ -4,6 +4,7 @@
 // operator new — a run-time error, never a silent fallback — so the step always completes.
 #pragma once
 
+#include <Eigen/Core>
 #include <new>
 
 namespace ftalloc {
@@ -24,6 +25,15 @@ StepOutcome RunGuarded(Step&& step) noexcept {
   step();
 #endif
   return StepOutcome::kCompleted;
+}
+
+// Sizes a solution's u (n) and τ_achieved (m). A new size starts at 0: an allocator that rejects
+// the problem inside DoAllocate (prioritized's axis_priority of the wrong length) writes no u,
+// and indeterminate values read back as NaN would turn its invalid-input into a numerical failure.
+template <typename SolutionType>
+void SizeSolution(SolutionType* solution, Eigen::Index axes, Eigen::Index actuators) {
+  if (solution->u.size() != actuators) solution->u.setZero(actuators);
+  if (solution->tau_achieved.size() != axes) solution->tau_achieved.setZero(axes);
 }
 
 }  // namespace ftalloc
