@@ -51,6 +51,11 @@ Status Allocator::allocate(const Problem& problem, Solution* solution) noexcept 
   return Solve(solution);
 }
 
+void ResizeSolution(Solution* solution, Eigen::Index axes, Eigen::Index actuators) {
+  if (solution->u.size() != actuators) solution->u.setZero(actuators);
+  if (solution->tau_achieved.size() != axes) solution->tau_achieved.setZero(axes);
+}
+
 Status Allocator::Solve(Solution* solution) noexcept {
   const EffectiveProblem& effective = builder_.effective();
   solution->ClearMessage();

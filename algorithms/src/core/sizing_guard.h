@@ -7,6 +7,9 @@
 #include <Eigen/Core>
 #include <new>
 
+#include "cold.h"
+#include "ftalloc/status.h"
+
 namespace ftalloc {
 
 enum class StepOutcome { kCompleted, kOutOfMemory, kFailed };
@@ -30,10 +33,11 @@ StepOutcome RunGuarded(Step&& step) noexcept {
 // Sizes a solution's u (n) and τ_achieved (m). A new size starts at 0: an allocator that rejects
 // the problem inside DoAllocate (prioritized's axis_priority of the wrong length) writes no u,
 // and indeterminate values read back as NaN would turn its invalid-input into a numerical failure.
-template <typename SolutionType>
-void SizeSolution(SolutionType* solution, Eigen::Index axes, Eigen::Index actuators) {
-  if (solution->u.size() != actuators) solution->u.setZero(actuators);
-  if (solution->tau_achieved.size() != axes) solution->tau_achieved.setZero(axes);
+FTALLOC_COLD void ResizeSolution(Solution* solution, Eigen::Index axes, Eigen::Index actuators);
+inline void SizeSolution(Solution* solution, Eigen::Index axes, Eigen::Index actuators) {
+  if (solution->u.size() != actuators || solution->tau_achieved.size() != axes) {
+    ResizeSolution(solution, axes, actuators);
+  }
 }
 
 }  // namespace ftalloc
